@@ -1,0 +1,22 @@
+//! tvsmc-core: the method of the paper written once, generic over the scalar.
+//!
+//! Run on `f64` and num-dual types this is the *numeric path*; run on the symbolic scalar of
+//! `tvsmc-codegen` the very same code is traced into straight-line Rust (the *generated path*).
+//! Nothing here branches on values (DESIGN.md §3), so a trace is valid at every time.
+//!
+//! Pipeline: [`reference`] (x*(t) as Taylor jets) → [`plant`] (f(x, u), linearized with dual
+//! numbers over jets, (54)–(55)) → [`placement`] (STEP 1–5, (3)–(25)).
+
+pub mod arm;
+pub mod controllability;
+pub mod jet;
+pub mod linalg;
+pub mod narm;
+pub mod numeric;
+pub mod placement;
+pub mod plant;
+pub mod real;
+pub mod reference;
+
+pub use jet::Jet;
+pub use real::{Real, Scalar};

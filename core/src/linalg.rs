@@ -1,0 +1,372 @@
+//! Small dense linear algebra over any [`Real`], branch-free so that it traces.
+//!
+//! nalgebra's decompositions need `ComplexField`, which a symbolic scalar cannot be, and pick
+//! pivots by value, which a trace would freeze. Here the elimination order is an *input*: it is
+//! chosen once from f64 values at a sample point ([`pivot_order`]) and then used unchanged at
+//! every time, on every path, so the numeric and the generated path run the same arithmetic.
+//! `tvsmc check` monitors the pivots along the trajectory. For symmetric positive definite
+//! matrices (mass matrices) [`ldlt_solve`] needs no pivoting at all.
+
+use crate::real::Real;
+
+/// A dense row-major matrix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mat<T> {
+    rows: usize,
+    cols: usize,
+    data: Vec<T>,
+}
+
+impl<T: Real> Mat<T> {
+    pub fn zeros(rows: usize, cols: usize) -> Self {
+        Self {
+            rows,
+            cols,
+            data: vec![T::zero(); rows * cols],
+        }
+    }
+
+    pub fn identity(n: usize) -> Self {
+        Self::from_fn(n, n, |i, j| if i == j { T::one() } else { T::zero() })
+    }
+
+    pub fn from_fn(rows: usize, cols: usize, mut f: impl FnMut(usize, usize) -> T) -> Self {
+        let mut data = Vec::with_capacity(rows * cols);
+        for i in 0..rows {
+            for j in 0..cols {
+                data.push(f(i, j));
+            }
+        }
+        Self { rows, cols, data }
+    }
+
+    /// From columns (each of length `rows`).
+    pub fn from_columns(rows: usize, cols: &[Vec<T>]) -> Self {
+        Self::from_fn(rows, cols.len(), |i, j| cols[j][i])
+    }
+
+    /// From rows (each of length `cols`).
+    pub fn from_rows(cols: usize, rows: &[Vec<T>]) -> Self {
+        Self::from_fn(rows.len(), cols, |i, j| rows[i][j])
+    }
+
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    pub fn get(&self, i: usize, j: usize) -> T {
+        self.data[i * self.cols + j]
+    }
+
+    pub fn set(&mut self, i: usize, j: usize, v: T) {
+        self.data[i * self.cols + j] = v;
+    }
+
+    pub fn row(&self, i: usize) -> Vec<T> {
+        self.data[i * self.cols..(i + 1) * self.cols].to_vec()
+    }
+
+    pub fn col(&self, j: usize) -> Vec<T> {
+        (0..self.rows).map(|i| self.get(i, j)).collect()
+    }
+
+    pub fn transpose(&self) -> Self {
+        Self::from_fn(self.cols, self.rows, |i, j| self.get(j, i))
+    }
+
+    pub fn map<U: Real>(&self, f: impl Fn(T) -> U) -> Mat<U> {
+        Mat {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(|&x| f(x)).collect(),
+        }
+    }
+
+    pub fn mul(&self, o: &Self) -> Self {
+        assert_eq!(self.cols, o.rows, "matrix product shape");
+        Self::from_fn(self.rows, o.cols, |i, j| {
+            let mut s = self.get(i, 0) * o.get(0, j);
+            for k in 1..self.cols {
+                s = s + self.get(i, k) * o.get(k, j);
+            }
+            s
+        })
+    }
+
+    pub fn add(&self, o: &Self) -> Self {
+        Self::from_fn(self.rows, self.cols, |i, j| self.get(i, j) + o.get(i, j))
+    }
+
+    pub fn sub(&self, o: &Self) -> Self {
+        Self::from_fn(self.rows, self.cols, |i, j| self.get(i, j) - o.get(i, j))
+    }
+
+    /// Matrix times column vector.
+    pub fn mul_vec(&self, v: &[T]) -> Vec<T> {
+        (0..self.rows).map(|i| dot(&self.row(i), v)).collect()
+    }
+
+    /// Row vector times matrix.
+    pub fn vec_mul(&self, v: &[T]) -> Vec<T> {
+        (0..self.cols).map(|j| dot(v, &self.col(j))).collect()
+    }
+
+    /// Row-major values (for f64 output).
+    pub fn values(&self) -> Vec<f64> {
+        self.data.iter().map(|x| x.value()).collect()
+    }
+}
+
+impl<T: Real, const N: usize> Mat<crate::Jet<T, N>> {
+    /// The valid length of every entry's jet, row-major.
+    pub fn values_len(&self) -> Vec<usize> {
+        self.data.iter().map(|j| j.len()).collect()
+    }
+}
+
+/// Σ a_k b_k.
+pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    let mut s = a[0] * b[0];
+    for k in 1..a.len() {
+        s = s + a[k] * b[k];
+    }
+    s
+}
+
+/// Row order for LU by partial pivoting on f64 values: `order[k]` is the row used as the k-th
+/// pivot. Computed once at a sample point, then frozen (module doc).
+pub fn pivot_order(a: &Mat<f64>) -> Vec<usize> {
+    let n = a.rows();
+    let mut m = a.clone();
+    let mut order: Vec<usize> = (0..n).collect();
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| m.get(i, k).abs().total_cmp(&m.get(j, k).abs()))
+            .unwrap_or(k);
+        order.swap(k, p);
+        for j in 0..n {
+            let (x, y) = (m.get(k, j), m.get(p, j));
+            m.set(k, j, y);
+            m.set(p, j, x);
+        }
+        let piv = m.get(k, k);
+        if piv != 0.0 {
+            for i in k + 1..n {
+                let l = m.get(i, k) / piv;
+                for j in k..n {
+                    m.set(i, j, m.get(i, j) - l * m.get(k, j));
+                }
+            }
+        }
+    }
+    order
+}
+
+/// LU factors of `P·A` for a fixed row order, Doolittle, no pivot search.
+#[derive(Clone, Debug)]
+pub struct Lu<T> {
+    lu: Mat<T>,
+    order: Vec<usize>,
+    /// Reciprocals of the pivots U_kk (one division each).
+    inv_pivots: Vec<T>,
+}
+
+impl<T: Real> Lu<T> {
+    /// Factors `a` with rows taken in `order` (from [`pivot_order`]).
+    pub fn new(a: &Mat<T>, order: &[usize]) -> Self {
+        let n = a.rows();
+        let mut lu = Mat::from_fn(n, n, |i, j| a.get(order[i], j));
+        let mut inv_pivots = Vec::with_capacity(n);
+        for k in 0..n {
+            let r = lu.get(k, k).recip();
+            inv_pivots.push(r);
+            for i in k + 1..n {
+                let l = lu.get(i, k) * r;
+                lu.set(i, k, l);
+                for j in k + 1..n {
+                    lu.set(i, j, lu.get(i, j) - l * lu.get(k, j));
+                }
+            }
+        }
+        Self {
+            lu,
+            order: order.to_vec(),
+            inv_pivots,
+        }
+    }
+
+    /// The pivots U_kk (to monitor conditioning).
+    pub fn pivots(&self) -> Vec<T> {
+        (0..self.lu.rows()).map(|k| self.lu.get(k, k)).collect()
+    }
+
+    /// Solves A y = b.
+    pub fn solve(&self, b: &[T]) -> Vec<T> {
+        let n = self.lu.rows();
+        let mut y: Vec<T> = self.order.iter().map(|&i| b[i]).collect();
+        for i in 0..n {
+            for j in 0..i {
+                y[i] = y[i] - self.lu.get(i, j) * y[j];
+            }
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..n {
+                y[i] = y[i] - self.lu.get(i, j) * y[j];
+            }
+            y[i] = y[i] * self.inv_pivots[i];
+        }
+        y
+    }
+}
+
+/// Solves M y = b for symmetric positive definite M by LDLᵀ, no pivoting needed.
+pub fn ldlt_solve<T: Real>(m: &Mat<T>, b: &[T]) -> Vec<T> {
+    let n = m.rows();
+    let mut l = Mat::<T>::identity(n);
+    let mut d = vec![T::zero(); n];
+    let mut dinv = vec![T::zero(); n];
+    for j in 0..n {
+        let mut dj = m.get(j, j);
+        for k in 0..j {
+            dj = dj - l.get(j, k) * l.get(j, k) * d[k];
+        }
+        d[j] = dj;
+        dinv[j] = dj.recip();
+        for i in j + 1..n {
+            let mut s = m.get(i, j);
+            for k in 0..j {
+                s = s - l.get(i, k) * l.get(j, k) * d[k];
+            }
+            l.set(i, j, s * dinv[j]);
+        }
+    }
+    let mut y = b.to_vec();
+    for i in 0..n {
+        for k in 0..i {
+            y[i] = y[i] - l.get(i, k) * y[k];
+        }
+    }
+    for i in 0..n {
+        y[i] = y[i] * dinv[i];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            y[i] = y[i] - l.get(k, i) * y[k];
+        }
+    }
+    y
+}
+
+/// 2-norm condition number of an f64 matrix, from the extreme singular values, computed by
+/// Jacobi eigenvalues of AᵀA (small matrices only; for reports).
+pub fn condition_number(a: &Mat<f64>) -> f64 {
+    let ata = a.transpose().mul(a);
+    let ev = symmetric_eigenvalues(&ata);
+    let max = ev.iter().cloned().fold(0.0_f64, f64::max);
+    let min = ev.iter().cloned().fold(f64::INFINITY, f64::min);
+    if min <= 0.0 {
+        f64::INFINITY
+    } else {
+        (max / min).sqrt()
+    }
+}
+
+/// Eigenvalues of a symmetric f64 matrix by cyclic Jacobi rotations.
+pub fn symmetric_eigenvalues(a: &Mat<f64>) -> Vec<f64> {
+    let n = a.rows();
+    let mut m = a.clone();
+    for _sweep in 0..100 {
+        let mut off = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                if i != j {
+                    off += m.get(i, j) * m.get(i, j);
+                }
+            }
+        }
+        if off < 1e-30 * (1.0 + (0..n).map(|i| m.get(i, i).powi(2)).sum::<f64>()) {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = m.get(p, q);
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (m.get(q, q) - m.get(p, p)) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (m.get(k, p), m.get(k, q));
+                    m.set(k, p, c * akp - s * akq);
+                    m.set(k, q, s * akp + c * akq);
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (m.get(p, k), m.get(q, k));
+                    m.set(p, k, c * apk - s * aqk);
+                    m.set(q, k, s * apk + c * aqk);
+                }
+            }
+        }
+    }
+    (0..n).map(|i| m.get(i, i)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Mat<f64> {
+        Mat::from_rows(
+            3,
+            &[
+                vec![0.0, 2.0, 1.0],
+                vec![1.0, 1.0, 0.0],
+                vec![3.0, 0.0, 1.0],
+            ],
+        )
+    }
+
+    #[test]
+    fn lu_with_frozen_order_solves() {
+        let a = sample();
+        let order = pivot_order(&a);
+        let lu = Lu::new(&a, &order);
+        let b = [1.0, 2.0, 3.0];
+        let y = lu.solve(&b);
+        let r = a.mul_vec(&y);
+        for i in 0..3 {
+            assert!((r[i] - b[i]).abs() < 1e-14, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn ldlt_solves_spd() {
+        let m = Mat::from_rows(
+            3,
+            &[
+                vec![4.0, 1.0, 0.5],
+                vec![1.0, 3.0, 0.2],
+                vec![0.5, 0.2, 2.0],
+            ],
+        );
+        let b = [1.0_f64, -2.0, 0.5];
+        let y = ldlt_solve(&m, &b);
+        let r = m.mul_vec(&y);
+        for i in 0..3 {
+            assert!((r[i] - b[i]).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn condition_of_diagonal() {
+        let m = Mat::from_rows(2, &[vec![10.0, 0.0], vec![0.0, 0.1]]);
+        assert!((condition_number(&m) - 100.0).abs() < 1e-9);
+    }
+}

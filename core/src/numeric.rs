@@ -1,0 +1,309 @@
+//! The numeric path end to end: reference jets → linearization → STEP 1 → STEP 2–5, on f64
+//! jets at run time, for any mechanical plant and joint reference (any n, m, μ).
+//!
+//! The structure the generated code is specialized to — μ from STEP 1 and the frozen elimination
+//! order of Rᵀ — is found once by [`analyze`] at a sample time; [`gains_at`] then evaluates the
+//! same arithmetic the generator traces. The jet length follows from μ: a mechanical plant's
+//! B(t) depends on q* only and A(t) on q̈* at most, so q* to order 2·max μ suffices.
+
+use crate::controllability::{step1, ControllabilityError, Indices};
+use crate::jet::Jet;
+use crate::linalg::Mat;
+use crate::placement::{self, elimination_order, place, r_matrix, Design, Placement};
+use crate::plant::{linearize, mechanical_reference, Mechanical};
+use crate::reference::JointReference;
+
+/// A failure of the method at some time.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MethodError {
+    #[error("at t = {t} s: {source}")]
+    NotControllable {
+        t: f64,
+        #[source]
+        source: ControllabilityError,
+    },
+    #[error("at t = {t} s the controllability indices are {found:?}, but {expected:?} at the sample time: the structure changes along the trajectory")]
+    StructureChanged {
+        t: f64,
+        expected: Vec<usize>,
+        found: Vec<usize>,
+    },
+    #[error("at t = {t} s {what} is not finite")]
+    NotFinite { t: f64, what: String },
+    #[error("jets of length {0} are not supported (at most {MAX_JET_LEN}); the plant needs too many derivatives")]
+    JetTooLong(usize),
+    #[error("design: {0}")]
+    Design(String),
+}
+
+/// Longest jet the numeric path dispatches to.
+pub const MAX_JET_LEN: usize = 25;
+
+/// The structure found at a sample time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Structure {
+    /// Controllability indices μ (STEP 1).
+    pub mu: Vec<usize>,
+    /// Margin of STEP 1 at the sample time (smallest relative residual of a kept column).
+    pub margin: f64,
+    /// Frozen elimination order for Rᵀ.
+    pub order: Vec<usize>,
+    /// Length of the joint jets needed by the gains (the shortest that leaves every output
+    /// jet valid, and T valid to first order for Ṫ; 2·max μ + 3 for the arm).
+    pub jet_len: usize,
+}
+
+/// Everything at one time, as f64 values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GainsAt {
+    pub t: f64,
+    pub xs: Vec<f64>,
+    pub us: Vec<f64>,
+    pub a: Mat<f64>,
+    pub b: Mat<f64>,
+    pub r: Mat<f64>,
+    pub r_pivots: Vec<f64>,
+    pub t_mat: Mat<f64>,
+    pub t_dot: Mat<f64>,
+    pub d: Mat<f64>,
+    pub lambda: Mat<f64>,
+    /// Relative residual of identity (26) at t.
+    pub residual: f64,
+}
+
+impl GainsAt {
+    /// True when every number is finite.
+    pub fn is_finite(&self) -> bool {
+        let mats = [&self.a, &self.b, &self.t_mat, &self.d, &self.lambda];
+        self.xs.iter().chain(&self.us).all(|x| x.is_finite())
+            && mats
+                .iter()
+                .all(|m| m.values().iter().all(|x| x.is_finite()))
+    }
+}
+
+/// Calls `$f::<N>(args)` with the smallest supported jet length N ≥ `$len`.
+macro_rules! dispatch {
+    ($len:expr, $f:ident ( $($arg:expr),* )) => {
+        match $len {
+            0..=3 => Ok($f::<_, _, 3>($($arg),*)),
+            4..=5 => Ok($f::<_, _, 5>($($arg),*)),
+            6..=7 => Ok($f::<_, _, 7>($($arg),*)),
+            8..=9 => Ok($f::<_, _, 9>($($arg),*)),
+            10..=11 => Ok($f::<_, _, 11>($($arg),*)),
+            12..=13 => Ok($f::<_, _, 13>($($arg),*)),
+            14..=17 => Ok($f::<_, _, 17>($($arg),*)),
+            18..=MAX_JET_LEN => Ok($f::<_, _, MAX_JET_LEN>($($arg),*)),
+            l => Err(MethodError::JetTooLong(l)),
+        }
+    };
+}
+
+/// x*, u*, A, B along the reference at time `t`, with joint jets of length N.
+pub fn linearization<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+) -> (
+    Vec<Jet<f64, N>>,
+    Vec<Jet<f64, N>>,
+    Mat<Jet<f64, N>>,
+    Mat<Jet<f64, N>>,
+) {
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    let (xs, us) = mechanical_reference(plant, &q);
+    let (a, b) = linearize(plant, &xs, &us);
+    (xs, us, a, b)
+}
+
+fn step1_at<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+) -> Result<Indices, ControllabilityError> {
+    let (_, _, a, b) = linearization::<P, R, N>(plant, reference, t);
+    step1(&a, &b)
+}
+
+/// STEP 1 at time t (jets long enough for the whole chain to depth n).
+pub fn controllability_at<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+) -> Result<Indices, MethodError> {
+    let len = 2 * plant.n() + 1;
+    dispatch!(len, step1_at(plant, reference, t))?
+        .map_err(|source| MethodError::NotControllable { t, source })
+}
+
+/// The elimination order, and whether jets of length N leave every output valid.
+fn order_at<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+    mu: &[usize],
+) -> (Vec<usize>, bool) {
+    let (_, _, a, b) = linearization::<P, R, N>(plant, reference, t);
+    let order = elimination_order(&r_matrix(&a, &b, mu));
+    let design = Design {
+        lambda: vec![1.0; mu.len()],
+        alpha: mu.iter().map(|&k| vec![1.0; k]).collect(),
+    };
+    let p = place(&a, &b, mu, &design, &order);
+    let min_len = |m: &Mat<Jet<f64, N>>| m.values_len().into_iter().min().unwrap_or(0);
+    let ok = min_len(&p.t) >= 2 && min_len(&p.d) >= 1 && min_len(&p.lambda) >= 1;
+    (order, ok)
+}
+
+/// STEP 1 and the elimination order at the sample time `t0`.
+pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t0: f64,
+) -> Result<Structure, MethodError> {
+    let idx = controllability_at(plant, reference, t0)?;
+    let mut jet_len = 2 * idx.mu.iter().copied().max().unwrap_or(1) + 1;
+    loop {
+        let (order, ok) = dispatch!(jet_len, order_at(plant, reference, t0, &idx.mu))?;
+        if ok {
+            return Ok(Structure {
+                mu: idx.mu,
+                margin: idx.margin,
+                order,
+                jet_len,
+            });
+        }
+        jet_len += 2;
+    }
+}
+
+fn gains_n<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> GainsAt {
+    let (xs, us, a, b) = linearization::<P, R, N>(plant, reference, t);
+    let p: Placement<f64, N> = place(&a, &b, &s.mu, design, &s.order);
+    let residual = placement::identity_residual(&a, &b, &p, &design.alpha);
+    GainsAt {
+        t,
+        xs: xs.iter().map(|j| j.re()).collect(),
+        us: us.iter().map(|j| j.re()).collect(),
+        a: placement::values(&a),
+        b: placement::values(&b),
+        r: placement::values(&p.r),
+        r_pivots: p.r_pivots.iter().map(|j| j.re()).collect(),
+        t_mat: placement::values(&p.t),
+        t_dot: placement::rates(&p.t),
+        d: placement::values(&p.d),
+        lambda: placement::values(&p.lambda),
+        residual,
+    }
+}
+
+/// The gains at time t, on the numeric path. Non-finite results are an error naming t.
+pub fn gains_at<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> Result<GainsAt, MethodError> {
+    if !t.is_finite() {
+        return Err(MethodError::NotFinite {
+            t,
+            what: "the time".into(),
+        });
+    }
+    let g = dispatch!(s.jet_len, gains_n(plant, reference, design, s, t))?;
+    if !g.is_finite() {
+        return Err(MethodError::NotFinite {
+            t,
+            what: "the gains".into(),
+        });
+    }
+    Ok(g)
+}
+
+/// Checks a design against μ: λ_i ≠ 0 and α^i of degree μ_i with all roots in the open left
+/// half plane (Routh–Hurwitz on the coefficients).
+pub fn check_design(design: &Design<f64>, mu: &[usize]) -> Result<(), MethodError> {
+    if design.lambda.len() != mu.len() || design.alpha.len() != mu.len() {
+        return Err(MethodError::Design(format!(
+            "lambda and alpha need {} entries (one per input), got {} and {}",
+            mu.len(),
+            design.lambda.len(),
+            design.alpha.len()
+        )));
+    }
+    for (i, (&l, a)) in design.lambda.iter().zip(&design.alpha).enumerate() {
+        if l == 0.0 || !l.is_finite() {
+            return Err(MethodError::Design(format!(
+                "lambda[{i}] = {l}: must be finite and non-zero (9)"
+            )));
+        }
+        if a.len() != mu[i] {
+            return Err(MethodError::Design(format!(
+                "alpha[{i}] has {} coefficients, but μ_{} = {} needs [α0 … α{}]",
+                a.len(),
+                i + 1,
+                mu[i],
+                mu[i] - 1
+            )));
+        }
+        if !hurwitz(a) {
+            return Err(MethodError::Design(format!(
+                "alpha[{i}] = {a:?}: p^{} + … is not Hurwitz (a root is not in the open left half plane)",
+                mu[i]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Is the monic polynomial p^k + a_{k−1} p^{k−1} + … + a_0 Hurwitz? (Routh table.)
+pub fn hurwitz(a: &[f64]) -> bool {
+    // Coefficients from the highest power: [1, a_{k−1}, …, a_0].
+    let mut c: Vec<f64> = std::iter::once(1.0)
+        .chain(a.iter().rev().copied())
+        .collect();
+    if c.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    while c.len() > 1 {
+        if c.iter().any(|&x| x <= 0.0) {
+            return false;
+        }
+        // One Routh step: reduce the degree by one.
+        let r = c[0] / c[1];
+        let mut next = Vec::with_capacity(c.len() - 1);
+        for i in 1..c.len() {
+            let v = if i % 2 == 1 {
+                c[i]
+            } else {
+                c[i] - r * c.get(i + 1).copied().unwrap_or(0.0)
+            };
+            next.push(v);
+        }
+        // next = [c1, c2 − r c3, c3, c4 − r c5, …]
+        c = next;
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hurwitz_examples() {
+        assert!(hurwitz(&[100.0, 20.0]));
+        assert!(!hurwitz(&[100.0, -20.0]));
+        assert!(!hurwitz(&[-1.0, 2.0]));
+        assert!(hurwitz(&[6.0, 11.0, 6.0])); // (p+1)(p+2)(p+3)
+        assert!(!hurwitz(&[10.0, 1.0, 1.0])); // p³+p²+p+10: unstable
+        assert!(hurwitz(&[2.0]));
+    }
+}

@@ -1,0 +1,187 @@
+//! STEP 2–5: time-varying pole placement (Mutoh), equations (7)–(26).
+//!
+//! Given A(t), B(t) as jets and the controllability indices μ:
+//! R = [b_1⁰ … b_1^(μ1−1) | … | b_m⁰ … b_m^(μm−1)] (7); only the rows μ1+…+μi of R⁻¹ are
+//! needed (8)–(9), c̃_i = λ_i · (row μ1+…+μi of R⁻¹), solved as Rᵀ y = e with a frozen
+//! elimination order over jets (so their time derivatives come exactly); c̃_i^(j+1) =
+//! c̃_i^j A + d/dt c̃_i^j from j = 0 (16); T = rows c̃_i^0 … c̃_i^(μi−1) (25);
+//! D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15); Λ_ij = c̃_i^(μi−1) b_j (13), (17).
+//! The feedback is u = −Λ⁻¹ D x (18); the closed loop satisfies Ṫ + T(A − BΛ⁻¹D) = A* T (26).
+
+use crate::controllability::input_chains;
+use crate::jet::Jet;
+use crate::linalg::{dot, pivot_order, Lu, Mat};
+use crate::real::Real;
+
+/// The designer's choices: λ_i ≠ 0 (9) and the coefficients α_0^i … α_(μi−1)^i of (12).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design<T> {
+    pub lambda: Vec<T>,
+    pub alpha: Vec<Vec<T>>,
+}
+
+impl Design<f64> {
+    /// DESIGN.md §1 default for μ = (2, …, 2): λ_i = 1, α^i(p) = p² + 20p + 100.
+    pub fn default_for(m: usize) -> Self {
+        Self {
+            lambda: vec![1.0; m],
+            alpha: vec![vec![100.0, 20.0]; m],
+        }
+    }
+
+    /// Lifts into the scalar `T` (symbols when traced).
+    pub fn lift<T: Real>(&self, f: impl Fn(f64) -> T) -> Design<T> {
+        Design {
+            lambda: self.lambda.iter().map(|&x| f(x)).collect(),
+            alpha: self
+                .alpha
+                .iter()
+                .map(|a| a.iter().map(|&x| f(x)).collect())
+                .collect(),
+        }
+    }
+}
+
+/// The result of STEP 2–5 at one time, as jets (their 0th coefficient is the value at t).
+#[derive(Clone, Debug)]
+pub struct Placement<T, const N: usize> {
+    pub mu: Vec<usize>,
+    /// R(t) of (7).
+    pub r: Mat<Jet<T, N>>,
+    /// Pivots of the elimination of Rᵀ (to monitor conditioning).
+    pub r_pivots: Vec<Jet<T, N>>,
+    /// T(t) of (25), n × n.
+    pub t: Mat<Jet<T, N>>,
+    /// D(t) of (15), m × n.
+    pub d: Mat<Jet<T, N>>,
+    /// Λ(t) of (14), m × m.
+    pub lambda: Mat<Jet<T, N>>,
+}
+
+/// R(t) of (7) from the chains.
+pub fn r_matrix<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    mu: &[usize],
+) -> Mat<Jet<T, N>> {
+    let chains = input_chains(a, b, mu);
+    let cols: Vec<Vec<Jet<T, N>>> = chains.into_iter().flatten().collect();
+    Mat::from_columns(a.rows(), &cols)
+}
+
+/// The frozen elimination order for Rᵀ, chosen by partial pivoting at a sample point.
+pub fn elimination_order<T: Real, const N: usize>(r: &Mat<Jet<T, N>>) -> Vec<usize> {
+    pivot_order(&r.transpose().map(|j| j.value()))
+}
+
+/// STEP 2–5. `order` comes from [`elimination_order`] at a sample point.
+pub fn place<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    mu: &[usize],
+    design: &Design<T>,
+    order: &[usize],
+) -> Placement<T, N> {
+    let n = a.rows();
+    let m = b.cols();
+    let r = r_matrix(a, b, mu);
+    let lu = Lu::new(&r.transpose(), order);
+    let zero = Jet::<T, N>::cst(0.0);
+    let mut t_rows = Vec::with_capacity(n);
+    let mut d_rows = Vec::with_capacity(m);
+    let mut l_rows = Vec::with_capacity(m);
+    let mut row_index = 0;
+    for i in 0..m {
+        row_index += mu[i];
+        // (8)–(9): c̃_i = λ_i e_rᵀ R⁻¹, i.e. Rᵀ c̃_iᵀ = λ_i e_r.
+        let mut e = vec![zero; n];
+        e[row_index - 1] = Jet::constant(design.lambda[i]);
+        let mut c = lu.solve(&e);
+        // (16), (15): c̃_i^0 … c̃_i^μi and D_i.
+        let mut d_i: Vec<Jet<T, N>> = vec![zero; n];
+        for k in 0..=mu[i] {
+            if k == mu[i] {
+                d_i = d_i.iter().zip(&c).map(|(&x, &y)| x + y).collect();
+                break;
+            }
+            let alpha = Jet::constant(design.alpha[i][k]);
+            d_i = d_i.iter().zip(&c).map(|(&x, &y)| x + alpha * y).collect();
+            t_rows.push(c.clone());
+            if k + 1 == mu[i] {
+                // (13), (17): Λ_ij = c̃_i^(μi−1) b_j.
+                l_rows.push((0..m).map(|j| dot(&c, &b.col(j))).collect::<Vec<_>>());
+            }
+            let ca = a.vec_mul(&c);
+            c = ca.iter().zip(&c).map(|(&x, y)| x + y.deriv()).collect();
+        }
+        d_rows.push(d_i);
+    }
+    Placement {
+        mu: mu.to_vec(),
+        r_pivots: lu.pivots(),
+        r,
+        t: Mat::from_rows(n, &t_rows),
+        d: Mat::from_rows(n, &d_rows),
+        lambda: Mat::from_rows(m, &l_rows),
+    }
+}
+
+/// A* of (20)–(21): block-diagonal companion matrices of the α^i.
+pub fn a_star(mu: &[usize], alpha: &[Vec<f64>]) -> Mat<f64> {
+    let n: usize = mu.iter().sum();
+    let mut a = Mat::zeros(n, n);
+    let mut off = 0;
+    for (i, &mi) in mu.iter().enumerate() {
+        for r in 0..mi {
+            if r + 1 < mi {
+                a.set(off + r, off + r + 1, 1.0);
+            } else {
+                for c in 0..mi {
+                    a.set(off + r, off + c, -alpha[i][c]);
+                }
+            }
+        }
+        off += mi;
+    }
+    a
+}
+
+/// Values at t of a matrix of jets.
+pub fn values<T: Real, const N: usize>(m: &Mat<Jet<T, N>>) -> Mat<f64> {
+    m.map(|j| j.value())
+}
+
+/// First time derivatives at t of a matrix of jets.
+pub fn rates<T: Real, const N: usize>(m: &Mat<Jet<T, N>>) -> Mat<f64> {
+    m.map(|j| j.deriv().value())
+}
+
+/// Solves Λ X = D for X = Λ⁻¹ D in f64 (partial pivoting; not traced).
+pub fn lambda_inv_d(lambda: &Mat<f64>, d: &Mat<f64>) -> Mat<f64> {
+    let lu = Lu::new(lambda, &pivot_order(lambda));
+    let cols: Vec<Vec<f64>> = (0..d.cols()).map(|j| lu.solve(&d.col(j))).collect();
+    Mat::from_columns(lambda.rows(), &cols)
+}
+
+/// The residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, largest entry relative to the largest entry
+/// of Ṫ and of T·A (so that it is scale-free).
+pub fn identity_residual<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    p: &Placement<T, N>,
+    alpha: &[Vec<f64>],
+) -> f64 {
+    let (av, bv, tv) = (values(a), values(b), values(&p.t));
+    let tdot = rates(&p.t);
+    let k = lambda_inv_d(&values(&p.lambda), &values(&p.d));
+    let closed = av.sub(&bv.mul(&k));
+    let res = tdot
+        .add(&tv.mul(&closed))
+        .sub(&a_star(&p.mu, alpha).mul(&tv));
+    let scale = tdot
+        .values()
+        .iter()
+        .chain(tv.mul(&av).values().iter())
+        .fold(0.0_f64, |s, x| s.max(x.abs()));
+    res.values().iter().fold(0.0_f64, |s, x| s.max(x.abs())) / scale.max(f64::MIN_POSITIVE)
+}

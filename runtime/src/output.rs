@@ -1,0 +1,69 @@
+//! Atomic output: every file is written to a temporary sibling and renamed into place, so an
+//! interrupted or failed run never leaves a truncated file where a complete one was.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why a file could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {path}: {source}")]
+pub struct OutputError {
+    pub path: PathBuf,
+    #[source]
+    pub source: std::io::Error,
+}
+
+/// The temporary sibling used for `path` (same directory, so the rename is atomic).
+/// Keeps the extension last (`x.tmp.png`) so format-by-extension writers still work.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = match path.extension() {
+        Some(ext) => format!(".{stem}.{}.tmp.{}", std::process::id(), ext.to_string_lossy()),
+        None => format!(".{stem}.{}.tmp", std::process::id()),
+    };
+    path.with_file_name(name)
+}
+
+/// Writes `bytes` to `path` atomically (temporary file, fsync, rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let err = |source| OutputError { path: path.to_path_buf(), source };
+    let tmp = temp_path(path);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(err)
+}
+
+/// Moves a finished temporary file (from [`temp_path`]) into place.
+pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
+    std::fs::rename(tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(tmp);
+        OutputError { path: path.to_path_buf(), source }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("tvsmc-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("a.csv");
+        write_atomic(&p, b"x\n1\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"x\n1\n");
+        let leftovers: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
