@@ -10,6 +10,7 @@
 pub mod arm;
 pub mod controllability;
 pub mod jet;
+pub mod layout;
 pub mod linalg;
 pub mod narm;
 pub mod numeric;

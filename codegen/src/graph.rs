@@ -1,0 +1,791 @@
+//! The expression graph behind [`Sym`]: a thread-local, hash-consed arena of nodes.
+//!
+//! Every operation on a [`Sym`] goes through [`Graph::intern`], which first folds
+//! constants and trivial identities (x·0, x·1, x+0, x−x, −(−x), c⊕c, …) and then looks
+//! the normalized operation up in a hash map, so that the same operation on the same
+//! operands always yields the same node: structural sharing is common-subexpression
+//! elimination for free. Commutative operations have their operands ordered by node id.
+//!
+//! Output is never produced by iterating a hash map: nodes are numbered in creation
+//! order and every walk over the graph ([`Graph::reachable`], [`eval`], [`count_ops`]) goes by
+//! increasing node id, which is a topological order (operands are always created before
+//! the node that uses them).
+
+use crate::sym::Sym;
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+/// Index of a node in the arena.
+pub type NodeId = u32;
+
+/// Unary function nodes, emitted as calls into `libm`.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Sqrt,
+    Exp,
+    Ln,
+    Atan,
+    Asin,
+    Acos,
+    Abs,
+    Cbrt,
+    Exp2,
+    ExpM1,
+    Log2,
+    Log10,
+    Ln1p,
+    Sinh,
+    Cosh,
+    Tanh,
+    Asinh,
+    Acosh,
+    Atanh,
+}
+
+impl Func {
+    /// The `libm` function implementing this node.
+    pub fn libm_name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Sqrt => "sqrt",
+            Func::Exp => "exp",
+            Func::Ln => "log",
+            Func::Atan => "atan",
+            Func::Asin => "asin",
+            Func::Acos => "acos",
+            Func::Abs => "fabs",
+            Func::Cbrt => "cbrt",
+            Func::Exp2 => "exp2",
+            Func::ExpM1 => "expm1",
+            Func::Log2 => "log2",
+            Func::Log10 => "log10",
+            Func::Ln1p => "log1p",
+            Func::Sinh => "sinh",
+            Func::Cosh => "cosh",
+            Func::Tanh => "tanh",
+            Func::Asinh => "asinh",
+            Func::Acosh => "acosh",
+            Func::Atanh => "atanh",
+        }
+    }
+
+    /// Evaluate with `libm` (the same functions the emitted code calls).
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Func::Sin => libm::sin(x),
+            Func::Cos => libm::cos(x),
+            Func::Tan => libm::tan(x),
+            Func::Sqrt => libm::sqrt(x),
+            Func::Exp => libm::exp(x),
+            Func::Ln => libm::log(x),
+            Func::Atan => libm::atan(x),
+            Func::Asin => libm::asin(x),
+            Func::Acos => libm::acos(x),
+            Func::Abs => libm::fabs(x),
+            Func::Cbrt => libm::cbrt(x),
+            Func::Exp2 => libm::exp2(x),
+            Func::ExpM1 => libm::expm1(x),
+            Func::Log2 => libm::log2(x),
+            Func::Log10 => libm::log10(x),
+            Func::Ln1p => libm::log1p(x),
+            Func::Sinh => libm::sinh(x),
+            Func::Cosh => libm::cosh(x),
+            Func::Tanh => libm::tanh(x),
+            Func::Asinh => libm::asinh(x),
+            Func::Acosh => libm::acosh(x),
+            Func::Atanh => libm::atanh(x),
+        }
+    }
+}
+
+/// Binary function nodes, emitted as calls into `libm`.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
+pub enum Func2 {
+    /// `atan2(y, x)`
+    Atan2,
+    /// `pow(x, y)`
+    Pow,
+    /// `fmod(x, y)` (Rust's `%` on f64)
+    Fmod,
+    /// `copysign(x, y)` (used for `signum` as `copysign(1, x)`)
+    Copysign,
+    /// `fdim(x, y) = max(x − y, 0)` (used for `abs_sub`)
+    Fdim,
+}
+
+impl Func2 {
+    /// The `libm` function implementing this node.
+    pub fn libm_name(self) -> &'static str {
+        match self {
+            Func2::Atan2 => "atan2",
+            Func2::Pow => "pow",
+            Func2::Fmod => "fmod",
+            Func2::Copysign => "copysign",
+            Func2::Fdim => "fdim",
+        }
+    }
+
+    /// Evaluate with `libm` (the same functions the emitted code calls).
+    pub fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            Func2::Atan2 => libm::atan2(a, b),
+            Func2::Pow => libm::pow(a, b),
+            Func2::Fmod => libm::fmod(a, b),
+            Func2::Copysign => libm::copysign(a, b),
+            Func2::Fdim => libm::fdim(a, b),
+        }
+    }
+}
+
+/// One node of the graph. Operands always have smaller ids than the node itself.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum Op {
+    /// `args[arg][index]` of the traced function.
+    Input {
+        arg: u32,
+        index: u32,
+    },
+    /// A constant, stored as its f64 bits (−0.0 is normalized to +0.0).
+    Const(u64),
+    Add(NodeId, NodeId),
+    Sub(NodeId, NodeId),
+    Mul(NodeId, NodeId),
+    Div(NodeId, NodeId),
+    Neg(NodeId),
+    Un(Func, NodeId),
+    Bin(Func2, NodeId, NodeId),
+}
+
+impl Op {
+    /// The constant value, if this is a constant node.
+    pub fn as_const(&self) -> Option<f64> {
+        match *self {
+            Op::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    /// Operands of this node (0, 1 or 2 of them).
+    pub fn operands(&self) -> impl Iterator<Item = NodeId> {
+        let (a, b) = match *self {
+            Op::Input { .. } | Op::Const(_) => (None, None),
+            Op::Neg(a) | Op::Un(_, a) => (Some(a), None),
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Bin(_, a, b) => {
+                (Some(a), Some(b))
+            }
+        };
+        a.into_iter().chain(b)
+    }
+}
+
+/// The arena: nodes in creation order plus the hash-consing table.
+#[derive(Clone, Debug)]
+pub struct Graph {
+    nodes: Vec<Op>,
+    /// Sample values recorded for input nodes (to detect inconsistent re-use).
+    input_samples: HashMap<NodeId, u64>,
+    table: HashMap<Op, NodeId>,
+    epoch: u32,
+}
+
+impl Default for Graph {
+    fn default() -> Self {
+        Graph::new()
+    }
+}
+
+static NEXT_EPOCH: AtomicU32 = AtomicU32::new(1);
+
+thread_local! {
+    static ARENA: RefCell<Graph> = RefCell::new(Graph::new());
+}
+
+fn const_bits(c: f64) -> u64 {
+    // normalize −0.0 to +0.0 so that there is a single zero node
+    if c == 0.0 {
+        0
+    } else {
+        c.to_bits()
+    }
+}
+
+/// Whether `1/c` is exactly representable (c = ±2^k, normal, with normal reciprocal).
+fn exact_reciprocal(c: f64) -> bool {
+    if !c.is_normal() {
+        return false;
+    }
+    let r = 1.0 / c;
+    r.is_normal() && c.abs().to_bits() & ((1u64 << 52) - 1) == 0
+}
+
+impl Graph {
+    /// A fresh, empty graph with a new unique epoch.
+    pub fn new() -> Self {
+        Graph {
+            nodes: Vec::new(),
+            input_samples: HashMap::new(),
+            table: HashMap::new(),
+            epoch: NEXT_EPOCH.fetch_add(1, Ordering::Relaxed),
+        }
+    }
+
+    /// Number of nodes created so far (reachable or not).
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether no node has been created.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The epoch identifying this arena (handles from another arena are rejected).
+    pub fn epoch(&self) -> u32 {
+        self.epoch
+    }
+
+    /// The operation of node `id`.
+    pub fn op(&self, id: NodeId) -> Op {
+        self.nodes[id as usize]
+    }
+
+    /// All nodes in creation (= topological) order.
+    pub fn ops(&self) -> &[Op] {
+        &self.nodes
+    }
+
+    fn raw(&mut self, op: Op) -> NodeId {
+        if let Some(&id) = self.table.get(&op) {
+            return id;
+        }
+        let id = NodeId::try_from(self.nodes.len()).expect("tvsmc-codegen: more than 2^32 nodes");
+        self.nodes.push(op);
+        self.table.insert(op, id);
+        id
+    }
+
+    /// The node for constant `c`.
+    pub fn constant(&mut self, c: f64) -> NodeId {
+        self.raw(Op::Const(const_bits(c)))
+    }
+
+    /// The node for input `args[arg][index]`; `sample` must be the same on every call.
+    pub fn input(&mut self, arg: usize, index: usize, sample: f64) -> NodeId {
+        let op = Op::Input {
+            arg: u32::try_from(arg).expect("input arg index too large"),
+            index: u32::try_from(index).expect("input element index too large"),
+        };
+        let id = self.raw(op);
+        let bits = sample.to_bits();
+        let prev = *self.input_samples.entry(id).or_insert(bits);
+        assert!(
+            prev == bits,
+            "tvsmc-codegen: input ({arg}, {index}) created twice with different samples \
+             ({} then {sample})",
+            f64::from_bits(prev)
+        );
+        id
+    }
+
+    fn cst(&self, id: NodeId) -> Option<f64> {
+        self.nodes[id as usize].as_const()
+    }
+
+    fn is_c(&self, id: NodeId, c: f64) -> bool {
+        self.cst(id) == Some(c)
+    }
+
+    /// Intern `op` after constant folding and normalization; returns the resulting node.
+    pub fn intern(&mut self, op: Op) -> NodeId {
+        match op {
+            Op::Input { .. } => self.raw(op),
+            Op::Const(bits) => self.constant(f64::from_bits(bits)),
+            Op::Add(a, b) => self.add(a, b),
+            Op::Sub(a, b) => self.sub(a, b),
+            Op::Mul(a, b) => self.mul(a, b),
+            Op::Div(a, b) => self.div(a, b),
+            Op::Neg(a) => self.neg(a),
+            Op::Un(f, a) => self.un(f, a),
+            Op::Bin(f, a, b) => self.bin(f, a, b),
+        }
+    }
+
+    /// `a + b`
+    pub fn add(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        if let (Some(x), Some(y)) = (self.cst(a), self.cst(b)) {
+            return self.constant(x + y);
+        }
+        if self.is_c(a, 0.0) {
+            return b;
+        }
+        if self.is_c(b, 0.0) {
+            return a;
+        }
+        // a + (−y) → a − y ; (−x) + b → b − x
+        if let Op::Neg(y) = self.op(b) {
+            return self.sub(a, y);
+        }
+        if let Op::Neg(x) = self.op(a) {
+            return self.sub(b, x);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.raw(Op::Add(a, b))
+    }
+
+    /// `a − b`
+    pub fn sub(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        if let (Some(x), Some(y)) = (self.cst(a), self.cst(b)) {
+            return self.constant(x - y);
+        }
+        if a == b {
+            return self.constant(0.0);
+        }
+        if self.is_c(b, 0.0) {
+            return a;
+        }
+        if self.is_c(a, 0.0) {
+            return self.neg(b);
+        }
+        // a − (−y) → a + y
+        if let Op::Neg(y) = self.op(b) {
+            return self.add(a, y);
+        }
+        self.raw(Op::Sub(a, b))
+    }
+
+    /// `a · b`
+    pub fn mul(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        if let (Some(x), Some(y)) = (self.cst(a), self.cst(b)) {
+            return self.constant(x * y);
+        }
+        if self.is_c(a, 0.0) || self.is_c(b, 0.0) {
+            return self.constant(0.0);
+        }
+        if self.is_c(a, 1.0) {
+            return b;
+        }
+        if self.is_c(b, 1.0) {
+            return a;
+        }
+        if self.is_c(a, -1.0) {
+            return self.neg(b);
+        }
+        if self.is_c(b, -1.0) {
+            return self.neg(a);
+        }
+        // (−x)·(−y) → x·y
+        if let (Op::Neg(x), Op::Neg(y)) = (self.op(a), self.op(b)) {
+            return self.mul(x, y);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.raw(Op::Mul(a, b))
+    }
+
+    /// `a / b`
+    pub fn div(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        if let (Some(x), Some(y)) = (self.cst(a), self.cst(b)) {
+            return self.constant(x / y);
+        }
+        if self.is_c(a, 0.0) {
+            return self.constant(0.0);
+        }
+        if self.is_c(b, 1.0) {
+            return a;
+        }
+        if self.is_c(b, -1.0) {
+            return self.neg(a);
+        }
+        if let Some(c) = self.cst(b) {
+            if exact_reciprocal(c) {
+                let r = self.constant(1.0 / c);
+                return self.mul(a, r);
+            }
+        }
+        self.raw(Op::Div(a, b))
+    }
+
+    /// `−a`
+    pub fn neg(&mut self, a: NodeId) -> NodeId {
+        if let Some(x) = self.cst(a) {
+            return self.constant(-x);
+        }
+        match self.op(a) {
+            Op::Neg(x) => x,
+            Op::Sub(x, y) => self.sub(y, x),
+            _ => self.raw(Op::Neg(a)),
+        }
+    }
+
+    /// `f(a)`
+    pub fn un(&mut self, f: Func, a: NodeId) -> NodeId {
+        if let Some(x) = self.cst(a) {
+            return self.constant(f.apply(x));
+        }
+        self.raw(Op::Un(f, a))
+    }
+
+    /// `f(a, b)`
+    pub fn bin(&mut self, f: Func2, a: NodeId, b: NodeId) -> NodeId {
+        if let (Some(x), Some(y)) = (self.cst(a), self.cst(b)) {
+            return self.constant(f.apply(x, y));
+        }
+        self.raw(Op::Bin(f, a, b))
+    }
+
+    /// Mark of the nodes reachable from `roots` (indexed by node id).
+    pub fn reachable(&self, roots: &[NodeId]) -> Vec<bool> {
+        let mut live = vec![false; self.nodes.len()];
+        for &r in roots {
+            live[r as usize] = true;
+        }
+        // operands have smaller ids: one backward sweep suffices
+        for id in (0..self.nodes.len()).rev() {
+            if live[id] {
+                for o in self.nodes[id].operands() {
+                    live[o as usize] = true;
+                }
+            }
+        }
+        live
+    }
+
+    /// Evaluate the nodes reachable from `roots` on `inputs` and return the root values.
+    ///
+    /// # Panics
+    /// If a reachable input `(arg, index)` is missing from `inputs`.
+    pub fn eval(&self, roots: &[NodeId], inputs: &[&[f64]]) -> Vec<f64> {
+        let live = self.reachable(roots);
+        let mut val = vec![0.0; self.nodes.len()];
+        for (id, op) in self.nodes.iter().enumerate() {
+            if !live[id] {
+                continue;
+            }
+            let v = |n: NodeId| val[n as usize];
+            val[id] = match *op {
+                Op::Input { arg, index } => {
+                    let (arg, index) = (arg as usize, index as usize);
+                    let a = inputs.get(arg).unwrap_or_else(|| {
+                        panic!(
+                            "eval: input argument {arg} missing ({} given)",
+                            inputs.len()
+                        )
+                    });
+                    *a.get(index).unwrap_or_else(|| {
+                        panic!(
+                            "eval: input argument {arg} has {} elements, element {index} needed",
+                            a.len()
+                        )
+                    })
+                }
+                Op::Const(bits) => f64::from_bits(bits),
+                Op::Add(a, b) => v(a) + v(b),
+                Op::Sub(a, b) => v(a) - v(b),
+                Op::Mul(a, b) => v(a) * v(b),
+                Op::Div(a, b) => v(a) / v(b),
+                Op::Neg(a) => -v(a),
+                Op::Un(f, a) => f.apply(v(a)),
+                Op::Bin(f, a, b) => f.apply(v(a), v(b)),
+            };
+        }
+        roots.iter().map(|&r| val[r as usize]).collect()
+    }
+
+    /// For every live `Sin(a)` whose `Cos(a)` is live too: map sin id → cos id.
+    /// Both are emitted as one `libm::sincos(a)` call.
+    pub fn sincos_pairs(&self, live: &[bool]) -> BTreeMap<NodeId, NodeId> {
+        let mut pairs = BTreeMap::new();
+        for (id, op) in self.nodes.iter().enumerate() {
+            if !live[id] {
+                continue;
+            }
+            if let Op::Un(Func::Sin, a) = *op {
+                if let Some(&c) = self.table.get(&Op::Un(Func::Cos, a)) {
+                    if live[c as usize] {
+                        pairs.insert(id as NodeId, c);
+                    }
+                }
+            }
+        }
+        pairs
+    }
+
+    /// Operation counts over the nodes reachable from `roots`.
+    pub fn count_ops(&self, roots: &[NodeId]) -> OpCounts {
+        let live = self.reachable(roots);
+        let pairs = self.sincos_pairs(&live);
+        let paired_cos: std::collections::BTreeSet<NodeId> = pairs.values().copied().collect();
+        let mut c = OpCounts::default();
+        for (id, op) in self.nodes.iter().enumerate() {
+            if !live[id] {
+                continue;
+            }
+            match op {
+                Op::Const(_) => continue,
+                Op::Input { .. } => c.inputs += 1,
+                Op::Add(..) | Op::Sub(..) | Op::Neg(_) => c.adds += 1,
+                Op::Mul(..) => c.muls += 1,
+                Op::Div(..) => c.divs += 1,
+                Op::Un(f, _) => {
+                    let id = id as NodeId;
+                    if pairs.contains_key(&id) {
+                        *c.calls.entry("sincos").or_default() += 1;
+                    } else if !paired_cos.contains(&id) {
+                        *c.calls.entry(f.libm_name()).or_default() += 1;
+                    }
+                }
+                Op::Bin(f, ..) => *c.calls.entry(f.libm_name()).or_default() += 1,
+            }
+            c.nodes += 1;
+        }
+        c
+    }
+}
+
+/// Operation counts of a set of outputs (reachable nodes only, constants excluded).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct OpCounts {
+    /// Reachable non-constant nodes (inputs included; a sincos pair counts as two nodes).
+    pub nodes: usize,
+    /// Distinct inputs read.
+    pub inputs: usize,
+    /// Additions, subtractions and negations.
+    pub adds: usize,
+    /// Multiplications.
+    pub muls: usize,
+    /// Divisions.
+    pub divs: usize,
+    /// Calls into libm by function name (`sincos` for a fused sin/cos pair).
+    pub calls: BTreeMap<&'static str, usize>,
+}
+
+impl OpCounts {
+    /// Total number of libm calls.
+    pub fn transcendental(&self) -> usize {
+        self.calls.values().sum()
+    }
+
+    /// add + mul + div.
+    pub fn flops(&self) -> usize {
+        self.adds + self.muls + self.divs
+    }
+
+    /// e.g. `120 add, 210 mul, 3 div, 4 transcendental (2 sincos, 1 sqrt, 1 atan2)`.
+    pub fn summary(&self) -> String {
+        let mut s = format!(
+            "{} add, {} mul, {} div, {} transcendental",
+            self.adds,
+            self.muls,
+            self.divs,
+            self.transcendental()
+        );
+        if !self.calls.is_empty() {
+            let mut calls: Vec<(&&str, &usize)> = self.calls.iter().collect();
+            // most frequent first, ties by name (deterministic)
+            calls.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+            let parts: Vec<String> = calls.iter().map(|(n, k)| format!("{k} {n}")).collect();
+            s.push_str(&format!(" ({})", parts.join(", ")));
+        }
+        s
+    }
+}
+
+/// Run `f` on the current thread's arena.
+pub fn with<R>(f: impl FnOnce(&mut Graph) -> R) -> R {
+    ARENA.with(|g| f(&mut g.borrow_mut()))
+}
+
+/// Start a fresh arena on this thread. [`Sym`]s created before are invalidated
+/// (using one afterwards panics with a clear message).
+pub fn reset() {
+    with(|g| *g = Graph::new());
+}
+
+/// Take the finished graph out of this thread's arena, leaving a fresh one.
+/// [`Sym`]s created before are invalidated for further tracing, but their ids
+/// ([`Sym::id`]) index into the returned graph.
+pub fn take() -> Graph {
+    with(std::mem::take)
+}
+
+/// A copy of the current arena.
+pub fn snapshot() -> Graph {
+    with(|g| g.clone())
+}
+
+/// Number of nodes in the current arena.
+pub fn node_count() -> usize {
+    with(|g| g.len())
+}
+
+/// Check that `s` belongs to the current arena and return its id.
+pub(crate) fn check(g: &Graph, s: Sym) -> NodeId {
+    assert!(
+        s.epoch() == g.epoch,
+        "tvsmc-codegen: Sym #{} is from another arena (created before graph::reset/take, \
+         or on another thread)",
+        s.id()
+    );
+    s.id()
+}
+
+/// Evaluate `outputs` on `inputs` (`inputs[arg][index]`) in the current arena.
+///
+/// This is the reference interpreter of the generated code: same operations, same
+/// `libm` functions, same order of evaluation.
+pub fn eval(outputs: &[Sym], inputs: &[&[f64]]) -> Vec<f64> {
+    with(|g| {
+        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
+        g.eval(&roots, inputs)
+    })
+}
+
+/// Operation counts of `outputs` in the current arena.
+pub fn count_ops(outputs: &[Sym]) -> OpCounts {
+    with(|g| {
+        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
+        g.count_ops(&roots)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::DualNum;
+    use num_traits::{One, Zero};
+
+    fn x(i: usize) -> Sym {
+        Sym::input(0, i, 1.5 + i as f64)
+    }
+
+    #[test]
+    fn folding_rules() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let zero = Sym::zero();
+        let one = Sym::one();
+        assert_eq!((a * zero).id(), zero.id());
+        assert_eq!((zero * a).id(), zero.id());
+        assert_eq!((a * one).id(), a.id());
+        assert_eq!((one * a).id(), a.id());
+        assert_eq!((a + zero).id(), a.id());
+        assert_eq!((zero + a).id(), a.id());
+        assert_eq!((a - zero).id(), a.id());
+        assert_eq!((zero - a).op(), Op::Neg(a.id()));
+        assert_eq!((a / one).id(), a.id());
+        assert_eq!((-(-a)).id(), a.id());
+        assert_eq!((a * -1.0).op(), Op::Neg(a.id()));
+        assert_eq!((Sym::constant(-1.0) * a).op(), Op::Neg(a.id()));
+        assert!((a - a).is_zero());
+        assert_eq!((Sym::constant(2.0) * 3.5).as_const(), Some(7.0));
+        assert_eq!((Sym::constant(2.0) - 3.5).as_const(), Some(-1.5));
+        assert_eq!(Sym::constant(2.0).sqrt().as_const(), Some(libm::sqrt(2.0)));
+        // exact reciprocal only
+        let h = a / 4.0;
+        match h.op() {
+            Op::Mul(p, q) => {
+                assert_eq!(p, a.id());
+                assert_eq!(Sym::constant(0.25).id(), q);
+            }
+            op => panic!("expected a multiplication, got {op:?}"),
+        }
+        assert!(matches!((a / 3.0).op(), Op::Div(..)));
+        assert!(matches!((a / 0.0).op(), Op::Div(..)));
+        // a + (−b) → a − b, a − (−b) → a + b, −(a − b) → b − a
+        assert_eq!((a + -b).op(), Op::Sub(a.id(), b.id()));
+        assert_eq!((a - -b).id(), (a + b).id());
+        assert_eq!((-(a - b)).op(), Op::Sub(b.id(), a.id()));
+        // −0.0 is the zero node
+        assert!(Sym::constant(-0.0).is_zero());
+        assert_eq!(Sym::constant(-0.0).value().to_bits(), 0.0f64.to_bits());
+    }
+
+    #[test]
+    fn structural_zero_not_sample_zero() {
+        reset();
+        let a = Sym::input(0, 0, 0.0);
+        assert_eq!(a.value(), 0.0);
+        assert!(!a.is_zero());
+        assert!(Sym::constant(0.0).is_zero());
+        assert!(!Sym::input(0, 1, 1.0).is_one());
+        assert!(Sym::constant(1.0).is_one());
+    }
+
+    #[test]
+    fn hash_consing_is_cse() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let e1 = (a * b).sin() + a;
+        let n = node_count();
+        let e2 = (a * b).sin() + a;
+        assert_eq!(e1.id(), e2.id());
+        assert_eq!(node_count(), n, "no new node for the same expression");
+        // commutativity
+        assert_eq!((a * b).id(), (b * a).id());
+        assert_eq!((a + b).id(), (b + a).id());
+        assert_ne!((a - b).id(), (b - a).id());
+        assert_eq!(Sym::input(0, 0, 1.5).id(), a.id());
+    }
+
+    #[test]
+    fn op_counts_of_known_expression() {
+        reset();
+        let (a, b, c) = (x(0), x(1), x(2));
+        // (a·b + c)/a − sqrt(a·b) + sin(c)·cos(c) + atan2(a, b)
+        let ab = a * b;
+        let _dead = (a * c).exp() + b * b; // unreachable from the output
+        let e = (ab + c) / a - ab.sqrt() + c.sin() * c.cos() + a.atan2(b);
+        let k = count_ops(&[e]);
+        assert_eq!(k.inputs, 3);
+        assert_eq!(k.adds, 4);
+        assert_eq!(k.muls, 2);
+        assert_eq!(k.divs, 1);
+        assert_eq!(k.transcendental(), 3);
+        assert_eq!(k.calls.get("sincos"), Some(&1));
+        assert_eq!(k.calls.get("sqrt"), Some(&1));
+        assert_eq!(k.calls.get("atan2"), Some(&1));
+        assert_eq!(k.calls.get("exp"), None);
+        assert_eq!(k.flops(), 7);
+        // 3 inputs + 4 add + 2 mul + 1 div + sqrt, sin, cos, atan2
+        assert_eq!(k.nodes, 14);
+        assert_eq!(
+            k.summary(),
+            "4 add, 2 mul, 1 div, 3 transcendental (1 atan2, 1 sincos, 1 sqrt)"
+        );
+    }
+
+    #[test]
+    fn eval_matches_samples() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let e = [(a * b).sin() / b - a.powi(3), a.atan2(b) * 0.5 + b.ln()];
+        let v = eval(&e, &[&[1.5, 2.5]]);
+        assert_eq!(v, vec![e[0].value(), e[1].value()]);
+        let v = eval(&e, &[&[-0.3, 0.7]]);
+        let want0 = libm::sin(-0.3 * 0.7) / 0.7 - (-0.3f64 * -0.3) * -0.3;
+        assert!((v[0] - want0).abs() < 1e-15);
+    }
+
+    #[test]
+    #[should_panic(expected = "another arena")]
+    fn stale_handle_is_rejected() {
+        reset();
+        let a = x(0);
+        reset();
+        let _ = a + 1.0;
+    }
+
+    #[test]
+    fn take_returns_graph() {
+        reset();
+        let a = x(0) * x(1);
+        let g = take();
+        assert!(matches!(g.op(a.id()), Op::Mul(..)));
+        assert_eq!(node_count(), 0);
+    }
+}

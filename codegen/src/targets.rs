@@ -1,0 +1,290 @@
+//! What the generator traces: the plants of the project, run through the very code of the
+//! numeric path (`tvsmc-core`) on [`Sym`], specialized to the μ and the elimination order that
+//! STEP 1 finds at a sample point.
+//!
+//! For each plant three functions are emitted:
+//! - `gains(t, reference, model, design)`: the reference jets (60)–(61) and everything after
+//!   them in one straight-line function, t → x*, u*, A, B, T, D, Λ;
+//! - `gains_from_jets(q, model, design)`: the same from given joint jets q*(t) (any trajectory);
+//! - `t_rate_from_jets(q, model, design)`: Ṫ, for checking identity (26) on the generated path.
+//!
+//! Input layouts (all f64, SI): `q[i·L + k]` = k-th time derivative of joint i (L = jet length);
+//! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
+//! given per plant below.
+
+use crate::emit::{emit_groups, Emitted, FnSpec};
+use crate::graph;
+use crate::sym::Sym;
+use tvsmc_core::arm::{ArmModel, ArmParams};
+use tvsmc_core::jet::Jet;
+use tvsmc_core::layout;
+use tvsmc_core::linalg::Mat;
+use tvsmc_core::narm::NLinkArm;
+use tvsmc_core::numeric::{analyze, Structure};
+use tvsmc_core::placement::{place, Design};
+use tvsmc_core::plant::{linearize, mechanical_reference, Mechanical};
+use tvsmc_core::reference::{Circle, JointReference, JointSine};
+
+/// Traced outputs, each row-major.
+struct Traced {
+    xs: Vec<Sym>,
+    us: Vec<Sym>,
+    a: Vec<Sym>,
+    b: Vec<Sym>,
+    t: Vec<Sym>,
+    t_dot: Vec<Sym>,
+    d: Vec<Sym>,
+    lambda: Vec<Sym>,
+}
+
+fn flat<const N: usize>(m: &Mat<Jet<Sym, N>>, f: impl Fn(&Jet<Sym, N>) -> Sym) -> Vec<Sym> {
+    (0..m.rows())
+        .flat_map(|i| (0..m.cols()).map(move |j| (i, j)))
+        .map(|(i, j)| f(&m.get(i, j)))
+        .collect()
+}
+
+fn trace<P: Mechanical<Sym>, const N: usize>(
+    plant: &P,
+    q: &[Jet<Sym, N>],
+    design: &Design<Sym>,
+    s: &Structure,
+) -> Traced {
+    let (xs, us) = mechanical_reference(plant, q);
+    let (a, b) = linearize(plant, &xs, &us);
+    let p = place(&a, &b, &s.mu, design, &s.order);
+    let re = |j: &Jet<Sym, N>| j.re();
+    Traced {
+        xs: xs.iter().map(re).collect(),
+        us: us.iter().map(re).collect(),
+        a: flat(&a, re),
+        b: flat(&b, re),
+        t: flat(&p.t, re),
+        t_dot: flat(&p.t, |j| j.deriv().re()),
+        d: flat(&p.d, re),
+        lambda: flat(&p.lambda, re),
+    }
+}
+
+fn gains_outputs(t: &Traced) -> Vec<(String, Vec<Sym>)> {
+    vec![
+        ("xs".into(), t.xs.clone()),
+        ("us".into(), t.us.clone()),
+        ("a".into(), t.a.clone()),
+        ("b".into(), t.b.clone()),
+        ("t".into(), t.t.clone()),
+        ("d".into(), t.d.clone()),
+        ("lambda".into(), t.lambda.clone()),
+    ]
+}
+
+fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
+    let mut k = 0;
+    let mut next = |v: f64| {
+        let s = Sym::input(arg, k, v);
+        k += 1;
+        s
+    };
+    let lambda = design.lambda.iter().map(|&v| next(v)).collect();
+    let alpha = design
+        .alpha
+        .iter()
+        .map(|a| a.iter().map(|&v| next(v)).collect())
+        .collect();
+    (Design { lambda, alpha }, k)
+}
+
+fn jets_input<const N: usize>(arg: usize, q: &[Jet<f64, N>]) -> Vec<Jet<Sym, N>> {
+    q.iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let d: Vec<Sym> = (0..N)
+                .map(|k| Sym::input(arg, i * N + k, j.derivative(k)))
+                .collect();
+            Jet::from_derivatives(&d)
+        })
+        .collect()
+}
+
+const GAINS_DOC: &str =
+    "The linearization (54)–(55) along the reference and the time-varying pole placement \
+(7)–(25): x*, u*, A(t), B(t), T(t), D(t), Λ(t), each row-major.";
+const RATE_DOC: &str =
+    "Ṫ(t), the time derivative of T(t) of (25), row-major, for checking identity (26): \
+Ṫ + T(A − BΛ⁻¹D) − A*T = 0.";
+
+/// Emits the three functions for one plant, given closures that build the traced inputs.
+fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
+    doc: &str,
+    s: &Structure,
+    model_len: usize,
+    reference_len: usize,
+    build_plant: impl Fn(usize) -> P,
+    build_reference: impl Fn(usize) -> R,
+    t_sample: f64,
+    q_sample: &[Jet<f64, N>],
+    design: &Design<f64>,
+) -> Emitted {
+    let dof = q_sample.len();
+    // gains(t, reference, model, design), in its own arena
+    graph::reset();
+    let t = Jet::<Sym, N>::variable(Sym::input(0, 0, t_sample));
+    let reference = build_reference(1);
+    let plant = build_plant(2);
+    let (dsym, dlen) = design_inputs(3, design);
+    let q = reference.joints(t);
+    let tr = trace(&plant, &q, &dsym, s);
+    let timed = vec![FnSpec {
+        name: "gains".into(),
+        doc: format!(
+            "{GAINS_DOC}\n\nFrom the time t (s): the reference jets are traced into the same code."
+        ),
+        inputs: vec![
+            ("t".into(), 1),
+            ("reference".into(), reference_len),
+            ("model".into(), model_len),
+            ("design".into(), dlen),
+        ],
+        out_struct: "Gains".into(),
+        outputs: gains_outputs(&tr),
+    }];
+    let timed_graph = graph::take();
+    // gains_from_jets(q, model, design) and t_rate_from_jets, sharing a second arena
+    let q = jets_input(0, q_sample);
+    let plant = build_plant(1);
+    let (dsym, _) = design_inputs(2, design);
+    let tr = trace(&plant, &q, &dsym, s);
+    let q_in = vec![
+        ("q".into(), dof * N),
+        ("model".into(), model_len),
+        ("design".into(), dlen),
+    ];
+    let from_jets = vec![FnSpec {
+        name: "gains_from_jets".into(),
+        doc: format!("{GAINS_DOC}\n\nFrom joint jets: `q[i*{N} + k]` is the k-th time derivative of joint i."),
+        inputs: q_in.clone(),
+        out_struct: "Gains".into(),
+        outputs: gains_outputs(&tr),
+    },
+    FnSpec {
+        name: "t_rate_from_jets".into(),
+        doc: format!("{RATE_DOC}\n\nInputs as for [`gains_from_jets`]."),
+        inputs: q_in,
+        out_struct: "TRate".into(),
+        outputs: vec![("t_dot".into(), tr.t_dot)],
+    }];
+    emit_groups(doc, &[(timed_graph, timed), (graph::take(), from_jets)])
+}
+
+/// The jet length the arm's generated code is specialized to.
+pub use tvsmc_core::layout::ARM_JET_LEN;
+
+/// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
+pub fn arm() -> Emitted {
+    let params = ArmParams::paper();
+    let circle = Circle::paper();
+    let design = Design::default_for(2);
+    let s = analyze(&params.model::<f64>(), &circle, 0.0).expect("STEP 1 on the paper arm");
+    assert_eq!(
+        s.jet_len, ARM_JET_LEN,
+        "the arm's jet length changed: update ARM_JET_LEN"
+    );
+    let t0 = 0.5;
+    let q_sample = circle.joints(Jet::<f64, ARM_JET_LEN>::variable(t0));
+    let mv = layout::arm_model(&params);
+    let cv = layout::circle(&circle);
+    let doc = format!(
+        "The 2-link arm of the paper (56)–(59), design model friction-free, tracking the circle (60)–(61).\n\
+         Specialized by STEP 1 to μ = {:?}, elimination order of Rᵀ {:?}, jets of length {ARM_JET_LEN}.\n\
+         model = [J1 + m1 r1², J2 + m2 r2², m2 r2 l1, extra M11 term] (kg·m²);\n\
+         reference = [cx, cy, radius, period, l1, l2] (m, m, m, s, m, m);\n\
+         design = [λ1, λ2, α¹0, α¹1, α²0, α²1].",
+        s.mu, s.order
+    );
+    emit_plant::<_, _, ARM_JET_LEN>(
+        &doc,
+        &s,
+        4,
+        6,
+        |arg| ArmModel {
+            j1: Sym::input(arg, 0, mv[0]),
+            j2: Sym::input(arg, 1, mv[1]),
+            h: Sym::input(arg, 2, mv[2]),
+            m11_extra: Sym::input(arg, 3, mv[3]),
+        },
+        |arg| Circle {
+            center: [Sym::input(arg, 0, cv[0]), Sym::input(arg, 1, cv[1])],
+            radius: Sym::input(arg, 2, cv[2]),
+            period: Sym::input(arg, 3, cv[3]),
+            links: [Sym::input(arg, 4, cv[4]), Sym::input(arg, 5, cv[5])],
+        },
+        t0,
+        &q_sample,
+        &design,
+    )
+}
+
+/// A planar n-link rigid arm (recursive Newton–Euler) along a joint-space sine reference.
+pub fn nlink(n: usize) -> Emitted {
+    const L: usize = 7;
+    let arm = NLinkArm::uniform(n);
+    let reference = layout::nlink_default_reference(n);
+    let design = Design::default_for(n);
+    let s = analyze(&arm, &reference, 0.0).expect("STEP 1 on the n-link arm");
+    assert_eq!(s.jet_len, L, "the n-link arm's jet length changed");
+    let t0 = 0.5;
+    let q_sample = reference.joints(Jet::<f64, L>::variable(t0));
+    let mv = layout::nlink_model(&arm);
+    let rv = layout::nlink_reference(&reference);
+    let doc = format!(
+        "A planar {n}-link rigid arm (recursive Newton–Euler, no gravity) along a joint-space sine reference.\n\
+         Specialized by STEP 1 to μ = {:?}, elimination order of Rᵀ {:?}, jets of length {L}.\n\
+         model = [m_1..{n}, l_1..{n}, r_1..{n}, J_1..{n}] (kg, m, m, kg·m², J about the centre);\n\
+         reference = [offset_1..{n}, amplitude_1..{n}, phase_1..{n}, period] (rad, rad, rad, s);\n\
+         design = [λ_1..{n}, then α^i_0, α^i_1 per joint].",
+        s.mu, s.order
+    );
+    let input = |arg: usize, base: usize, count: usize, vals: &[f64]| -> Vec<Sym> {
+        (0..count)
+            .map(|k| Sym::input(arg, base + k, vals[base + k]))
+            .collect()
+    };
+    emit_plant::<_, _, L>(
+        &doc,
+        &s,
+        4 * n,
+        3 * n + 1,
+        |arg| NLinkArm {
+            m: input(arg, 0, n, &mv),
+            l: input(arg, n, n, &mv),
+            r: input(arg, 2 * n, n, &mv),
+            j: input(arg, 3 * n, n, &mv),
+        },
+        |arg| JointSine {
+            offset: input(arg, 0, n, &rv),
+            amplitude: input(arg, n, n, &rv),
+            phase: input(arg, 2 * n, n, &rv),
+            period: Sym::input(arg, 3 * n, rv[3 * n]),
+        },
+        t0,
+        &q_sample,
+        &design,
+    )
+}
+
+/// Every module `build.rs` emits, by file stem: the paper's arm and the 3-link arm.
+pub fn all() -> Vec<(&'static str, Emitted)> {
+    vec![("arm", arm()), ("arm3", nlink(3))]
+}
+
+/// The human-readable report of every emitted module (generated/REPORT.md).
+pub fn report() -> String {
+    let mut s = String::from(
+        "# Generated code report\n\n@generated by tvsmc build.rs — do not edit. Operation counts of each \
+         emitted function (flops = add + mul + div; transcendental calls are counted apart).\n",
+    );
+    for (name, e) in all() {
+        s.push_str(&format!("\n## `{name}.rs`\n\n{}", e.report));
+    }
+    s
+}

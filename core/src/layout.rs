@@ -1,0 +1,77 @@
+//! Input layouts of the generated functions, shared by the generator (which traces symbols in
+//! these slots) and the callers (which fill them with f64). All SI units.
+
+use crate::arm::ArmParams;
+use crate::narm::NLinkArm;
+use crate::placement::Design;
+use crate::reference::{Circle, JointSine};
+
+/// Jet length the generated arm code is specialized to (joint derivatives 0..7).
+pub const ARM_JET_LEN: usize = 7;
+
+/// Arm model: `[J1 + m1 r1², J2 + m2 r2², m2 r2 l1, extra M11 term]` (kg·m²).
+pub fn arm_model(p: &ArmParams) -> [f64; 4] {
+    let [j1, j2] = p.j_joint();
+    [
+        j1,
+        j2,
+        p.h(),
+        if p.rigid_body {
+            p.m[1] * p.l[0].powi(2)
+        } else {
+            0.0
+        },
+    ]
+}
+
+/// Arm reference: `[cx, cy, radius, period, l1, l2]` (m, m, m, s, m, m).
+pub fn circle(c: &Circle<f64>) -> [f64; 6] {
+    [
+        c.center[0],
+        c.center[1],
+        c.radius,
+        c.period,
+        c.links[0],
+        c.links[1],
+    ]
+}
+
+/// Design: `[λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …]`.
+pub fn design(d: &Design<f64>) -> Vec<f64> {
+    d.lambda
+        .iter()
+        .copied()
+        .chain(d.alpha.iter().flatten().copied())
+        .collect()
+}
+
+/// n-link model: `[m_1..n, l_1..n, r_1..n, J_1..n]` (kg, m, m, kg·m², J about the centre).
+pub fn nlink_model(a: &NLinkArm<f64>) -> Vec<f64> {
+    a.m.iter()
+        .chain(&a.l)
+        .chain(&a.r)
+        .chain(&a.j)
+        .copied()
+        .collect()
+}
+
+/// n-link reference: `[offset_1..n, amplitude_1..n, phase_1..n, period]` (rad, rad, rad, s).
+pub fn nlink_reference(r: &JointSine<f64>) -> Vec<f64> {
+    r.offset
+        .iter()
+        .chain(&r.amplitude)
+        .chain(&r.phase)
+        .copied()
+        .chain([r.period])
+        .collect()
+}
+
+/// The joint-space reference used for the n-link arms.
+pub fn nlink_default_reference(n: usize) -> JointSine<f64> {
+    JointSine {
+        offset: (0..n).map(|i| if i == 0 { 0.2 } else { 0.6 }).collect(),
+        amplitude: (0..n).map(|i| 0.3 / (i + 1) as f64).collect(),
+        phase: (0..n).map(|i| 0.7 * i as f64).collect(),
+        period: 10.0,
+    }
+}

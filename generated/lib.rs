@@ -1,0 +1,15 @@
+//! The generated controller code, checked in, compiled as a `#![no_std]` crate without an
+//! allocator: the proof that what `build.rs` emits runs on an embedded target. Copy `arm.rs`
+//! (and a `libm` dependency) into a firmware crate to use it there.
+#![no_std]
+#![forbid(unsafe_code)]
+
+/// The paper's 2-link arm.
+pub mod arm {
+    include!("arm.rs");
+}
+
+/// A planar 3-link rigid arm.
+pub mod arm3 {
+    include!("arm3.rs");
+}

@@ -1,0 +1,123 @@
+//! `tvsmc check`: STEP 1 along the reference, the residual of identity (26), the conditioning of
+//! R and T, each with the time where it is worst.
+
+use super::setup::Setup;
+use super::{CliError, PathKind};
+use std::path::Path;
+use tvsmc_core::linalg::condition_number;
+use tvsmc_core::numeric::controllability_at;
+use tvsmc_runtime::numeric::NumericSource;
+
+/// Largest accepted relative residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, relative to the largest
+/// entry of Ṫ and TA.
+pub const IDENTITY_TOL: f64 = 1e-9;
+/// Condition number of R or T past which controllability counts as lost.
+pub const COND_LIMIT: f64 = 1e8;
+/// Samples per period of the reference.
+pub const SAMPLES: usize = 1000;
+
+/// The worst value of a quantity and where it occurs.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Worst {
+    pub value: f64,
+    pub t: f64,
+}
+
+impl Worst {
+    fn update(&mut self, value: f64, t: f64) {
+        if value > self.value || value.is_nan() {
+            *self = Worst { value, t };
+        }
+    }
+}
+
+/// What `check` measures.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub mu: Vec<usize>,
+    pub residual: Worst,
+    pub cond_r: Worst,
+    pub cond_t: Worst,
+    /// Smallest STEP-1 margin (relative residual of a kept column of U_c).
+    pub margin: Worst,
+    pub samples: usize,
+}
+
+pub fn measure(setup: &Setup) -> Result<Report, CliError> {
+    let source = NumericSource::new(&setup.model, &setup.circle, &setup.design)
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let mu = source.structure().mu.clone();
+    let plant = setup.model.model::<f64>();
+    let mut r = Report {
+        mu: mu.clone(),
+        residual: Worst::default(),
+        cond_r: Worst::default(),
+        cond_t: Worst::default(),
+        margin: Worst {
+            value: f64::INFINITY,
+            t: 0.0,
+        },
+        samples: SAMPLES,
+    };
+    for k in 0..SAMPLES {
+        let t = setup.circle.period * k as f64 / SAMPLES as f64;
+        let idx = controllability_at(&plant, &setup.circle, t)
+            .map_err(|e| CliError::Run(e.to_string()))?;
+        if idx.mu != mu {
+            return Err(CliError::Run(format!(
+                "at t = {t} s STEP 1 gives μ = {:?}, but μ = {mu:?} at t = 0: the structure changes",
+                idx.mu
+            )));
+        }
+        if idx.margin < r.margin.value {
+            r.margin = Worst {
+                value: idx.margin,
+                t,
+            };
+        }
+        let g = source.detail(t).map_err(|e| CliError::Run(e.to_string()))?;
+        r.residual.update(g.residual, t);
+        r.cond_r.update(condition_number(&g.r), t);
+        r.cond_t.update(condition_number(&g.t_mat), t);
+    }
+    Ok(r)
+}
+
+pub fn run(config: Option<&Path>, _path: PathKind) -> Result<(), CliError> {
+    let setup = Setup::load(config)?;
+    let r = measure(&setup)?;
+    println!(
+        "samples            {} over one period ({} s)",
+        r.samples, setup.circle.period
+    );
+    println!("mu                 {:?}", r.mu);
+    println!(
+        "STEP 1 margin      {:.3e} (smallest, at t = {} s)",
+        r.margin.value, r.margin.t
+    );
+    println!("identity (26)      {:.3e} (largest relative residual, at t = {} s; tolerance {IDENTITY_TOL:e})", r.residual.value, r.residual.t);
+    println!(
+        "cond(R)            {:.3e} (largest, at t = {} s)",
+        r.cond_r.value, r.cond_r.t
+    );
+    println!(
+        "cond(T)            {:.3e} (largest, at t = {} s)",
+        r.cond_t.value, r.cond_t.t
+    );
+    if !(r.residual.value <= IDENTITY_TOL) {
+        return Err(CliError::Run(format!(
+            "identity (26) residual {:.3e} at t = {} s exceeds {IDENTITY_TOL:e}",
+            r.residual.value, r.residual.t
+        )));
+    }
+    for (name, w) in [("R", r.cond_r), ("T", r.cond_t)] {
+        if !(w.value <= COND_LIMIT) {
+            return Err(CliError::Run(format!(
+                "cond({name}) = {:.3e} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
+                w.value, w.t
+            )));
+        }
+    }
+    println!("ok");
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! The code `build.rs` emitted into OUT_DIR (the same text is checked in under `generated/`),
+//! and the generated path as a [`GainSource`].
+
+use tvsmc_core::arm::ArmParams;
+use tvsmc_core::layout;
+use tvsmc_core::numeric::{analyze, check_design};
+use tvsmc_core::placement::Design;
+use tvsmc_core::reference::Circle;
+use tvsmc_runtime::gains::{GainError, GainSource, Gains, M, N};
+
+/// The paper's 2-link arm: `gains(t, reference, model, design)`, `gains_from_jets`, `t_rate_from_jets`.
+pub mod arm {
+    include!(concat!(env!("OUT_DIR"), "/arm.rs"));
+}
+
+/// A planar 3-link rigid arm (μ = (2, 2, 2)), the generator's second plant.
+pub mod arm3 {
+    include!(concat!(env!("OUT_DIR"), "/arm3.rs"));
+}
+
+/// The emitted texts, by file name, as build.rs wrote them (for the freshness test).
+pub const SOURCES: [(&str, &str); 5] = [
+    ("arm.rs", include_str!(concat!(env!("OUT_DIR"), "/arm.rs"))),
+    ("arm.md", include_str!(concat!(env!("OUT_DIR"), "/arm.md"))),
+    (
+        "arm3.rs",
+        include_str!(concat!(env!("OUT_DIR"), "/arm3.rs")),
+    ),
+    (
+        "arm3.md",
+        include_str!(concat!(env!("OUT_DIR"), "/arm3.md")),
+    ),
+    (
+        "REPORT.md",
+        include_str!(concat!(env!("OUT_DIR"), "/REPORT.md")),
+    ),
+];
+
+/// The generated path for the arm as a [`GainSource`]: [`arm::gains`] with the config's
+/// reference, model and design in the input slots.
+#[derive(Clone, Debug)]
+pub struct GeneratedSource {
+    reference: [f64; 6],
+    model: [f64; 4],
+    design: [f64; 6],
+}
+
+impl GeneratedSource {
+    /// Checks that the config has the structure the code was specialized to (μ = (2, 2) by
+    /// STEP 1 at t = 0) and a valid design.
+    pub fn new(
+        model: &ArmParams,
+        circle: &Circle<f64>,
+        design: &Design<f64>,
+    ) -> Result<Self, GainError> {
+        let s = analyze(&model.model::<f64>(), circle, 0.0)
+            .map_err(|e| GainError::Method(e.to_string()))?;
+        if s.mu != [2, 2] {
+            return Err(GainError::Method(format!(
+                "controllability indices {:?}; the generated code is specialized to μ = (2, 2)",
+                s.mu
+            )));
+        }
+        check_design(design, &s.mu).map_err(|e| GainError::Method(e.to_string()))?;
+        let mut d = [0.0; 6];
+        d.copy_from_slice(&layout::design(design));
+        Ok(Self {
+            reference: layout::circle(circle),
+            model: layout::arm_model(model),
+            design: d,
+        })
+    }
+}
+
+/// Row-major flat array → `[[f64; C]; R]`.
+pub fn rows<const R: usize, const C: usize>(flat: &[f64]) -> [[f64; C]; R] {
+    let mut out = [[0.0; C]; R];
+    for (i, row) in out.iter_mut().enumerate() {
+        row.copy_from_slice(&flat[i * C..(i + 1) * C]);
+    }
+    out
+}
+
+/// The runtime's [`Gains`] from the generated struct.
+pub fn to_gains(g: &arm::Gains) -> Gains {
+    Gains {
+        xs: g.xs,
+        us: g.us,
+        a: rows::<N, N>(&g.a),
+        b: rows::<N, M>(&g.b),
+        t: rows::<N, N>(&g.t),
+        d: rows::<M, N>(&g.d),
+        lambda: rows::<M, M>(&g.lambda),
+    }
+}
+
+impl GainSource for GeneratedSource {
+    fn gains(&self, t: f64) -> Result<Gains, GainError> {
+        if !t.is_finite() {
+            return Err(GainError::NonFinite(format!("t = {t}")));
+        }
+        let g = arm::gains(&[t], &self.reference, &self.model, &self.design);
+        let all = [&g.xs[..], &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda];
+        if all.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+            return Err(GainError::NotFinite {
+                t,
+                what: "the generated gains".into(),
+            });
+        }
+        Ok(to_gains(&g))
+    }
+
+    fn name(&self) -> &'static str {
+        "generated"
+    }
+}
