@@ -121,13 +121,6 @@ impl<T: Real> Mat<T> {
     }
 }
 
-impl<T: Real, const N: usize> Mat<crate::Jet<T, N>> {
-    /// The valid length of every entry's jet, row-major.
-    pub fn values_len(&self) -> Vec<usize> {
-        self.data.iter().map(|j| j.len()).collect()
-    }
-}
-
 /// Σ a_k b_k.
 pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     let mut s = a[0] * b[0];

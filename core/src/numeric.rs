@@ -9,7 +9,7 @@
 use crate::controllability::{step1, ControllabilityError, Indices};
 use crate::jet::Jet;
 use crate::linalg::Mat;
-use crate::placement::{self, elimination_order, place, r_matrix, Design, Placement};
+use crate::placement::{self, elimination_order, place, r_matrix, try_place, Design, Placement};
 use crate::plant::{linearize, mechanical_reference, Mechanical};
 use crate::reference::JointReference;
 
@@ -149,9 +149,7 @@ fn order_at<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
         lambda: vec![1.0; mu.len()],
         alpha: mu.iter().map(|&k| vec![1.0; k]).collect(),
     };
-    let p = place(&a, &b, mu, &design, &order);
-    let min_len = |m: &Mat<Jet<f64, N>>| m.values_len().into_iter().min().unwrap_or(0);
-    let ok = min_len(&p.t) >= 2 && min_len(&p.d) >= 1 && min_len(&p.lambda) >= 1;
+    let ok = try_place(&a, &b, mu, &design, &order).is_some();
     (order, ok)
 }
 
@@ -184,7 +182,21 @@ fn gains_n<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     s: &Structure,
     t: f64,
 ) -> GainsAt {
-    let (xs, us, a, b) = linearization::<P, R, N>(plant, reference, t);
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    gains_from_jets(plant, &q, design, s, t)
+}
+
+/// The gains from given joint jets q*(t) (any trajectory, on or off the reference), with jets
+/// of length N ≥ `s.jet_len`.
+pub fn gains_from_jets<P: Mechanical<f64>, const N: usize>(
+    plant: &P,
+    q: &[Jet<f64, N>],
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> GainsAt {
+    let (xs, us) = mechanical_reference(plant, q);
+    let (a, b) = linearize(plant, &xs, &us);
     let p: Placement<f64, N> = place(&a, &b, &s.mu, design, &s.order);
     let residual = placement::identity_residual(&a, &b, &p, &design.alpha);
     GainsAt {

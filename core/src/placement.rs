@@ -75,6 +75,10 @@ pub fn elimination_order<T: Real, const N: usize>(r: &Mat<Jet<T, N>>) -> Vec<usi
 }
 
 /// STEP 2–5. `order` comes from [`elimination_order`] at a sample point.
+///
+/// # Panics
+/// When the jets are too short for μ (a caller's error: [`crate::numeric::analyze`] chooses
+/// the length); [`try_place`] reports it instead.
 pub fn place<T: Real, const N: usize>(
     a: &Mat<Jet<T, N>>,
     b: &Mat<Jet<T, N>>,
@@ -82,6 +86,18 @@ pub fn place<T: Real, const N: usize>(
     design: &Design<T>,
     order: &[usize],
 ) -> Placement<T, N> {
+    try_place(a, b, mu, design, order)
+        .unwrap_or_else(|| panic!("jets of length {N} are too short for μ = {mu:?}: choose the length with numeric::analyze"))
+}
+
+/// [`place`], or `None` when jets of length N leave an output undetermined.
+pub fn try_place<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    mu: &[usize],
+    design: &Design<T>,
+    order: &[usize],
+) -> Option<Placement<T, N>> {
     let n = a.rows();
     let m = b.cols();
     let r = r_matrix(a, b, mu);
@@ -116,14 +132,19 @@ pub fn place<T: Real, const N: usize>(
         }
         d_rows.push(d_i);
     }
-    Placement {
+    let short =
+        |rows: &Vec<Vec<Jet<T, N>>>, need: usize| rows.iter().flatten().any(|j| j.len() < need);
+    if short(&t_rows, 2) || short(&d_rows, 1) || short(&l_rows, 1) {
+        return None;
+    }
+    Some(Placement {
         mu: mu.to_vec(),
         r_pivots: lu.pivots(),
         r,
         t: Mat::from_rows(n, &t_rows),
         d: Mat::from_rows(n, &d_rows),
         lambda: Mat::from_rows(m, &l_rows),
-    }
+    })
 }
 
 /// A* of (20)–(21): block-diagonal companion matrices of the α^i.

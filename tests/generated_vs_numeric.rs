@@ -1,0 +1,255 @@
+//! The generated path against the numeric path, entry by entry, for both emitted plants:
+//! along the reference and at random off-trajectory jets; and identity (26) on the generated
+//! path alone.
+
+use tvsmc::generated::{arm, arm3};
+use tvsmc_core::arm::ArmParams;
+use tvsmc_core::jet::Jet;
+use tvsmc_core::layout::{self, ARM_JET_LEN};
+use tvsmc_core::linalg::Mat;
+use tvsmc_core::narm::NLinkArm;
+use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, GainsAt};
+use tvsmc_core::placement::{a_star, lambda_inv_d, Design};
+use tvsmc_core::reference::Circle;
+
+const L: usize = ARM_JET_LEN;
+
+/// Relative difference, absolute for entries near 0.
+fn close(what: &str, t: f64, gen: &[f64], num: &[f64]) {
+    assert_eq!(gen.len(), num.len(), "{what}");
+    for (k, (&g, &n)) in gen.iter().zip(num).enumerate() {
+        let err = (g - n).abs() / n.abs().max(1.0);
+        assert!(
+            err <= 1e-10,
+            "{what}[{k}] at t = {t}: generated {g}, numeric {n}"
+        );
+    }
+}
+
+fn compare(t: f64, g: &arm::Gains, n: &GainsAt) {
+    close("xs", t, &g.xs, &n.xs);
+    close("us", t, &g.us, &n.us);
+    close("A", t, &g.a, &n.a.values());
+    close("B", t, &g.b, &n.b.values());
+    close("T", t, &g.t, &n.t_mat.values());
+    close("D", t, &g.d, &n.d.values());
+    close("Λ", t, &g.lambda, &n.lambda.values());
+}
+
+fn compare3(t: f64, g: &arm3::Gains, n: &GainsAt) {
+    close("xs", t, &g.xs, &n.xs);
+    close("us", t, &g.us, &n.us);
+    close("A", t, &g.a, &n.a.values());
+    close("B", t, &g.b, &n.b.values());
+    close("T", t, &g.t, &n.t_mat.values());
+    close("D", t, &g.d, &n.d.values());
+    close("Λ", t, &g.lambda, &n.lambda.values());
+}
+
+/// Deterministic pseudo-random numbers in [−1, 1) (xorshift).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+#[test]
+fn arm_along_the_circle() {
+    let params = ArmParams::paper();
+    let circle = Circle::paper();
+    let design = Design::default_for(2);
+    let plant = params.model::<f64>();
+    let s = analyze(&plant, &circle, 0.0).unwrap();
+    let (rv, mv, dv) = (
+        layout::circle(&circle),
+        layout::arm_model(&params),
+        layout::design(&design),
+    );
+    for k in 0..250 {
+        let t = k as f64 * 0.04;
+        let g = arm::gains(&[t], &rv, &mv, dv.as_slice().try_into().unwrap());
+        let n = gains_at(&plant, &circle, &design, &s, t).unwrap();
+        compare(t, &g, &n);
+    }
+}
+
+#[test]
+fn arm_with_other_parameters_along_the_circle() {
+    // Rigid-body model, another circle and design: the inputs are inputs, not baked constants.
+    let params = ArmParams {
+        rigid_body: true,
+        m: [3.0, 2.0],
+        ..ArmParams::paper()
+    };
+    let circle = Circle {
+        center: [0.25, 0.1],
+        radius: 0.05,
+        period: 4.0,
+        links: [0.2, 0.2],
+    };
+    let design = Design {
+        lambda: vec![2.0, -0.5],
+        alpha: vec![vec![36.0, 12.0], vec![64.0, 16.0]],
+    };
+    let plant = params.model::<f64>();
+    let s = analyze(&plant, &circle, 0.0).unwrap();
+    let (rv, mv, dv) = (
+        layout::circle(&circle),
+        layout::arm_model(&params),
+        layout::design(&design),
+    );
+    for k in 0..200 {
+        let t = k as f64 * 0.021;
+        let g = arm::gains(&[t], &rv, &mv, dv.as_slice().try_into().unwrap());
+        let n = gains_at(&plant, &circle, &design, &s, t).unwrap();
+        compare(t, &g, &n);
+    }
+}
+
+fn random_jets(rng: &mut Rng, dof: usize) -> (Vec<f64>, Vec<Jet<f64, L>>) {
+    let mut flat = vec![0.0; dof * L];
+    for i in 0..dof {
+        for k in 0..L {
+            // angles in (−π, π) away from θ2 = 0, rates and higher derivatives of order 1
+            flat[i * L + k] = if k == 0 {
+                0.3 + 1.2 * rng.next()
+            } else {
+                2.0 * rng.next()
+            };
+        }
+    }
+    let jets = (0..dof)
+        .map(|i| Jet::from_derivatives(&flat[i * L..(i + 1) * L]))
+        .collect();
+    (flat, jets)
+}
+
+#[test]
+fn arm_at_random_off_trajectory_jets() {
+    let params = ArmParams::paper();
+    let design = Design::default_for(2);
+    let plant = params.model::<f64>();
+    let s = analyze(&plant, &Circle::paper(), 0.0).unwrap();
+    let (mv, dv) = (layout::arm_model(&params), layout::design(&design));
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    for k in 0..300 {
+        let (flat, q) = random_jets(&mut rng, 2);
+        let g = arm::gains_from_jets(
+            flat.as_slice().try_into().unwrap(),
+            &mv,
+            dv.as_slice().try_into().unwrap(),
+        );
+        let n = gains_from_jets(&plant, &q, &design, &s, k as f64);
+        compare(k as f64, &g, &n);
+    }
+}
+
+#[test]
+fn three_link_arm_along_its_reference_and_off_it() {
+    let arm = NLinkArm::uniform(3);
+    let reference = layout::nlink_default_reference(3);
+    let design = Design::default_for(3);
+    let s = analyze(&arm, &reference, 0.0).unwrap();
+    assert_eq!(s.mu, vec![2, 2, 2]);
+    let (rv, mv, dv) = (
+        layout::nlink_reference(&reference),
+        layout::nlink_model(&arm),
+        layout::design(&design),
+    );
+    for k in 0..200 {
+        let t = k as f64 * 0.05;
+        let g = arm3::gains(
+            &[t],
+            rv.as_slice().try_into().unwrap(),
+            mv.as_slice().try_into().unwrap(),
+            dv.as_slice().try_into().unwrap(),
+        );
+        let n = gains_at(&arm, &reference, &design, &s, t).unwrap();
+        compare3(t, &g, &n);
+    }
+    let mut rng = Rng(12345);
+    for k in 0..200 {
+        let (flat, q) = random_jets(&mut rng, 3);
+        let g = arm3::gains_from_jets(
+            flat.as_slice().try_into().unwrap(),
+            mv.as_slice().try_into().unwrap(),
+            dv.as_slice().try_into().unwrap(),
+        );
+        let n = gains_from_jets(&arm, &q, &design, &s, k as f64);
+        compare3(k as f64, &g, &n);
+    }
+}
+
+/// Ṫ + T(A − BΛ⁻¹D) − A*T, largest entry relative to the largest of Ṫ and TA.
+fn residual(
+    n: usize,
+    m: usize,
+    a: &[f64],
+    b: &[f64],
+    t: &[f64],
+    tdot: &[f64],
+    d: &[f64],
+    l: &[f64],
+    alpha: &[Vec<f64>],
+) -> f64 {
+    let mat = |r: usize, c: usize, v: &[f64]| Mat::from_fn(r, c, |i, j| v[i * c + j]);
+    let (a, b, t, tdot, d, l) = (
+        mat(n, n, a),
+        mat(n, m, b),
+        mat(n, n, t),
+        mat(n, n, tdot),
+        mat(m, n, d),
+        mat(m, m, l),
+    );
+    let closed = a.sub(&b.mul(&lambda_inv_d(&l, &d)));
+    let res = tdot
+        .add(&t.mul(&closed))
+        .sub(&a_star(&vec![2; m], alpha).mul(&t));
+    let scale = tdot
+        .values()
+        .iter()
+        .chain(t.mul(&a).values().iter())
+        .fold(0.0f64, |s, x| s.max(x.abs()));
+    res.values().iter().fold(0.0f64, |s, x| s.max(x.abs())) / scale
+}
+
+#[test]
+fn identity_26_on_the_generated_path() {
+    let params = ArmParams::paper();
+    let circle = Circle::paper();
+    let design = Design::default_for(2);
+    let (mv, dv) = (layout::arm_model(&params), layout::design(&design));
+    let dv: [f64; 6] = dv.as_slice().try_into().unwrap();
+    let mut worst = 0.0f64;
+    for k in 0..200 {
+        let t = k as f64 * 0.05;
+        let q = tvsmc_core::reference::JointReference::joints(&circle, Jet::<f64, L>::variable(t));
+        let mut flat = [0.0; 2 * L];
+        for i in 0..2 {
+            for j in 0..L {
+                flat[i * L + j] = q[i].derivative(j);
+            }
+        }
+        let g = arm::gains_from_jets(&flat, &mv, &dv);
+        let r = arm::t_rate_from_jets(&flat, &mv, &dv);
+        worst = worst.max(residual(
+            4,
+            2,
+            &g.a,
+            &g.b,
+            &g.t,
+            &r.t_dot,
+            &g.d,
+            &g.lambda,
+            &design.alpha,
+        ));
+    }
+    assert!(
+        worst <= 1e-9,
+        "identity (26) on the generated path: {worst:e}"
+    );
+}
