@@ -4,13 +4,13 @@
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use tvsmc::cli::{self, CliError};
+use tvsmc::cli::{self, CliError, PathKind};
 
 #[derive(Parser)]
 #[command(
     name = "tvsmc",
     version,
-    about = "Time-varying sliding-mode trajectory tracking: generated controller, numeric reference, simulator"
+    about = "Time-varying sliding-mode trajectory tracking (Mutoh pole placement + SMC): generated controller, numeric reference, simulator"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -19,14 +19,34 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the paper's five experiments (§5) and write trajectories, plots and a summary.
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "out/paper")]
+        out: PathBuf,
+        /// Gain path (default: the config's, generated).
+        #[arg(long, value_enum)]
+        path: Option<PathKind>,
+    },
+    /// Run one scenario from a config file.
+    Simulate {
+        #[arg(long)]
+        config: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, value_enum)]
+        path: Option<PathKind>,
+    },
+    /// Print the full default config, commented with units (itself a valid config).
+    Config,
     /// Print x*, u*, A, B, T, D, Λ along the reference as CSV.
     Gains {
         /// TOML config (default: the embedded paper setup).
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Which implementation computes the gains.
-        #[arg(long, value_enum, default_value_t = cli::PathKind::default())]
-        path: cli::PathKind,
+        /// Which implementation computes the gains (default: the config's, generated).
+        #[arg(long, value_enum)]
+        path: Option<PathKind>,
         /// First time, s.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         from: f64,
@@ -41,14 +61,25 @@ enum Command {
     Check {
         #[arg(long)]
         config: Option<PathBuf>,
-        #[arg(long, value_enum, default_value_t = cli::PathKind::default())]
-        path: cli::PathKind,
+    },
+    /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out.
+    Serve {
+        #[arg(long)]
+        config: Option<PathBuf>,
+        #[arg(long, value_enum)]
+        path: Option<PathKind>,
     },
 }
 
 fn main() -> ExitCode {
     let args = Cli::parse();
     let result: Result<(), CliError> = match args.command {
+        Command::Paper { out, path } => cli::run::paper_cmd(&out, path),
+        Command::Simulate { config, out, path } => cli::run::simulate_cmd(&config, &out, path),
+        Command::Config => {
+            print!("{}", tvsmc_runtime::config::default_config_text());
+            Ok(())
+        }
         Command::Gains {
             config,
             path,
@@ -56,7 +87,8 @@ fn main() -> ExitCode {
             to,
             step,
         } => cli::gains::run(config.as_deref(), path, from, to, step),
-        Command::Check { config, path } => cli::check::run(config.as_deref(), path),
+        Command::Check { config } => cli::check::run(config.as_deref()),
+        Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

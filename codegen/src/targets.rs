@@ -24,9 +24,11 @@ use tvsmc_core::numeric::{analyze, Structure};
 use tvsmc_core::placement::{place, Design};
 use tvsmc_core::plant::{linearize, mechanical_reference, Mechanical};
 use tvsmc_core::reference::{Circle, JointReference, JointSine};
+use tvsmc_core::sliding::{continuous, Channel};
 
 /// Traced outputs, each row-major.
 struct Traced {
+    law: Option<Law>,
     xs: Vec<Sym>,
     us: Vec<Sym>,
     a: Vec<Sym>,
@@ -44,6 +46,13 @@ fn flat<const N: usize>(m: &Mat<Jet<Sym, N>>, f: impl Fn(&Jet<Sym, N>) -> Sym) -
         .collect()
 }
 
+/// The values the continuous law needs, kept as matrices.
+struct Law {
+    t: Mat<Sym>,
+    d: Mat<Sym>,
+    lambda: Mat<Sym>,
+}
+
 fn trace<P: Mechanical<Sym>, const N: usize>(
     plant: &P,
     q: &[Jet<Sym, N>],
@@ -55,6 +64,11 @@ fn trace<P: Mechanical<Sym>, const N: usize>(
     let p = place(&a, &b, &s.mu, design, &s.order);
     let re = |j: &Jet<Sym, N>| j.re();
     Traced {
+        law: Some(Law {
+            t: p.t.map(|j| j.re()),
+            d: p.d.map(|j| j.re()),
+            lambda: p.lambda.map(|j| j.re()),
+        }),
         xs: xs.iter().map(re).collect(),
         us: us.iter().map(re).collect(),
         a: flat(&a, re),
@@ -109,9 +123,68 @@ fn jets_input<const N: usize>(arg: usize, q: &[Jet<f64, N>]) -> Vec<Jet<Sym, N>>
 const GAINS_DOC: &str =
     "The linearization (54)–(55) along the reference and the time-varying pole placement \
 (7)–(25): x*, u*, A(t), B(t), T(t), D(t), Λ(t), each row-major.";
+const CONTROL_DOC: &str =
+    "The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): \
+reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, \
+Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); \
+no boundary layer, no friction feed-forward, sgn as f64::signum.";
 const RATE_DOC: &str =
     "Ṫ(t), the time derivative of T(t) of (25), row-major, for checking identity (26): \
 Ṫ + T(A − BΛ⁻¹D) − A*T = 0.";
+
+/// The `control` function: the continuous law on the traced gains; inputs 4 (x) and 5
+/// (sliding = [s0_1 … s0_m, q_1 … q_m, k_1 … k_m]) follow those of `gains`.
+#[allow(clippy::too_many_arguments)]
+fn control_spec(
+    tr: &Traced,
+    dsym: &Design<Sym>,
+    s: &Structure,
+    design: &Design<f64>,
+    reference_len: usize,
+    model_len: usize,
+    dlen: usize,
+    x_sample: &[f64],
+    sliding: &[f64],
+) -> FnSpec {
+    let n = x_sample.len();
+    let m = s.mu.len();
+    let law = tr.law.as_ref().expect("traced with the law");
+    let x: Vec<Sym> = (0..n).map(|i| Sym::input(4, i, x_sample[i])).collect();
+    let g: Vec<Sym> = (0..3 * m).map(|i| Sym::input(5, i, sliding[i])).collect();
+    let channels: Vec<Channel<Sym>> = (0..m)
+        .map(|i| Channel {
+            s: vec![g[i]; s.mu[i] - 1],
+            q: g[m + i],
+            k: g[2 * m + i],
+        })
+        .collect();
+    let dx: Vec<Sym> = x.iter().zip(&tr.xs).map(|(&a, &b)| a - b).collect();
+    let (du, sigma) = continuous(
+        &law.t,
+        &law.d,
+        &law.lambda,
+        &s.mu,
+        &dsym.alpha,
+        &channels,
+        &dx,
+    );
+    let tau: Vec<Sym> = tr.us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
+    let _ = design;
+    FnSpec {
+        name: "control".into(),
+        doc: CONTROL_DOC.into(),
+        inputs: vec![
+            ("t".into(), 1),
+            ("reference".into(), reference_len),
+            ("model".into(), model_len),
+            ("design".into(), dlen),
+            ("x".into(), n),
+            ("sliding".into(), 3 * m),
+        ],
+        out_struct: "Control".into(),
+        outputs: vec![("tau".into(), tau), ("sigma".into(), sigma)],
+    }
+}
 
 /// Emits the three functions for one plant, given closures that build the traced inputs.
 fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
@@ -124,6 +197,8 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     t_sample: f64,
     q_sample: &[Jet<f64, N>],
     design: &Design<f64>,
+    x_sample: &[f64],
+    sliding: &[f64],
 ) -> Emitted {
     let dof = q_sample.len();
     // gains(t, reference, model, design), in its own arena
@@ -134,20 +209,34 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     let (dsym, dlen) = design_inputs(3, design);
     let q = reference.joints(t);
     let tr = trace(&plant, &q, &dsym, s);
-    let timed = vec![FnSpec {
-        name: "gains".into(),
-        doc: format!(
+    let control = control_spec(
+        &tr,
+        &dsym,
+        s,
+        design,
+        reference_len,
+        model_len,
+        dlen,
+        x_sample,
+        sliding,
+    );
+    let timed = vec![
+        FnSpec {
+            name: "gains".into(),
+            doc: format!(
             "{GAINS_DOC}\n\nFrom the time t (s): the reference jets are traced into the same code."
         ),
-        inputs: vec![
-            ("t".into(), 1),
-            ("reference".into(), reference_len),
-            ("model".into(), model_len),
-            ("design".into(), dlen),
-        ],
-        out_struct: "Gains".into(),
-        outputs: gains_outputs(&tr),
-    }];
+            inputs: vec![
+                ("t".into(), 1),
+                ("reference".into(), reference_len),
+                ("model".into(), model_len),
+                ("design".into(), dlen),
+            ],
+            out_struct: "Gains".into(),
+            outputs: gains_outputs(&tr),
+        },
+        control,
+    ];
     let timed_graph = graph::take();
     // gains_from_jets(q, model, design) and t_rate_from_jets, sharing a second arena
     let q = jets_input(0, q_sample);
@@ -221,7 +310,20 @@ pub fn arm() -> Emitted {
         t0,
         &q_sample,
         &design,
+        &arm_x_sample(&q_sample),
+        &DEFAULT_SLIDING,
     )
+}
+
+/// Default continuous-law gains of the benchmark map: s0 = 10, q = 0.5, k = 5 per channel.
+pub const DEFAULT_SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
+
+/// A sample state near the reference (only the sample values of the trace depend on it).
+fn arm_x_sample<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
+    q.iter()
+        .map(|j| j.re() + 0.01)
+        .chain(q.iter().map(|j| j.derivative(1) - 0.02))
+        .collect()
 }
 
 /// A planar n-link rigid arm (recursive Newton–Euler) along a joint-space sine reference.
@@ -269,6 +371,8 @@ pub fn nlink(n: usize) -> Emitted {
         t0,
         &q_sample,
         &design,
+        &arm_x_sample(&q_sample),
+        &[[10.0; 1].repeat(n), [0.5].repeat(n), [5.0].repeat(n)].concat(),
     )
 }
 

@@ -241,6 +241,11 @@ impl<T: Real, const N: usize> Real for Jet<T, N> {
     fn sin(self) -> Self {
         self.sin_cos().0
     }
+    fn signum(self) -> Self {
+        let mut j = Self::constant(self.c[0].signum());
+        j.len = self.len;
+        j
+    }
     fn cos(self) -> Self {
         self.sin_cos().1
     }

@@ -18,6 +18,7 @@ pub mod placement;
 pub mod plant;
 pub mod real;
 pub mod reference;
+pub mod sliding;
 
 pub use jet::Jet;
 pub use real::{Real, Scalar};

@@ -37,6 +37,8 @@ pub trait Real:
     fn recip(self) -> Self {
         Self::cst(1.0) / self
     }
+    /// sgn, as `f64::signum` (sgn(±0) = ±1). Piecewise constant: a jet's derivatives are 0.
+    fn signum(self) -> Self;
     fn zero() -> Self {
         Self::cst(0.0)
     }
@@ -76,5 +78,21 @@ impl<S: Scalar> Real for S {
     }
     fn recip(self) -> Self {
         DualNum::recip(&self)
+    }
+    fn signum(self) -> Self {
+        num_traits_signum(self)
+    }
+}
+
+/// num-traits' `Signed::signum`, a supertrait of `DualNum` (a module apart, where [`Real`] is
+/// not in scope, so that the method is not ambiguous). For `Sym` it is a copysign node; note
+/// that num-dual's `Dual::signum` branches on the value, so do not trace it over duals.
+fn num_traits_signum<S: Scalar>(x: S) -> S {
+    signed::signum(x)
+}
+
+mod signed {
+    pub fn signum<S: super::Scalar>(x: S) -> S {
+        x.signum()
     }
 }

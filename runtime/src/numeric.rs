@@ -20,7 +20,11 @@ pub struct NumericSource {
 
 impl NumericSource {
     /// STEP 1 and the elimination order at t = 0; the design is checked against μ.
-    pub fn new(model: &ArmParams, circle: &Circle<f64>, design: &Design<f64>) -> Result<Self, GainError> {
+    pub fn new(
+        model: &ArmParams,
+        circle: &Circle<f64>,
+        design: &Design<f64>,
+    ) -> Result<Self, GainError> {
         let arm = model.model::<f64>();
         let structure = analyze(&arm, circle, 0.0).map_err(|e| GainError::Method(e.to_string()))?;
         if structure.mu != [2, 2] {
@@ -30,7 +34,12 @@ impl NumericSource {
             )));
         }
         check_design(design, &structure.mu).map_err(|e| GainError::Method(e.to_string()))?;
-        Ok(Self { model: arm, circle: *circle, design: design.clone(), structure })
+        Ok(Self {
+            model: arm,
+            circle: *circle,
+            design: design.clone(),
+            structure,
+        })
     }
 
     /// The structure found by STEP 1.
@@ -41,7 +50,9 @@ impl NumericSource {
     /// The full result at t (with R, Ṫ and the identity residual), for `tvsmc check`.
     pub fn detail(&self, t: f64) -> Result<GainsAt, GainError> {
         gains_at(&self.model, &self.circle, &self.design, &self.structure, t).map_err(|e| match e {
-            tvsmc_core::numeric::MethodError::NotFinite { t, what } => GainError::NotFinite { t, what },
+            tvsmc_core::numeric::MethodError::NotFinite { t, what } => {
+                GainError::NotFinite { t, what }
+            }
             e => GainError::Method(e.to_string()),
         })
     }

@@ -16,9 +16,16 @@ pub struct OutputError {
 /// The temporary sibling used for `path` (same directory, so the rename is atomic).
 /// Keeps the extension last (`x.tmp.png`) so format-by-extension writers still work.
 pub fn temp_path(path: &Path) -> PathBuf {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let name = match path.extension() {
-        Some(ext) => format!(".{stem}.{}.tmp.{}", std::process::id(), ext.to_string_lossy()),
+        Some(ext) => format!(
+            ".{stem}.{}.tmp.{}",
+            std::process::id(),
+            ext.to_string_lossy()
+        ),
         None => format!(".{stem}.{}.tmp", std::process::id()),
     };
     path.with_file_name(name)
@@ -26,7 +33,10 @@ pub fn temp_path(path: &Path) -> PathBuf {
 
 /// Writes `bytes` to `path` atomically (temporary file, fsync, rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let err = |source| OutputError { path: path.to_path_buf(), source };
+    let err = |source| OutputError {
+        path: path.to_path_buf(),
+        source,
+    };
     let tmp = temp_path(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -44,7 +54,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
     std::fs::rename(tmp, path).map_err(|source| {
         let _ = std::fs::remove_file(tmp);
-        OutputError { path: path.to_path_buf(), source }
+        OutputError {
+            path: path.to_path_buf(),
+            source,
+        }
     })
 }
 
@@ -61,7 +74,13 @@ mod tests {
         assert_eq!(std::fs::read(&p).unwrap(), b"x\n1\n");
         let leftovers: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
-            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().contains(".tmp"))
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .contains(".tmp")
+            })
             .collect();
         assert!(leftovers.is_empty());
         std::fs::remove_dir_all(&dir).unwrap();

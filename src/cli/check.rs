@@ -1,11 +1,12 @@
 //! `tvsmc check`: STEP 1 along the reference, the residual of identity (26), the conditioning of
 //! R and T, each with the time where it is worst.
 
-use super::setup::Setup;
-use super::{CliError, PathKind};
+use super::setup::load;
+use super::CliError;
 use std::path::Path;
 use tvsmc_core::linalg::condition_number;
 use tvsmc_core::numeric::controllability_at;
+use tvsmc_runtime::config::Config;
 use tvsmc_runtime::numeric::NumericSource;
 
 /// Largest accepted relative residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, relative to the largest
@@ -43,11 +44,13 @@ pub struct Report {
     pub samples: usize,
 }
 
-pub fn measure(setup: &Setup) -> Result<Report, CliError> {
-    let source = NumericSource::new(&setup.model, &setup.circle, &setup.design)
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+/// Runs the checks on the numeric path (which carries R and Ṫ) over one period.
+pub fn measure(config: &Config) -> Result<Report, CliError> {
+    let (model, circle, design) = (config.model_params(), config.circle(), config.design());
+    let source = NumericSource::new(&model, &circle, &design)
+        .map_err(|e| CliError::Usage(format!("config: {e}")))?;
     let mu = source.structure().mu.clone();
-    let plant = setup.model.model::<f64>();
+    let plant = model.model::<f64>();
     let mut r = Report {
         mu: mu.clone(),
         residual: Worst::default(),
@@ -60,9 +63,9 @@ pub fn measure(setup: &Setup) -> Result<Report, CliError> {
         samples: SAMPLES,
     };
     for k in 0..SAMPLES {
-        let t = setup.circle.period * k as f64 / SAMPLES as f64;
-        let idx = controllability_at(&plant, &setup.circle, t)
-            .map_err(|e| CliError::Run(e.to_string()))?;
+        let t = circle.period * k as f64 / SAMPLES as f64;
+        let idx =
+            controllability_at(&plant, &circle, t).map_err(|e| CliError::Run(e.to_string()))?;
         if idx.mu != mu {
             return Err(CliError::Run(format!(
                 "at t = {t} s STEP 1 gives μ = {:?}, but μ = {mu:?} at t = 0: the structure changes",
@@ -83,12 +86,12 @@ pub fn measure(setup: &Setup) -> Result<Report, CliError> {
     Ok(r)
 }
 
-pub fn run(config: Option<&Path>, _path: PathKind) -> Result<(), CliError> {
-    let setup = Setup::load(config)?;
-    let r = measure(&setup)?;
+pub fn run(config: Option<&Path>) -> Result<(), CliError> {
+    let config = load(config)?;
+    let r = measure(&config)?;
     println!(
         "samples            {} over one period ({} s)",
-        r.samples, setup.circle.period
+        r.samples, config.trajectory.period
     );
     println!("mu                 {:?}", r.mu);
     println!(

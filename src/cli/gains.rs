@@ -3,10 +3,11 @@
 //! Columns: `t, xs_0..xs_3, us_0..us_1`, then `A_i_j, B_i_j, T_i_j, D_i_j, L_i_j`, row-major,
 //! zero-based, shortest round-trip f64.
 
-use super::setup::{gain_source, Setup};
+use super::setup::{gain_source, load, path_of};
 use super::{fmt_f64, time_grid, CliError, PathKind};
 use std::io::Write;
 use std::path::Path;
+use tvsmc_runtime::config::Config;
 use tvsmc_runtime::gains::{Gains, M, N};
 
 /// The CSV header.
@@ -49,14 +50,14 @@ pub fn row(t: f64, g: &Gains) -> String {
 
 /// The whole table as a string (nothing is printed unless every row succeeded).
 pub fn table(
-    setup: &Setup,
+    config: &Config,
     path: PathKind,
     from: f64,
     to: f64,
     step: f64,
 ) -> Result<String, CliError> {
     let grid = time_grid(from, to, step)?;
-    let source = gain_source(setup, path)?;
+    let source = gain_source(config, path)?;
     let mut out = header();
     out.push('\n');
     for t in grid {
@@ -71,13 +72,14 @@ pub fn table(
 
 pub fn run(
     config: Option<&Path>,
-    path: PathKind,
+    path: Option<PathKind>,
     from: f64,
     to: f64,
     step: f64,
 ) -> Result<(), CliError> {
-    let setup = Setup::load(config)?;
-    let text = table(&setup, path, from, to, step)?;
+    let config = load(config)?;
+    let path = path_of(&config, path);
+    let text = table(&config, path, from, to, step)?;
     std::io::stdout()
         .lock()
         .write_all(text.as_bytes())

@@ -2,6 +2,8 @@
 
 pub mod check;
 pub mod gains;
+pub mod run;
+pub mod serve;
 pub mod setup;
 
 use std::fmt::Write as _;

@@ -1,55 +1,43 @@
-//! What a command needs from the config: the controller's design model, the reference, the
-//! pole-placement design; and the gain source for the chosen path.
+//! Loading a config (or the embedded default) and choosing the gain source.
 
 use super::{CliError, PathKind};
 use crate::generated::GeneratedSource;
 use std::path::Path;
-use tvsmc_core::arm::ArmParams;
-use tvsmc_core::placement::Design;
-use tvsmc_core::reference::Circle;
+use tvsmc_runtime::config::{Config, GainPath};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric::NumericSource;
 
-/// The controller side of a config.
-#[derive(Clone, Debug)]
-pub struct Setup {
-    pub model: ArmParams,
-    pub circle: Circle<f64>,
-    pub design: Design<f64>,
+/// A validated config from `path`, or the embedded default. Errors are bad input (exit 2).
+pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
+    let Some(path) = path else {
+        return Ok(Config::default());
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        CliError::Usage(format!(
+            "--config {}: cannot read the file: {e}",
+            path.display()
+        ))
+    })?;
+    Config::parse_and_validate(&text)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))
 }
 
-impl Setup {
-    /// The paper's setup (DESIGN.md §1 defaults).
-    pub fn paper() -> Self {
-        Self {
-            model: ArmParams::paper(),
-            circle: Circle::paper(),
-            design: Design::default_for(2),
-        }
-    }
-
-    /// From a config file, or the embedded default.
-    pub fn load(config: Option<&Path>) -> Result<Self, CliError> {
-        match config {
-            None => Ok(Self::paper()),
-            Some(p) => Err(CliError::Usage(format!(
-                "--config {}: config files are not supported yet",
-                p.display()
-            ))),
-        }
-    }
+/// The path to use: the flag if given, else the config's `[scenario] path`.
+pub fn path_of(config: &Config, flag: Option<PathKind>) -> PathKind {
+    flag.unwrap_or(match config.scenario.path {
+        GainPath::Generated => PathKind::Generated,
+        GainPath::Numeric => PathKind::Numeric,
+    })
 }
 
-/// The gain source for `path`.
-pub fn gain_source(setup: &Setup, path: PathKind) -> Result<Box<dyn GainSource>, CliError> {
-    match path {
-        PathKind::Numeric => Ok(Box::new(
-            NumericSource::new(&setup.model, &setup.circle, &setup.design)
-                .map_err(|e| CliError::Usage(e.to_string()))?,
-        )),
-        PathKind::Generated => Ok(Box::new(
-            GeneratedSource::new(&setup.model, &setup.circle, &setup.design)
-                .map_err(|e| CliError::Usage(e.to_string()))?,
-        )),
-    }
+/// The gain source for the controller side of `config`.
+pub fn gain_source(config: &Config, path: PathKind) -> Result<Box<dyn GainSource>, CliError> {
+    let (model, circle, design) = (config.model_params(), config.circle(), config.design());
+    let bad = |e: tvsmc_runtime::gains::GainError| CliError::Usage(format!("config: {e}"));
+    Ok(match path {
+        PathKind::Numeric => Box::new(NumericSource::new(&model, &circle, &design).map_err(bad)?),
+        PathKind::Generated => {
+            Box::new(GeneratedSource::new(&model, &circle, &design).map_err(bad)?)
+        }
+    })
 }

@@ -1,0 +1,857 @@
+//! The TOML configuration of one run: plant, design model, trajectory (60)–(61), pole placement
+//! (12), sliding laws (33)–(52), friction feed-forward, simulation and input disturbance.
+//!
+//! Every key has a default, the paper's setup (Table 1, (57), (60)–(61), DESIGN.md §1), so an
+//! empty file is a valid config. Unknown keys are rejected ([`ConfigError::Parse`] names the key,
+//! the nearest valid one, and keeps toml's line and column); [`Config::validate`] checks every
+//! range before anything runs and names the offending field (`sliding.eta[1]`).
+//! [`default_config_text`] is the full default config as commented TOML (what `tvsmc config`
+//! prints); it parses to [`Config::default`].
+//!
+//! Per-channel values are arrays `[channel 1, channel 2]`; SI units throughout (kg, m, kg·m², s,
+//! rad, rad/s, N·m).
+
+use serde::{Deserialize, Serialize};
+use tvsmc_core::arm::{reach, ArmParams};
+use tvsmc_core::placement::Design;
+use tvsmc_core::reference::Circle;
+
+/// A whole run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    pub scenario: ScenarioSection,
+    /// The true arm the simulator integrates.
+    pub plant: ArmSection,
+    /// The controller's design model (friction only used by the feed-forward).
+    pub model: ArmSection,
+    pub trajectory: TrajectorySection,
+    pub pole_placement: PolePlacementSection,
+    pub sliding: SlidingSection,
+    pub feedforward: FeedforwardSection,
+    pub simulation: SimulationSection,
+    /// Input disturbance: the sum of these components, added to τ at the plant.
+    pub disturbance: Vec<DisturbanceComponent>,
+}
+
+/// `[scenario]`: naming and which gain path to use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenarioSection {
+    /// Scenario name (output directory name).
+    pub name: String,
+    /// Gain path: generated (straight-line code) or numeric (dual numbers at run time).
+    pub path: GainPath,
+}
+
+/// Which implementation of the gains to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GainPath {
+    Generated,
+    Numeric,
+}
+
+/// `[plant]` / `[model]`: the arm of (56)–(57).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArmSection {
+    /// Link masses, kg.
+    pub m: [f64; 2],
+    /// Link lengths, m.
+    pub l: [f64; 2],
+    /// Joint to centre of gravity, m.
+    pub r: [f64; 2],
+    /// Inertia about the centre of gravity (Table 1), kg·m².
+    pub j: [f64; 2],
+    /// Coulomb friction levels of D(θ̇), N·m.
+    pub friction: [f64; 2],
+    /// Add m2 l1² to M11 (the rigid-body arm the paper's (57) leaves out).
+    pub rigid_body: bool,
+}
+
+/// `[trajectory]`: the end-point circle (60)–(61).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrajectorySection {
+    /// Centre (X, Y), m.
+    pub center: [f64; 2],
+    /// Radius, m.
+    pub radius: f64,
+    /// Period of one lap, s.
+    pub period: f64,
+}
+
+/// `[pole_placement]`: λ_i of (9) and α^i(p) = p² + α1 p + α0 of (12).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PolePlacementSection {
+    pub lambda: [f64; 2],
+    /// `[[α0, α1], [α0, α1]]` per channel.
+    pub alpha: [[f64; 2]; 2],
+}
+
+/// Which law runs on top of the pole placement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LawKind {
+    /// Pole placement only, v = 0 (18).
+    None,
+    /// Continuous sliding mode (33)–(41).
+    Continuous,
+    /// Discrete sliding mode (42)–(52).
+    Discrete,
+}
+
+/// `[sliding]`: the sliding-mode parameters (both laws' keys; the unused ones are ignored).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SlidingSection {
+    pub law: LawKind,
+    /// Continuous surface s^i(p) = p + s0 (33), 1/s.
+    pub s0: [f64; 2],
+    /// Switching gain q_i of (35).
+    pub q: [f64; 2],
+    /// Proportional reaching gain k_i of (35), f(σ) = σ, 1/s.
+    pub k: [f64; 2],
+    /// Boundary-layer width φ_i: sat(σ/φ) replaces sgn σ; 0 = off.
+    pub boundary_layer: [f64; 2],
+    /// Discrete reaching gain η_i of (46), in (0, 2).
+    pub eta: [f64; 2],
+    /// Discrete surface ξ^i(z) = z + ξ0 (44), |ξ0| < 1.
+    pub xi0: [f64; 2],
+    /// Sampling period Ts of the discrete law, s.
+    pub sample_period: f64,
+}
+
+/// `[feedforward]`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FeedforwardSection {
+    /// Add the model's Coulomb friction D̂(θ̇*) to the applied torque.
+    pub friction: bool,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulationSection {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// RK4 integration step, s.
+    pub step: f64,
+    /// Control period (torque held between ticks), s.
+    pub control_period: f64,
+    /// x(0) − x*(0) = (Δθ1, Δθ2, Δθ̇1, Δθ̇2), rad, rad/s.
+    pub initial_offset: [f64; 4],
+    /// Absolute x(0) (overrides `initial_offset`), rad, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_state: Option<[f64; 4]>,
+    /// Symmetric torque limit per joint, N·m (applied and counted).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<[f64; 2]>,
+    /// Karnopp zero-velocity band, rad/s.
+    pub stick_velocity: f64,
+    /// Stop when |θ_i − θ*_i| exceeds this, rad.
+    pub max_angle_error: f64,
+    /// Stop when |θ̇_i| exceeds this, rad/s.
+    pub max_rate: f64,
+}
+
+/// Shape of a disturbance component.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DisturbanceKind {
+    /// `amplitude` for t ≥ start (until `end`).
+    Step,
+    /// `amplitude` on [start, end).
+    Pulse,
+    /// `amplitude · sin(2π frequency (t − start) + phase)` on [start, end).
+    Sine,
+}
+
+/// One `[[disturbance]]` component, N·m per channel.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceComponent {
+    pub kind: DisturbanceKind,
+    /// Per-channel amplitude, N·m.
+    pub amplitude: [f64; 2],
+    /// Start time, s.
+    #[serde(default)]
+    pub start: f64,
+    /// End time, s (`inf` = never).
+    #[serde(default = "infinity")]
+    pub end: f64,
+    /// Frequency of a sine, Hz.
+    #[serde(default)]
+    pub frequency: f64,
+    /// Phase of a sine, rad.
+    #[serde(default)]
+    pub phase: f64,
+}
+
+fn infinity() -> f64 {
+    f64::INFINITY
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let p = ArmParams::paper();
+        Self {
+            scenario: ScenarioSection::default(),
+            plant: ArmSection::from_params(&p),
+            model: ArmSection::from_params(&p),
+            trajectory: TrajectorySection::default(),
+            pole_placement: PolePlacementSection::default(),
+            sliding: SlidingSection::default(),
+            feedforward: FeedforwardSection::default(),
+            simulation: SimulationSection::default(),
+            disturbance: Vec::new(),
+        }
+    }
+}
+
+impl Default for ScenarioSection {
+    fn default() -> Self {
+        Self {
+            name: "default".into(),
+            path: GainPath::Generated,
+        }
+    }
+}
+
+impl Default for ArmSection {
+    fn default() -> Self {
+        Self::from_params(&ArmParams::paper())
+    }
+}
+
+impl ArmSection {
+    fn from_params(p: &ArmParams) -> Self {
+        Self {
+            m: p.m,
+            l: p.l,
+            r: p.r,
+            j: p.j,
+            friction: p.friction,
+            rigid_body: p.rigid_body,
+        }
+    }
+
+    /// As the core's parameter set.
+    pub fn params(&self) -> ArmParams {
+        ArmParams {
+            m: self.m,
+            l: self.l,
+            r: self.r,
+            j: self.j,
+            friction: self.friction,
+            rigid_body: self.rigid_body,
+        }
+    }
+}
+
+impl Default for TrajectorySection {
+    fn default() -> Self {
+        let c = Circle::paper();
+        Self {
+            center: c.center,
+            radius: c.radius,
+            period: c.period,
+        }
+    }
+}
+
+impl Default for PolePlacementSection {
+    fn default() -> Self {
+        Self {
+            lambda: [1.0, 1.0],
+            alpha: [[100.0, 20.0], [100.0, 20.0]],
+        }
+    }
+}
+
+impl Default for SlidingSection {
+    fn default() -> Self {
+        Self {
+            law: LawKind::Discrete,
+            s0: [10.0, 10.0],
+            q: [1.0, 1.0],
+            k: [10.0, 10.0],
+            boundary_layer: [0.0, 0.0],
+            eta: [1.0, 1.0],
+            xi0: [-0.9, -0.9],
+            sample_period: 0.01,
+        }
+    }
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        Self {
+            duration: 20.0,
+            step: 1e-4,
+            control_period: 1e-3,
+            initial_offset: [-0.05, 0.1, 0.0, 0.0],
+            initial_state: None,
+            torque_limit: None,
+            stick_velocity: 1e-3,
+            max_angle_error: 1.0,
+            max_rate: 50.0,
+        }
+    }
+}
+
+/// Why a config was refused.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// Not valid TOML, a wrong type, or an unknown key.
+    #[error("{}", parse_message(.message, .key, .suggestion, .line, .column))]
+    Parse {
+        message: String,
+        /// The offending key, when toml names one (unknown field, missing field).
+        key: Option<String>,
+        /// The nearest valid key, for an unknown one.
+        suggestion: Option<String>,
+        /// 1-based line and column, when known.
+        line: Option<usize>,
+        column: Option<usize>,
+    },
+    /// A value out of its range.
+    #[error("{field}: {message}")]
+    Invalid { field: String, message: String },
+}
+
+fn parse_message(
+    message: &str,
+    key: &Option<String>,
+    suggestion: &Option<String>,
+    line: &Option<usize>,
+    column: &Option<usize>,
+) -> String {
+    let mut s = String::new();
+    if let (Some(l), Some(c)) = (line, column) {
+        s.push_str(&format!("line {l}, column {c}: "));
+    }
+    s.push_str(message);
+    if let (Some(k), Some(sug)) = (key, suggestion) {
+        s.push_str(&format!(" (unknown key `{k}`; did you mean `{sug}`?)"));
+    }
+    s
+}
+
+impl ConfigError {
+    /// The field or key this error is about, if any.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ConfigError::Parse { key, .. } => key.as_deref(),
+            ConfigError::Invalid { field, .. } => Some(field),
+        }
+    }
+}
+
+fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+impl Config {
+    /// Parses a config (all keys optional, unknown keys refused). Does not [`validate`](Self::validate).
+    pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
+        toml::from_str(text).map_err(|e| parse_error(text, &e))
+    }
+
+    /// Parses and validates.
+    pub fn parse_and_validate(text: &str) -> Result<Config, ConfigError> {
+        let c = Self::from_toml_str(text)?;
+        c.validate()?;
+        Ok(c)
+    }
+
+    /// As TOML (no comments); parses back to an equal config.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a Config always serializes")
+    }
+
+    /// The true plant's parameters.
+    pub fn plant_params(&self) -> ArmParams {
+        self.plant.params()
+    }
+
+    /// The design model's parameters.
+    pub fn model_params(&self) -> ArmParams {
+        self.model.params()
+    }
+
+    /// The reference circle (links from the design model).
+    pub fn circle(&self) -> Circle<f64> {
+        Circle {
+            center: self.trajectory.center,
+            radius: self.trajectory.radius,
+            period: self.trajectory.period,
+            links: self.model.l,
+        }
+    }
+
+    /// The pole-placement design (12).
+    pub fn design(&self) -> Design<f64> {
+        Design {
+            lambda: self.pole_placement.lambda.to_vec(),
+            alpha: self
+                .pole_placement
+                .alpha
+                .iter()
+                .map(|a| a.to_vec())
+                .collect(),
+        }
+    }
+
+    /// Number of integration steps per control period.
+    pub fn substeps(&self) -> usize {
+        (self.simulation.control_period / self.simulation.step)
+            .round()
+            .max(1.0) as usize
+    }
+
+    /// Checks every range before anything runs; the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        for (sec, arm) in [("plant", &self.plant), ("model", &self.model)] {
+            for i in 0..2 {
+                positive(&format!("{sec}.m[{i}]"), arm.m[i])?;
+                positive(&format!("{sec}.l[{i}]"), arm.l[i])?;
+                positive(&format!("{sec}.j[{i}]"), arm.j[i])?;
+                let f = format!("{sec}.r[{i}]");
+                finite(&f, arm.r[i])?;
+                if arm.r[i] < 0.0 || arm.r[i] > arm.l[i] {
+                    return Err(invalid(
+                        f,
+                        format!("{} m is not within the link [0, {}] m", arm.r[i], arm.l[i]),
+                    ));
+                }
+                non_negative(&format!("{sec}.friction[{i}]"), arm.friction[i])?;
+            }
+        }
+        let t = &self.trajectory;
+        finite("trajectory.center[0]", t.center[0])?;
+        finite("trajectory.center[1]", t.center[1])?;
+        positive("trajectory.radius", t.radius)?;
+        positive("trajectory.period", t.period)?;
+        // The circle is periodic: checking one lap checks the whole horizon. |cos θ2| ≤ 0.99
+        // keeps θ2 at least 8.1° from 0 and π (the kinematic singularities where θ̇* blows up).
+        let circle = self.circle();
+        for k in 0..=3600 {
+            let time = t.period * k as f64 / 3600.0;
+            let c2 = reach(self.model.l, circle.point(time));
+            if c2.is_nan() || c2.abs() > COS_THETA2_BOUND {
+                let what = if c2.abs() > 1.0 {
+                    "out of reach"
+                } else {
+                    "too close to a kinematic singularity"
+                };
+                return Err(invalid(
+                    "trajectory",
+                    format!(
+                        "the circle is {what} at t = {time} s: cos θ2 = {c2}, beyond the bound ±{COS_THETA2_BOUND} by {}",
+                        c2.abs() - COS_THETA2_BOUND
+                    ),
+                ));
+            }
+        }
+        let pp = &self.pole_placement;
+        for i in 0..2 {
+            let f = format!("pole_placement.lambda[{i}]");
+            finite(&f, pp.lambda[i])?;
+            if pp.lambda[i] == 0.0 {
+                return Err(invalid(f, "must be nonzero (9)"));
+            }
+            // p² + α1 p + α0 is Hurwitz iff α0 > 0 and α1 > 0.
+            positive(&format!("pole_placement.alpha[{i}][0]"), pp.alpha[i][0])
+                .map_err(|e| hurwitz(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz"))?;
+            positive(&format!("pole_placement.alpha[{i}][1]"), pp.alpha[i][1])
+                .map_err(|e| hurwitz(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz"))?;
+        }
+        let s = &self.sliding;
+        for i in 0..2 {
+            positive(&format!("sliding.s0[{i}]"), s.s0[i])
+                .map_err(|e| hurwitz(e, "s^i(p) = p + s0 must be Hurwitz"))?;
+            non_negative(&format!("sliding.q[{i}]"), s.q[i])?;
+            non_negative(&format!("sliding.k[{i}]"), s.k[i])?;
+            non_negative(&format!("sliding.boundary_layer[{i}]"), s.boundary_layer[i])?;
+            let f = format!("sliding.eta[{i}]");
+            finite(&f, s.eta[i])?;
+            if !(s.eta[i] > 0.0 && s.eta[i] < 2.0) {
+                return Err(invalid(f, format!("{} is not in (0, 2) (48)", s.eta[i])));
+            }
+            let f = format!("sliding.xi0[{i}]");
+            finite(&f, s.xi0[i])?;
+            if s.xi0[i].abs() >= 1.0 {
+                return Err(invalid(
+                    f,
+                    format!(
+                        "{}: the root of ξ(z) = z + ξ0 must lie inside the unit circle",
+                        s.xi0[i]
+                    ),
+                ));
+            }
+        }
+        let sim = &self.simulation;
+        positive("simulation.duration", sim.duration)?;
+        positive("simulation.step", sim.step)?;
+        positive("simulation.control_period", sim.control_period)?;
+        positive("sliding.sample_period", s.sample_period)?;
+        if sim.control_period < sim.step * (1.0 - 1e-9) {
+            return Err(invalid(
+                "simulation.control_period",
+                format!(
+                    "{} s is shorter than the integration step {} s",
+                    sim.control_period, sim.step
+                ),
+            ));
+        }
+        if !whole_multiple(sim.control_period, sim.step) {
+            return Err(invalid(
+                "simulation.control_period",
+                format!(
+                    "{} s is not a whole multiple of the integration step {} s",
+                    sim.control_period, sim.step
+                ),
+            ));
+        }
+        if !whole_multiple(s.sample_period, sim.control_period) {
+            return Err(invalid(
+                "sliding.sample_period",
+                format!(
+                    "{} s is not a whole multiple of the control period {} s",
+                    s.sample_period, sim.control_period
+                ),
+            ));
+        }
+        for k in 0..4 {
+            finite(
+                &format!("simulation.initial_offset[{k}]"),
+                sim.initial_offset[k],
+            )?;
+            if let Some(x0) = sim.initial_state {
+                finite(&format!("simulation.initial_state[{k}]"), x0[k])?;
+            }
+        }
+        if let Some(lim) = sim.torque_limit {
+            for (i, l) in lim.iter().enumerate() {
+                positive(&format!("simulation.torque_limit[{i}]"), *l)?;
+            }
+        }
+        positive("simulation.stick_velocity", sim.stick_velocity)?;
+        positive("simulation.max_angle_error", sim.max_angle_error)?;
+        positive("simulation.max_rate", sim.max_rate)?;
+        for (n, d) in self.disturbance.iter().enumerate() {
+            for i in 0..2 {
+                finite(&format!("disturbance[{n}].amplitude[{i}]"), d.amplitude[i])?;
+            }
+            let f = format!("disturbance[{n}].start");
+            finite(&f, d.start)?;
+            if d.start < 0.0 {
+                return Err(invalid(f, "must be ≥ 0"));
+            }
+            if d.end.is_nan() || d.end < d.start {
+                return Err(invalid(
+                    format!("disturbance[{n}].end"),
+                    format!("{} is before start {}", d.end, d.start),
+                ));
+            }
+            if d.kind == DisturbanceKind::Pulse && !d.end.is_finite() {
+                return Err(invalid(
+                    format!("disturbance[{n}].end"),
+                    "a pulse needs a finite end",
+                ));
+            }
+            finite(&format!("disturbance[{n}].phase"), d.phase)?;
+            if d.kind == DisturbanceKind::Sine {
+                positive(&format!("disturbance[{n}].frequency"), d.frequency)?;
+            } else {
+                non_negative(&format!("disturbance[{n}].frequency"), d.frequency)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Trajectory bound on |cos θ2| (see [`Config::validate`]).
+pub const COS_THETA2_BOUND: f64 = 0.99;
+
+fn hurwitz(e: ConfigError, why: &str) -> ConfigError {
+    match e {
+        ConfigError::Invalid { field, message } => invalid(field, format!("{message}: {why}")),
+        e => e,
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} is not a finite number")))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} must be > 0")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} must be ≥ 0")))
+    }
+}
+
+/// a / b is an integer ≥ 1 to a relative 1e-9.
+fn whole_multiple(a: f64, b: f64) -> bool {
+    let r = a / b;
+    r.round() >= 1.0 && (r - r.round()).abs() <= 1e-9 * r.max(1.0)
+}
+
+/// Turns a toml error into [`ConfigError::Parse`], keeping the key and the line/column.
+fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
+    let message = e.message().to_string();
+    let (line, column) = match e.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            (Some(line), Some(column))
+        }
+        None => (None, None),
+    };
+    let key = backticked(&message).into_iter().next().filter(|_| {
+        message.starts_with("unknown field")
+            || message.starts_with("missing field")
+            || message.starts_with("unknown variant")
+    });
+    let suggestion =
+        if message.starts_with("unknown field") || message.starts_with("unknown variant") {
+            key.as_ref()
+                .and_then(|k| nearest(k, &backticked(&message)[1..]))
+        } else {
+            None
+        };
+    ConfigError::Parse {
+        message,
+        key,
+        suggestion,
+        line,
+        column,
+    }
+}
+
+/// The `quoted` words of a serde message, in order.
+fn backticked(s: &str) -> Vec<String> {
+    s.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+/// The candidate with the smallest edit distance to `word` (if any is reasonably close).
+fn nearest(word: &str, candidates: &[String]) -> Option<String> {
+    candidates
+        .iter()
+        .map(|c| (levenshtein(word, c), c))
+        .min_by_key(|(d, _)| *d)
+        .filter(|(d, c)| *d <= c.len().max(word.len()) / 2 + 1)
+        .map(|(_, c)| c.clone())
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, &cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The full default config as commented TOML, units for every key. Parses to
+/// [`Config::default`] (tested).
+pub fn default_config_text() -> &'static str {
+    DEFAULT_CONFIG_TEXT
+}
+
+const DEFAULT_CONFIG_TEXT: &str = r#"# tvsmc configuration: the paper's setup (Table 1, (57), (60)-(61), DESIGN.md section 1).
+# Every key is optional; a missing key takes the value shown here. Unknown keys are errors.
+# Per-channel values are arrays [channel 1, channel 2]. SI units throughout.
+
+[scenario]
+name = "default"            # scenario name (output directory name)
+path = "generated"          # gains from "generated" (straight-line code) or "numeric" (dual numbers)
+
+[plant]                     # the true arm the simulator integrates, (56)-(57)
+m = [3.43, 1.55]            # link masses, kg
+l = [0.2, 0.2]              # link lengths, m
+r = [0.1, 0.1]              # joint to centre of gravity, m
+j = [0.208, 0.03]           # inertia about the centre of gravity, kg m^2 (the model adds m r^2)
+friction = [2.0, 0.25]      # Coulomb friction levels of D(thd), N m (Karnopp stick-slip)
+rigid_body = false          # true: M11 += m2 l1^2, the term the paper's (57) omits
+
+[model]                     # the controller's design model (58); friction only feeds the feed-forward
+m = [3.43, 1.55]            # kg
+l = [0.2, 0.2]              # m (also used by the inverse kinematics of the reference)
+r = [0.1, 0.1]              # m
+j = [0.208, 0.03]           # kg m^2, about the centre of gravity
+friction = [2.0, 0.25]      # N m, used by [feedforward] friction = true only
+rigid_body = false
+
+[trajectory]                # end point on a circle, (60)-(61)
+center = [0.3, 0.05]        # (X, Y), m
+radius = 0.08               # m
+period = 10.0               # s per lap (2 pi / period = pi/5 rad/s)
+
+[pole_placement]            # (9), (12): alpha^i(p) = p^2 + alpha1 p + alpha0
+lambda = [1.0, 1.0]         # lambda_i, nonzero (dimensionless for this arm: Lambda = diag(lambda))
+alpha = [[100.0, 20.0], [100.0, 20.0]]   # [[alpha0 (1/s^2), alpha1 (1/s)], ...]: double pole at -10 1/s
+
+[sliding]
+law = "discrete"            # "none" (pole placement only), "continuous" (33)-(41), "discrete" (42)-(52)
+s0 = [10.0, 10.0]           # continuous surface s(p) = p + s0, 1/s
+q = [1.0, 1.0]              # continuous switching gain q of (35), N m (v has the units of torque)
+k = [10.0, 10.0]            # continuous proportional reaching gain k of (35), f(sigma) = sigma, 1/s
+boundary_layer = [0.0, 0.0] # width phi of sat(sigma/phi) replacing sgn(sigma), units of sigma; 0 = off
+eta = [1.0, 1.0]            # discrete reaching gain of (46), in (0, 2): <= 1 monotone, > 1 alternating
+xi0 = [-0.9, -0.9]          # discrete surface xi(z) = z + xi0, |xi0| < 1 (root at z = -xi0)
+sample_period = 0.01        # Ts of the discrete law (zero-order hold on v), s; a multiple of control_period
+
+[feedforward]
+friction = false            # add the model's Coulomb friction D(thd*) to the applied torque
+
+[simulation]
+duration = 20.0             # simulated time, s
+step = 0.0001               # RK4 integration step, s
+control_period = 0.001      # control period, s (torque held between ticks); a multiple of step
+initial_offset = [-0.05, 0.1, 0.0, 0.0]    # x(0) - x*(0): rad, rad, rad/s, rad/s (behind the reference)
+# initial_state = [0.0, 1.5, 0.0, 0.0]     # absolute x(0), rad and rad/s (overrides initial_offset)
+# torque_limit = [20.0, 20.0]              # |tau_i| limit, N m: applied and counted (default: none)
+stick_velocity = 0.001      # Karnopp zero-velocity band, rad/s
+max_angle_error = 1.0       # stop the run when |th_i - th*_i| exceeds this, rad
+max_rate = 50.0             # stop the run when |thd_i| exceeds this, rad/s
+
+# Input disturbance, N m, added to tau at the plant: the sum of any number of components.
+# [[disturbance]]
+# kind = "step"             # "step": amplitude for start <= t < end
+# amplitude = [1.0, 0.0]    # per joint, N m
+# start = 5.0               # s
+# end = inf                 # s (inf = never ends)
+#
+# [[disturbance]]
+# kind = "sine"             # "sine": amplitude sin(2 pi frequency (t - start) + phase) on [start, end)
+# amplitude = [0.5, 0.2]    # N m
+# frequency = 0.5           # Hz
+# phase = 0.0               # rad
+#
+# [[disturbance]]
+# kind = "pulse"            # "pulse": amplitude on [start, end), end finite
+# amplitude = [2.0, 0.0]
+# start = 8.0
+# end = 8.5
+"#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_text_parses_to_default_and_validates() {
+        let c = Config::from_toml_str(default_config_text()).unwrap();
+        assert_eq!(c, Config::default());
+        c.validate().unwrap();
+        assert_eq!(Config::from_toml_str("").unwrap(), Config::default());
+    }
+
+    #[test]
+    fn round_trips() {
+        let mut c = Config::default();
+        c.simulation.torque_limit = Some([15.0, 5.0]);
+        c.disturbance.push(DisturbanceComponent {
+            kind: DisturbanceKind::Sine,
+            amplitude: [1.0, 0.5],
+            start: 1.0,
+            end: f64::INFINITY,
+            frequency: 0.5,
+            phase: 0.25,
+        });
+        let text = c.to_toml_string();
+        assert_eq!(Config::from_toml_str(&text).unwrap(), c);
+        assert_eq!(
+            Config::from_toml_str(&Config::default().to_toml_string()).unwrap(),
+            Config::default()
+        );
+    }
+
+    #[test]
+    fn unknown_key_is_named_with_position_and_suggestion() {
+        let e = Config::from_toml_str("[sliding]\nlaw = \"discrete\"\netta = [1.0, 1.0]\n")
+            .unwrap_err();
+        assert_eq!(e.field(), Some("etta"));
+        let ConfigError::Parse {
+            suggestion, line, ..
+        } = &e
+        else {
+            panic!("{e:?}")
+        };
+        assert_eq!(suggestion.as_deref(), Some("eta"));
+        assert_eq!(*line, Some(3));
+        let msg = e.to_string();
+        assert!(msg.contains("etta") && msg.contains("line 3"), "{msg}");
+        let e = Config::from_toml_str("[simulatoin]\n").unwrap_err();
+        assert_eq!(e.field(), Some("simulatoin"));
+    }
+
+    #[test]
+    fn type_error_has_line_and_column() {
+        let e = Config::from_toml_str("[trajectory]\nradius = \"big\"\n").unwrap_err();
+        let ConfigError::Parse { line, column, .. } = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(*line, Some(2));
+        assert!(column.is_some());
+    }
+
+    #[test]
+    fn validate_names_the_field() {
+        let cases: [(&str, &str); 8] = [
+            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]"),
+            ("[sliding]\nxi0 = [1.0, 0.0]", "sliding.xi0[0]"),
+            ("[plant]\nm = [0.0, 1.0]", "plant.m[0]"),
+            ("[model]\nr = [0.1, 0.3]", "model.r[1]"),
+            (
+                "[pole_placement]\nlambda = [1.0, 0.0]",
+                "pole_placement.lambda[1]",
+            ),
+            (
+                "[pole_placement]\nalpha = [[100.0, -1.0], [100.0, 20.0]]",
+                "pole_placement.alpha[0][1]",
+            ),
+            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period"),
+            ("[trajectory]\nradius = 0.3", "trajectory"),
+        ];
+        for (text, field) in cases {
+            let e = Config::parse_and_validate(text).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{text}: {e}");
+        }
+    }
+}

@@ -1,0 +1,213 @@
+//! The simulated arm (56)–(57): M(θ)θ̈ + C(θ, θ̇)θ̇ + D(θ̇) = τ + d, with its own parameters
+//! (`[plant]`, possibly different from the design model; `rigid_body` adds m2 l1² to M11), and
+//! Coulomb friction handled by a Karnopp stick–slip model, integrated by RK4 at a fixed step.
+//!
+//! **Karnopp friction.** D_i = F_i sgn θ̇_i outside a zero-velocity band |θ̇_i| < `stick_velocity`.
+//! Inside the band a joint *sticks*: its friction torque is whatever holds θ̈_i = 0, as long as
+//! that torque does not exceed the level F_i (static = Coulomb level, as in (57)). If it would,
+//! the joint *slips*: friction is F_i sgn(holding torque), opposing the motion that starts. The
+//! two joints are coupled through M, so the stick set is resolved jointly: start with every joint
+//! inside the band stuck, solve, release the joint whose holding torque exceeds its level the
+//! most, repeat (at most three solves for two joints). The model is a function of the state
+//! alone (no hidden mode), so RK4 stays a fixed-step method on a piecewise-smooth field; a stuck
+//! joint keeps its (in-band, tiny) velocity, a drift of at most `stick_velocity` rad/s.
+
+use tvsmc_core::arm::{ArmModel, ArmParams};
+
+/// The true arm.
+#[derive(Clone, Debug)]
+pub struct Arm {
+    params: ArmParams,
+    model: ArmModel<f64>,
+    stick_velocity: f64,
+}
+
+impl Arm {
+    /// The arm with `params` and a Karnopp band of `stick_velocity` rad/s.
+    pub fn new(params: ArmParams, stick_velocity: f64) -> Self {
+        Self {
+            params,
+            model: params.model::<f64>(),
+            stick_velocity,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ArmParams {
+        &self.params
+    }
+
+    /// θ̈ for state x = (θ, θ̇) under the total input torque τ + d, with Karnopp friction.
+    /// Also returns the friction torque D acting.
+    pub fn acceleration(&self, x: &[f64; 4], torque: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        let (m11, m12, m22) = self.model.mass(x[1]);
+        let c = self.model.coriolis(x[1], [x[2], x[3]]);
+        let mm = [[m11, m12], [m12, m22]];
+        // Net torque before friction.
+        let rhs = [torque[0] - c[0], torque[1] - c[1]];
+        let level = self.params.friction;
+        let mut stuck = [
+            x[2].abs() < self.stick_velocity,
+            x[3].abs() < self.stick_velocity,
+        ];
+        // Friction of slipping joints: F sgn θ̇ outside the band; for joints released inside the
+        // band, F sgn(holding torque) (set below).
+        let mut fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        for _ in 0..3 {
+            let (acc, hold) = solve_stuck(&mm, rhs, fric, stuck);
+            // The stuck joint whose holding torque exceeds its level by the largest ratio.
+            let mut worst: Option<(usize, f64)> = None;
+            for i in 0..2 {
+                if stuck[i] && hold[i].abs() > level[i] {
+                    let ratio = if level[i] > 0.0 {
+                        hold[i].abs() / level[i]
+                    } else {
+                        f64::INFINITY
+                    };
+                    if worst.is_none_or(|(_, r)| ratio > r) {
+                        worst = Some((i, ratio));
+                    }
+                }
+            }
+            match worst {
+                None => {
+                    for i in 0..2 {
+                        if stuck[i] {
+                            fric[i] = hold[i];
+                        }
+                    }
+                    return (acc, fric);
+                }
+                Some((i, _)) => {
+                    stuck[i] = false;
+                    fric[i] = level[i] * sgn(hold[i]);
+                }
+            }
+        }
+        unreachable!("at most two joints can be released")
+    }
+
+    /// ẋ = (θ̇, θ̈).
+    pub fn derivative(&self, x: &[f64; 4], torque: [f64; 2]) -> [f64; 4] {
+        let (a, _) = self.acceleration(x, torque);
+        [x[2], x[3], a[0], a[1]]
+    }
+
+    /// One classical RK4 step of length h from time t, the input torque given as a function of
+    /// time (held control torque plus the disturbance).
+    pub fn rk4_step(
+        &self,
+        x: &[f64; 4],
+        t: f64,
+        h: f64,
+        torque: impl Fn(f64) -> [f64; 2],
+    ) -> [f64; 4] {
+        let add = |x: &[f64; 4], k: &[f64; 4], s: f64| {
+            [
+                x[0] + s * k[0],
+                x[1] + s * k[1],
+                x[2] + s * k[2],
+                x[3] + s * k[3],
+            ]
+        };
+        let k1 = self.derivative(x, torque(t));
+        let k2 = self.derivative(&add(x, &k1, h / 2.0), torque(t + h / 2.0));
+        let k3 = self.derivative(&add(x, &k2, h / 2.0), torque(t + h / 2.0));
+        let k4 = self.derivative(&add(x, &k3, h), torque(t + h));
+        let mut y = *x;
+        for i in 0..4 {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        y
+    }
+}
+
+fn sgn(x: f64) -> f64 {
+    crate::sliding::sgn(x)
+}
+
+/// Solves M θ̈ = rhs − f with θ̈_i = 0 for stuck joints (their friction f_i unknown, returned as
+/// the holding torque) and f_j given for slipping joints.
+fn solve_stuck(
+    mm: &[[f64; 2]; 2],
+    rhs: [f64; 2],
+    fric: [f64; 2],
+    stuck: [bool; 2],
+) -> ([f64; 2], [f64; 2]) {
+    match stuck {
+        [true, true] => ([0.0; 2], rhs),
+        [true, false] => {
+            let a1 = (rhs[1] - fric[1]) / mm[1][1];
+            ([0.0, a1], [rhs[0] - mm[0][1] * a1, 0.0])
+        }
+        [false, true] => {
+            let a0 = (rhs[0] - fric[0]) / mm[0][0];
+            ([a0, 0.0], [0.0, rhs[1] - mm[1][0] * a0])
+        }
+        [false, false] => {
+            let r = [rhs[0] - fric[0], rhs[1] - fric[1]];
+            let det = mm[0][0] * mm[1][1] - mm[0][1] * mm[1][0];
+            (
+                [
+                    (mm[1][1] * r[0] - mm[0][1] * r[1]) / det,
+                    (mm[0][0] * r[1] - mm[1][0] * r[0]) / det,
+                ],
+                [0.0; 2],
+            )
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn arm() -> Arm {
+        Arm::new(ArmParams::paper(), 1e-3)
+    }
+
+    #[test]
+    fn sticks_below_the_level_and_slips_above() {
+        let a = arm();
+        let x = [0.0, 1.0, 0.0, 0.0];
+        // 1 N·m on joint 1 (< 2 N·m), 0.1 N·m on joint 2 (< 0.25): both hold.
+        let (acc, f) = a.acceleration(&x, [1.0, 0.1]);
+        assert_eq!(acc, [0.0, 0.0]);
+        assert_eq!(f, [1.0, 0.1]);
+        // 3 N·m on joint 1 breaks it loose; friction is at the level, opposing.
+        let (acc, f) = a.acceleration(&x, [3.0, 0.0]);
+        assert!(acc[0] > 0.0);
+        assert_eq!(f[0], 2.0);
+        assert!(f[1].abs() <= 0.25);
+    }
+
+    #[test]
+    fn coulomb_outside_the_band_and_energy_decays() {
+        let a = arm();
+        let mut x = [0.0, 1.0, 1.0, -0.5];
+        let (_, f) = a.acceleration(&x, [0.0; 2]);
+        assert_eq!(f, [2.0, -0.25]);
+        // Free motion with friction comes to rest and stays there.
+        for k in 0..20000 {
+            x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
+        }
+        assert!(x[2].abs() < 1e-3 && x[3].abs() < 1e-3, "{x:?}");
+    }
+
+    #[test]
+    fn frictionless_rk4_conserves_energy() {
+        let mut p = ArmParams::paper();
+        p.friction = [0.0; 2];
+        let a = Arm::new(p, 1e-3);
+        let energy = |x: &[f64; 4]| {
+            let (m11, m12, m22) = p.model::<f64>().mass(x[1]);
+            0.5 * (m11 * x[2] * x[2] + 2.0 * m12 * x[2] * x[3] + m22 * x[3] * x[3])
+        };
+        let mut x = [0.0, 1.0, 1.0, -2.0];
+        let e0 = energy(&x);
+        for k in 0..10000 {
+            x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
+        }
+        assert!((energy(&x) - e0).abs() < 1e-9 * e0);
+    }
+}

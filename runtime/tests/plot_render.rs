@@ -1,0 +1,310 @@
+//! The figures of `plot`, drawn from synthetic runs: every file is written, atomically, the SVG is
+//! byte-for-byte reproducible, errors name the file, and a paper-sized batch plots quickly.
+//!
+//! `gallery_for_inspection` leaves a full set in `$TMPDIR/tvsmc-plots` to look at.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use tvsmc_runtime::plot::{overlay_error, scenario_plots, PlotError};
+use tvsmc_runtime::record::Sample;
+use tvsmc_runtime::{metrics, summary};
+
+const L1: f64 = 0.2;
+const L2: f64 = 0.2;
+
+fn fk(th: [f64; 2]) -> [f64; 2] {
+    [
+        L1 * th[0].cos() + L2 * (th[0] + th[1]).cos(),
+        L1 * th[0].sin() + L2 * (th[0] + th[1]).sin(),
+    ]
+}
+
+fn ik(xy: [f64; 2]) -> [f64; 2] {
+    let c2 = (xy[0] * xy[0] + xy[1] * xy[1] - L1 * L1 - L2 * L2) / (2.0 * L1 * L2);
+    let th2 = c2.acos();
+    let th1 = xy[1].atan2(xy[0]) - (L2 * th2.sin()).atan2(L1 + L2 * th2.cos());
+    [th1, th2]
+}
+
+/// A synthetic run on the paper's circle (60)–(61), 1 ms ticks over `t_end` s: the joint error
+/// decays from an initial offset to a residual of size `residual` (rad); `chatter` (N·m) is a
+/// ±switching term in Δu every tick; `dist` adds a step on joint 1 at 4 s and a sine on joint 2.
+fn synthetic(t_end: f64, residual: f64, chatter: f64, dist: bool, sigma_on: bool) -> Vec<Sample> {
+    let w = PI / 5.0;
+    let n = (t_end / 1e-3).round() as usize;
+    (0..=n)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            let xy_ref = [0.08 * (w * t).cos() + 0.3, 0.08 * (w * t).sin() + 0.05];
+            let th_ref = ik(xy_ref);
+            let decay = (-2.5 * t).exp();
+            let sw = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let d = if dist {
+                [
+                    if t >= 4.0 { 1.5 } else { 0.0 },
+                    0.4 * (2.0 * PI * 0.5 * t).sin(),
+                ]
+            } else {
+                [0.0, 0.0]
+            };
+            let res = [
+                residual * (w * t).sin() + 0.5 * d[0] * residual,
+                residual * (w * t).cos(),
+            ];
+            let e = [
+                0.12 * decay + res[0],
+                -0.08 * decay * (5.0 * t).cos() + res[1],
+            ];
+            let th = [th_ref[0] + e[0], th_ref[1] + e[1]];
+            let du = [
+                -30.0 * e[0] + chatter * sw,
+                -12.0 * e[1] - 0.5 * chatter * sw,
+            ];
+            let ustar = [2.0 * (w * t).sin() + 2.0, 0.3 * (w * t).cos()];
+            let sigma = if sigma_on {
+                [
+                    0.6 * decay + 0.002 * sw,
+                    -0.25 * decay * (3.0 * t).cos() - 0.001 * sw,
+                ]
+            } else {
+                [0.0, 0.0]
+            };
+            Sample {
+                t,
+                th,
+                thd: [0.0, 0.0],
+                th_ref,
+                thd_ref: [0.0, 0.0],
+                xy: fk(th),
+                xy_ref,
+                tau: [ustar[0] + du[0], ustar[1] + du[1]],
+                du,
+                sigma,
+                dist: d,
+            }
+        })
+        .collect()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tvsmc-plot-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}
+
+#[test]
+fn writes_every_figure_as_png_and_svg() {
+    let dir = scratch("all");
+    let s = synthetic(10.0, 2e-4, 0.8, true, true);
+    let files = scenario_plots(&dir, "s3-pp-dsmc-dist", &s).unwrap();
+    let names: Vec<String> = files
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "path.png",
+            "path.svg",
+            "torque.png",
+            "torque.svg",
+            "sigma.png",
+            "sigma.svg",
+            "joint_error.png",
+            "joint_error.svg",
+            "disturbance.png",
+            "disturbance.svg"
+        ]
+    );
+    for f in &files {
+        let bytes = std::fs::read(f).unwrap();
+        if f.extension().unwrap() == "png" {
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}", f.display());
+        } else {
+            let text = String::from_utf8(bytes).unwrap();
+            assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+            assert!(text.contains("s3-pp-dsmc-dist"), "title in {}", f.display());
+        }
+    }
+    let torque = std::fs::read_to_string(dir.join("torque.svg")).unwrap();
+    for label in ["τ (N·m)", "Δu (N·m)", "t (s)", "τ₁", "Δu₂"] {
+        assert!(torque.contains(label), "torque.svg lacks {label}");
+    }
+    let path = std::fs::read_to_string(dir.join("path.svg")).unwrap();
+    assert!(path.contains("X (m)") && path.contains("Y (m)") && path.contains("desired (X*, Y*)"));
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn svg_is_byte_identical_across_runs() {
+    let (a, b) = (scratch("det-a"), scratch("det-b"));
+    let s = synthetic(6.0, 1e-3, 0.5, true, true);
+    scenario_plots(&a, "det", &s).unwrap();
+    scenario_plots(&b, "det", &s).unwrap();
+    overlay_error(&a.join("overlay"), &[("one", &s), ("two", &s[100..])]).unwrap();
+    overlay_error(&b.join("overlay"), &[("one", &s), ("two", &s[100..])]).unwrap();
+    for name in [
+        "path",
+        "torque",
+        "sigma",
+        "joint_error",
+        "disturbance",
+        "overlay",
+    ] {
+        for ext in ["svg", "png"] {
+            let f = format!("{name}.{ext}");
+            assert_eq!(
+                std::fs::read(a.join(&f)).unwrap(),
+                std::fs::read(b.join(&f)).unwrap(),
+                "{f}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&a).unwrap();
+    std::fs::remove_dir_all(&b).unwrap();
+}
+
+#[test]
+fn overlay_keeps_dots_in_the_stem() {
+    let dir = scratch("overlay");
+    let s3 = synthetic(10.0, 2e-4, 0.0, true, true);
+    let s4 = synthetic(10.0, 2e-3, 0.0, true, false);
+    let files = overlay_error(&dir.join("error-s3-vs-s4.v1"), &[("s3", &s3), ("s4", &s4)]).unwrap();
+    assert_eq!(
+        files,
+        vec![
+            dir.join("error-s3-vs-s4.v1.png"),
+            dir.join("error-s3-vs-s4.v1.svg")
+        ]
+    );
+    assert!(files.iter().all(|f| f.exists()));
+    assert!(leftovers(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn empty_run_is_an_error_naming_the_file() {
+    let dir = scratch("empty");
+    let err = scenario_plots(&dir, "empty", &[]).unwrap_err();
+    assert!(matches!(err, PlotError::Draw { .. }));
+    let msg = err.to_string();
+    assert!(
+        msg.contains("path.png") && msg.contains("no samples"),
+        "{msg}"
+    );
+    assert!(
+        std::fs::read_dir(&dir).unwrap().next().is_none(),
+        "nothing written"
+    );
+    let err = overlay_error(&dir.join("ov"), &[("a", &[])]).unwrap_err();
+    assert!(err.to_string().contains("ov.png"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unwritable_directory_is_an_error_naming_it() {
+    let dir = scratch("blocked");
+    std::fs::create_dir_all(&dir).unwrap();
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, b"x").unwrap();
+    let s = synthetic(1.0, 0.0, 0.0, false, false);
+    let err = scenario_plots(&blocker.join("sub"), "x", &s).unwrap_err();
+    assert!(
+        err.to_string().contains("file/sub") || err.to_string().contains("file"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn non_finite_values_do_not_break_plotting() {
+    let dir = scratch("nan");
+    let mut s = synthetic(2.0, 1e-3, 0.1, false, true);
+    s[700].tau[0] = f64::NAN;
+    s[701].xy[1] = f64::INFINITY;
+    s[702].sigma[1] = f64::NAN;
+    scenario_plots(&dir, "nan", &s).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Five 10 s scenarios at 1 ms plus the overlay, as `tvsmc paper` plots them.
+#[test]
+fn paper_sized_batch_timing() {
+    let dir = scratch("timing");
+    let runs: Vec<(String, Vec<Sample>)> = [
+        ("s1-pp-csmc", synthetic(10.0, 1e-4, 1.0, false, true)),
+        ("s2-pp-dsmc", synthetic(10.0, 1e-4, 0.02, false, true)),
+        ("s3-pp-dsmc-dist", synthetic(10.0, 2e-4, 0.02, true, true)),
+        ("s4-pp-dist", synthetic(10.0, 2e-3, 0.0, true, false)),
+        (
+            "s5-pp-dsmc-eta1.5",
+            synthetic(10.0, 1e-4, 0.05, false, true),
+        ),
+    ]
+    .into_iter()
+    .map(|(n, s)| (n.to_string(), s))
+    .collect();
+    let start = Instant::now();
+    for (name, s) in &runs {
+        scenario_plots(&dir.join(name), name, s).unwrap();
+    }
+    overlay_error(
+        &dir.join("error_s3_vs_s4"),
+        &[("s3", &runs[2].1), ("s4", &runs[3].1)],
+    )
+    .unwrap();
+    let elapsed = start.elapsed();
+    eprintln!(
+        "plotted 5 scenarios + overlay (52 files) in {:.0} ms",
+        elapsed.as_secs_f64() * 1e3
+    );
+    // Generous bound for debug builds on a loaded machine; the figure is reported above.
+    assert!(elapsed.as_secs_f64() < 20.0, "{elapsed:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Leaves a full set of figures in `$TMPDIR/tvsmc-plots` for a person to look at.
+#[test]
+fn gallery_for_inspection() {
+    let dir = std::env::temp_dir().join("tvsmc-plots");
+    let csmc = synthetic(10.0, 1e-4, 1.0, false, true);
+    let dsmc = synthetic(10.0, 2e-4, 0.02, true, true);
+    let pp = synthetic(10.0, 2e-3, 0.0, true, false);
+    scenario_plots(&dir.join("s1-pp-csmc"), "s1-pp-csmc", &csmc).unwrap();
+    scenario_plots(&dir.join("s3-pp-dsmc-dist"), "s3-pp-dsmc-dist", &dsmc).unwrap();
+    scenario_plots(&dir.join("s4-pp-dist"), "s4-pp-dist", &pp).unwrap();
+    overlay_error(
+        &dir.join("error_s3_vs_s4"),
+        &[("s3-pp-dsmc-dist", &dsmc), ("s4-pp-dist", &pp)],
+    )
+    .unwrap();
+    let rows: Vec<(String, metrics::Metrics)> = [
+        ("s1-pp-csmc", &csmc),
+        ("s3-pp-dsmc-dist", &dsmc),
+        ("s4-pp-dist", &pp),
+    ]
+    .into_iter()
+    .map(|(n, s)| (n.to_string(), metrics::compute(s, 2.0)))
+    .collect();
+    assert!(rows[1].1.rms_err_mm < rows[2].1.rms_err_mm);
+    assert!(rows[0].1.chatter > 5.0 * rows[1].1.chatter);
+    let notes = vec![format!(
+        "synthetic data: RMS error ratio s3/s4 = {:.3}",
+        rows[1].1.rms_err_mm / rows[2].1.rms_err_mm
+    )];
+    std::fs::write(dir.join("summary.md"), summary::summary_md(&rows, &notes)).unwrap();
+    std::fs::write(dir.join("summary.csv"), summary::summary_csv(&rows)).unwrap();
+    eprintln!("{}", summary::table(&rows));
+    eprintln!("figures in {}", dir.display());
+}

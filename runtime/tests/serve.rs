@@ -1,0 +1,52 @@
+//! `serve`: one answer per valid line, flushed; errors on stderr and no torque for bad lines;
+//! the discrete law's sample clock follows the t values.
+
+use tvsmc_runtime::config::Config;
+use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::law;
+use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::serve::serve;
+
+#[test]
+fn answers_valid_lines_and_reports_bad_ones() {
+    let c = Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s2-pp-dsmc").unwrap())
+        .unwrap();
+    let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
+    let x0 = g.gains(0.0).unwrap().xs;
+    let input = format!(
+        "{} {} {} {} {}\n\n0.005, {}, {}, {}, {}\n0.01 1 2 3\n0.01 a 2 3 4\n# comment\n0.01\t{} {} {} {}\n",
+        0.0, x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3],
+        x0[0] - 0.04, x0[1] + 0.09, x0[2], x0[3],
+        x0[0] - 0.03, x0[1] + 0.08, x0[2], x0[3],
+    );
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+    let out = String::from_utf8(out).unwrap();
+    let err = String::from_utf8(err).unwrap();
+    let lines: Vec<Vec<f64>> = out
+        .lines()
+        .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    assert!(lines.iter().all(|l| l.len() == 4));
+    assert_eq!(err.lines().count(), 2, "{err}");
+    assert!(
+        err.contains("line 4") && err.contains("line 5") && err.contains("th1"),
+        "{err}"
+    );
+    // Same answers as the law driven directly with the same t values.
+    let mut l = law::build(&c).unwrap();
+    let states = [
+        (0.0, [x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3]]),
+        (0.005, [x0[0] - 0.04, x0[1] + 0.09, x0[2], x0[3]]),
+        (0.01, [x0[0] - 0.03, x0[1] + 0.08, x0[2], x0[3]]),
+    ];
+    for (k, (t, x)) in states.iter().enumerate() {
+        let gt = g.gains(*t).unwrap();
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - gt.xs[i]);
+        let o = l.control(*t, &gt, &dx);
+        let ff = tvsmc_runtime::scenario::friction_feedforward(&c, [gt.xs[2], gt.xs[3]]);
+        let tau = [gt.us[0] + o.du[0] + ff[0], gt.us[1] + o.du[1] + ff[1]];
+        assert_eq!(lines[k], vec![tau[0], tau[1], o.sigma[0], o.sigma[1]]);
+    }
+}

@@ -1,0 +1,224 @@
+//! `tvsmc simulate` (one scenario) and `tvsmc paper` (the paper's five experiments, §5):
+//! trajectory.csv, plots, metrics, and the summary with the paper's claims checked.
+
+use super::setup::{gain_source, load, path_of};
+use super::{CliError, PathKind};
+use std::path::{Path, PathBuf};
+use tvsmc_runtime::config::{Config, LawKind};
+use tvsmc_runtime::metrics::{self, Metrics};
+use tvsmc_runtime::output::write_atomic;
+use tvsmc_runtime::record::Sample;
+use tvsmc_runtime::scenario::{simulate, write_csv};
+use tvsmc_runtime::scenarios::SCENARIOS;
+use tvsmc_runtime::{plot, summary};
+
+/// Metrics exclude the first TRANSIENT_S seconds (the convergence from the initial offset).
+pub const TRANSIENT_S: f64 = 2.0;
+
+/// One finished scenario.
+pub struct Outcome {
+    pub name: String,
+    pub config: Config,
+    pub samples: Vec<Sample>,
+    pub metrics: Metrics,
+    pub saturations: [usize; 2],
+}
+
+/// Checks that `dir` can be created and written, before any work is done.
+fn prepare_dir(dir: &Path) -> Result<(), CliError> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        CliError::Usage(format!(
+            "--out {}: cannot create the directory: {e}",
+            dir.display()
+        ))
+    })?;
+    let probe = dir.join(".tvsmc-write-test");
+    std::fs::write(&probe, b"")
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| CliError::Usage(format!("--out {}: not writable: {e}", dir.display())))
+}
+
+/// Simulates `config` and writes DIR/trajectory.csv and the plots (each file atomically).
+pub fn run_one(config: &Config, path: PathKind, dir: &Path) -> Result<Outcome, CliError> {
+    let gains = gain_source(config, path)?;
+    let run = simulate(config, gains.as_ref())
+        .map_err(|e| CliError::Run(format!("{}: {e}", config.scenario.name)))?;
+    prepare_dir(dir)?;
+    write_atomic(
+        &dir.join("trajectory.csv"),
+        write_csv(&run.samples).as_bytes(),
+    )
+    .map_err(|e| CliError::Run(e.to_string()))?;
+    plot::scenario_plots(dir, &config.scenario.name, &run.samples)
+        .map_err(|e| CliError::Run(e.to_string()))?;
+    let metrics = metrics::compute(&run.samples, TRANSIENT_S);
+    Ok(Outcome {
+        name: config.scenario.name.clone(),
+        config: config.clone(),
+        samples: run.samples,
+        metrics,
+        saturations: run.saturations,
+    })
+}
+
+/// The paper's claims (§5), measured. Each note says what was measured and whether it holds.
+pub fn claims(runs: &[Outcome]) -> Vec<(bool, String)> {
+    let get = |n: &str| runs.iter().find(|r| r.name.starts_with(n));
+    let mut out = Vec::new();
+    if let (Some(s1), Some(s2)) = (get("s1-"), get("s2-")) {
+        let ratio = s1.metrics.chatter / s2.metrics.chatter;
+        out.push((ratio >= 5.0, format!("chattering s1 / s2 = {ratio:.4} (claim: ≥ 5; continuous SMC chatters, discrete does not)")));
+    }
+    if let (Some(s3), Some(s4)) = (get("s3-"), get("s4-")) {
+        let ratio = s3.metrics.rms_err_mm / s4.metrics.rms_err_mm;
+        out.push((ratio <= 0.5, format!("RMS end-point error s3 / s4 = {ratio:.4} (claim: ≤ 0.5; discrete SMC rejects the disturbance better than pole placement alone)")));
+    }
+    for (prefix, monotone) in [("s2-", true), ("s5-", false)] {
+        let Some(r) = get(prefix) else { continue };
+        let ts = r.config.sliding.sample_period;
+        let eta = r.config.sliding.eta[0];
+        // The reaching phase: the first 10 samples, while |σ| is well above the steady level.
+        let sig: Vec<f64> = metrics::sigma_at_instants(&r.samples, 0, 0.0, ts)
+            .iter()
+            .take(10)
+            .map(|p| p.1)
+            .collect();
+        if monotone {
+            let ok = metrics::monotone_until_band(&sig, 1e-3 * sig[0].abs());
+            out.push((
+                ok,
+                format!(
+                    "{}: η = {eta}, |σ1| at the first 10 samples is non-increasing: {ok}",
+                    r.name
+                ),
+            ));
+        } else {
+            let frac = metrics::alternation_fraction(&sig);
+            out.push((
+                frac >= 0.99,
+                format!(
+                    "{}: η = {eta}, σ1 changes sign in {:.0}% of the first 10 sample steps",
+                    r.name,
+                    frac * 100.0
+                ),
+            ));
+        }
+    }
+    for r in runs {
+        let bound = if r.config.disturbance.is_empty() {
+            0.1
+        } else {
+            25.0
+        };
+        let e = r.metrics.final_err_mm;
+        out.push((e <= bound, format!("{}: converged, max end-point error over the last second {e:.4} mm (bound {bound} mm)", r.name)));
+    }
+    out
+}
+
+/// `tvsmc simulate --config FILE --out DIR`.
+pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
+    let config = load(Some(config))?;
+    prepare_dir(out)?;
+    let o = run_one(&config, path_of(&config, path), out)?;
+    let rows = vec![(o.name.clone(), o.metrics)];
+    write_atomic(
+        &out.join("summary.csv"),
+        summary::summary_csv(&rows).as_bytes(),
+    )
+    .map_err(|e| CliError::Run(e.to_string()))?;
+    print!("{}", summary::table(&rows));
+    if o.saturations != [0, 0] {
+        println!(
+            "torque limit reached on {:?} control ticks (joint 1, joint 2)",
+            o.saturations
+        );
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// The shipped scenario configs, parsed and validated.
+pub fn paper_configs() -> Result<Vec<Config>, CliError> {
+    SCENARIOS
+        .iter()
+        .map(|(name, text)| {
+            Config::parse_and_validate(text)
+                .map_err(|e| CliError::Run(format!("embedded scenario {name}: {e}")))
+        })
+        .collect()
+}
+
+/// Runs every scenario and writes the summary; returns the outcomes and the claims.
+pub fn paper(
+    out: &Path,
+    path: Option<PathKind>,
+) -> Result<(Vec<Outcome>, Vec<(bool, String)>), CliError> {
+    prepare_dir(out)?;
+    let mut runs = Vec::new();
+    for config in paper_configs()? {
+        let dir: PathBuf = out.join(&config.scenario.name);
+        runs.push(run_one(&config, path_of(&config, path), &dir)?);
+    }
+    if let (Some(s3), Some(s4)) = (
+        runs.iter().find(|r| r.name.starts_with("s3-")),
+        runs.iter().find(|r| r.name.starts_with("s4-")),
+    ) {
+        plot::overlay_error(
+            &out.join("s3-vs-s4-error"),
+            &[
+                (s3.name.as_str(), &s3.samples[..]),
+                (s4.name.as_str(), &s4.samples[..]),
+            ],
+        )
+        .map_err(|e| CliError::Run(e.to_string()))?;
+    }
+    let claims = claims(&runs);
+    let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
+    let mut notes: Vec<String> = claims
+        .iter()
+        .map(|(ok, s)| format!("{} {s}", if *ok { "[holds]" } else { "[FAILS]" }))
+        .collect();
+    notes.push(format!(
+        "laws: {}",
+        runs.iter()
+            .map(|r| format!(
+                "{} = {}",
+                r.name,
+                match r.config.sliding.law {
+                    LawKind::None => "pole placement only",
+                    LawKind::Continuous => "PP + continuous SMC",
+                    LawKind::Discrete => "PP + discrete SMC",
+                }
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    write_atomic(
+        &out.join("summary.csv"),
+        summary::summary_csv(&rows).as_bytes(),
+    )
+    .map_err(|e| CliError::Run(e.to_string()))?;
+    write_atomic(
+        &out.join("summary.md"),
+        summary::summary_md(&rows, &notes).as_bytes(),
+    )
+    .map_err(|e| CliError::Run(e.to_string()))?;
+    Ok((runs, claims))
+}
+
+/// `tvsmc paper [--out DIR]`.
+pub fn paper_cmd(out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
+    let (runs, claims) = paper(out, path)?;
+    let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
+    print!("{}", summary::table(&rows));
+    println!();
+    for (ok, s) in &claims {
+        println!("{} {s}", if *ok { "[holds]" } else { "[FAILS]" });
+    }
+    println!(
+        "\nwrote {} (summary.md, summary.csv, one directory per scenario)",
+        out.display()
+    );
+    Ok(())
+}
