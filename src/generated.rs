@@ -8,13 +8,55 @@ use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains, M, N};
 
-/// The paper's 2-link arm: `gains(t, reference, model, design)`, `gains_from_jets`, `t_rate_from_jets`.
+/// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
+/// platform's libm, faster than the pure-Rust `libm` crate). The checked-in copy under
+/// `generated/` compiles against the real `libm` crate under `#![no_std]`: same text, either
+/// backend.
+pub mod stdmath {
+    #[inline]
+    pub fn sincos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline]
+    pub fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline]
+    pub fn acos(x: f64) -> f64 {
+        x.acos()
+    }
+    #[inline]
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+    #[inline]
+    pub fn copysign(x: f64, y: f64) -> f64 {
+        x.copysign(y)
+    }
+    #[inline]
+    pub fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+    #[inline]
+    pub fn cos(x: f64) -> f64 {
+        x.cos()
+    }
+    #[inline]
+    pub fn fabs(x: f64) -> f64 {
+        x.abs()
+    }
+}
+
+/// The paper's 2-link arm: `gains(t, reference, model, design)`, `control`, `gains_from_jets`,
+/// `t_rate_from_jets`.
 pub mod arm {
+    use super::stdmath as libm;
     include!(concat!(env!("OUT_DIR"), "/arm.rs"));
 }
 
 /// A planar 3-link rigid arm (μ = (2, 2, 2)), the generator's second plant.
 pub mod arm3 {
+    use super::stdmath as libm;
     include!(concat!(env!("OUT_DIR"), "/arm3.rs"));
 }
 

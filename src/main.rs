@@ -62,6 +62,12 @@ enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
     },
+    /// Measure ns per evaluation (generated and numeric), simulator speed, `paper` wall time.
+    Bench {
+        /// Print `key=value` lines instead of a table.
+        #[arg(long)]
+        kv: bool,
+    },
     /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out.
     Serve {
         #[arg(long)]
@@ -88,6 +94,7 @@ fn main() -> ExitCode {
             step,
         } => cli::gains::run(config.as_deref(), path, from, to, step),
         Command::Check { config } => cli::check::run(config.as_deref()),
+        Command::Bench { kv } => cli::bench::run(kv),
         Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
     };
     match result {

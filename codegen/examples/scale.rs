@@ -1,54 +1,65 @@
 //! Scale study (issue 5): the generator on a planar n-link arm, n = 2 … max, μ = (2, …, 2).
 //!
-//!     cargo run --release -p tvsmc-codegen --example scale -- [--min 2] [--max 6] [--out out/scale]
+//!     cargo run --release -p tvsmc-codegen --example scale -- \
+//!         [--min 2] [--max 6] [--out out/scale] [--split N|none] [--no-one-body]
 //!
-//! For each n:
-//! 1. times `targets::nlink(n)` (trace + emit, wall clock, median of 5 runs for n ≤ 4, of 3
-//!    above) and reads the operation counts per function from its report;
-//! 2. writes the emitted code to `OUT/nN/gen.rs` and a benchmark wrapper `OUT/nN/main.rs`
-//!    (a `std`-backed `libm` shim, `mod gen { include!("gen.rs") }`, and a `main` that checks
-//!    one evaluation of each function and then times them on varied inputs);
-//! 3. compiles the wrapper with `rustc --edition 2021 -C opt-level=3 -C codegen-units=1` (the
-//!    binary that is timed) and again with `-C codegen-units=4` (the workspace release
-//!    profile), timing rustc's wall clock;
-//! 4. runs the binary: the generated results must equal the numeric path (`tvsmc-core`) to a
+//! For each n, two emissions of `targets::nlink_with(n, …)`:
+//! - *split*: the emitter's default (or `--split N`): bodies longer than N statements are split
+//!   into `#[inline(never)]` parts (see `tvsmc_codegen::EmitOptions`); this is what
+//!   `targets::nlink(n)` and build.rs emit;
+//! - *one body*: `split_at: None`, every function one straight-line body (skipped with
+//!   `--no-one-body`; identical to *split* when no body is long enough to split).
+//!
+//! Per emission:
+//! 1. trace + emit is timed (wall clock, median of 5 runs for n ≤ 4, of 3 above) and the
+//!    operation counts per function are read from the emitted report;
+//! 2. the code goes to `OUT/nN/<split|one>/gen.rs`, with a benchmark wrapper `main.rs`: a
+//!    `std`-backed `libm` shim, `mod gen { include!("gen.rs") }`, and a `main` that keeps every
+//!    emitted function alive, prints one evaluation of each known function and times it;
+//! 3. the wrapper is compiled with `rustc --edition 2021 -C opt-level=3 -C codegen-units=1`
+//!    (the binary that is timed) and, for *split*, again with `-C codegen-units=4` (the
+//!    workspace's release profile); rustc's wall clock and CPU time are recorded;
+//! 4. the binary runs: every checked result must equal the numeric path (`tvsmc-core`) to a
 //!    relative 1e-10, and the median ns per evaluation over 15 repeats is recorded.
 //!
 //! Prints a Markdown table and writes `OUT/scale.csv`, `OUT/scale.md`, `OUT/scale.png` and
-//! `OUT/scale.svg`. Each n compiles its wrapper twice, one rustc at a time (the machine has
-//! two cores; rustc with one codegen unit is single-threaded anyway).
+//! `OUT/scale.svg`. One rustc runs at a time (the machine has two cores).
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
 use plotters::prelude::*;
+use tvsmc_codegen::emit::{EmitOptions, DEFAULT_SPLIT_AT};
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout;
 use tvsmc_core::narm::NLinkArm;
-use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets};
+use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, GainsAt, Structure};
 use tvsmc_core::placement::Design;
-use tvsmc_core::reference::JointReference;
+use tvsmc_core::reference::{JointReference, JointSine};
+use tvsmc_core::sliding::{continuous, Channel};
 
-/// Jet length of the n-link arm's generated code (asserted by `targets::nlink`).
-const L: usize = 7;
 /// Sample time of the correctness check.
 const T_CHECK: f64 = 1.3;
-/// Joint jets given to `gains_from_jets` in the benchmark (taken along the reference).
+/// Joint jets given to `*_from_jets` in the benchmark (taken along the reference).
 const Q_SAMPLES: usize = 64;
 /// Largest relative difference (absolute near 0) between the generated and numeric paths.
 const TOL: f64 = 1e-10;
-/// The functions `targets::nlink` emits, in order.
-const FNS: [&str; 3] = ["gains", "gains_from_jets", "t_rate_from_jets"];
-/// The two rustc configurations: codegen units of the timed binary, then of the release
-/// profile of the workspace (both at opt-level 3).
-const CGUS: [u32; 2] = [1, 4];
+/// Repeats of each timing in the wrapper (median reported).
+const REPS: usize = 15;
+/// Runs of each timed binary (the median of the per-run medians is reported).
+const RUNS: usize = 3;
+/// The functions the wrapper knows how to call and check, in table order.
+const KNOWN: [&str; 4] = ["gains", "control", "gains_from_jets", "t_rate_from_jets"];
 
 struct Args {
     min: usize,
     max: usize,
     out: PathBuf,
+    split: Option<usize>,
+    one_body: bool,
 }
 
 fn parse_args() -> Args {
@@ -56,6 +67,8 @@ fn parse_args() -> Args {
         min: 2,
         max: 6,
         out: PathBuf::from("out/scale"),
+        split: Some(DEFAULT_SPLIT_AT),
+        one_body: true,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -63,20 +76,24 @@ fn parse_args() -> Args {
             it.next()
                 .unwrap_or_else(|| fail(&format!("{flag} needs a value")))
         };
+        let number = |v: String, f: &str| -> usize {
+            v.parse()
+                .unwrap_or_else(|_| fail(&format!("{f}: {v:?} is not a number")))
+        };
         match flag.as_str() {
-            "--min" => {
-                a.min = value()
-                    .parse()
-                    .unwrap_or_else(|_| fail("--min: not a number"))
-            }
-            "--max" => {
-                a.max = value()
-                    .parse()
-                    .unwrap_or_else(|_| fail("--max: not a number"))
-            }
+            "--min" => a.min = number(value(), "--min"),
+            "--max" => a.max = number(value(), "--max"),
             "--out" => a.out = PathBuf::from(value()),
+            "--split" => {
+                let v = value();
+                a.split = (v != "none").then(|| number(v, "--split"));
+            }
+            "--no-one-body" => a.one_body = false,
             "-h" | "--help" => {
-                println!("usage: scale [--min 2] [--max 6] [--out out/scale]");
+                println!(
+                    "usage: scale [--min 2] [--max 6] [--out out/scale] [--split N|none] \
+                     [--no-one-body]"
+                );
                 std::process::exit(0);
             }
             other => fail(&format!("unknown argument {other:?} (try --help)")),
@@ -93,63 +110,85 @@ fn fail(msg: &str) -> ! {
     std::process::exit(2)
 }
 
-/// Operation counts of one emitted function, as in the report.
-#[derive(Clone, Debug, Default)]
+/// Operation counts of one emitted function, from the report.
+#[derive(Clone, Debug, Default, PartialEq)]
 struct FnCounts {
     nodes: usize,
     flops: usize,
     trans: usize,
 }
 
+/// One compile of one emission.
+#[derive(Clone, Debug)]
+struct Compile {
+    cgu: u32,
+    wall_s: f64,
+    cpu_s: f64,
+}
+
+/// One emission of one n: generated, compiled, run.
+#[derive(Clone, Debug)]
+struct Build {
+    emit_ms: f64,
+    /// `let` statements in the file (all functions, parts included).
+    stmts: usize,
+    /// `#[inline(never)]` parts (0 when nothing is split).
+    parts: usize,
+    code_bytes: usize,
+    compiles: Vec<Compile>,
+    /// The codegen-units = 1 binary.
+    bin: PathBuf,
+    /// Per function, per run of the binary: (median, minimum) over its repeats, ns/eval.
+    runs: BTreeMap<String, Vec<(f64, f64)>>,
+    /// ns per evaluation by function: median over the runs of the per-run medians.
+    ns: BTreeMap<String, f64>,
+    /// Smallest ns per evaluation seen, by function.
+    ns_min: BTreeMap<String, f64>,
+    /// Largest relative difference against the numeric path, over all checked functions.
+    max_diff: f64,
+}
+
+impl Build {
+    fn rustc(&self, cgu: u32) -> Option<&Compile> {
+        self.compiles.iter().find(|c| c.cgu == cgu)
+    }
+}
+
 /// One n of the study.
 struct Row {
     n: usize,
     mu: Vec<usize>,
-    counts: [FnCounts; 3],
-    /// `let` statements in the emitted file (all three functions).
-    stmts: usize,
-    code_bytes: usize,
-    emit_ms: f64,
-    /// rustc wall clock, s, per entry of [`CGUS`].
-    rustc_s: [f64; 2],
-    /// rustc CPU time (user + system), s, per entry of [`CGUS`].
-    rustc_cpu_s: [f64; 2],
-    /// ns per evaluation of each function of [`FNS`] (codegen-units = 1 binary).
-    ns: [f64; 3],
-    /// Largest relative difference against the numeric path.
-    max_diff: f64,
+    /// Emitted functions in order, with their counts.
+    counts: Vec<(String, FnCounts)>,
+    split: Build,
+    one: Option<Build>,
     /// 1-minute load average when this n started and when it finished.
     load: [f64; 2],
 }
 
-/// The report rows `| `name` | inputs | outputs | nodes | add | mul | div | trans | flops |`.
-fn parse_report(report: &str) -> [FnCounts; 3] {
-    let mut out: [FnCounts; 3] = Default::default();
-    let mut found = [false; 3];
+/// Report rows `| `name` | inputs | outputs | nodes | add | mul | div | trans | flops |`.
+fn parse_report(report: &str) -> Vec<(String, FnCounts)> {
+    let mut out = Vec::new();
     for line in report.lines() {
         let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-        // leading and trailing empty cells around 9 columns
-        if cells.len() != 11 {
+        if cells.len() != 11 || !cells[1].starts_with('`') {
             continue;
         }
-        let name = cells[1].trim_matches('`');
-        let Some(k) = FNS.iter().position(|f| *f == name) else {
-            continue;
-        };
+        let name = cells[1].trim_matches('`').to_string();
         let num = |c: usize| -> usize {
             cells[c]
                 .parse()
                 .unwrap_or_else(|_| fail(&format!("report cell {:?} of {name}", cells[c])))
         };
-        out[k] = FnCounts {
+        let c = FnCounts {
             nodes: num(4),
             trans: num(8),
             flops: num(9),
         };
-        found[k] = true;
+        out.push((name, c));
     }
-    if found != [true; 3] {
-        fail(&format!("the report lacks some of {FNS:?}:\n{report}"));
+    if out.is_empty() {
+        fail(&format!("no function rows in the report:\n{report}"));
     }
     out
 }
@@ -164,7 +203,7 @@ fn array_lit(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-/// Every libm function the emitter can call (see `graph::Func`, `graph::Func2`), on `std`.
+/// Every libm function the emitter can call (`graph::Func`, `graph::Func2`), on `std`.
 const LIBM_SHIM: &str = "\
 /// The `libm` functions the emitted code may call, on `std` (glibc) instead of the `libm` crate.
 #[allow(dead_code)]
@@ -200,7 +239,8 @@ mod libm {
 }
 ";
 
-const BENCH_MAIN: &str = r#"
+/// The part of the wrapper that does not depend on n.
+const BENCH_FRAME: &str = r#"
 #[allow(dead_code)]
 mod gen {
     use super::libm;
@@ -210,12 +250,12 @@ mod gen {
 use std::hint::black_box;
 use std::time::Instant;
 
-/// Repeats per function; the median ns per evaluation is reported.
-const REPS: usize = 15;
-/// Each repeat runs at least this long (calibrated once).
+const REPS: usize = {REPS};
+/// Each repeat runs at least this long (calibrated once), ns.
 const REP_NS: f64 = 10e6;
 
-fn bench(mut f: impl FnMut(usize)) -> f64 {
+/// Median and minimum over the repeats of the ns per call of `f(k)`, k = 0, 1, 2, …
+fn bench(mut f: impl FnMut(usize)) -> (f64, f64) {
     let mut iters = 8usize;
     loop {
         let s = Instant::now();
@@ -237,51 +277,90 @@ fn bench(mut f: impl FnMut(usize)) -> f64 {
         })
         .collect();
     v.sort_by(f64::total_cmp);
-    v[REPS / 2]
+    (v[REPS / 2], v[0])
 }
 
 fn print(key: &str, parts: &[&[f64]]) {
     let v: Vec<String> = parts.iter().flat_map(|p| p.iter()).map(|x| format!("{x:?}")).collect();
-    println!("{key}={}", v.join(" "));
+    println!("check_{key}={}", v.join(" "));
 }
 
-fn main() {
-    let g = gen::gains(&[T_CHECK], &REFERENCE, &MODEL, &DESIGN);
-    print("check_gains", &[&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda]);
-    let g = gen::gains_from_jets(&QS[0], &MODEL, &DESIGN);
-    print("check_gains_from_jets", &[&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda]);
-    let r = gen::t_rate_from_jets(&QS[0], &MODEL, &DESIGN);
-    print("check_t_rate_from_jets", &[&r.t_dot]);
-
-    let ns = bench(|k| {
-        let t = [0.0137 * (k % 1024) as f64];
-        black_box(gen::gains(black_box(&t), black_box(&REFERENCE), black_box(&MODEL), black_box(&DESIGN)));
-    });
-    println!("gains_ns={ns}");
-    let ns = bench(|k| {
-        black_box(gen::gains_from_jets(black_box(&QS[k % QS.len()]), black_box(&MODEL), black_box(&DESIGN)));
-    });
-    println!("gains_from_jets_ns={ns}");
-    let ns = bench(|k| {
-        black_box(gen::t_rate_from_jets(black_box(&QS[k % QS.len()]), black_box(&MODEL), black_box(&DESIGN)));
-    });
-    println!("t_rate_from_jets_ns={ns}");
+/// Time t of the k-th call: varied, so that nothing is hoisted out of the loop.
+fn time(k: usize) -> [f64; 1] {
+    [0.0137 * (k % 1024) as f64]
 }
 "#;
 
-/// Joint jets along the default reference at time t, flattened `q[i·L + k]`.
-fn jets_at(reference: &tvsmc_core::reference::JointSine<f64>, t: f64) -> Vec<Jet<f64, L>> {
-    reference.joints(Jet::<f64, L>::variable(t))
+/// Joint jets of length N along the reference at time t, flattened `q[i·N + k]`, and the
+/// numeric gains from them.
+fn from_jets<const N: usize>(
+    arm: &NLinkArm<f64>,
+    reference: &JointSine<f64>,
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> (Vec<f64>, GainsAt) {
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    let flat = q
+        .iter()
+        .flat_map(|j| (0..N).map(move |k| j.derivative(k)))
+        .collect();
+    (flat, gains_from_jets(arm, &q, design, s, t))
 }
 
-fn flatten(q: &[Jet<f64, L>]) -> Vec<f64> {
-    q.iter()
-        .flat_map(|j| (0..L).map(move |k| j.derivative(k)))
+/// [`from_jets`] for the jet length `len` of the emitted code.
+fn from_jets_dyn(
+    len: usize,
+    arm: &NLinkArm<f64>,
+    reference: &JointSine<f64>,
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> (Vec<f64>, GainsAt) {
+    match len {
+        3 => from_jets::<3>(arm, reference, design, s, t),
+        5 => from_jets::<5>(arm, reference, design, s, t),
+        7 => from_jets::<7>(arm, reference, design, s, t),
+        9 => from_jets::<9>(arm, reference, design, s, t),
+        l => fail(&format!(
+            "jets of length {l} are not supported by the wrapper"
+        )),
+    }
+}
+
+/// Length of the `q` argument of `gains_from_jets` in the emitted code.
+fn q_len(code: &str) -> Option<usize> {
+    let at = code.find("pub fn gains_from_jets(")?;
+    let rest = &code[at..];
+    let q = rest.find("q: &[f64; ")? + "q: &[f64; ".len();
+    rest[q..].split(']').next()?.trim().parse().ok()
+}
+
+fn gains_values(g: &GainsAt) -> Vec<f64> {
+    [
+        g.xs.clone(),
+        g.us.clone(),
+        g.a.values(),
+        g.b.values(),
+        g.t_mat.values(),
+        g.d.values(),
+        g.lambda.values(),
+    ]
+    .concat()
+}
+
+/// Names of the emitted public functions, in order.
+fn emitted_fns(code: &str) -> Vec<String> {
+    code.lines()
+        .filter_map(|l| l.strip_prefix("pub fn "))
+        .filter_map(|l| l.split('(').next())
+        .map(str::to_string)
         .collect()
 }
 
-/// The wrapper `main.rs` for the n-link arm, plus the numeric values its checks must print.
-fn wrapper(n: usize) -> (String, [Vec<f64>; 3]) {
+/// The wrapper `main.rs` for the n-link arm, and the numeric values each checked function must
+/// print.
+fn wrapper(n: usize, code: &str) -> (String, BTreeMap<String, Vec<f64>>) {
     let arm = NLinkArm::uniform(n);
     let reference = layout::nlink_default_reference(n);
     let design = Design::default_for(n);
@@ -291,83 +370,180 @@ fn wrapper(n: usize) -> (String, [Vec<f64>; 3]) {
         layout::nlink_model(&arm),
         layout::design(&design),
     );
+    let q_len = q_len(code).unwrap_or(n * s.jet_len);
+    if q_len % n != 0 {
+        fail(&format!(
+            "gains_from_jets reads q[{q_len}], not a multiple of n = {n}"
+        ));
+    }
+    let jet_len = q_len / n;
     let qs: Vec<Vec<f64>> = (0..Q_SAMPLES)
-        .map(|k| flatten(&jets_at(&reference, 0.17 * k as f64)))
+        .map(|k| from_jets_dyn(jet_len, &arm, &reference, &design, &s, 0.17 * k as f64).0)
+        .collect();
+    let at = gains_at(&arm, &reference, &design, &s, T_CHECK).expect("numeric gains");
+    let from_jets = from_jets_dyn(jet_len, &arm, &reference, &design, &s, 0.0).1;
+    // the control map's state and gains: x = x*(t) + (0.01 rad, −0.02 rad/s), s0 = 10, q = 0.5,
+    // k = 5 (DESIGN.md defaults)
+    let x: Vec<f64> = at
+        .xs
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + if i < n { 0.01 } else { -0.02 })
+        .collect();
+    let sliding: Vec<f64> = [vec![10.0; n], vec![0.5; n], vec![5.0; n]].concat();
+
+    let fns = emitted_fns(code);
+    let has = |f: &str| fns.iter().any(|g| g == f);
+    let mut expected = BTreeMap::new();
+    let mut checks = String::new();
+    let mut benches = String::new();
+    let gains_fields = "&[&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda]";
+    if has("gains") {
+        expected.insert("gains".to_string(), gains_values(&at));
+        let _ = writeln!(
+            checks,
+            "    let g = gen::gains(&[T_CHECK], &REFERENCE, &MODEL, &DESIGN);\n    \
+             print(\"gains\", {gains_fields});"
+        );
+        let _ = writeln!(
+            benches,
+            "    let ns = bench(|k| {{ black_box(gen::gains(black_box(&time(k)), \
+             black_box(&REFERENCE), black_box(&MODEL), black_box(&DESIGN))); }});\n    \
+             println!(\"gains_ns={{}} {{}}\", ns.0, ns.1);"
+        );
+    }
+    if has("control") {
+        let m = s.mu.len();
+        let channels: Vec<Channel<f64>> = (0..m)
+            .map(|i| Channel {
+                s: vec![sliding[i]; s.mu[i] - 1],
+                q: sliding[m + i],
+                k: sliding[2 * m + i],
+            })
+            .collect();
+        let dx: Vec<f64> = x.iter().zip(&at.xs).map(|(a, b)| a - b).collect();
+        let (du, sigma) = continuous(
+            &at.t_mat,
+            &at.d,
+            &at.lambda,
+            &s.mu,
+            &design.alpha,
+            &channels,
+            &dx,
+        );
+        let tau: Vec<f64> = at.us.iter().zip(&du).map(|(u, d)| u + d).collect();
+        expected.insert("control".to_string(), [tau, sigma].concat());
+        let _ = writeln!(
+            checks,
+            "    let c = gen::control(&[T_CHECK], &REFERENCE, &MODEL, &DESIGN, &X, &SLIDING);\n    \
+             print(\"control\", &[&c.tau, &c.sigma]);"
+        );
+        let _ = writeln!(
+            benches,
+            "    let ns = bench(|k| {{ black_box(gen::control(black_box(&time(k)), \
+             black_box(&REFERENCE), black_box(&MODEL), black_box(&DESIGN), black_box(&X), \
+             black_box(&SLIDING))); }});\n    println!(\"control_ns={{}} {{}}\", ns.0, ns.1);"
+        );
+    }
+    if has("gains_from_jets") {
+        expected.insert("gains_from_jets".to_string(), gains_values(&from_jets));
+        let _ = writeln!(
+            checks,
+            "    let g = gen::gains_from_jets(&QS[0], &MODEL, &DESIGN);\n    \
+             print(\"gains_from_jets\", {gains_fields});"
+        );
+        let _ = writeln!(
+            benches,
+            "    let ns = bench(|k| {{ black_box(gen::gains_from_jets(black_box(&QS[k % QS.len()]), \
+             black_box(&MODEL), black_box(&DESIGN))); }});\n    \
+             println!(\"gains_from_jets_ns={{}} {{}}\", ns.0, ns.1);"
+        );
+    }
+    if has("t_rate_from_jets") {
+        expected.insert("t_rate_from_jets".to_string(), from_jets.t_dot.values());
+        let _ = writeln!(
+            checks,
+            "    let r = gen::t_rate_from_jets(&QS[0], &MODEL, &DESIGN);\n    \
+             print(\"t_rate_from_jets\", &[&r.t_dot]);"
+        );
+        let _ = writeln!(
+            benches,
+            "    let ns = bench(|k| {{ black_box(gen::t_rate_from_jets(black_box(&QS[k % QS.len()]), \
+             black_box(&MODEL), black_box(&DESIGN))); }});\n    \
+             println!(\"t_rate_from_jets_ns={{}} {{}}\", ns.0, ns.1);"
+        );
+    }
+    // every emitted function is compiled, called or not
+    let keep: Vec<String> = fns
+        .iter()
+        .map(|f| format!("gen::{f} as *const ()"))
         .collect();
 
     let mut src =
         String::from("// Written by codegen/examples/scale.rs: benchmark wrapper of gen.rs.\n\n");
     src.push_str(LIBM_SHIM);
-    src.push_str(BENCH_MAIN);
+    src.push_str(&BENCH_FRAME.replace("{REPS}", &REPS.to_string()));
     let _ = writeln!(src, "\nconst T_CHECK: f64 = {T_CHECK:?};");
+    let consts = [
+        ("REFERENCE", &rv),
+        ("MODEL", &mv),
+        ("DESIGN", &dv),
+        ("X", &x),
+        ("SLIDING", &sliding),
+    ];
+    for (name, v) in consts {
+        let _ = writeln!(
+            src,
+            "#[allow(dead_code)]\nconst {name}: [f64; {}] = {};",
+            v.len(),
+            array_lit(v)
+        );
+    }
     let _ = writeln!(
         src,
-        "const REFERENCE: [f64; {}] = {};",
-        rv.len(),
-        array_lit(&rv)
+        "#[allow(dead_code)]\nconst QS: [[f64; {q_len}]; {Q_SAMPLES}] = ["
     );
-    let _ = writeln!(
-        src,
-        "const MODEL: [f64; {}] = {};",
-        mv.len(),
-        array_lit(&mv)
-    );
-    let _ = writeln!(
-        src,
-        "const DESIGN: [f64; {}] = {};",
-        dv.len(),
-        array_lit(&dv)
-    );
-    let _ = writeln!(src, "const QS: [[f64; {}]; {Q_SAMPLES}] = [", n * L);
     for q in &qs {
         let _ = writeln!(src, "    {},", array_lit(q));
     }
-    src.push_str("];\n");
-
-    let gains = |g: &tvsmc_core::numeric::GainsAt| -> Vec<f64> {
-        [
-            g.xs.clone(),
-            g.us.clone(),
-            g.a.values(),
-            g.b.values(),
-            g.t_mat.values(),
-            g.d.values(),
-            g.lambda.values(),
-        ]
-        .concat()
-    };
-    let at = gains_at(&arm, &reference, &design, &s, T_CHECK).expect("numeric gains");
-    let from_jets = gains_from_jets(&arm, &jets_at(&reference, 0.0), &design, &s, 0.0);
-    (
+    src.push_str("];\n\nfn main() {\n");
+    let _ = writeln!(
         src,
-        [gains(&at), gains(&from_jets), from_jets.t_dot.values()],
-    )
+        "    for f in [{}] {{\n        black_box(f);\n    }}",
+        keep.join(", ")
+    );
+    src.push_str(&checks);
+    src.push_str(&benches);
+    src.push_str("}\n");
+    (src, expected)
 }
 
 /// CPU time (user + system) of the waited-for children of this process so far, s: fields
-/// `cutime` and `cstime` of `/proc/self/stat` (Linux; clock ticks of 1/100 s). NaN elsewhere.
+/// `cutime` and `cstime` of `/proc/self/stat` (Linux, clock ticks of 1/100 s). NaN elsewhere.
 fn children_cpu_s() -> f64 {
     let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
         return f64::NAN;
     };
-    // the fields after the command name `(…)`: state is field 3, cutime 16, cstime 17
+    // the fields after the command name `(…)`: the state is field 3, cutime 16, cstime 17
     let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
     let f: Vec<&str> = rest.split_whitespace().collect();
-    let tick = |i: usize| f.get(i - 3).and_then(|v| v.parse::<f64>().ok());
-    match (tick(16), tick(17)) {
+    let field = |i: usize| f.get(i - 3).and_then(|v| v.parse::<f64>().ok());
+    match (field(16), field(17)) {
         (Some(u), Some(s)) => (u + s) / 100.0,
         _ => f64::NAN,
     }
 }
 
-/// `/proc/loadavg`'s 1-minute load, if readable.
-fn load1() -> Option<f64> {
+/// The 1-minute load average, NaN if unknown.
+fn load1() -> f64 {
     std::fs::read_to_string("/proc/loadavg")
-        .ok()?
-        .split_whitespace()
-        .next()?
-        .parse()
         .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(f64::NAN)
+}
+
+fn rustc() -> Command {
+    Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
 }
 
 /// Runs `cmd`, returning its stdout, or exits naming `what`.
@@ -406,46 +582,45 @@ fn max_rel_diff(what: &str, gen: &[f64], num: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn study(n: usize, out: &Path) -> Row {
-    let load_before = load1().unwrap_or(f64::NAN);
+/// Emits (timed), writes, compiles (per codegen-units) and runs one variant.
+fn build(n: usize, opts: &EmitOptions, dir: &Path, cgus: &[u32]) -> (Build, String, String) {
     let runs = if n <= 4 { 5 } else { 3 };
     let mut times = Vec::new();
     let mut emitted = None;
     for _ in 0..runs {
         let t = Instant::now();
-        let e = tvsmc_codegen::targets::nlink(n);
+        let e = tvsmc_codegen::targets::nlink_with(n, opts);
         times.push(t.elapsed().as_secs_f64() * 1e3);
         emitted = Some(e);
     }
     let e = emitted.expect("at least one run");
-    let emit_ms = median(times);
-    let counts = parse_report(&e.report);
     let stmts = e
         .code
         .lines()
         .filter(|l| l.trim_start().starts_with("let "))
         .count();
+    let parts = e
+        .code
+        .lines()
+        .filter(|l| l.starts_with("fn ") && l.contains("_part"))
+        .count();
 
-    let dir = out.join(format!("n{n}"));
-    std::fs::create_dir_all(&dir)
+    std::fs::create_dir_all(dir)
         .unwrap_or_else(|err| fail(&format!("cannot create {}: {err}", dir.display())));
-    let (main_rs, expected) = wrapper(n);
-    let write = |name: &str, text: &str| {
+    let (main_rs, expected) = wrapper(n, &e.code);
+    for (name, text) in [("gen.rs", &e.code), ("main.rs", &main_rs)] {
         let p = dir.join(name);
         std::fs::write(&p, text)
             .unwrap_or_else(|err| fail(&format!("cannot write {}: {err}", p.display())));
-    };
-    write("gen.rs", &e.code);
-    write("main.rs", &main_rs);
+    }
 
-    let mut rustc_s = [0.0; 2];
-    let mut rustc_cpu_s = [0.0; 2];
-    for (k, cgu) in CGUS.iter().enumerate() {
+    let mut compiles = Vec::new();
+    for &cgu in cgus {
         let bin = dir.join(format!("bench-cgu{cgu}"));
         let cpu = children_cpu_s();
         let t = Instant::now();
         run(
-            Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+            rustc()
                 .args(["--edition", "2021", "-C", "opt-level=3", "-C"])
                 .arg(format!("codegen-units={cgu}"))
                 .arg(dir.join("main.rs"))
@@ -453,18 +628,24 @@ fn study(n: usize, out: &Path) -> Row {
                 .arg(&bin),
             &format!("rustc on {}/main.rs (codegen-units={cgu})", dir.display()),
         );
-        rustc_s[k] = t.elapsed().as_secs_f64();
-        rustc_cpu_s[k] = children_cpu_s() - cpu;
+        let c = Compile {
+            cgu,
+            wall_s: t.elapsed().as_secs_f64(),
+            cpu_s: children_cpu_s() - cpu,
+        };
         eprintln!(
-            "  n={n}: rustc codegen-units={cgu}: {:.1} s wall, {:.1} s CPU",
-            rustc_s[k], rustc_cpu_s[k]
+            "  {}: rustc codegen-units={cgu}: {:.1} s wall, {:.1} s CPU",
+            dir.display(),
+            c.wall_s,
+            c.cpu_s
         );
+        compiles.push(c);
     }
 
-    let bin = dir.join(format!("bench-cgu{}", CGUS[0]));
+    let bin = dir.join(format!("bench-cgu{}", cgus[0]));
     let stdout = run(&mut Command::new(&bin), &bin.display().to_string());
     let mut max_diff: f64 = 0.0;
-    for (name, num) in FNS.iter().zip(&expected) {
+    for (name, num) in &expected {
         let gen: Vec<f64> = value(&stdout, &format!("check_{name}"))
             .split_whitespace()
             .map(|x| x.parse().unwrap_or_else(|_| fail("unparsable check value")))
@@ -477,28 +658,97 @@ fn study(n: usize, out: &Path) -> Row {
         }
         max_diff = max_diff.max(d);
     }
-    let mut ns = [0.0; 3];
-    for (k, name) in FNS.iter().enumerate() {
-        ns[k] = value(&stdout, &format!("{name}_ns"))
-            .parse()
-            .unwrap_or_else(|_| fail("unparsable ns"));
+    let mut b = Build {
+        emit_ms: median(times),
+        stmts,
+        parts,
+        code_bytes: e.code.len(),
+        compiles,
+        bin,
+        runs: expected.keys().map(|k| (k.clone(), Vec::new())).collect(),
+        ns: BTreeMap::new(),
+        ns_min: BTreeMap::new(),
+        max_diff,
+    };
+    b.record(&stdout);
+    (b, e.code, e.report)
+}
+
+impl Build {
+    /// Adds one run's timings (`NAME_ns=median min` lines).
+    fn record(&mut self, stdout: &str) {
+        for (name, runs) in &mut self.runs {
+            let v: Vec<f64> = value(stdout, &format!("{name}_ns"))
+                .split_whitespace()
+                .map(|x| x.parse().unwrap_or_else(|_| fail("unparsable ns")))
+                .collect();
+            if v.len() != 2 {
+                fail(&format!("{name}_ns: expected median and minimum"));
+            }
+            runs.push((v[0], v[1]));
+        }
+        for (name, runs) in &self.runs {
+            self.ns
+                .insert(name.clone(), median(runs.iter().map(|r| r.0).collect()));
+            let min = runs.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+            self.ns_min.insert(name.clone(), min);
+        }
     }
-    let arm = NLinkArm::uniform(n);
-    let mu = analyze(&arm, &layout::nlink_default_reference(n), 0.0)
-        .expect("STEP 1")
-        .mu;
+
+    /// Runs the binary once more and records its timings.
+    fn rerun(&mut self) {
+        let stdout = run(
+            &mut Command::new(&self.bin),
+            &self.bin.display().to_string(),
+        );
+        self.record(&stdout);
+    }
+}
+
+fn study(n: usize, args: &Args) -> Row {
+    let load_start = load1();
+    let dir = args.out.join(format!("n{n}"));
+    let split_opts = EmitOptions {
+        split_at: args.split,
+    };
+    let (mut split, split_code, report) = build(n, &split_opts, &dir.join("split"), &[1, 4]);
+    let one_opts = EmitOptions { split_at: None };
+    let mut one = None;
+    let mut same = false;
+    if args.one_body {
+        if tvsmc_codegen::targets::nlink_with(n, &one_opts).code == split_code {
+            eprintln!("  n={n}: no body longer than the split threshold: one code");
+            same = true;
+        } else {
+            one = Some(build(n, &one_opts, &dir.join("one"), &[1]).0);
+        }
+    }
+    // more runs of the timed binaries, alternating, so that both see the same machine load
+    for _ in 1..RUNS {
+        split.rerun();
+        if let Some(b) = one.as_mut() {
+            b.rerun();
+        }
+    }
+    if same {
+        let mut b = split.clone();
+        b.compiles.retain(|c| c.cgu == 1);
+        one = Some(b);
+    }
+    let mu = analyze(
+        &NLinkArm::uniform(n),
+        &layout::nlink_default_reference(n),
+        0.0,
+    )
+    .expect("STEP 1")
+    .mu;
     Row {
         n,
         mu,
-        counts,
-        stmts,
-        code_bytes: e.code.len(),
-        emit_ms,
-        rustc_s,
-        rustc_cpu_s,
-        ns,
-        max_diff,
-        load: [load_before, load1().unwrap_or(f64::NAN)],
+        counts: parse_report(&report),
+        split,
+        one,
+        load: [load_start, load1()],
     }
 }
 
@@ -507,67 +757,123 @@ fn mu_text(mu: &[usize]) -> String {
     format!("({})", v.join(","))
 }
 
+fn secs(c: Option<&Compile>) -> String {
+    c.map_or("–".into(), |c| format!("{:.1}", c.wall_s))
+}
+
+fn ns_text(b: Option<&Build>, f: &str) -> String {
+    b.and_then(|b| b.ns.get(f))
+        .map_or("–".into(), |v| format!("{v:.0}"))
+}
+
 fn markdown(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "| n | μ | nodes / flops `gains` | nodes / flops `gains_from_jets` | nodes / flops `t_rate_from_jets` | `let`s | trace + emit ms | rustc s, cgu 1 (CPU) | rustc s, cgu 4 (CPU) | ns/eval `gains` | ns/eval `gains_from_jets` |\n\
-         |--:|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n",
+    let fns: Vec<&str> = rows[0].counts.iter().map(|(f, _)| f.as_str()).collect();
+    let mut s = String::from("| n | μ |");
+    for f in &fns {
+        let _ = write!(s, " nodes / flops `{f}` |");
+    }
+    s.push_str(
+        " `let`s (parts) | trace + emit ms | rustc s, one body | rustc s, split | rustc s, split, \
+         cgu 4 | ns/eval `gains`, one body | ns/eval `gains`, split |",
     );
+    for f in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
+        let _ = write!(s, " ns/eval `{f}`, split |");
+    }
+    s.push_str("\n|--:|---|");
+    for _ in &fns {
+        s.push_str("--:|");
+    }
+    s.push_str("--:|--:|--:|--:|--:|--:|--:|");
+    for _ in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
+        s.push_str("--:|");
+    }
+    s.push('\n');
     for r in rows {
-        let c = &r.counts;
-        let _ = writeln!(
+        let _ = write!(s, "| {} | {} |", r.n, mu_text(&r.mu));
+        for f in &fns {
+            match r.counts.iter().find(|(g, _)| g == f) {
+                Some((_, c)) => {
+                    let _ = write!(s, " {} / {} |", c.nodes, c.flops);
+                }
+                None => s.push_str(" – |"),
+            }
+        }
+        let one = r.one.as_ref();
+        let _ = write!(
             s,
-            "| {} | {} | {} / {} | {} / {} | {} / {} | {} | {:.0} | {:.1} ({:.1}) | {:.1} ({:.1}) | {:.0} | {:.0} |",
-            r.n,
-            mu_text(&r.mu),
-            c[0].nodes,
-            c[0].flops,
-            c[1].nodes,
-            c[1].flops,
-            c[2].nodes,
-            c[2].flops,
-            r.stmts,
-            r.emit_ms,
-            r.rustc_s[0],
-            r.rustc_cpu_s[0],
-            r.rustc_s[1],
-            r.rustc_cpu_s[1],
-            r.ns[0],
-            r.ns[1],
+            " {} ({}) | {:.0} | {} | {} | {} | {} | {} |",
+            r.split.stmts,
+            r.split.parts,
+            r.split.emit_ms,
+            secs(one.and_then(|b| b.rustc(1))),
+            secs(r.split.rustc(1)),
+            secs(r.split.rustc(4)),
+            ns_text(one, "gains"),
+            ns_text(Some(&r.split), "gains"),
         );
+        for f in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
+            let _ = write!(s, " {} |", ns_text(Some(&r.split), f));
+        }
+        s.push('\n');
     }
     s
 }
 
 fn csv(rows: &[Row]) -> String {
-    let mut s = String::from(
-        "n,mu,gains_nodes,gains_flops,gains_trans,gains_from_jets_nodes,gains_from_jets_flops,\
-         gains_from_jets_trans,t_rate_nodes,t_rate_flops,t_rate_trans,let_statements,code_bytes,\
-         trace_emit_ms,rustc_cgu1_s,rustc_cgu1_cpu_s,rustc_cgu4_s,rustc_cgu4_cpu_s,gains_ns,\
-         gains_from_jets_ns,t_rate_from_jets_ns,max_rel_diff_vs_numeric,load1_start,load1_end\n",
-    );
+    let fns: Vec<&str> = KNOWN.to_vec();
+    let mut s = String::from("n,mu");
+    for f in &fns {
+        let _ = write!(s, ",{f}_nodes,{f}_flops,{f}_trans");
+    }
+    for v in ["split", "one"] {
+        let _ = write!(
+            s,
+            ",{v}_let_statements,{v}_parts,{v}_code_bytes,{v}_trace_emit_ms,{v}_rustc_cgu1_s,\
+             {v}_rustc_cgu1_cpu_s,{v}_rustc_cgu4_s,{v}_rustc_cgu4_cpu_s"
+        );
+        for f in &fns {
+            let _ = write!(s, ",{v}_{f}_ns");
+        }
+        let _ = write!(s, ",{v}_max_rel_diff_vs_numeric");
+    }
+    s.push_str(",load1_start,load1_end\n");
+    let opt = |v: Option<f64>, prec: usize| v.map_or(String::new(), |v| format!("{v:.prec$}"));
     for r in rows {
         let mu: Vec<String> = r.mu.iter().map(usize::to_string).collect();
         let _ = write!(s, "{},{}", r.n, mu.join(" "));
-        for c in &r.counts {
-            let _ = write!(s, ",{},{},{}", c.nodes, c.flops, c.trans);
+        for f in &fns {
+            match r.counts.iter().find(|(g, _)| g == f) {
+                Some((_, c)) => {
+                    let _ = write!(s, ",{},{},{}", c.nodes, c.flops, c.trans);
+                }
+                None => s.push_str(",,,"),
+            }
         }
-        let _ = writeln!(
-            s,
-            ",{},{},{:.1},{:.2},{:.2},{:.2},{:.2},{:.1},{:.1},{:.1},{:e},{:.2},{:.2}",
-            r.stmts,
-            r.code_bytes,
-            r.emit_ms,
-            r.rustc_s[0],
-            r.rustc_cpu_s[0],
-            r.rustc_s[1],
-            r.rustc_cpu_s[1],
-            r.ns[0],
-            r.ns[1],
-            r.ns[2],
-            r.max_diff,
-            r.load[0],
-            r.load[1],
-        );
+        for b in [Some(&r.split), r.one.as_ref()] {
+            let Some(b) = b else {
+                s.push_str(&",".repeat(9 + fns.len()));
+                continue;
+            };
+            let c1 = b.rustc(1);
+            let c4 = b.rustc(4);
+            let _ = write!(
+                s,
+                ",{},{},{},{:.1},{},{},{},{}",
+                b.stmts,
+                b.parts,
+                b.code_bytes,
+                b.emit_ms,
+                opt(c1.map(|c| c.wall_s), 2),
+                opt(c1.map(|c| c.cpu_s), 2),
+                opt(c4.map(|c| c.wall_s), 2),
+                opt(c4.map(|c| c.cpu_s), 2),
+            );
+            for f in &fns {
+                let _ = write!(s, ",{}", opt(b.ns.get(*f).copied(), 1));
+            }
+            let _ = write!(s, ",{:e}", b.max_diff);
+        }
+        let _ = writeln!(s, ",{:.2},{:.2}", r.load[0], r.load[1]);
     }
     s
 }
@@ -584,39 +890,57 @@ fn power(xs: &[f64], ys: &[f64]) -> f64 {
 }
 
 fn summary(rows: &[Row]) -> String {
-    if rows.len() < 2 {
-        return String::new();
-    }
-    let n: Vec<f64> = rows.iter().map(|r| r.n as f64).collect();
-    let stmts: Vec<f64> = rows.iter().map(|r| r.stmts as f64).collect();
-    let flops: Vec<f64> = rows.iter().map(|r| r.counts[0].flops as f64).collect();
-    let emit: Vec<f64> = rows.iter().map(|r| r.emit_ms).collect();
-    let ns: Vec<f64> = rows.iter().map(|r| r.ns[0]).collect();
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "Fitted power laws over n = {} … {}: `gains` flops ∝ n^{:.2}, emitted `let`s ∝ n^{:.2}, \
-         trace + emit ∝ n^{:.2}, ns/eval of `gains` ∝ n^{:.2}.",
-        rows[0].n,
-        rows[rows.len() - 1].n,
-        power(&n, &flops),
-        power(&n, &stmts),
-        power(&n, &emit),
-        power(&n, &ns),
-    );
-    for (k, cgu) in CGUS.iter().enumerate() {
-        let t: Vec<f64> = rows.iter().map(|r| r.rustc_s[k]).collect();
-        let c: Vec<f64> = rows.iter().map(|r| r.rustc_cpu_s[k]).collect();
+    if rows.len() >= 2 {
+        let col = |f: &dyn Fn(&Row) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+        let n = col(&|r| r.n as f64);
+        let stmts = col(&|r| r.split.stmts as f64);
+        let flops = col(&|r| {
+            r.counts
+                .iter()
+                .find(|(f, _)| f == "gains")
+                .map_or(f64::NAN, |(_, c)| c.flops as f64)
+        });
+        let emit = col(&|r| r.split.emit_ms);
         let _ = writeln!(
             s,
-            "rustc (codegen-units = {cgu}): wall ∝ n^{:.2} ∝ `let`s^{:.2}, CPU ∝ `let`s^{:.2}; \
-             {:.0} µs wall per `let` at n = {}.",
-            power(&n, &t),
-            power(&stmts, &t),
-            power(&stmts, &c),
-            1e6 * t[t.len() - 1] / stmts[stmts.len() - 1],
+            "Power laws fitted over n = {} … {}: `gains` flops ∝ n^{:.2}, emitted `let`s ∝ n^{:.2}, \
+             trace + emit ∝ n^{:.2}.",
+            rows[0].n,
             rows[rows.len() - 1].n,
+            power(&n, &flops),
+            power(&n, &stmts),
+            power(&n, &emit),
         );
+        // marginal exponents between the two largest n, where rustc's fixed cost matters least
+        let (a, b) = (&rows[rows.len() - 2], &rows[rows.len() - 1]);
+        let slope = |ya: f64, yb: f64, xa: f64, xb: f64| (yb / ya).ln() / (xb / xa).ln();
+        let mut line = format!(
+            "From n = {} to {}: `let`s × {:.2}",
+            a.n,
+            b.n,
+            b.split.stmts as f64 / a.split.stmts as f64
+        );
+        let variants: [(&str, Option<&Build>, Option<&Build>, u32); 3] = [
+            ("one body", a.one.as_ref(), b.one.as_ref(), 1),
+            ("split", Some(&a.split), Some(&b.split), 1),
+            ("split, cgu 4", Some(&a.split), Some(&b.split), 4),
+        ];
+        for (what, ba, bb, cgu) in variants {
+            let (Some(ca), Some(cb)) =
+                (ba.and_then(|x| x.rustc(cgu)), bb.and_then(|x| x.rustc(cgu)))
+            else {
+                continue;
+            };
+            let (sa, sb) = (ba.unwrap().stmts as f64, bb.unwrap().stmts as f64);
+            let _ = write!(
+                line,
+                "; rustc ({what}) × {:.2} (∝ `let`s^{:.2})",
+                cb.wall_s / ca.wall_s,
+                slope(ca.wall_s, cb.wall_s, sa, sb)
+            );
+        }
+        let _ = writeln!(s, "{line}.");
     }
     let loads = rows.iter().flat_map(|r| r.load);
     let (lo, hi) = loads.fold((f64::INFINITY, 0.0f64), |(lo, hi), l| {
@@ -624,7 +948,7 @@ fn summary(rows: &[Row]) -> String {
     });
     let _ = writeln!(
         s,
-        "1-minute load average during the runs: {lo:.1} … {hi:.1} on {} cores.",
+        "1-minute load average during the runs: {lo:.1} … {hi:.1}, on {} cores.",
         std::thread::available_parallelism().map_or(0, usize::from)
     );
     s
@@ -634,10 +958,12 @@ fn summary(rows: &[Row]) -> String {
 // Plot
 
 const FONT: &str = "sans-serif";
-const COLORS: [RGBColor; 3] = [
+const COLORS: [RGBColor; 5] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
 ];
 
 fn register_font() {
@@ -651,6 +977,7 @@ fn register_font() {
 
 struct Series {
     label: String,
+    dashed: bool,
     points: Vec<(f64, f64)>,
 }
 
@@ -667,7 +994,7 @@ fn panel<DB: DrawingBackend>(
     let (lo, hi) = ys.fold((f64::INFINITY, 0.0f64), |(lo, hi), y| {
         (lo.min(y), hi.max(y))
     });
-    let (lo, hi) = (lo / 1.6, hi * 1.6);
+    let (lo, hi) = (lo / 1.5, hi * 4.0); // room for the legend above the lines
     let x = (n_range.0 as f64 - 0.3)..(n_range.1 as f64 + 0.3);
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FONT, 20))
@@ -690,15 +1017,24 @@ fn panel<DB: DrawingBackend>(
         })
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(236, 236, 236))
+        .light_line_style(RGBColor(240, 240, 240))
         .bold_line_style(RGBColor(205, 205, 205))
         .draw()?;
     for (k, s) in series.iter().enumerate() {
         let c = COLORS[k % COLORS.len()];
-        chart
-            .draw_series(LineSeries::new(s.points.clone(), c.stroke_width(2)))?
-            .label(s.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(2)));
+        let style = c.stroke_width(2);
+        let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 22, y)], style);
+        if s.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(s.points.clone(), 8, 5, style))?
+                .label(s.label.clone())
+                .legend(legend);
+        } else {
+            chart
+                .draw_series(LineSeries::new(s.points.clone(), style))?
+                .label(s.label.clone())
+                .legend(legend);
+        }
         chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
     }
     chart
@@ -717,39 +1053,56 @@ fn draw<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let n_range = (rows[0].n, rows[rows.len() - 1].n);
-    let pts = |f: &dyn Fn(&Row) -> f64| -> Vec<(f64, f64)> {
-        rows.iter().map(|r| (r.n as f64, f(r))).collect()
+    let pts = |f: &dyn Fn(&Row) -> Option<f64>| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter_map(|r| f(r).map(|y| (r.n as f64, y)))
+            .collect()
     };
     let panels = root.split_evenly((1, 3));
-    let ops: Vec<Series> = FNS
+    let ops: Vec<Series> = rows[0]
+        .counts
         .iter()
-        .enumerate()
-        .map(|(k, name)| Series {
-            label: format!("{name} flops"),
-            points: pts(&|r| r.counts[k].flops as f64),
+        .map(|(name, _)| Series {
+            label: format!("{name}"),
+            dashed: false,
+            points: pts(&|r| {
+                r.counts
+                    .iter()
+                    .find(|(f, _)| f == name)
+                    .map(|(_, c)| c.flops as f64)
+            }),
         })
         .collect();
     panel(
         &panels[0],
-        "Emitted operations",
-        "add + mul + div",
+        "Emitted flops (add + mul + div)",
+        "flops",
         n_range,
         &ops,
     )?;
-    let times = vec![
-        Series {
-            label: "rustc, codegen-units 1".into(),
-            points: pts(&|r| r.rustc_s[0]),
-        },
-        Series {
-            label: "rustc, codegen-units 4".into(),
-            points: pts(&|r| r.rustc_s[1]),
-        },
-        Series {
-            label: "trace + emit".into(),
-            points: pts(&|r| r.emit_ms / 1e3),
-        },
-    ];
+    let mut times = Vec::new();
+    if rows.iter().any(|r| r.one.is_some()) {
+        times.push(Series {
+            label: "rustc, one body per function".into(),
+            dashed: true,
+            points: pts(&|r| r.one.as_ref()?.rustc(1).map(|c| c.wall_s)),
+        });
+    }
+    times.push(Series {
+        label: "rustc, split".into(),
+        dashed: false,
+        points: pts(&|r| r.split.rustc(1).map(|c| c.wall_s)),
+    });
+    times.push(Series {
+        label: "rustc, split, codegen-units 4".into(),
+        dashed: false,
+        points: pts(&|r| r.split.rustc(4).map(|c| c.wall_s)),
+    });
+    times.push(Series {
+        label: "trace + emit".into(),
+        dashed: false,
+        points: pts(&|r| Some(r.split.emit_ms / 1e3)),
+    });
     panel(
         &panels[1],
         "Generation and compile time",
@@ -757,14 +1110,23 @@ fn draw<DB: DrawingBackend>(
         n_range,
         &times,
     )?;
-    let ns: Vec<Series> = FNS
-        .iter()
-        .enumerate()
-        .map(|(k, name)| Series {
-            label: (*name).to_string(),
-            points: pts(&|r| r.ns[k]),
-        })
-        .collect();
+    let mut ns = Vec::new();
+    if rows.iter().any(|r| r.one.is_some()) {
+        ns.push(Series {
+            label: "gains, one body".into(),
+            dashed: true,
+            points: pts(&|r| r.one.as_ref()?.ns.get("gains").copied()),
+        });
+    }
+    for f in KNOWN {
+        if rows[0].split.ns.contains_key(f) {
+            ns.push(Series {
+                label: format!("{f}, split"),
+                dashed: false,
+                points: pts(&|r| r.split.ns.get(f).copied()),
+            });
+        }
+    }
     panel(
         &panels[2],
         "Evaluation time",
@@ -777,7 +1139,7 @@ fn draw<DB: DrawingBackend>(
 
 fn plot(rows: &[Row], out: &Path) {
     register_font();
-    let size = (1500, 520);
+    let size = (1560, 540);
     let png = out.join("scale.png");
     {
         let root = BitMapBackend::new(&png, size).into_drawing_area();
@@ -796,42 +1158,40 @@ fn main() {
     let args = parse_args();
     std::fs::create_dir_all(&args.out)
         .unwrap_or_else(|e| fail(&format!("cannot create {}: {e}", args.out.display())));
-    let rustc_version = run(
-        Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into())).arg("--version"),
-        "rustc --version",
-    );
+    let version = run(rustc().arg("--version"), "rustc --version");
     let mut rows = Vec::new();
     for n in args.min..=args.max {
         eprintln!("n={n}: trace + emit, compile, run …");
-        let r = study(n, &args.out);
-        eprintln!(
-            "  n={n}: trace + emit {:.0} ms, {} lets, gains {:.0} ns/eval",
-            r.emit_ms, r.stmts, r.ns[0]
-        );
-        rows.push(r);
+        rows.push(study(n, &args));
     }
-    let table = markdown(&rows);
-    let notes = summary(&rows);
+    let split = args
+        .split
+        .map_or("never (`--split none`)".to_string(), |k| {
+            format!("bodies of more than {k} statements")
+        });
     let md = format!(
-        "{table}\n{notes}\nTrace + emit: median wall clock of `targets::nlink(n)` (release build). \
-         rustc: wall clock of `rustc --edition 2021 -C opt-level=3 -C codegen-units=1|4` on the \
-         benchmark wrapper (the emitted module, all three functions, plus a `std`-backed `libm` \
-         shim). ns/eval: median of {REPS} repeats, codegen-units = 1 binary, inputs varied and \
-         results consumed with `black_box`. Every generated result equals the numeric path to a \
-         relative {TOL:e}. {}\n",
-        rustc_version.trim(),
-        REPS = 15,
+        "{}\n{}\n\
+         Split: {split} are emitted as `#[inline(never)]` parts; one body: `split_at: None`. \
+         `let`s: statements in the emitted file, split variant (parts: number of part \
+         functions). Trace + emit: median wall clock of `targets::nlink_with(n, …)` in the \
+         release build of the example. rustc: wall clock of `rustc --edition 2021 -C \
+         opt-level=3 -C codegen-units=1` (cgu 4: `-C codegen-units=4`, the workspace's release \
+         profile) on the benchmark wrapper: every emitted function plus a `std`-backed `libm` \
+         shim. ns/eval: median of {REPS} repeats of the codegen-units = 1 binary, inputs varied, \
+         results consumed with `black_box`. Every checked result equals the numeric path to a \
+         relative {TOL:e}. {}.\n",
+        markdown(&rows),
+        summary(&rows),
+        version.trim(),
     );
     println!("{md}");
-    let write = |name: &str, text: &str| {
+    for (name, text) in [("scale.md", md), ("scale.csv", csv(&rows))] {
         let p = args.out.join(name);
         std::fs::write(&p, text).unwrap_or_else(|e| fail(&format!("{}: {e}", p.display())));
-    };
-    write("scale.md", &md);
-    write("scale.csv", &csv(&rows));
+    }
     plot(&rows, &args.out);
     eprintln!(
-        "wrote {0}/scale.md, scale.csv, scale.png, scale.svg",
+        "wrote {0}/scale.md, {0}/scale.csv, {0}/scale.png, {0}/scale.svg",
         args.out.display()
     );
 }

@@ -7,6 +7,11 @@
 //! allocation-free, panic-free and `#![no_std]`-clean. Variables are renumbered per
 //! function, so the text depends only on the traced computation: same trace, same bytes.
 //!
+//! A body longer than [`EmitOptions::split_at`] statements is split into `#[inline(never)]`
+//! parts run in sequence, which pass the values used later through one local array: LLVM's
+//! SLP vectorizer, which dominates rustc's time on straight-line code, grows quadratically with
+//! the length of a basic block (see `codegen/examples/scale.rs`).
+//!
 //! The body tokens are built with `quote` and formatted with `prettyplease`; the file
 //! frame and the report are rendered with `tera`. The file carries no inner attributes
 //! (it is meant for `include!`): lint allows sit on each item and the module doc is
@@ -32,6 +37,28 @@ pub struct FnSpec {
     pub out_struct: String,
     /// Struct fields (each `pub field: [f64; len]`) and their values.
     pub outputs: Vec<(String, Vec<Sym>)>,
+}
+
+/// Statements per part above which [`EmitOptions::default`] splits a function body.
+pub const DEFAULT_SPLIT_AT: usize = 2500;
+
+/// How the emitter lays out function bodies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EmitOptions {
+    /// A body of more than this many statements (input reads not counted) is split into
+    /// `#[inline(never)]` parts `{name}_part{k}` of at most this many statements each, as equal
+    /// as possible, called in order by the public function; values used by a later part or by
+    /// the output go through a local `[f64; _]` array whose slots are reused once dead.
+    /// `None`: never split.
+    pub split_at: Option<usize>,
+}
+
+impl Default for EmitOptions {
+    fn default() -> Self {
+        EmitOptions {
+            split_at: Some(DEFAULT_SPLIT_AT),
+        }
+    }
 }
 
 /// The generated module text and its Markdown report.
@@ -133,11 +160,21 @@ impl FnCtx<'_> {
 
 struct Generated {
     struct_tokens: TokenStream,
-    fn_tokens: TokenStream,
+    /// The public function, then its parts if split (one item each).
+    fn_tokens: Vec<TokenStream>,
     counts: OpCounts,
 }
 
-fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
+/// One `let` of a function body: the nodes it defines and the non-constant nodes it reads.
+struct Stmt {
+    defs: Vec<NodeId>,
+    uses: Vec<NodeId>,
+    tokens: TokenStream,
+    /// A read of an input argument (re-emitted in each part that needs it, never counted).
+    input: bool,
+}
+
+fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
     let context = spec.name.as_str();
     let roots: Vec<NodeId> = spec
         .outputs
@@ -158,6 +195,12 @@ fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
         }
     }
     let cx = FnCtx { g, names, context };
+    let named = |ids: &[NodeId]| -> Vec<NodeId> {
+        ids.iter()
+            .copied()
+            .filter(|i| cx.names.contains_key(i))
+            .collect()
+    };
 
     let mut stmts = Vec::new();
     for (id, op) in g.ops().iter().enumerate() {
@@ -187,7 +230,13 @@ fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
                 );
                 let a = ident(aname);
                 let i = proc_macro2::Literal::usize_unsuffixed(index);
-                quote! { #a[#i] }
+                stmts.push(Stmt {
+                    defs: vec![id],
+                    uses: vec![],
+                    tokens: quote! { let #lhs = #a[#i]; },
+                    input: true,
+                });
+                continue;
             }
             Op::Add(a, b) => {
                 let (a, b) = (cx.operand(a), cx.operand(b));
@@ -211,8 +260,13 @@ fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
             }
             Op::Un(Func::Sin, a) if pairs.contains_key(&id) => {
                 let c = &cx.names[&pairs[&id]];
-                let a = cx.operand(a);
-                stmts.push(quote! { let (#lhs, #c) = libm::sincos(#a); });
+                let arg = cx.operand(a);
+                stmts.push(Stmt {
+                    defs: vec![id, pairs[&id]],
+                    uses: named(&[a]),
+                    tokens: quote! { let (#lhs, #c) = libm::sincos(#arg); },
+                    input: false,
+                });
                 continue;
             }
             Op::Un(Func::Cos, _) if paired_cos.contains(&id) => continue,
@@ -227,34 +281,63 @@ fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
                 quote! { libm::#f(#a, #b) }
             }
         };
-        stmts.push(quote! { let #lhs = #rhs; });
+        stmts.push(Stmt {
+            defs: vec![id],
+            uses: named(&op.operands().collect::<Vec<_>>()),
+            tokens: quote! { let #lhs = #rhs; },
+            input: false,
+        });
     }
 
     let out = ident(&spec.out_struct);
-    let field_inits = spec.outputs.iter().map(|(f, vals)| {
-        let f = ident(f);
-        let vals = vals.iter().map(|&s| cx.operand(s.id()));
-        quote! { #f: [#(#vals),*] }
-    });
     let args = spec.inputs.iter().map(|(a, n)| {
         let a = ident(a);
         let n = proc_macro2::Literal::usize_unsuffixed(*n);
         quote! { #a: &[f64; #n] }
     });
+    let args: Vec<TokenStream> = args.collect();
     let name = ident(&spec.name);
     let mut doc = spec.doc.trim_end().to_string();
     if !doc.is_empty() {
         doc.push_str("\n\n");
     }
     doc.push_str(&format!("Operations: {}.", counts.summary()));
-    let doc = doc_attrs(&doc);
+    let work = stmts.iter().filter(|s| !s.input).count();
     let al = allows();
-    let fn_tokens = quote! {
-        #doc
-        #al
-        pub fn #name(#(#args),*) -> #out {
-            #(#stmts)*
-            #out { #(#field_inits),* }
+    let fn_tokens = match opts.split_at {
+        Some(max) if work > max => {
+            let (parts, body) = split_body(&cx, spec, &stmts, &args, max.max(1));
+            doc.push_str(&format!(
+                "\n\nEmitted as {} `#[inline(never)]` parts of at most {max} statements (rustc \
+                 time).",
+                parts.len()
+            ));
+            let doc = doc_attrs(&doc);
+            let main = quote! {
+                #doc
+                #al
+                pub fn #name(#(#args),*) -> #out {
+                    #body
+                }
+            };
+            std::iter::once(main).chain(parts).collect()
+        }
+        _ => {
+            let field_inits = spec.outputs.iter().map(|(f, vals)| {
+                let f = ident(f);
+                let vals = vals.iter().map(|&s| cx.operand(s.id()));
+                quote! { #f: [#(#vals),*] }
+            });
+            let stmts = stmts.iter().map(|s| &s.tokens);
+            let doc = doc_attrs(&doc);
+            vec![quote! {
+                #doc
+                #al
+                pub fn #name(#(#args),*) -> #out {
+                    #(#stmts)*
+                    #out { #(#field_inits),* }
+                }
+            }]
         }
     };
 
@@ -280,6 +363,162 @@ fn emit_fn(g: &Graph, spec: &FnSpec) -> Generated {
         fn_tokens,
         counts,
     }
+}
+
+/// Name of the array that carries values between the parts of a split body.
+const CARRY: &str = "carry";
+
+/// Splits a body into parts of at most `max` statements (input reads not counted, re-emitted
+/// in each part that reads them). Returns the part functions and the body of the public
+/// function: a zeroed carry array, the calls in order, the output struct read from the array.
+fn split_body(
+    cx: &FnCtx,
+    spec: &FnSpec,
+    stmts: &[Stmt],
+    args: &[TokenStream],
+    max: usize,
+) -> (Vec<TokenStream>, TokenStream) {
+    assert!(
+        spec.inputs.iter().all(|(a, _)| a != CARRY),
+        "tvsmc-codegen: `{}`: an input named `{CARRY}` collides with the array of a split body",
+        spec.name
+    );
+    let work: Vec<&Stmt> = stmts.iter().filter(|s| !s.input).collect();
+    let parts = work.len().div_ceil(max);
+    let per = work.len().div_ceil(parts);
+    let len = cx.g.len();
+    // part defining each node (None for inputs), last part reading it (`parts`: the output)
+    let mut def_part: Vec<Option<usize>> = vec![None; len];
+    let mut last_use: Vec<Option<usize>> = vec![None; len];
+    let reads: BTreeMap<NodeId, &Stmt> = stmts
+        .iter()
+        .filter(|s| s.input)
+        .map(|s| (s.defs[0], s))
+        .collect();
+    for (k, s) in work.iter().enumerate() {
+        let p = k / per;
+        for &d in &s.defs {
+            def_part[d as usize] = Some(p);
+        }
+        for &u in &s.uses {
+            let l = &mut last_use[u as usize];
+            *l = Some(l.map_or(p, |l| l.max(p)));
+        }
+    }
+    for (_, vals) in &spec.outputs {
+        for v in vals {
+            last_use[v.id() as usize] = Some(parts);
+        }
+    }
+    // slots: taken when a value needed later is defined, freed after its last part's reads
+    let mut carried: Vec<Vec<NodeId>> = vec![Vec::new(); parts];
+    let mut dies: Vec<Vec<NodeId>> = vec![Vec::new(); parts];
+    for (k, s) in work.iter().enumerate() {
+        let p = k / per;
+        for &d in &s.defs {
+            if let Some(l) = last_use[d as usize].filter(|&l| l > p) {
+                carried[p].push(d);
+                if l < parts {
+                    dies[l].push(d);
+                }
+            }
+        }
+    }
+    let mut slot: BTreeMap<NodeId, usize> = BTreeMap::new();
+    let mut free = std::collections::BTreeSet::new();
+    let mut slots = 0;
+    for p in 0..parts {
+        // reads and writes interleave within a part: a slot is free from the part after the
+        // last read of its value
+        if p > 0 {
+            for d in &dies[p - 1] {
+                free.insert(slot[d]);
+            }
+        }
+        for &d in &carried[p] {
+            let s = free.pop_first().unwrap_or_else(|| {
+                slots += 1;
+                slots - 1
+            });
+            slot.insert(d, s);
+        }
+    }
+
+    let carry = ident(CARRY);
+    let n_slots = proc_macro2::Literal::usize_unsuffixed(slots);
+    let lit = |s: usize| proc_macro2::Literal::usize_unsuffixed(s);
+    let al = allows();
+    let arg_names: Vec<Ident> = spec.inputs.iter().map(|(a, _)| ident(a)).collect();
+    let mut fns = Vec::new();
+    let mut calls = Vec::new();
+    for (p, chunk) in work.chunks(per).enumerate() {
+        // a value from outside the part is read just before its first use and a value needed
+        // later is written just after its definition, so that neither stays live (and
+        // spilled) across the part
+        let mut loaded = std::collections::BTreeSet::new();
+        let mut body = Vec::new();
+        for st in chunk {
+            for u in &st.uses {
+                if !loaded.insert(*u) {
+                    continue;
+                }
+                match (reads.get(u), def_part[*u as usize]) {
+                    (Some(r), _) => body.push(r.tokens.clone()),
+                    (None, Some(d)) if d < p => {
+                        let (n, s) = (&cx.names[u], lit(slot[u]));
+                        body.push(quote! { let #n = #carry[#s]; });
+                    }
+                    _ => {}
+                }
+            }
+            body.push(st.tokens.clone());
+            for d in &st.defs {
+                // (only values needed by a later part or the output have a slot)
+                if let Some(s) = slot.get(d) {
+                    let (n, s) = (&cx.names[d], lit(*s));
+                    body.push(quote! { #carry[#s] = #n; });
+                }
+            }
+        }
+        let pname = ident(&format!("{}_part{p}", spec.name));
+        let doc = format!(" Part {} of {parts} of `{}`.", p + 1, spec.name);
+        fns.push(quote! {
+            #[doc = #doc]
+            #[inline(never)]
+            #al
+            fn #pname(#(#args,)* #carry: &mut [f64; #n_slots]) {
+                #(#body)*
+            }
+        });
+        calls.push(quote! { #pname(#(#arg_names,)* &mut #carry); });
+    }
+
+    let out = ident(&spec.out_struct);
+    let value = |v: &Sym| -> TokenStream {
+        let id = v.id();
+        match cx.g.op(id) {
+            Op::Const(bits) => literal(f64::from_bits(bits), &spec.name),
+            Op::Input { arg, index } => {
+                let (a, i) = (ident(&spec.inputs[arg as usize].0), lit(index as usize));
+                quote! { #a[#i] }
+            }
+            _ => {
+                let s = lit(slot[&id]);
+                quote! { #carry[#s] }
+            }
+        }
+    };
+    let field_inits = spec.outputs.iter().map(|(f, vals)| {
+        let f = ident(f);
+        let vals = vals.iter().map(value);
+        quote! { #f: [#(#vals),*] }
+    });
+    let body = quote! {
+        let mut #carry = [0.0f64; #n_slots];
+        #(#calls)*
+        #out { #(#field_inits),* }
+    };
+    (fns, body)
 }
 
 /// Field names and lengths of the output struct.
@@ -308,7 +547,9 @@ fn sizes(items: &[(String, usize)]) -> String {
 /// (At generation time.) On non-finite constants, inputs out of the declared ranges,
 /// handles from another arena, or conflicting output structs.
 pub fn emit_module(module_doc: &str, fns: &[FnSpec]) -> Emitted {
-    let generated: Vec<Generated> = graph::with(|g| fns.iter().map(|s| emit_fn(g, s)).collect());
+    let opts = EmitOptions::default();
+    let generated: Vec<Generated> =
+        graph::with(|g| fns.iter().map(|s| emit_fn(g, s, &opts)).collect());
     assemble(module_doc, fns, generated)
 }
 
@@ -317,11 +558,20 @@ pub fn emit_module(module_doc: &str, fns: &[FnSpec]) -> Emitted {
 /// the same position but different sample values (say `t` and `q` both first) are traced in
 /// separate arenas and emitted into one module this way.
 pub fn emit_groups(module_doc: &str, groups: &[(Graph, Vec<FnSpec>)]) -> Emitted {
+    emit_groups_with(module_doc, groups, &EmitOptions::default())
+}
+
+/// [`emit_groups`] with explicit [`EmitOptions`].
+pub fn emit_groups_with(
+    module_doc: &str,
+    groups: &[(Graph, Vec<FnSpec>)],
+    opts: &EmitOptions,
+) -> Emitted {
     let mut fns = Vec::new();
     let mut generated = Vec::new();
     for (g, specs) in groups {
         for s in specs {
-            generated.push(emit_fn(g, s));
+            generated.push(emit_fn(g, s, opts));
             fns.push(s.clone());
         }
     }
@@ -347,7 +597,7 @@ fn assemble(module_doc: &str, fns: &[FnSpec], generated: Vec<Generated>) -> Emit
                 items.push(gen.struct_tokens.clone());
             }
         }
-        items.push(gen.fn_tokens.clone());
+        items.extend(gen.fn_tokens.iter().cloned());
     }
     let body = items
         .iter()

@@ -383,6 +383,30 @@ impl Graph {
         if let (Op::Neg(x), Op::Neg(y)) = (self.op(a), self.op(b)) {
             return self.mul(x, y);
         }
+        // Constant reassociation: (x·c1)·c2 → x·(c1·c2), (−x)·c → x·(−c). Jets convert between
+        // raw derivatives and Taylor coefficients by factorials (x·½ then ·2): this folds them.
+        // Changes the result by at most an ulp or two, never its meaning.
+        let (c, other) = match (self.cst(a), self.cst(b)) {
+            (Some(c), None) => (Some(c), b),
+            (None, Some(c)) => (Some(c), a),
+            _ => (None, a),
+        };
+        if let Some(c2) = c {
+            match self.op(other) {
+                Op::Mul(p, q) => {
+                    if let Some(c1) = self.cst(p).or(self.cst(q)) {
+                        let x = if self.cst(p).is_some() { q } else { p };
+                        let k = self.constant(c1 * c2);
+                        return self.mul(x, k);
+                    }
+                }
+                Op::Neg(x) => {
+                    let k = self.constant(-c2);
+                    return self.mul(x, k);
+                }
+                _ => {}
+            }
+        }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         self.raw(Op::Mul(a, b))
     }
@@ -426,6 +450,21 @@ impl Graph {
     pub fn un(&mut self, f: Func, a: NodeId) -> NodeId {
         if let Some(x) = self.cst(a) {
             return self.constant(f.apply(x));
+        }
+        // cos(acos u) → u and sin(acos u) → √(1 − u²), exact on acos's domain [−1, 1]; the
+        // root is built as the acos derivative builds it, so the two share one sqrt. Inverse
+        // kinematics then costs no sin/cos of θ2.
+        if let Op::Un(Func::Acos, u) = self.op(a) {
+            match f {
+                Func::Cos => return u,
+                Func::Sin => {
+                    let uu = self.mul(u, u);
+                    let one = self.constant(1.0);
+                    let r = self.sub(one, uu);
+                    return self.un(Func::Sqrt, r);
+                }
+                _ => {}
+            }
         }
         self.raw(Op::Un(f, a))
     }

@@ -29,6 +29,6 @@ pub mod graph;
 pub mod sym;
 pub mod targets;
 
-pub use emit::{emit_module, Emitted, FnSpec};
+pub use emit::{emit_module, EmitOptions, Emitted, FnSpec};
 pub use graph::{count_ops, eval, OpCounts};
 pub use sym::Sym;

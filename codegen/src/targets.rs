@@ -12,7 +12,7 @@
 //! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
 //! given per plant below.
 
-use crate::emit::{emit_groups, Emitted, FnSpec};
+use crate::emit::{emit_groups_with, EmitOptions, Emitted, FnSpec};
 use crate::graph;
 use crate::sym::Sym;
 use tvsmc_core::arm::{ArmModel, ArmParams};
@@ -20,8 +20,8 @@ use tvsmc_core::jet::Jet;
 use tvsmc_core::layout;
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::narm::NLinkArm;
-use tvsmc_core::numeric::{analyze, Structure};
-use tvsmc_core::placement::{place, Design};
+use tvsmc_core::numeric::{analyze, rows_of, Structure};
+use tvsmc_core::placement::{try_place_rows, Design};
 use tvsmc_core::plant::{linearize, mechanical_reference, Mechanical};
 use tvsmc_core::reference::{Circle, JointReference, JointSine};
 use tvsmc_core::sliding::{continuous, Channel};
@@ -61,7 +61,8 @@ fn trace<P: Mechanical<Sym>, const N: usize>(
 ) -> Traced {
     let (xs, us) = mechanical_reference(plant, q);
     let (a, b) = linearize(plant, &xs, &us);
-    let p = place(&a, &b, &s.mu, design, &s.order);
+    let rows = rows_of(plant, s.rows, q, &a, &b, &s.mu, &s.order);
+    let p = try_place_rows(&a, &b, &s.mu, design, &rows).expect("jet length chosen by analyze");
     let re = |j: &Jet<Sym, N>| j.re();
     Traced {
         law: Some(Law {
@@ -199,6 +200,7 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     design: &Design<f64>,
     x_sample: &[f64],
     sliding: &[f64],
+    opts: &EmitOptions,
 ) -> Emitted {
     let dof = q_sample.len();
     // gains(t, reference, model, design), in its own arena
@@ -262,7 +264,11 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
         out_struct: "TRate".into(),
         outputs: vec![("t_dot".into(), tr.t_dot)],
     }];
-    emit_groups(doc, &[(timed_graph, timed), (graph::take(), from_jets)])
+    emit_groups_with(
+        doc,
+        &[(timed_graph, timed), (graph::take(), from_jets)],
+        opts,
+    )
 }
 
 /// The jet length the arm's generated code is specialized to.
@@ -312,6 +318,7 @@ pub fn arm() -> Emitted {
         &design,
         &arm_x_sample(&q_sample),
         &DEFAULT_SLIDING,
+        &EmitOptions::default(),
     )
 }
 
@@ -328,7 +335,12 @@ fn arm_x_sample<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
 
 /// A planar n-link rigid arm (recursive Newton–Euler) along a joint-space sine reference.
 pub fn nlink(n: usize) -> Emitted {
-    const L: usize = 7;
+    nlink_with(n, &EmitOptions::default())
+}
+
+/// [`nlink`] with explicit [`EmitOptions`] (the scale study compares split and unsplit bodies).
+pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
+    const L: usize = 3;
     let arm = NLinkArm::uniform(n);
     let reference = layout::nlink_default_reference(n);
     let design = Design::default_for(n);
@@ -373,6 +385,7 @@ pub fn nlink(n: usize) -> Emitted {
         &design,
         &arm_x_sample(&q_sample),
         &[[10.0; 1].repeat(n), [0.5].repeat(n), [5.0].repeat(n)].concat(),
+        opts,
     )
 }
 

@@ -132,6 +132,10 @@ impl<S: Scalar> Mechanical<S> for ArmModel<S> {
             m12 * qdd[0] + m22 * qdd[1] + c[1],
         ]
     }
+    fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> crate::linalg::Mat<U> {
+        let (m11, m12, m22) = self.mass(q[1]);
+        crate::linalg::Mat::from_rows(2, &[vec![m11, m12], vec![m12, m22]])
+    }
 }
 
 /// Forward kinematics: X = l1 cos θ1 + l2 cos(θ1+θ2), Y = l1 sin θ1 + l2 sin(θ1+θ2).

@@ -15,6 +15,10 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 pub struct Jet<T, const N: usize> {
     c: [T; N],
     len: usize,
+    /// The exact constant 0 (structural: set only by [`Jet::zero`] / `cst(0.0)`, the same on
+    /// every path, never from a value). It annihilates products at every order, so a term
+    /// known to vanish does not shorten the jets it meets.
+    zero: bool,
 }
 
 impl<T: Real, const N: usize> Jet<T, N> {
@@ -22,7 +26,25 @@ impl<T: Real, const N: usize> Jet<T, N> {
     pub fn constant(v: T) -> Self {
         let mut c = [T::zero(); N];
         c[0] = v;
-        Self { c, len: N }
+        Self {
+            c,
+            len: N,
+            zero: false,
+        }
+    }
+
+    /// The exact constant 0.
+    pub fn exact_zero() -> Self {
+        Self {
+            c: [T::zero(); N],
+            len: N,
+            zero: true,
+        }
+    }
+
+    /// Is this the exact (structural) zero?
+    pub fn is_exact_zero(&self) -> bool {
+        self.zero
     }
 
     /// The independent variable t around `t0`: `t0 + 1·(t − t0)`.
@@ -39,7 +61,11 @@ impl<T: Real, const N: usize> Jet<T, N> {
         let len = coeffs.len().min(N);
         let mut c = [T::zero(); N];
         c[..len].copy_from_slice(&coeffs[..len]);
-        Self { c, len }
+        Self {
+            c,
+            len,
+            zero: false,
+        }
     }
 
     /// From raw derivatives (`derivs[k] = f⁽ᵏ⁾`).
@@ -90,6 +116,9 @@ impl<T: Real, const N: usize> Jet<T, N> {
 
     /// d/dt: shifts the coefficients, loses the top order.
     pub fn deriv(&self) -> Self {
+        if self.zero {
+            return *self;
+        }
         let mut c = [T::zero(); N];
         for k in 0..self.len.saturating_sub(1) {
             c[k] = self.c[k + 1] * (k + 1) as f64;
@@ -97,6 +126,7 @@ impl<T: Real, const N: usize> Jet<T, N> {
         Self {
             c,
             len: self.len.saturating_sub(1),
+            zero: false,
         }
     }
 
@@ -115,7 +145,11 @@ impl<T: Real, const N: usize> Jet<T, N> {
         for k in 0..self.len {
             c[k] = f(self.c[k]);
         }
-        Jet { c, len: self.len }
+        Jet {
+            c,
+            len: self.len,
+            zero: self.zero,
+        }
     }
 
     /// Integrates w into the series whose value at t is `z0`: z = z0 + ∫w, one order longer.
@@ -126,7 +160,11 @@ impl<T: Real, const N: usize> Jet<T, N> {
         for k in 1..len {
             c[k] = w.c[k - 1] / k as f64;
         }
-        Self { c, len }
+        Self {
+            c,
+            len,
+            zero: false,
+        }
     }
 
     fn binary(self, o: Self, f: impl Fn(T, T) -> T) -> Self {
@@ -135,13 +173,23 @@ impl<T: Real, const N: usize> Jet<T, N> {
         for k in 0..len {
             c[k] = f(self.c[k], o.c[k]);
         }
-        Self { c, len }
+        Self {
+            c,
+            len,
+            zero: false,
+        }
     }
 }
 
 impl<T: Real, const N: usize> Add for Jet<T, N> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
+        if self.zero {
+            return o;
+        }
+        if o.zero {
+            return self;
+        }
         self.binary(o, |a, b| a + b)
     }
 }
@@ -149,6 +197,12 @@ impl<T: Real, const N: usize> Add for Jet<T, N> {
 impl<T: Real, const N: usize> Sub for Jet<T, N> {
     type Output = Self;
     fn sub(self, o: Self) -> Self {
+        if o.zero {
+            return self;
+        }
+        if self.zero {
+            return -o;
+        }
         self.binary(o, |a, b| a - b)
     }
 }
@@ -167,6 +221,9 @@ impl<T: Real, const N: usize> Neg for Jet<T, N> {
 impl<T: Real, const N: usize> Mul for Jet<T, N> {
     type Output = Self;
     fn mul(self, o: Self) -> Self {
+        if self.zero || o.zero {
+            return Self::exact_zero();
+        }
         let len = self.len.min(o.len);
         let mut c = [T::zero(); N];
         for k in 0..len {
@@ -176,7 +233,11 @@ impl<T: Real, const N: usize> Mul for Jet<T, N> {
             }
             c[k] = s;
         }
-        Self { c, len }
+        Self {
+            c,
+            len,
+            zero: false,
+        }
     }
 }
 
@@ -184,6 +245,9 @@ impl<T: Real, const N: usize> Mul for Jet<T, N> {
 impl<T: Real, const N: usize> Div for Jet<T, N> {
     type Output = Self;
     fn div(self, b: Self) -> Self {
+        if self.zero {
+            return self;
+        }
         let len = self.len.min(b.len);
         let mut q = [T::zero(); N];
         let r = b.c[0].recip();
@@ -195,7 +259,11 @@ impl<T: Real, const N: usize> Div for Jet<T, N> {
             }
             q[k] = s * r;
         }
-        Self { c: q, len }
+        Self {
+            c: q,
+            len,
+            zero: false,
+        }
     }
 }
 
@@ -214,6 +282,9 @@ scalar_ops!(Add add, Sub sub);
 impl<T: Real, const N: usize> Mul<f64> for Jet<T, N> {
     type Output = Self;
     fn mul(mut self, o: f64) -> Self {
+        if o == 0.0 {
+            return Self::exact_zero();
+        }
         for k in 0..self.len {
             self.c[k] = self.c[k] * o;
         }
@@ -233,7 +304,11 @@ impl<T: Real, const N: usize> Div<f64> for Jet<T, N> {
 
 impl<T: Real, const N: usize> Real for Jet<T, N> {
     fn cst(c: f64) -> Self {
-        Self::constant(T::cst(c))
+        if c == 0.0 {
+            Self::exact_zero()
+        } else {
+            Self::constant(T::cst(c))
+        }
     }
     fn value(&self) -> f64 {
         self.c[0].value()
@@ -268,8 +343,13 @@ impl<T: Real, const N: usize> Real for Jet<T, N> {
             Self {
                 c: s,
                 len: self.len,
+                zero: false,
             },
-            Self { c, len: self.len },
+            Self {
+                c,
+                len: self.len,
+                zero: false,
+            },
         )
     }
     /// s² = u: s_k = (u_k − Σ_{1≤j<k} s_j s_{k−j}) / (2 s_0).
@@ -287,6 +367,7 @@ impl<T: Real, const N: usize> Real for Jet<T, N> {
         Self {
             c: s,
             len: self.len,
+            zero: self.zero,
         }
     }
     /// acos(u)' = −u' / sqrt(1 − u²).

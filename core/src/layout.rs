@@ -6,8 +6,8 @@ use crate::narm::NLinkArm;
 use crate::placement::Design;
 use crate::reference::{Circle, JointSine};
 
-/// Jet length the generated arm code is specialized to (joint derivatives 0..7).
-pub const ARM_JET_LEN: usize = 7;
+/// Jet length the generated arm code is specialized to (joint derivatives 0, 1, 2: enough with the rows of R⁻¹ from the mass matrix).
+pub const ARM_JET_LEN: usize = 3;
 
 /// Arm model: `[J1 + m1 r1², J2 + m2 r2², m2 r2 l1, extra M11 term]` (kg·m²).
 pub fn arm_model(p: &ArmParams) -> [f64; 4] {

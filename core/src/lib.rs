@@ -7,6 +7,9 @@
 //! Pipeline: [`reference`] (x*(t) as Taylor jets) → [`plant`] (f(x, u), linearized with dual
 //! numbers over jets, (54)–(55)) → [`placement`] (STEP 1–5, (3)–(25)).
 
+// Index loops read like the recursions of the paper (c_k = Σ_j a_j b_{k−j}); keep them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod arm;
 pub mod controllability;
 pub mod jet;

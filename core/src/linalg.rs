@@ -216,6 +216,63 @@ impl<T: Real> Lu<T> {
     }
 }
 
+/// Linear systems with matrices of jets, A(t) y(t) = b(t): the value A_0 is factored once
+/// (frozen order) and the Taylor coefficients come from the recursion
+/// A_0 y_k = b_k − Σ_{j=1..k} A_j y_{k−j}: only scalar solves, no jet divisions, and only the
+/// orders the right-hand side asks for.
+#[derive(Clone, Debug)]
+pub struct JetLu<T, const N: usize> {
+    lu0: Lu<T>,
+    /// Taylor coefficient matrices A_0, A_1, … of A(t).
+    coeffs: Vec<Mat<T>>,
+    len: usize,
+}
+
+impl<T: Real, const N: usize> JetLu<T, N> {
+    /// `None` when some entry of A carries not even its value.
+    pub fn new(a: &Mat<crate::Jet<T, N>>, order: &[usize]) -> Option<Self> {
+        let len = (0..a.rows())
+            .flat_map(|i| (0..a.cols()).map(move |j| (i, j)))
+            .map(|(i, j)| a.get(i, j).len())
+            .min()
+            .unwrap_or(0);
+        if len == 0 {
+            return None;
+        }
+        let coeffs: Vec<Mat<T>> = (0..len).map(|k| a.map(|x| x.taylor(k))).collect();
+        Some(Self {
+            lu0: Lu::new(&coeffs[0], order),
+            coeffs,
+            len,
+        })
+    }
+
+    /// Pivots of A_0 (to monitor conditioning).
+    pub fn pivots(&self) -> Vec<T> {
+        self.lu0.pivots()
+    }
+
+    /// Solves A(t) y(t) = b(t) to the orders both A and b determine.
+    pub fn solve(&self, b: &[crate::Jet<T, N>]) -> Vec<crate::Jet<T, N>> {
+        let n = b.len();
+        let len = b.iter().map(|j| j.len()).min().unwrap_or(0).min(self.len);
+        let mut ys: Vec<Vec<T>> = Vec::with_capacity(len);
+        for k in 0..len {
+            let mut rhs: Vec<T> = b.iter().map(|j| j.taylor(k)).collect();
+            for j in 1..=k {
+                let prod = self.coeffs[j].mul_vec(&ys[k - j]);
+                for i in 0..n {
+                    rhs[i] = rhs[i] - prod[i];
+                }
+            }
+            ys.push(self.lu0.solve(&rhs));
+        }
+        (0..n)
+            .map(|i| crate::Jet::from_taylor(&ys.iter().map(|y| y[i]).collect::<Vec<T>>()))
+            .collect()
+    }
+}
+
 /// Solves M y = b for symmetric positive definite M by LDLᵀ, no pivoting needed.
 pub fn ldlt_solve<T: Real>(m: &Mat<T>, b: &[T]) -> Vec<T> {
     let n = m.rows();

@@ -132,6 +132,9 @@ impl<S: Scalar> Mechanical<S> for NLinkArm<S> {
     fn inverse_dynamics<U: Lift<S>>(&self, q: &[U], qd: &[U], qdd: &[U]) -> Vec<U> {
         self.rnea(q, qd, qdd)
     }
+    fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U> {
+        self.mass(q)
+    }
 }
 
 #[cfg(test)]

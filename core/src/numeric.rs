@@ -9,7 +9,10 @@
 use crate::controllability::{step1, ControllabilityError, Indices};
 use crate::jet::Jet;
 use crate::linalg::Mat;
-use crate::placement::{self, elimination_order, place, r_matrix, try_place, Design, Placement};
+use crate::placement::{
+    self, elimination_order, r_inverse_rows, r_matrix, try_place_rows, Design, Placement,
+};
+use crate::plant::mass_rows;
 use crate::plant::{linearize, mechanical_reference, Mechanical};
 use crate::reference::JointReference;
 
@@ -48,9 +51,39 @@ pub struct Structure {
     pub margin: f64,
     /// Frozen elimination order for Rᵀ.
     pub order: Vec<usize>,
+    /// How the rows of R⁻¹ that (8) needs are obtained.
+    pub rows: RowsMethod,
     /// Length of the joint jets needed by the gains (the shortest that leaves every output
     /// jet valid, and T valid to first order for Ṫ; 2·max μ + 3 for the arm).
     pub jet_len: usize,
+}
+
+/// How the rows μ1+…+μi of R⁻¹ are obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowsMethod {
+    /// Solve Rᵀ y = e with the frozen elimination order (any plant).
+    Inverse,
+    /// [M_i(q*), 0] from the mechanical structure ([`crate::plant::mass_rows`]), checked
+    /// against [`RowsMethod::Inverse`] at the sample point.
+    MassMatrix,
+}
+
+/// The rows of R⁻¹ that (8) needs, by `method`.
+pub fn rows_of<S: crate::real::Scalar, P: Mechanical<S>, const N: usize>(
+    plant: &P,
+    method: RowsMethod,
+    q: &[Jet<S, N>],
+    a: &Mat<Jet<S, N>>,
+    b: &Mat<Jet<S, N>>,
+    mu: &[usize],
+    order: &[usize],
+) -> Vec<Vec<Jet<S, N>>> {
+    match method {
+        RowsMethod::Inverse => r_inverse_rows(a, b, mu, order)
+            .map(|r| r.0)
+            .unwrap_or_default(),
+        RowsMethod::MassMatrix => mass_rows(plant, q),
+    }
 }
 
 /// Everything at one time, as f64 values.
@@ -99,17 +132,20 @@ macro_rules! dispatch {
     };
 }
 
+/// (x*, u*, A, B) as jets.
+pub type Linearization<const N: usize> = (
+    Vec<Jet<f64, N>>,
+    Vec<Jet<f64, N>>,
+    Mat<Jet<f64, N>>,
+    Mat<Jet<f64, N>>,
+);
+
 /// x*, u*, A, B along the reference at time `t`, with joint jets of length N.
 pub fn linearization<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     plant: &P,
     reference: &R,
     t: f64,
-) -> (
-    Vec<Jet<f64, N>>,
-    Vec<Jet<f64, N>>,
-    Mat<Jet<f64, N>>,
-    Mat<Jet<f64, N>>,
-) {
+) -> Linearization<N> {
     let q = reference.joints(Jet::<f64, N>::variable(t));
     let (xs, us) = mechanical_reference(plant, &q);
     let (a, b) = linearize(plant, &xs, &us);
@@ -136,21 +172,59 @@ pub fn controllability_at<P: Mechanical<f64>, R: JointReference<f64>>(
         .map_err(|source| MethodError::NotControllable { t, source })
 }
 
-/// The elimination order, and whether jets of length N leave every output valid.
-fn order_at<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+/// With jets of length N at the sample time: the elimination order and whether the general
+/// rows of R⁻¹ are determined (`None` if not), and whether the mechanical rows agree with them.
+fn probe_inverse<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     plant: &P,
     reference: &R,
     t: f64,
     mu: &[usize],
-) -> (Vec<usize>, bool) {
-    let (_, _, a, b) = linearization::<P, R, N>(plant, reference, t);
-    let order = elimination_order(&r_matrix(&a, &b, mu));
-    let design = Design {
+) -> Option<(Vec<usize>, bool)> {
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    let (xs, us) = mechanical_reference(plant, &q);
+    let (a, b) = linearize(plant, &xs, &us);
+    let r = r_matrix(&a, &b, mu);
+    let n = r.rows();
+    if (0..n).any(|i| (0..n).any(|j| r.get(i, j).is_empty())) {
+        return None;
+    }
+    let order = elimination_order(&r);
+    let design = probe_design(mu);
+    let (general, _) = r_inverse_rows(&a, &b, mu, &order)?;
+    try_place_rows(&a, &b, mu, &design, &general)?;
+    let structural = mu.iter().all(|&k| k == 2) && 2 * q.len() == plant.n() && {
+        let by_mass = mass_rows(plant, &q);
+        let scale = general
+            .iter()
+            .flatten()
+            .fold(0.0f64, |s, j| s.max(j.re().abs()));
+        general
+            .iter()
+            .flatten()
+            .zip(by_mass.iter().flatten())
+            .all(|(g, m)| (g.re() - m.re()).abs() <= 1e-10 * scale)
+    };
+    Some((order, structural))
+}
+
+/// Whether jets of length N determine every output with the mechanical rows.
+fn probe_mass<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+    mu: &[usize],
+) -> bool {
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    let (xs, us) = mechanical_reference(plant, &q);
+    let (a, b) = linearize(plant, &xs, &us);
+    try_place_rows(&a, &b, mu, &probe_design(mu), &mass_rows(plant, &q)).is_some()
+}
+
+fn probe_design(mu: &[usize]) -> Design<f64> {
+    Design {
         lambda: vec![1.0; mu.len()],
         alpha: mu.iter().map(|&k| vec![1.0; k]).collect(),
-    };
-    let ok = try_place(&a, &b, mu, &design, &order).is_some();
-    (order, ok)
+    }
 }
 
 /// STEP 1 and the elimination order at the sample time `t0`.
@@ -160,19 +234,33 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
     t0: f64,
 ) -> Result<Structure, MethodError> {
     let idx = controllability_at(plant, reference, t0)?;
-    let mut jet_len = 2 * idx.mu.iter().copied().max().unwrap_or(1) + 1;
-    loop {
-        let (order, ok) = dispatch!(jet_len, order_at(plant, reference, t0, &idx.mu))?;
-        if ok {
-            return Ok(Structure {
-                mu: idx.mu,
-                margin: idx.margin,
-                order,
-                jet_len,
-            });
+    // The general rows: the shortest jets that determine them.
+    let mut jet_len = 3;
+    let (order, structural) = loop {
+        if let Some(found) = dispatch!(jet_len, probe_inverse(plant, reference, t0, &idx.mu))? {
+            break found;
         }
         jet_len += 2;
+    };
+    // The mechanical rows, when they agree, need shorter jets (θ* to order 2 for the arm).
+    let rows = if structural {
+        RowsMethod::MassMatrix
+    } else {
+        RowsMethod::Inverse
+    };
+    if structural {
+        jet_len = 3;
+        while !dispatch!(jet_len, probe_mass(plant, reference, t0, &idx.mu))? {
+            jet_len += 2;
+        }
     }
+    Ok(Structure {
+        mu: idx.mu,
+        margin: idx.margin,
+        order,
+        rows,
+        jet_len,
+    })
 }
 
 fn gains_n<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
@@ -197,7 +285,9 @@ pub fn gains_from_jets<P: Mechanical<f64>, const N: usize>(
 ) -> GainsAt {
     let (xs, us) = mechanical_reference(plant, q);
     let (a, b) = linearize(plant, &xs, &us);
-    let p: Placement<f64, N> = place(&a, &b, &s.mu, design, &s.order);
+    let rows = rows_of(plant, s.rows, q, &a, &b, &s.mu, &s.order);
+    let p: Placement<f64, N> =
+        try_place_rows(&a, &b, &s.mu, design, &rows).expect("jet length chosen by analyze");
     let residual = placement::identity_residual(&a, &b, &p, &design.alpha);
     GainsAt {
         t,
@@ -205,7 +295,7 @@ pub fn gains_from_jets<P: Mechanical<f64>, const N: usize>(
         us: us.iter().map(|j| j.re()).collect(),
         a: placement::values(&a),
         b: placement::values(&b),
-        r: placement::values(&p.r),
+        r: placement::values(&r_matrix(&a, &b, &s.mu)),
         r_pivots: p.r_pivots.iter().map(|j| j.re()).collect(),
         t_mat: placement::values(&p.t),
         t_dot: placement::rates(&p.t),

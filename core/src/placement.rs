@@ -10,7 +10,7 @@
 
 use crate::controllability::input_chains;
 use crate::jet::Jet;
-use crate::linalg::{dot, pivot_order, Lu, Mat};
+use crate::linalg::{dot, pivot_order, JetLu, Lu, Mat};
 use crate::real::Real;
 
 /// The designer's choices: λ_i ≠ 0 (9) and the coefficients α_0^i … α_(μi−1)^i of (12).
@@ -46,9 +46,8 @@ impl Design<f64> {
 #[derive(Clone, Debug)]
 pub struct Placement<T, const N: usize> {
     pub mu: Vec<usize>,
-    /// R(t) of (7).
-    pub r: Mat<Jet<T, N>>,
-    /// Pivots of the elimination of Rᵀ (to monitor conditioning).
+    /// Pivots of the elimination of Rᵀ (to monitor conditioning; empty when the rows of R⁻¹
+    /// come from structure, see `numeric::RowsMethod`).
     pub r_pivots: Vec<Jet<T, N>>,
     /// T(t) of (25), n × n.
     pub t: Mat<Jet<T, N>>,
@@ -98,21 +97,56 @@ pub fn try_place<T: Real, const N: usize>(
     design: &Design<T>,
     order: &[usize],
 ) -> Option<Placement<T, N>> {
+    let (rows, pivots) = r_inverse_rows(a, b, mu, order)?;
+    let mut p = try_place_rows(a, b, mu, design, &rows)?;
+    p.r_pivots = pivots;
+    Some(p)
+}
+
+/// The rows μ1+…+μi of R⁻¹ (8), as jets, by solving Rᵀ y = e_r with the frozen order; and the
+/// pivots of Rᵀ. `None` when the jets do not determine even R's value.
+#[allow(clippy::type_complexity)]
+pub fn r_inverse_rows<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    mu: &[usize],
+    order: &[usize],
+) -> Option<(Vec<Vec<Jet<T, N>>>, Vec<Jet<T, N>>)> {
+    let n = a.rows();
+    let r = r_matrix(a, b, mu);
+    let lu = JetLu::new(&r.transpose(), order)?;
+    let mut row_index = 0;
+    let rows = mu
+        .iter()
+        .map(|&mi| {
+            row_index += mi;
+            let mut e = vec![Jet::<T, N>::cst(0.0); n];
+            e[row_index - 1] = Jet::cst(1.0);
+            lu.solve(&e)
+        })
+        .collect();
+    Some((rows, lu.pivots().into_iter().map(Jet::constant).collect()))
+}
+
+/// STEP 3–5 from given rows μ1+…+μi of R⁻¹ (`rows[i]`, unscaled): c̃_i = λ_i · rows[i],
+/// then (16), (15), (13). `None` when the jets are too short.
+pub fn try_place_rows<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    mu: &[usize],
+    design: &Design<T>,
+    rows: &[Vec<Jet<T, N>>],
+) -> Option<Placement<T, N>> {
     let n = a.rows();
     let m = b.cols();
-    let r = r_matrix(a, b, mu);
-    let lu = Lu::new(&r.transpose(), order);
     let zero = Jet::<T, N>::cst(0.0);
     let mut t_rows = Vec::with_capacity(n);
     let mut d_rows = Vec::with_capacity(m);
     let mut l_rows = Vec::with_capacity(m);
-    let mut row_index = 0;
     for i in 0..m {
-        row_index += mu[i];
-        // (8)–(9): c̃_i = λ_i e_rᵀ R⁻¹, i.e. Rᵀ c̃_iᵀ = λ_i e_r.
-        let mut e = vec![zero; n];
-        e[row_index - 1] = Jet::constant(design.lambda[i]);
-        let mut c = lu.solve(&e);
+        // (8)–(9): c̃_i = λ_i (row μ1+…+μi of R⁻¹).
+        let lambda = Jet::constant(design.lambda[i]);
+        let mut c: Vec<Jet<T, N>> = rows[i].iter().map(|&x| lambda * x).collect();
         // (16), (15): c̃_i^0 … c̃_i^μi and D_i.
         let mut d_i: Vec<Jet<T, N>> = vec![zero; n];
         for k in 0..=mu[i] {
@@ -139,8 +173,7 @@ pub fn try_place<T: Real, const N: usize>(
     }
     Some(Placement {
         mu: mu.to_vec(),
-        r_pivots: lu.pivots(),
-        r,
+        r_pivots: Vec::new(),
         t: Mat::from_rows(n, &t_rows),
         d: Mat::from_rows(n, &d_rows),
         lambda: Mat::from_rows(m, &l_rows),

@@ -58,6 +58,29 @@ pub trait Mechanical<S: Scalar>: Plant<S> {
     }
     /// u = M(q) q̈ + C(q, q̇) q̇ (the design model's inverse dynamics, friction-free).
     fn inverse_dynamics<U: Lift<S>>(&self, q: &[U], qd: &[U], qdd: &[U]) -> Vec<U>;
+    /// The mass matrix M(q), with f = (q̇, M⁻¹(u − C q̇)).
+    fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U>;
+}
+
+/// The rows μ1+…+μi of R⁻¹ (8) of a mechanical plant, from its structure: with
+/// B = [0; M⁻¹] and A = [[0, I], [·, ·]], each b_k = [0; φ_k], b_k¹ = [φ_k; ·], so R with its
+/// columns reordered is [[0, Φ], [Φ, Ψ]], Φ = M⁻¹, whose inverse has the rows [Φ⁻¹, 0] = [M, 0]
+/// where (8) reads. Hence row i is [M_i(q*), 0] and μ = (2, …, 2): no inverse is formed.
+/// `numeric::analyze` checks this against the general rows at the sample point before using it.
+pub fn mass_rows<S: Scalar, P: Mechanical<S>, const N: usize>(
+    plant: &P,
+    q: &[Jet<S, N>],
+) -> Vec<Vec<Jet<S, N>>> {
+    let m = plant.mass_matrix(q);
+    let dof = q.len();
+    (0..dof)
+        .map(|i| {
+            (0..dof)
+                .map(|j| m.get(i, j))
+                .chain((0..dof).map(|_| Jet::cst(0.0)))
+                .collect()
+        })
+        .collect()
 }
 
 /// The reference of a mechanical plant from joint jets q*(t): x* = (q*, q̇*), u* = ID(q*, q̇*, q̈*).

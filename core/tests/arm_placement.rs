@@ -1,7 +1,7 @@
 //! The numeric path on the paper's arm along the paper's circle.
 
 use tvsmc_core::arm::{forward_kinematics, ArmParams};
-use tvsmc_core::numeric::{analyze, gains_at};
+use tvsmc_core::numeric::{analyze, gains_at, RowsMethod, Structure};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 
@@ -18,7 +18,39 @@ fn step1_finds_mu_2_2() {
     let (plant, circle, _) = setup();
     let s = analyze(&plant, &circle, 0.0).unwrap();
     assert_eq!(s.mu, vec![2, 2]);
-    assert_eq!(s.jet_len, 7);
+    // The rows of R⁻¹ come from the mass matrix: θ* to order 2 suffices.
+    assert_eq!(s.rows, RowsMethod::MassMatrix);
+    assert_eq!(s.jet_len, 3);
+}
+
+#[test]
+fn mass_matrix_rows_equal_the_general_inverse_along_the_circle() {
+    let (plant, circle, design) = setup();
+    let s = analyze(&plant, &circle, 0.0).unwrap();
+    let general = Structure {
+        rows: RowsMethod::Inverse,
+        jet_len: 7,
+        ..s.clone()
+    };
+    for k in 0..100 {
+        let t = k as f64 * 0.1;
+        let a = gains_at(&plant, &circle, &design, &s, t).unwrap();
+        let b = gains_at(&plant, &circle, &design, &general, t).unwrap();
+        for (x, y) in [
+            (&a.t_mat, &b.t_mat),
+            (&a.d, &b.d),
+            (&a.lambda, &b.lambda),
+            (&a.t_dot, &b.t_dot),
+        ] {
+            for (p, q) in x.values().iter().zip(y.values()) {
+                assert!(
+                    (p - q).abs() <= 1e-10 * q.abs().max(1.0),
+                    "t = {t}: {p} vs {q}"
+                );
+            }
+        }
+        assert!(b.residual < 1e-9);
+    }
 }
 
 #[test]

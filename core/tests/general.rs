@@ -66,14 +66,17 @@ proptest! {
         let p = place(&aj, &bj, &mu, &design, &order);
         let k_gain = lambda_inv_d(&values(&p.lambda), &values(&p.d));
         let closed = values(&aj).sub(&values(&bj).mul(&k_gain));
+        // Each chosen root r is an eigenvalue: A − BK − rI is singular to working precision
+        // (backward error; robust where the eigenvalues themselves are ill-conditioned, as for
+        // companion-like closed loops). The n roots are distinct, so they are all of them.
         let dm = DMatrix::from_fn(n, n, |i, j| closed.get(i, j));
-        let mut ev: Vec<(f64, f64)> = dm.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect();
-        ev.sort_by(|x, y| x.0.total_cmp(&y.0));
-        all_roots.sort_by(|x, y| x.total_cmp(y));
-        let scale = all_roots.iter().fold(1.0f64, |s, r| s.max(r.abs()));
-        for (e, r) in ev.iter().zip(&all_roots) {
-            prop_assert!((e.0 - r).abs() < 1e-6 * scale && e.1.abs() < 1e-6 * scale,
-                "eigenvalues {ev:?} vs roots {all_roots:?} (μ = {mu:?})");
+        let norm = dm.norm();
+        for &r in &all_roots {
+            let shifted = &dm - DMatrix::identity(n, n) * r;
+            let smin = shifted.singular_values().min();
+            prop_assert!(smin <= 1e-9 * (norm + r.abs()),
+                "root {r} is not an eigenvalue of A − BΛ⁻¹D: σ_min = {smin:e} (μ = {mu:?}, eigenvalues {:?})",
+                dm.complex_eigenvalues());
         }
     }
 }

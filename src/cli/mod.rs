@@ -1,5 +1,6 @@
 //! The subcommands, as library functions the binary dispatches to (and tests call).
 
+pub mod bench;
 pub mod check;
 pub mod gains;
 pub mod run;
