@@ -77,9 +77,36 @@ enum Command {
     },
 }
 
+/// A bug must still end in a clear message and exit code 1, not a raw panic report.
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".into());
+        let at = info.location().map(|l| format!(" ({}:{})", l.file(), l.line())).unwrap_or_default();
+        eprintln!("error: internal error{at}: {msg}. This is a bug in tvsmc; please report it.");
+    }));
+}
+
 fn main() -> ExitCode {
+    install_panic_hook();
     let args = Cli::parse();
-    let result: Result<(), CliError> = match args.command {
+    let result = std::panic::catch_unwind(|| run(args));
+    match result {
+        Ok(Ok(())) => ExitCode::SUCCESS,
+        Ok(Err(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+        Err(_) => ExitCode::from(1),
+    }
+}
+
+fn run(args: Cli) -> Result<(), CliError> {
+    match args.command {
         Command::Paper { out, path } => cli::run::paper_cmd(&out, path),
         Command::Simulate { config, out, path } => cli::run::simulate_cmd(&config, &out, path),
         Command::Config => {
@@ -96,12 +123,5 @@ fn main() -> ExitCode {
         Command::Check { config } => cli::check::run(config.as_deref()),
         Command::Bench { kv } => cli::bench::run(kv),
         Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(e.exit_code())
-        }
     }
 }

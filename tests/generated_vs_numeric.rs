@@ -253,3 +253,30 @@ fn identity_26_on_the_generated_path() {
         "identity (26) on the generated path: {worst:e}"
     );
 }
+
+/// The traced full map equals the numeric gains + the runtime's continuous law.
+#[test]
+fn control_map_matches_numeric_gains_and_runtime_law() {
+    use tvsmc_runtime::gains::GainSource;
+    use tvsmc_runtime::law::Law;
+    let params = ArmParams::paper();
+    let circle = Circle::paper();
+    let design = Design::default_for(2);
+    let source = tvsmc_runtime::numeric::NumericSource::new(&params, &circle, &design).unwrap();
+    let sliding = tvsmc::cli::bench::SLIDING;
+    let mut law = tvsmc_runtime::sliding::ContinuousSmc::new([[100.0, 20.0]; 2], [10.0; 2], [0.5; 2], [5.0; 2], [0.0; 2]);
+    let (rv, mv, dv) = (layout::circle(&circle), layout::arm_model(&params), layout::design(&design));
+    let dv: [f64; 6] = dv.as_slice().try_into().unwrap();
+    let mut rng = Rng(77);
+    for k in 0..300 {
+        let t = k as f64 * 0.033;
+        let g = source.gains(t).unwrap();
+        let x: [f64; 4] = std::array::from_fn(|i| g.xs[i] + 0.05 * rng.next());
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs[i]);
+        let out = law.control(t, &g, &dx);
+        let c = arm::control(&[t], &rv, &mv, &dv, &x, &sliding);
+        let tau = [g.us[0] + out.du[0], g.us[1] + out.du[1]];
+        close("tau", t, &c.tau, &tau);
+        close("sigma", t, &c.sigma, &out.sigma);
+    }
+}

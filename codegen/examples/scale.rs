@@ -20,7 +20,8 @@
 //!    (the binary that is timed) and, for *split*, again with `-C codegen-units=4` (the
 //!    workspace's release profile); rustc's wall clock and CPU time are recorded;
 //! 4. the binary runs: every checked result must equal the numeric path (`tvsmc-core`) to a
-//!    relative 1e-10, and the median ns per evaluation over 15 repeats is recorded.
+//!    relative 1e-10; ns per evaluation: median over 3 runs (the two variants' binaries
+//!    alternating) of the median of 15 repeats of ≥ 10 ms each (the minimum goes to the CSV).
 //!
 //! Prints a Markdown table and writes `OUT/scale.csv`, `OUT/scale.md`, `OUT/scale.png` and
 //! `OUT/scale.svg`. One rustc runs at a time (the machine has two cores).
@@ -60,6 +61,7 @@ struct Args {
     out: PathBuf,
     split: Option<usize>,
     one_body: bool,
+    callgrind: bool,
 }
 
 fn parse_args() -> Args {
@@ -69,6 +71,7 @@ fn parse_args() -> Args {
         out: PathBuf::from("out/scale"),
         split: Some(DEFAULT_SPLIT_AT),
         one_body: true,
+        callgrind: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -89,10 +92,11 @@ fn parse_args() -> Args {
                 a.split = (v != "none").then(|| number(v, "--split"));
             }
             "--no-one-body" => a.one_body = false,
+            "--callgrind" => a.callgrind = true,
             "-h" | "--help" => {
                 println!(
                     "usage: scale [--min 2] [--max 6] [--out out/scale] [--split N|none] \
-                     [--no-one-body]"
+                     [--no-one-body] [--callgrind]"
                 );
                 std::process::exit(0);
             }
@@ -144,6 +148,8 @@ struct Build {
     ns: BTreeMap<String, f64>,
     /// Smallest ns per evaluation seen, by function.
     ns_min: BTreeMap<String, f64>,
+    /// Instructions per evaluation by function (callgrind, with `--callgrind`).
+    ir: BTreeMap<String, f64>,
     /// Largest relative difference against the numeric path, over all checked functions.
     max_diff: f64,
 }
@@ -395,30 +401,27 @@ fn wrapper(n: usize, code: &str) -> (String, BTreeMap<String, Vec<f64>>) {
     let fns = emitted_fns(code);
     let has = |f: &str| fns.iter().any(|g| g == f);
     let mut expected = BTreeMap::new();
-    let mut checks = String::new();
-    let mut benches = String::new();
-    let gains_fields = "&[&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda]";
+    let (r, m, d, nx, ns) = (rv.len(), mv.len(), dv.len(), x.len(), sliding.len());
+    let gains_fields = "&[&v.xs, &v.us, &v.a, &v.b, &v.t, &v.d, &v.lambda]";
+    // name, fn pointer type, arguments of the check, of the timed calls, printed fields
+    let mut calls: Vec<(&str, String, &str, &str, &str)> = Vec::new();
     if has("gains") {
         expected.insert("gains".to_string(), gains_values(&at));
-        let _ = writeln!(
-            checks,
-            "    let g = gen::gains(&[T_CHECK], &REFERENCE, &MODEL, &DESIGN);\n    \
-             print(\"gains\", {gains_fields});"
-        );
-        let _ = writeln!(
-            benches,
-            "    let ns = bench(|k| {{ black_box(gen::gains(black_box(&time(k)), \
-             black_box(&REFERENCE), black_box(&MODEL), black_box(&DESIGN))); }});\n    \
-             println!(\"gains_ns={{}} {{}}\", ns.0, ns.1);"
-        );
+        calls.push((
+            "gains",
+            format!("fn(&[f64; 1], &[f64; {r}], &[f64; {m}], &[f64; {d}]) -> gen::Gains"),
+            "&[T_CHECK], &reference, &model, &design",
+            "black_box(&time(k)), black_box(&reference), black_box(&model), black_box(&design)",
+            gains_fields,
+        ));
     }
     if has("control") {
-        let m = s.mu.len();
-        let channels: Vec<Channel<f64>> = (0..m)
+        let mm = s.mu.len();
+        let channels: Vec<Channel<f64>> = (0..mm)
             .map(|i| Channel {
                 s: vec![sliding[i]; s.mu[i] - 1],
-                q: sliding[m + i],
-                k: sliding[2 * m + i],
+                q: sliding[mm + i],
+                k: sliding[2 * mm + i],
             })
             .collect();
         let dx: Vec<f64> = x.iter().zip(&at.xs).map(|(a, b)| a - b).collect();
@@ -433,44 +436,53 @@ fn wrapper(n: usize, code: &str) -> (String, BTreeMap<String, Vec<f64>>) {
         );
         let tau: Vec<f64> = at.us.iter().zip(&du).map(|(u, d)| u + d).collect();
         expected.insert("control".to_string(), [tau, sigma].concat());
-        let _ = writeln!(
-            checks,
-            "    let c = gen::control(&[T_CHECK], &REFERENCE, &MODEL, &DESIGN, &X, &SLIDING);\n    \
-             print(\"control\", &[&c.tau, &c.sigma]);"
-        );
-        let _ = writeln!(
-            benches,
-            "    let ns = bench(|k| {{ black_box(gen::control(black_box(&time(k)), \
-             black_box(&REFERENCE), black_box(&MODEL), black_box(&DESIGN), black_box(&X), \
-             black_box(&SLIDING))); }});\n    println!(\"control_ns={{}} {{}}\", ns.0, ns.1);"
-        );
+        calls.push((
+            "control",
+            format!(
+                "fn(&[f64; 1], &[f64; {r}], &[f64; {m}], &[f64; {d}], &[f64; {nx}], \
+                 &[f64; {ns}]) -> gen::Control"
+            ),
+            "&[T_CHECK], &reference, &model, &design, &x, &sliding",
+            "black_box(&time(k)), black_box(&reference), black_box(&model), black_box(&design), \
+             black_box(&x), black_box(&sliding)",
+            "&[&v.tau, &v.sigma]",
+        ));
     }
+    let jets_ty = format!("fn(&[f64; {q_len}], &[f64; {m}], &[f64; {d}])");
     if has("gains_from_jets") {
         expected.insert("gains_from_jets".to_string(), gains_values(&from_jets));
-        let _ = writeln!(
-            checks,
-            "    let g = gen::gains_from_jets(&QS[0], &MODEL, &DESIGN);\n    \
-             print(\"gains_from_jets\", {gains_fields});"
-        );
-        let _ = writeln!(
-            benches,
-            "    let ns = bench(|k| {{ black_box(gen::gains_from_jets(black_box(&QS[k % QS.len()]), \
-             black_box(&MODEL), black_box(&DESIGN))); }});\n    \
-             println!(\"gains_from_jets_ns={{}} {{}}\", ns.0, ns.1);"
-        );
+        calls.push((
+            "gains_from_jets",
+            format!("{jets_ty} -> gen::Gains"),
+            "&qs[0], &model, &design",
+            "black_box(&qs[k % qs.len()]), black_box(&model), black_box(&design)",
+            gains_fields,
+        ));
     }
     if has("t_rate_from_jets") {
         expected.insert("t_rate_from_jets".to_string(), from_jets.t_dot.values());
+        calls.push((
+            "t_rate_from_jets",
+            format!("{jets_ty} -> gen::TRate"),
+            "&qs[0], &model, &design",
+            "black_box(&qs[k % qs.len()]), black_box(&model), black_box(&design)",
+            "&[&v.t_dot]",
+        ));
+    }
+    // called through opaque fn pointers: never inlined into the loop, as in any caller that
+    // is not specialized to the inputs
+    let mut checks = String::new();
+    let mut benches = String::new();
+    for (name, ty, check, bench, fields) in &calls {
         let _ = writeln!(
             checks,
-            "    let r = gen::t_rate_from_jets(&QS[0], &MODEL, &DESIGN);\n    \
-             print(\"t_rate_from_jets\", &[&r.t_dot]);"
+            "    let f_{name} = black_box(gen::{name} as {ty});\n    \
+             let v = f_{name}({check});\n    print(\"{name}\", {fields});"
         );
         let _ = writeln!(
             benches,
-            "    let ns = bench(|k| {{ black_box(gen::t_rate_from_jets(black_box(&QS[k % QS.len()]), \
-             black_box(&MODEL), black_box(&DESIGN))); }});\n    \
-             println!(\"t_rate_from_jets_ns={{}} {{}}\", ns.0, ns.1);"
+            "    let ns = bench(|k| {{ black_box(f_{name}({bench})); }});\n    \
+             println!(\"{name}_ns={{}} {{}}\", ns.0, ns.1);"
         );
     }
     // every emitted function is compiled, called or not
@@ -506,7 +518,12 @@ fn wrapper(n: usize, code: &str) -> (String, BTreeMap<String, Vec<f64>>) {
     for q in &qs {
         let _ = writeln!(src, "    {},", array_lit(q));
     }
-    src.push_str("];\n\nfn main() {\n");
+    src.push_str(
+        "];\n\nfn main() {\n    \
+         // the inputs as run-time values: the compiler must not fold them into the code\n    \
+         let (reference, model, design) = black_box((REFERENCE, MODEL, DESIGN));\n    \
+         let (x, sliding, qs) = black_box((X, SLIDING, QS));\n",
+    );
     let _ = writeln!(
         src,
         "    for f in [{}] {{\n        black_box(f);\n    }}",
@@ -668,6 +685,7 @@ fn build(n: usize, opts: &EmitOptions, dir: &Path, cgus: &[u32]) -> (Build, Stri
         runs: expected.keys().map(|k| (k.clone(), Vec::new())).collect(),
         ns: BTreeMap::new(),
         ns_min: BTreeMap::new(),
+        ir: BTreeMap::new(),
         max_diff,
     };
     b.record(&stdout);
@@ -692,6 +710,65 @@ impl Build {
                 .insert(name.clone(), median(runs.iter().map(|r| r.0).collect()));
             let min = runs.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
             self.ns_min.insert(name.clone(), min);
+        }
+    }
+
+    /// Instructions per call of each timed function, counted by callgrind: the inclusive cost
+    /// of the calls from `main` (through the fn pointers) over their number.
+    fn count_instructions(&mut self) {
+        let out = self.bin.with_extension("callgrind");
+        run(
+            Command::new("valgrind")
+                .arg("--tool=callgrind")
+                .arg(format!("--callgrind-out-file={}", out.display()))
+                .arg(&self.bin),
+            &format!("valgrind on {}", self.bin.display()),
+        );
+        let text = run(
+            Command::new("callgrind_annotate")
+                .args(["--inclusive=yes", "--tree=calling"])
+                .arg(&out),
+            "callgrind_annotate",
+        );
+        let number = |s: &str| s.replace(',', "").parse::<f64>().ok();
+        let mut in_main = false;
+        for line in text.lines() {
+            let t = line.trim_start();
+            let Some((cost, rest)) = t.split_once(' ') else {
+                continue;
+            };
+            // `COST (PCT)  * file:function`, callees `>`, callers `<`
+            let rest = rest.split_once(')').map_or("", |(_, r)| r).trim_start();
+            if let Some(f) = rest.strip_prefix("* ") {
+                in_main = f.contains(":main::main ");
+            } else if rest.starts_with('<') {
+                in_main = false;
+            } else if let Some(callee) = rest.strip_prefix("> ").filter(|_| in_main) {
+                let callee = callee.trim_start();
+                let Some(name) = callee
+                    .split_once("main::gen::")
+                    .and_then(|(_, r)| r.split_whitespace().next())
+                else {
+                    continue;
+                };
+                let calls = callee
+                    .split_once(" (")
+                    .and_then(|(_, r)| r.split_once("x)"))
+                    .and_then(|(c, _)| number(c));
+                if let (true, Some(cost), Some(calls)) =
+                    (self.runs.contains_key(name), number(cost), calls)
+                {
+                    self.ir.insert(name.to_string(), cost / calls);
+                }
+            }
+        }
+        for name in self.runs.keys() {
+            if !self.ir.contains_key(name) {
+                fail(&format!(
+                    "callgrind: no calls of {name} from main in {}",
+                    out.display()
+                ));
+            }
         }
     }
 
@@ -730,6 +807,12 @@ fn study(n: usize, args: &Args) -> Row {
             b.rerun();
         }
     }
+    if args.callgrind {
+        split.count_instructions();
+        if let Some(b) = one.as_mut() {
+            b.count_instructions();
+        }
+    }
     if same {
         let mut b = split.clone();
         b.compiles.retain(|c| c.cgu == 1);
@@ -766,27 +849,23 @@ fn ns_text(b: Option<&Build>, f: &str) -> String {
         .map_or("–".into(), |v| format!("{v:.0}"))
 }
 
+fn ir_text(b: Option<&Build>, f: &str) -> String {
+    b.and_then(|b| b.ir.get(f))
+        .map_or("–".into(), |v| format!("{v:.0}"))
+}
+
+/// Two tables: size and build cost; evaluation cost.
 fn markdown(rows: &[Row]) -> String {
     let fns: Vec<&str> = rows[0].counts.iter().map(|(f, _)| f.as_str()).collect();
     let mut s = String::from("| n | μ |");
     for f in &fns {
-        let _ = write!(s, " nodes / flops `{f}` |");
+        let _ = write!(s, " `{f}` nodes / flops |");
     }
     s.push_str(
-        " `let`s (parts) | trace + emit ms | rustc s, one body | rustc s, split | rustc s, split, \
-         cgu 4 | ns/eval `gains`, one body | ns/eval `gains`, split |",
+        " `let`s (parts) | trace + emit, ms | rustc, one body, s | rustc, split, s | rustc, \
+         split, cgu 4, s |\n|--:|---|",
     );
-    for f in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
-        let _ = write!(s, " ns/eval `{f}`, split |");
-    }
-    s.push_str("\n|--:|---|");
-    for _ in &fns {
-        s.push_str("--:|");
-    }
-    s.push_str("--:|--:|--:|--:|--:|--:|--:|");
-    for _ in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
-        s.push_str("--:|");
-    }
+    s.push_str(&"--:|".repeat(fns.len() + 5));
     s.push('\n');
     for r in rows {
         let _ = write!(s, "| {} | {} |", r.n, mu_text(&r.mu));
@@ -799,20 +878,52 @@ fn markdown(rows: &[Row]) -> String {
             }
         }
         let one = r.one.as_ref();
-        let _ = write!(
+        let _ = writeln!(
             s,
-            " {} ({}) | {:.0} | {} | {} | {} | {} | {} |",
+            " {} ({}) | {:.0} | {} | {} | {} |",
             r.split.stmts,
             r.split.parts,
             r.split.emit_ms,
             secs(one.and_then(|b| b.rustc(1))),
             secs(r.split.rustc(1)),
             secs(r.split.rustc(4)),
-            ns_text(one, "gains"),
-            ns_text(Some(&r.split), "gains"),
         );
-        for f in KNOWN.iter().filter(|f| **f != "gains" && fns.contains(f)) {
-            let _ = write!(s, " {} |", ns_text(Some(&r.split), f));
+    }
+
+    let timed: Vec<&str> = KNOWN
+        .iter()
+        .copied()
+        .filter(|f| rows[0].split.ns.contains_key(*f))
+        .collect();
+    let with_ir = rows.iter().any(|r| !r.split.ir.is_empty());
+    s.push_str("\n| n |");
+    for f in &timed {
+        let _ = write!(s, " `{f}` ns, one body / split |");
+        if with_ir {
+            let _ = write!(s, " `{f}` instructions, one body / split |");
+        }
+    }
+    s.push_str("\n|--:|");
+    s.push_str(&"--:|".repeat(timed.len() * if with_ir { 2 } else { 1 }));
+    s.push('\n');
+    for r in rows {
+        let one = r.one.as_ref();
+        let _ = write!(s, "| {} |", r.n);
+        for f in &timed {
+            let _ = write!(
+                s,
+                " {} / {} |",
+                ns_text(one, f),
+                ns_text(Some(&r.split), f)
+            );
+            if with_ir {
+                let _ = write!(
+                    s,
+                    " {} / {} |",
+                    ir_text(one, f),
+                    ir_text(Some(&r.split), f)
+                );
+            }
         }
         s.push('\n');
     }
@@ -832,7 +943,7 @@ fn csv(rows: &[Row]) -> String {
              {v}_rustc_cgu1_cpu_s,{v}_rustc_cgu4_s,{v}_rustc_cgu4_cpu_s"
         );
         for f in &fns {
-            let _ = write!(s, ",{v}_{f}_ns");
+            let _ = write!(s, ",{v}_{f}_ns,{v}_{f}_min_ns,{v}_{f}_instructions");
         }
         let _ = write!(s, ",{v}_max_rel_diff_vs_numeric");
     }
@@ -851,7 +962,7 @@ fn csv(rows: &[Row]) -> String {
         }
         for b in [Some(&r.split), r.one.as_ref()] {
             let Some(b) = b else {
-                s.push_str(&",".repeat(9 + fns.len()));
+                s.push_str(&",".repeat(9 + 3 * fns.len()));
                 continue;
             };
             let c1 = b.rustc(1);
@@ -869,7 +980,13 @@ fn csv(rows: &[Row]) -> String {
                 opt(c4.map(|c| c.cpu_s), 2),
             );
             for f in &fns {
-                let _ = write!(s, ",{}", opt(b.ns.get(*f).copied(), 1));
+                let _ = write!(
+                    s,
+                    ",{},{},{}",
+                    opt(b.ns.get(*f).copied(), 1),
+                    opt(b.ns_min.get(*f).copied(), 1),
+                    opt(b.ir.get(*f).copied(), 0)
+                );
             }
             let _ = write!(s, ",{:e}", b.max_diff);
         }
@@ -1177,8 +1294,8 @@ fn main() {
          release build of the example. rustc: wall clock of `rustc --edition 2021 -C \
          opt-level=3 -C codegen-units=1` (cgu 4: `-C codegen-units=4`, the workspace's release \
          profile) on the benchmark wrapper: every emitted function plus a `std`-backed `libm` \
-         shim. ns/eval: median of {REPS} repeats of the codegen-units = 1 binary, inputs varied, \
-         results consumed with `black_box`. Every checked result equals the numeric path to a \
+         shim. ns/eval: codegen-units = 1 binary, median over {RUNS} runs (variants alternating) \
+         of the median of {REPS} repeats, inputs varied, results consumed with `black_box`. Every checked result equals the numeric path to a \
          relative {TOL:e}. {}.\n",
         markdown(&rows),
         summary(&rows),

@@ -367,10 +367,16 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
 
 /// Name of the array that carries values between the parts of a split body.
 const CARRY: &str = "carry";
+/// Name of the output struct a split body's parts write into.
+const OUT: &str = "out";
 
-/// Splits a body into parts of at most `max` statements (input reads not counted, re-emitted
-/// in each part that reads them). Returns the part functions and the body of the public
-/// function: a zeroed carry array, the calls in order, the output struct read from the array.
+/// Splits a body into parts of at most `max` statements each (input reads not counted).
+/// Returns the part functions and the body of the public function, which builds the output
+/// struct (constants and inputs in place, computed entries zero), then calls the parts in
+/// order. Each part writes the outputs it computes straight into the struct, and passes the
+/// values a later part reads through a `carry` array (a slot is reused once its value is dead).
+/// Within a part a value from outside is read just before its first use and a value needed
+/// later is written just after its definition, so that neither stays live across the part.
 fn split_body(
     cx: &FnCtx,
     spec: &FnSpec,
@@ -378,16 +384,18 @@ fn split_body(
     args: &[TokenStream],
     max: usize,
 ) -> (Vec<TokenStream>, TokenStream) {
-    assert!(
-        spec.inputs.iter().all(|(a, _)| a != CARRY),
-        "tvsmc-codegen: `{}`: an input named `{CARRY}` collides with the array of a split body",
-        spec.name
-    );
+    for name in [CARRY, OUT] {
+        assert!(
+            spec.inputs.iter().all(|(a, _)| a != name),
+            "tvsmc-codegen: `{}`: an input named `{name}` collides with a local of the split body",
+            spec.name
+        );
+    }
     let work: Vec<&Stmt> = stmts.iter().filter(|s| !s.input).collect();
     let parts = work.len().div_ceil(max);
     let per = work.len().div_ceil(parts);
     let len = cx.g.len();
-    // part defining each node (None for inputs), last part reading it (`parts`: the output)
+    // part defining each node (None for inputs), last part reading it
     let mut def_part: Vec<Option<usize>> = vec![None; len];
     let mut last_use: Vec<Option<usize>> = vec![None; len];
     let reads: BTreeMap<NodeId, &Stmt> = stmts
@@ -405,12 +413,17 @@ fn split_body(
             *l = Some(l.map_or(p, |l| l.max(p)));
         }
     }
-    for (_, vals) in &spec.outputs {
-        for v in vals {
-            last_use[v.id() as usize] = Some(parts);
+    // where each computed output goes: (field, index)
+    let mut out_at: BTreeMap<NodeId, Vec<(Ident, usize)>> = BTreeMap::new();
+    for (f, vals) in &spec.outputs {
+        for (i, v) in vals.iter().enumerate() {
+            if def_part[v.id() as usize].is_some() {
+                out_at.entry(v.id()).or_default().push((ident(f), i));
+            }
         }
     }
-    // slots: taken when a value needed later is defined, freed after its last part's reads
+    // slots: taken where a value read by a later part is defined; free from the part after
+    // the last one reading it (reads and writes interleave within a part)
     let mut carried: Vec<Vec<NodeId>> = vec![Vec::new(); parts];
     let mut dies: Vec<Vec<NodeId>> = vec![Vec::new(); parts];
     for (k, s) in work.iter().enumerate() {
@@ -418,9 +431,7 @@ fn split_body(
         for &d in &s.defs {
             if let Some(l) = last_use[d as usize].filter(|&l| l > p) {
                 carried[p].push(d);
-                if l < parts {
-                    dies[l].push(d);
-                }
+                dies[l].push(d);
             }
         }
     }
@@ -428,8 +439,6 @@ fn split_body(
     let mut free = std::collections::BTreeSet::new();
     let mut slots = 0;
     for p in 0..parts {
-        // reads and writes interleave within a part: a slot is free from the part after the
-        // last read of its value
         if p > 0 {
             for d in &dies[p - 1] {
                 free.insert(slot[d]);
@@ -444,7 +453,7 @@ fn split_body(
         }
     }
 
-    let carry = ident(CARRY);
+    let (carry, out_v, out_ty) = (ident(CARRY), ident(OUT), ident(&spec.out_struct));
     let n_slots = proc_macro2::Literal::usize_unsuffixed(slots);
     let lit = |s: usize| proc_macro2::Literal::usize_unsuffixed(s);
     let al = allows();
@@ -452,9 +461,6 @@ fn split_body(
     let mut fns = Vec::new();
     let mut calls = Vec::new();
     for (p, chunk) in work.chunks(per).enumerate() {
-        // a value from outside the part is read just before its first use and a value needed
-        // later is written just after its definition, so that neither stays live (and
-        // spilled) across the part
         let mut loaded = std::collections::BTreeSet::new();
         let mut body = Vec::new();
         for st in chunk {
@@ -473,10 +479,15 @@ fn split_body(
             }
             body.push(st.tokens.clone());
             for d in &st.defs {
-                // (only values needed by a later part or the output have a slot)
-                if let Some(s) = slot.get(d) {
-                    let (n, s) = (&cx.names[d], lit(*s));
+                let n = &cx.names[d];
+                // (only values read by a later part have a slot)
+                if let Some(&s) = slot.get(d) {
+                    let s = lit(s);
                     body.push(quote! { #carry[#s] = #n; });
+                }
+                for (f, i) in out_at.get(d).into_iter().flatten() {
+                    let i = lit(*i);
+                    body.push(quote! { #out_v.#f[#i] = #n; });
                 }
             }
         }
@@ -486,26 +497,26 @@ fn split_body(
             #[doc = #doc]
             #[inline(never)]
             #al
-            fn #pname(#(#args,)* #carry: &mut [f64; #n_slots]) {
+            fn #pname(
+                #(#args,)*
+                #carry: &mut [f64; #n_slots],
+                #out_v: &mut #out_ty,
+            ) {
                 #(#body)*
             }
         });
-        calls.push(quote! { #pname(#(#arg_names,)* &mut #carry); });
+        calls.push(quote! { #pname(#(#arg_names,)* &mut #carry, &mut #out_v); });
     }
 
-    let out = ident(&spec.out_struct);
+    // the output struct: constants and inputs in place, computed entries written by the parts
     let value = |v: &Sym| -> TokenStream {
-        let id = v.id();
-        match cx.g.op(id) {
+        match cx.g.op(v.id()) {
             Op::Const(bits) => literal(f64::from_bits(bits), &spec.name),
             Op::Input { arg, index } => {
                 let (a, i) = (ident(&spec.inputs[arg as usize].0), lit(index as usize));
                 quote! { #a[#i] }
             }
-            _ => {
-                let s = lit(slot[&id]);
-                quote! { #carry[#s] }
-            }
+            _ => quote! { 0.0 },
         }
     };
     let field_inits = spec.outputs.iter().map(|(f, vals)| {
@@ -514,9 +525,10 @@ fn split_body(
         quote! { #f: [#(#vals),*] }
     });
     let body = quote! {
+        let mut #out_v = #out_ty { #(#field_inits),* };
         let mut #carry = [0.0f64; #n_slots];
         #(#calls)*
-        #out { #(#field_inits),* }
+        #out_v
     };
     (fns, body)
 }

@@ -95,9 +95,27 @@ impl<S: Scalar> ArmModel<S> {
 
     /// C(θ, θ̇) θ̇ of (57).
     pub fn coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> [U; 2] {
-        let hs = U::lift(self.h) * th2.sin();
+        self.coriolis_sc(th2.sin(), thd)
+    }
+
+    /// C(θ, θ̇) θ̇ given sin θ2.
+    fn coriolis_sc<U: Lift<S>>(&self, s2: U, thd: [U; 2]) -> [U; 2] {
+        let hs = U::lift(self.h) * s2;
         let [w1, w2] = thd;
         [-(hs * w2 * w1 * 2.0) - hs * w2 * w2, hs * w1 * w1]
+    }
+
+    /// M(θ) entries (M11, M12, M22) given cos θ2.
+    fn mass_c<U: Lift<S>>(&self, c2: U) -> (U, U, U) {
+        let hc = U::lift(self.h) * c2;
+        let j2 = U::lift(self.j2);
+        (U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0, j2 + hc, j2)
+    }
+
+    /// M(θ) and C(θ, θ̇) θ̇ with one sin/cos of θ2 (what the simulator calls at every stage).
+    pub fn mass_and_coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> ((U, U, U), [U; 2]) {
+        let (s2, c2) = th2.sin_cos();
+        (self.mass_c(c2), self.coriolis_sc(s2, thd))
     }
 }
 
@@ -110,8 +128,7 @@ impl<S: Scalar> Plant<S> for ArmModel<S> {
     }
     /// (58): ẋ = (θ̇, M⁻¹(u − C θ̇)), M⁻¹ by its adjugate (M is 2×2 and positive definite).
     fn f<U: Lift<S>>(&self, x: &[U], u: &[U]) -> Vec<U> {
-        let (m11, m12, m22) = self.mass(x[1]);
-        let c = self.coriolis(x[1], [x[2], x[3]]);
+        let ((m11, m12, m22), c) = self.mass_and_coriolis(x[1], [x[2], x[3]]);
         let (r1, r2) = (u[0] - c[0], u[1] - c[1]);
         let inv_det = (m11 * m22 - m12 * m12).recip();
         vec![
@@ -125,8 +142,7 @@ impl<S: Scalar> Plant<S> for ArmModel<S> {
 
 impl<S: Scalar> Mechanical<S> for ArmModel<S> {
     fn inverse_dynamics<U: Lift<S>>(&self, q: &[U], qd: &[U], qdd: &[U]) -> Vec<U> {
-        let (m11, m12, m22) = self.mass(q[1]);
-        let c = self.coriolis(q[1], [qd[0], qd[1]]);
+        let ((m11, m12, m22), c) = self.mass_and_coriolis(q[1], [qd[0], qd[1]]);
         vec![
             m11 * qdd[0] + m12 * qdd[1] + c[0],
             m12 * qdd[0] + m22 * qdd[1] + c[1],

@@ -12,7 +12,8 @@
 //! rad, rad/s, N·m).
 
 use serde::{Deserialize, Serialize};
-use tvsmc_core::arm::{reach, ArmParams};
+use crate::validate;
+use tvsmc_core::arm::ArmParams;
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 
@@ -351,13 +352,6 @@ impl ConfigError {
     }
 }
 
-fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
-    ConfigError::Invalid {
-        field: field.into(),
-        message: message.into(),
-    }
-}
-
 impl Config {
     /// Parses a config (all keys optional, unknown keys refused). Does not [`validate`](Self::validate).
     pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
@@ -416,216 +410,39 @@ impl Config {
             .max(1.0) as usize
     }
 
-    /// Checks every range before anything runs; the error names the field.
+    /// Checks every range before anything runs, and the trajectory over [`horizon`](Self::horizon);
+    /// the error names the field. The rules are listed in [`crate::validate`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        for (sec, arm) in [("plant", &self.plant), ("model", &self.model)] {
-            for i in 0..2 {
-                positive(&format!("{sec}.m[{i}]"), arm.m[i])?;
-                positive(&format!("{sec}.l[{i}]"), arm.l[i])?;
-                positive(&format!("{sec}.j[{i}]"), arm.j[i])?;
-                let f = format!("{sec}.r[{i}]");
-                finite(&f, arm.r[i])?;
-                if arm.r[i] < 0.0 || arm.r[i] > arm.l[i] {
-                    return Err(invalid(
-                        f,
-                        format!("{} m is not within the link [0, {}] m", arm.r[i], arm.l[i]),
-                    ));
-                }
-                non_negative(&format!("{sec}.friction[{i}]"), arm.friction[i])?;
-            }
-        }
-        let t = &self.trajectory;
-        finite("trajectory.center[0]", t.center[0])?;
-        finite("trajectory.center[1]", t.center[1])?;
-        positive("trajectory.radius", t.radius)?;
-        positive("trajectory.period", t.period)?;
-        // The circle is periodic: checking one lap checks the whole horizon. |cos θ2| ≤ 0.99
-        // keeps θ2 at least 8.1° from 0 and π (the kinematic singularities where θ̇* blows up).
-        let circle = self.circle();
-        for k in 0..=3600 {
-            let time = t.period * k as f64 / 3600.0;
-            let c2 = reach(self.model.l, circle.point(time));
-            if c2.is_nan() || c2.abs() > COS_THETA2_BOUND {
-                let what = if c2.abs() > 1.0 {
-                    "out of reach"
-                } else {
-                    "too close to a kinematic singularity"
-                };
-                return Err(invalid(
-                    "trajectory",
-                    format!(
-                        "the circle is {what} at t = {time} s: cos θ2 = {c2}, beyond the bound ±{COS_THETA2_BOUND} by {}",
-                        c2.abs() - COS_THETA2_BOUND
-                    ),
-                ));
-            }
-        }
-        let pp = &self.pole_placement;
-        for i in 0..2 {
-            let f = format!("pole_placement.lambda[{i}]");
-            finite(&f, pp.lambda[i])?;
-            if pp.lambda[i] == 0.0 {
-                return Err(invalid(f, "must be nonzero (9)"));
-            }
-            // p² + α1 p + α0 is Hurwitz iff α0 > 0 and α1 > 0.
-            positive(&format!("pole_placement.alpha[{i}][0]"), pp.alpha[i][0])
-                .map_err(|e| hurwitz(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz"))?;
-            positive(&format!("pole_placement.alpha[{i}][1]"), pp.alpha[i][1])
-                .map_err(|e| hurwitz(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz"))?;
-        }
-        let s = &self.sliding;
-        for i in 0..2 {
-            positive(&format!("sliding.s0[{i}]"), s.s0[i])
-                .map_err(|e| hurwitz(e, "s^i(p) = p + s0 must be Hurwitz"))?;
-            non_negative(&format!("sliding.q[{i}]"), s.q[i])?;
-            non_negative(&format!("sliding.k[{i}]"), s.k[i])?;
-            non_negative(&format!("sliding.boundary_layer[{i}]"), s.boundary_layer[i])?;
-            let f = format!("sliding.eta[{i}]");
-            finite(&f, s.eta[i])?;
-            if !(s.eta[i] > 0.0 && s.eta[i] < 2.0) {
-                return Err(invalid(f, format!("{} is not in (0, 2) (48)", s.eta[i])));
-            }
-            let f = format!("sliding.xi0[{i}]");
-            finite(&f, s.xi0[i])?;
-            if s.xi0[i].abs() >= 1.0 {
-                return Err(invalid(
-                    f,
-                    format!(
-                        "{}: the root of ξ(z) = z + ξ0 must lie inside the unit circle",
-                        s.xi0[i]
-                    ),
-                ));
-            }
-        }
-        let sim = &self.simulation;
-        positive("simulation.duration", sim.duration)?;
-        positive("simulation.step", sim.step)?;
-        positive("simulation.control_period", sim.control_period)?;
-        positive("sliding.sample_period", s.sample_period)?;
-        if sim.control_period < sim.step * (1.0 - 1e-9) {
-            return Err(invalid(
-                "simulation.control_period",
-                format!(
-                    "{} s is shorter than the integration step {} s",
-                    sim.control_period, sim.step
-                ),
-            ));
-        }
-        if !whole_multiple(sim.control_period, sim.step) {
-            return Err(invalid(
-                "simulation.control_period",
-                format!(
-                    "{} s is not a whole multiple of the integration step {} s",
-                    sim.control_period, sim.step
-                ),
-            ));
-        }
-        if !whole_multiple(s.sample_period, sim.control_period) {
-            return Err(invalid(
-                "sliding.sample_period",
-                format!(
-                    "{} s is not a whole multiple of the control period {} s",
-                    s.sample_period, sim.control_period
-                ),
-            ));
-        }
-        for k in 0..4 {
-            finite(
-                &format!("simulation.initial_offset[{k}]"),
-                sim.initial_offset[k],
-            )?;
-            if let Some(x0) = sim.initial_state {
-                finite(&format!("simulation.initial_state[{k}]"), x0[k])?;
-            }
-        }
-        if let Some(lim) = sim.torque_limit {
-            for (i, l) in lim.iter().enumerate() {
-                positive(&format!("simulation.torque_limit[{i}]"), *l)?;
-            }
-        }
-        positive("simulation.stick_velocity", sim.stick_velocity)?;
-        positive("simulation.max_angle_error", sim.max_angle_error)?;
-        positive("simulation.max_rate", sim.max_rate)?;
-        for (n, d) in self.disturbance.iter().enumerate() {
-            for i in 0..2 {
-                finite(&format!("disturbance[{n}].amplitude[{i}]"), d.amplitude[i])?;
-            }
-            let f = format!("disturbance[{n}].start");
-            finite(&f, d.start)?;
-            if d.start < 0.0 {
-                return Err(invalid(f, "must be ≥ 0"));
-            }
-            if d.end.is_nan() || d.end < d.start {
-                return Err(invalid(
-                    format!("disturbance[{n}].end"),
-                    format!("{} is before start {}", d.end, d.start),
-                ));
-            }
-            if d.kind == DisturbanceKind::Pulse && !d.end.is_finite() {
-                return Err(invalid(
-                    format!("disturbance[{n}].end"),
-                    "a pulse needs a finite end",
-                ));
-            }
-            finite(&format!("disturbance[{n}].phase"), d.phase)?;
-            if d.kind == DisturbanceKind::Sine {
-                positive(&format!("disturbance[{n}].frequency"), d.frequency)?;
-            } else {
-                non_negative(&format!("disturbance[{n}].frequency"), d.frequency)?;
-            }
-        }
-        Ok(())
+        validate::config(self, self.horizon())
+    }
+
+    /// The time span a simulation uses the reference over: [0, min(duration, period)] covers
+    /// [0, duration], the circle being periodic.
+    pub fn horizon(&self) -> f64 {
+        self.simulation.duration.min(self.trajectory.period)
+    }
+
+    /// The trajectory check of [`validate`](Self::validate) over [0, `horizon`] s, for commands
+    /// that evaluate the reference at any time (`gains`, `check`, `serve`: one whole lap).
+    pub fn check_trajectory(&self, horizon: f64) -> Result<(), ConfigError> {
+        validate::trajectory(self, horizon)
     }
 }
 
-/// Trajectory bound on |cos θ2| (see [`Config::validate`]).
-pub const COS_THETA2_BOUND: f64 = 0.99;
-
-fn hurwitz(e: ConfigError, why: &str) -> ConfigError {
-    match e {
-        ConfigError::Invalid { field, message } => invalid(field, format!("{message}: {why}")),
-        e => e,
-    }
-}
-
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(field, format!("{v} is not a finite number")))
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
-    finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, format!("{v} must be > 0")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
-    finite(field, v)?;
-    if v >= 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, format!("{v} must be ≥ 0")))
-    }
-}
-
-/// a / b is an integer ≥ 1 to a relative 1e-9.
-fn whole_multiple(a: f64, b: f64) -> bool {
-    let r = a / b;
-    r.round() >= 1.0 && (r - r.round()).abs() <= 1e-9 * r.max(1.0)
-}
+/// Trajectory bound on |cos θ2| (see [`crate::validate`]).
+pub use crate::validate::COS_THETA2_BOUND;
 
 /// Turns a toml error into [`ConfigError::Parse`], keeping the key and the line/column.
 fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
     let message = e.message().to_string();
     let (line, column) = match e.span() {
         Some(span) => {
-            let before = &text[..span.start.min(text.len())];
+            // The span is a byte offset; back off to a char boundary (never slice inside one).
+            let mut start = span.start.min(text.len());
+            while !text.is_char_boundary(start) {
+                start -= 1;
+            }
+            let before = &text[..start];
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
             (Some(line), Some(column))

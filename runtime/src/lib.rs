@@ -18,3 +18,4 @@ pub mod scenarios;
 pub mod serve;
 pub mod sliding;
 pub mod summary;
+pub mod validate;

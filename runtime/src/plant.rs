@@ -40,8 +40,7 @@ impl Arm {
     /// θ̈ for state x = (θ, θ̇) under the total input torque τ + d, with Karnopp friction.
     /// Also returns the friction torque D acting.
     pub fn acceleration(&self, x: &[f64; 4], torque: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-        let (m11, m12, m22) = self.model.mass(x[1]);
-        let c = self.model.coriolis(x[1], [x[2], x[3]]);
+        let ((m11, m12, m22), c) = self.model.mass_and_coriolis(x[1], [x[2], x[3]]);
         let mm = [[m11, m12], [m12, m22]];
         // Net torque before friction.
         let rhs = [torque[0] - c[0], torque[1] - c[1]];
@@ -53,6 +52,12 @@ impl Arm {
         // Friction of slipping joints: F sgn θ̇ outside the band; for joints released inside the
         // band, F sgn(holding torque) (set below).
         let mut fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        if stuck == [false, false] {
+            // Both joints slip (the common case): one solve, one reciprocal.
+            let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
+            let inv = 1.0 / (m11 * m22 - m12 * m12);
+            return ([(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv], fric);
+        }
         for _ in 0..3 {
             let (acc, hold) = solve_stuck(&mm, rhs, fric, stuck);
             // The stuck joint whose holding torque exceeds its level by the largest ratio.

@@ -38,19 +38,11 @@ fn prepare_dir(dir: &Path) -> Result<(), CliError> {
         .map_err(|e| CliError::Usage(format!("--out {}: not writable: {e}", dir.display())))
 }
 
-/// Simulates `config` and writes DIR/trajectory.csv and the plots (each file atomically).
-pub fn run_one(config: &Config, path: PathKind, dir: &Path) -> Result<Outcome, CliError> {
+/// Simulates `config` (nothing is written).
+pub fn simulate_one(config: &Config, path: PathKind) -> Result<Outcome, CliError> {
     let gains = gain_source(config, path)?;
     let run = simulate(config, gains.as_ref())
         .map_err(|e| CliError::Run(format!("{}: {e}", config.scenario.name)))?;
-    prepare_dir(dir)?;
-    write_atomic(
-        &dir.join("trajectory.csv"),
-        write_csv(&run.samples).as_bytes(),
-    )
-    .map_err(|e| CliError::Run(e.to_string()))?;
-    plot::scenario_plots(dir, &config.scenario.name, &run.samples)
-        .map_err(|e| CliError::Run(e.to_string()))?;
     let metrics = metrics::compute(&run.samples, TRANSIENT_S);
     Ok(Outcome {
         name: config.scenario.name.clone(),
@@ -61,13 +53,22 @@ pub fn run_one(config: &Config, path: PathKind, dir: &Path) -> Result<Outcome, C
     })
 }
 
+/// Writes DIR/trajectory.csv and the plots of a finished run (each file atomically).
+pub fn write_one(o: &Outcome, dir: &Path) -> Result<(), CliError> {
+    prepare_dir(dir)?;
+    write_atomic(&dir.join("trajectory.csv"), write_csv(&o.samples).as_bytes())
+        .map_err(|e| CliError::Run(e.to_string()))?;
+    plot::scenario_plots(dir, &o.name, &o.samples).map_err(|e| CliError::Run(e.to_string()))?;
+    Ok(())
+}
+
 /// The paper's claims (§5), measured. Each note says what was measured and whether it holds.
 pub fn claims(runs: &[Outcome]) -> Vec<(bool, String)> {
     let get = |n: &str| runs.iter().find(|r| r.name.starts_with(n));
     let mut out = Vec::new();
     if let (Some(s1), Some(s2)) = (get("s1-"), get("s2-")) {
         let ratio = s1.metrics.chatter / s2.metrics.chatter;
-        out.push((ratio >= 5.0, format!("chattering s1 / s2 = {ratio:.4} (claim: ≥ 5; continuous SMC chatters, discrete does not)")));
+        out.push((ratio >= 5.0, format!("chattering s1 / s2 = {ratio:.4e} (claim: ≥ 5; continuous SMC chatters, discrete does not)")));
     }
     if let (Some(s3), Some(s4)) = (get("s3-"), get("s4-")) {
         let ratio = s3.metrics.rms_err_mm / s4.metrics.rms_err_mm;
@@ -120,7 +121,8 @@ pub fn claims(runs: &[Outcome]) -> Vec<(bool, String)> {
 pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
     let config = load(Some(config))?;
     prepare_dir(out)?;
-    let o = run_one(&config, path_of(&config, path), out)?;
+    let o = simulate_one(&config, path_of(&config, path))?;
+    write_one(&o, out)?;
     let rows = vec![(o.name.clone(), o.metrics)];
     write_atomic(
         &out.join("summary.csv"),
@@ -149,16 +151,20 @@ pub fn paper_configs() -> Result<Vec<Config>, CliError> {
         .collect()
 }
 
-/// Runs every scenario and writes the summary; returns the outcomes and the claims.
+/// Runs every scenario, then (only when all succeeded) writes their outputs and the summary;
+/// returns the outcomes and the claims. A failed run leaves earlier results untouched.
 pub fn paper(
     out: &Path,
     path: Option<PathKind>,
 ) -> Result<(Vec<Outcome>, Vec<(bool, String)>), CliError> {
     prepare_dir(out)?;
-    let mut runs = Vec::new();
-    for config in paper_configs()? {
-        let dir: PathBuf = out.join(&config.scenario.name);
-        runs.push(run_one(&config, path_of(&config, path), &dir)?);
+    let runs = paper_configs()?
+        .iter()
+        .map(|c| simulate_one(c, path_of(c, path)))
+        .collect::<Result<Vec<_>, _>>()?;
+    for r in &runs {
+        let dir: PathBuf = out.join(&r.name);
+        write_one(r, &dir)?;
     }
     if let (Some(s3), Some(s4)) = (
         runs.iter().find(|r| r.name.starts_with("s3-")),

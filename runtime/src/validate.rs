@@ -1,0 +1,504 @@
+//! Validation of a [`Config`] before anything runs: every range of every key, the mass matrices,
+//! the size of the run, and the reference trajectory over the horizon. Each error is a
+//! [`ConfigError::Invalid`] naming the field (`sliding.eta[1]`, or the section for a condition
+//! on several keys) and saying why.
+//!
+//! Rules (all numbers must be finite unless a rule says otherwise):
+//! - `[plant]`, `[model]`: m, l, j > 0; 0 < r ≤ l; friction ≥ 0; M(θ) positive definite for
+//!   every θ2 (for the paper's (57) without `rigid_body`: J1·J2 > h², J_i = j_i + m_i r_i²,
+//!   h = m2 r2 l1; otherwise the arm is not physical and M(θ) is singular somewhere).
+//! - `[trajectory]`: radius, period > 0; the end point stays within reach and |cos θ2| ≤
+//!   [`COS_THETA2_BOUND`] (θ2 at least 8.1° from the singularities θ2 = 0, π where θ̇* blows up)
+//!   over the horizon, checked by [`trajectory`] (first time and amount in the error).
+//! - `[pole_placement]`: λ_i ≠ 0; α^i(p) = p² + α1 p + α0 Hurwitz (α0, α1 > 0).
+//! - `[sliding]`: s^i(p) = p + s0 Hurwitz (s0 > 0); q, k, boundary_layer ≥ 0; η in (0, 2);
+//!   |ξ0| < 1 (root of ξ(z) = z + ξ0 inside the unit circle); Ts > 0 and a whole multiple of the
+//!   control period.
+//! - `[simulation]`: duration, step, control_period > 0; control_period ≥ step and a whole
+//!   multiple of it (the simulator substeps); at most [`MAX_TICKS`] control ticks and
+//!   [`MAX_STEPS`] integration steps; |initial_offset| of the angles within `max_angle_error`;
+//!   torque_limit, stick_velocity, max_angle_error, max_rate > 0.
+//! - `[[disturbance]]`: start ≥ 0; end ≥ start (`inf` allowed: never ends; a pulse needs a finite
+//!   end); a sine's frequency > 0, others ≥ 0.
+//! - `[scenario] name`: a non-empty plain file name (it names an output directory).
+
+use crate::config::{ArmSection, Config, ConfigError, DisturbanceKind};
+use tvsmc_core::arm::reach;
+
+/// Trajectory bound on |cos θ2|: θ2 stays at least acos(0.99) = 8.1° away from 0 and π.
+pub const COS_THETA2_BOUND: f64 = 0.99;
+/// Samples of the trajectory per lap (one every 0.1° of the circle), plus the exact extremes of
+/// the distance to the shoulder and a bisection for the first crossing.
+pub const SAMPLES_PER_LAP: usize = 3600;
+/// Largest number of control ticks (recorded samples) in a run.
+pub const MAX_TICKS: f64 = 1e6;
+/// Largest number of RK4 steps in a run.
+pub const MAX_STEPS: f64 = 1e9;
+
+pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} is not a finite number")))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} must be > 0")))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{v} must be ≥ 0")))
+    }
+}
+
+/// Appends the reason to an [`ConfigError::Invalid`] message.
+fn because(e: ConfigError, why: &str) -> ConfigError {
+    match e {
+        ConfigError::Invalid { field, message } => invalid(field, format!("{message}: {why}")),
+        e => e,
+    }
+}
+
+/// a / b is an integer ≥ 1 to a relative 1e-9.
+fn whole_multiple(a: f64, b: f64) -> bool {
+    let r = a / b;
+    r.is_finite() && r.round() >= 1.0 && (r - r.round()).abs() <= 1e-9 * r.max(1.0)
+}
+
+/// `x` to `digits` significant digits, for messages.
+fn sig(x: f64, digits: usize) -> f64 {
+    format!("{:.*e}", digits.saturating_sub(1), x)
+        .parse()
+        .unwrap_or(x)
+}
+
+/// Every rule of the module doc; the trajectory over `horizon` seconds from t = 0.
+pub fn config(c: &Config, horizon: f64) -> Result<(), ConfigError> {
+    scenario_name(&c.scenario.name)?;
+    arm("plant", &c.plant)?;
+    arm("model", &c.model)?;
+    let t = &c.trajectory;
+    finite("trajectory.center[0]", t.center[0])?;
+    finite("trajectory.center[1]", t.center[1])?;
+    positive("trajectory.radius", t.radius)?;
+    positive("trajectory.period", t.period)?;
+    pole_placement(c)?;
+    sliding(c)?;
+    simulation(c)?;
+    disturbance(c)?;
+    trajectory(c, horizon)
+}
+
+fn scenario_name(name: &str) -> Result<(), ConfigError> {
+    let bad = if name.is_empty() {
+        Some("must not be empty")
+    } else if name == "." || name == ".." {
+        Some("must not be `.` or `..`")
+    } else if name.contains(['/', '\\']) {
+        Some("must not contain `/` or `\\`")
+    } else if name.chars().any(char::is_control) {
+        Some("must not contain control characters")
+    } else {
+        None
+    };
+    match bad {
+        Some(why) => Err(invalid(
+            "scenario.name",
+            format!("{name:?} {why} (it names an output directory)"),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The ranges of one arm, and M(θ) positive definite for every θ2.
+pub fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
+    for i in 0..2 {
+        positive(&format!("{sec}.m[{i}]"), arm.m[i])?;
+        positive(&format!("{sec}.l[{i}]"), arm.l[i])?;
+        positive(&format!("{sec}.j[{i}]"), arm.j[i])?;
+        let f = format!("{sec}.r[{i}]");
+        finite(&f, arm.r[i])?;
+        if !(arm.r[i] > 0.0 && arm.r[i] <= arm.l[i]) {
+            return Err(invalid(
+                f,
+                format!(
+                    "{} m is not within the link: need 0 < r ≤ l = {} m",
+                    arm.r[i], arm.l[i]
+                ),
+            ));
+        }
+        non_negative(&format!("{sec}.friction[{i}]"), arm.friction[i])?;
+    }
+    // M = [[J1 + J2 + 2h c2 (+ m2 l1²), J2 + h c2], [J2 + h c2, J2]] (DESIGN.md §1): M22 = J2 > 0,
+    // det M = (J1 (+ m2 l1²)) J2 − h² cos² θ2, smallest at θ2 = 0, π.
+    let p = arm.params();
+    let [j1, j2] = p.j_joint();
+    let h = p.h();
+    let extra = if arm.rigid_body {
+        arm.m[1] * arm.l[0] * arm.l[0]
+    } else {
+        0.0
+    };
+    let det = (j1 + extra) * j2 - h * h;
+    if !(det.is_finite() && det > 0.0 && j1.is_finite() && j2.is_finite()) {
+        return Err(invalid(
+            sec,
+            format!(
+                "the mass matrix M(θ) is not positive definite at θ2 = 0: det M = J1·J2 − h² = {} \
+                 ≤ 0 (J1 = j1 + m1 r1² = {}, J2 = j2 + m2 r2² = {}, h = m2 r2 l1 = {} kg·m²): not a \
+                 physical arm; raise j[0] or m[0], lower m[1] r[1], or set rigid_body = true",
+                sig(det, 4),
+                sig(j1, 4),
+                sig(j2, 4),
+                sig(h, 4)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn pole_placement(c: &Config) -> Result<(), ConfigError> {
+    let pp = &c.pole_placement;
+    for i in 0..2 {
+        let f = format!("pole_placement.lambda[{i}]");
+        finite(&f, pp.lambda[i])?;
+        if pp.lambda[i] == 0.0 {
+            return Err(invalid(f, "must be nonzero (9)"));
+        }
+        // p² + α1 p + α0 is Hurwitz iff α0 > 0 and α1 > 0.
+        for k in 0..2 {
+            positive(&format!("pole_placement.alpha[{i}][{k}]"), pp.alpha[i][k])
+                .map_err(|e| because(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz (α0, α1 > 0)"))?;
+        }
+    }
+    Ok(())
+}
+
+fn sliding(c: &Config) -> Result<(), ConfigError> {
+    let s = &c.sliding;
+    for i in 0..2 {
+        positive(&format!("sliding.s0[{i}]"), s.s0[i])
+            .map_err(|e| because(e, "s^i(p) = p + s0 must be Hurwitz (s0 > 0)"))?;
+        non_negative(&format!("sliding.q[{i}]"), s.q[i])?;
+        non_negative(&format!("sliding.k[{i}]"), s.k[i])?;
+        non_negative(&format!("sliding.boundary_layer[{i}]"), s.boundary_layer[i])?;
+        let f = format!("sliding.eta[{i}]");
+        finite(&f, s.eta[i])?;
+        if !(s.eta[i] > 0.0 && s.eta[i] < 2.0) {
+            return Err(invalid(
+                f,
+                format!(
+                    "{} is not in (0, 2) (48): σ(k+1) = (1 − η) σ(k) must contract",
+                    s.eta[i]
+                ),
+            ));
+        }
+        let f = format!("sliding.xi0[{i}]");
+        finite(&f, s.xi0[i])?;
+        if s.xi0[i].abs() >= 1.0 {
+            return Err(invalid(
+                f,
+                format!(
+                    "{}: the root of ξ(z) = z + ξ0 must lie inside the unit circle (|ξ0| < 1)",
+                    s.xi0[i]
+                ),
+            ));
+        }
+    }
+    positive("sliding.sample_period", s.sample_period)?;
+    Ok(())
+}
+
+fn simulation(c: &Config) -> Result<(), ConfigError> {
+    let sim = &c.simulation;
+    let ts = c.sliding.sample_period;
+    positive("simulation.duration", sim.duration)?;
+    positive("simulation.step", sim.step)?;
+    positive("simulation.control_period", sim.control_period)?;
+    if sim.control_period < sim.step * (1.0 - 1e-9) {
+        return Err(invalid(
+            "simulation.control_period",
+            format!(
+                "{} s is shorter than the integration step {} s (simulation.step)",
+                sim.control_period, sim.step
+            ),
+        ));
+    }
+    if !whole_multiple(sim.control_period, sim.step) {
+        return Err(invalid(
+            "simulation.control_period",
+            format!(
+                "{} s is not a whole multiple of the integration step {} s (simulation.step)",
+                sim.control_period, sim.step
+            ),
+        ));
+    }
+    if !whole_multiple(ts, sim.control_period) {
+        return Err(invalid(
+            "sliding.sample_period",
+            format!(
+                "{ts} s is not a whole multiple of the control period {} s \
+                 (simulation.control_period)",
+                sim.control_period
+            ),
+        ));
+    }
+    let ticks = sim.duration / sim.control_period;
+    if !(ticks <= MAX_TICKS) {
+        return Err(invalid(
+            "simulation.duration",
+            format!(
+                "{} s is {} control ticks of {} s, more than the limit {MAX_TICKS:e}",
+                sim.duration,
+                sig(ticks, 4),
+                sim.control_period
+            ),
+        ));
+    }
+    let steps = sim.duration / sim.step;
+    if !(steps <= MAX_STEPS) {
+        return Err(invalid(
+            "simulation.duration",
+            format!(
+                "{} s is {} integration steps of {} s, more than the limit {MAX_STEPS:e}",
+                sim.duration,
+                sig(steps, 4),
+                sim.step
+            ),
+        ));
+    }
+    for k in 0..4 {
+        finite(
+            &format!("simulation.initial_offset[{k}]"),
+            sim.initial_offset[k],
+        )?;
+        if let Some(x0) = sim.initial_state {
+            finite(&format!("simulation.initial_state[{k}]"), x0[k])?;
+        }
+    }
+    if let Some(lim) = sim.torque_limit {
+        for (i, l) in lim.iter().enumerate() {
+            positive(&format!("simulation.torque_limit[{i}]"), *l)?;
+        }
+    }
+    positive("simulation.stick_velocity", sim.stick_velocity)?;
+    positive("simulation.max_angle_error", sim.max_angle_error)?;
+    positive("simulation.max_rate", sim.max_rate)?;
+    if sim.initial_state.is_none() {
+        for i in 0..2 {
+            if sim.initial_offset[i].abs() > sim.max_angle_error {
+                return Err(invalid(
+                    format!("simulation.initial_offset[{i}]"),
+                    format!(
+                        "|{}| rad exceeds simulation.max_angle_error = {} rad: the run would stop at t = 0",
+                        sim.initial_offset[i], sim.max_angle_error
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn disturbance(c: &Config) -> Result<(), ConfigError> {
+    for (n, d) in c.disturbance.iter().enumerate() {
+        for i in 0..2 {
+            finite(&format!("disturbance[{n}].amplitude[{i}]"), d.amplitude[i])?;
+        }
+        non_negative(&format!("disturbance[{n}].start"), d.start)?;
+        if d.end.is_nan() || d.end < d.start {
+            return Err(invalid(
+                format!("disturbance[{n}].end"),
+                format!("{} is before start {}", d.end, d.start),
+            ));
+        }
+        if d.kind == DisturbanceKind::Pulse && !d.end.is_finite() {
+            return Err(invalid(
+                format!("disturbance[{n}].end"),
+                "a pulse needs a finite end",
+            ));
+        }
+        finite(&format!("disturbance[{n}].phase"), d.phase)?;
+        if d.kind == DisturbanceKind::Sine {
+            positive(&format!("disturbance[{n}].frequency"), d.frequency)?;
+        } else {
+            non_negative(&format!("disturbance[{n}].frequency"), d.frequency)?;
+        }
+    }
+    Ok(())
+}
+
+/// What is wrong with the reference at one time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Fault {
+    /// The inverse kinematics is not computable (overflow, NaN).
+    NotFinite,
+    /// |p| > l1 + l2 (`outer`) or |p| < |l1 − l2|.
+    OutOfReach { outer: bool },
+    /// |cos θ2| > [`COS_THETA2_BOUND`] within the reach; `stretched` is θ2 near 0.
+    NearSingular { stretched: bool },
+}
+
+/// The trajectory over [0, `horizon`] s (a whole lap is checked when `horizon` ≥ the period,
+/// the circle being periodic): the end point within reach of the design model's links and
+/// |cos θ2| ≤ [`COS_THETA2_BOUND`]. The error names the first time the condition fails (to
+/// 1e-9 of the lap by bisection) and by how much at worst (and where).
+///
+/// The grid has [`SAMPLES_PER_LAP`] points per lap plus the two exact extremes of the distance to
+/// the shoulder, |p|² = |c|² + ρ² + 2ρ|c| cos(ωt − φ), so the worst value is exact and no
+/// excursion between samples is missed.
+pub fn trajectory(c: &Config, horizon: f64) -> Result<(), ConfigError> {
+    let circle = c.circle();
+    let l = c.model.l;
+    let period = c.trajectory.period;
+    let horizon = horizon.min(period);
+    if !(horizon >= 0.0) {
+        return Ok(());
+    }
+    let fault = |t: f64| -> Option<Fault> {
+        let c2 = reach(l, circle.point(t));
+        if !c2.is_finite() {
+            Some(Fault::NotFinite)
+        } else if c2.abs() > 1.0 {
+            Some(Fault::OutOfReach { outer: c2 > 0.0 })
+        } else if c2.abs() > COS_THETA2_BOUND {
+            Some(Fault::NearSingular {
+                stretched: c2 > 0.0,
+            })
+        } else {
+            None
+        }
+    };
+    // The grid, with the extremes of |p| (ωt = φ and φ + π).
+    let n = ((horizon / period * SAMPLES_PER_LAP as f64).ceil() as usize).max(1);
+    let mut times: Vec<f64> = (0..=n).map(|k| horizon * k as f64 / n as f64).collect();
+    let w = 2.0 * core::f64::consts::PI / period;
+    let phi = c.trajectory.center[1].atan2(c.trajectory.center[0]);
+    for a in [phi, phi + core::f64::consts::PI] {
+        let te = (a / w).rem_euclid(period);
+        if te.is_finite() && te <= horizon {
+            times.push(te);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    let faults: Vec<Option<Fault>> = times.iter().map(|&t| fault(t)).collect();
+    // Report the worst kind present: not finite, then out of reach, then near-singular.
+    let kinds: [fn(&Fault) -> bool; 3] = [
+        |f| matches!(f, Fault::NotFinite),
+        |f| matches!(f, Fault::OutOfReach { .. }),
+        |f| matches!(f, Fault::NearSingular { .. }),
+    ];
+    for is_kind in kinds {
+        let Some(k) = faults.iter().position(|f| f.as_ref().is_some_and(is_kind)) else {
+            continue;
+        };
+        let first = if k == 0 {
+            times[0]
+        } else {
+            // Bisect (times[k−1], times[k]] for the first time of this kind of fault.
+            let (mut a, mut b) = (times[k - 1], times[k]);
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if fault(m).as_ref().is_some_and(is_kind) {
+                    b = m;
+                } else {
+                    a = m;
+                }
+                if b - a <= 1e-9 * period {
+                    break;
+                }
+            }
+            b
+        };
+        return Err(invalid(
+            "trajectory",
+            describe(c, faults[k].expect("a fault"), first, &times),
+        ));
+    }
+    Ok(())
+}
+
+/// The message of a trajectory fault first seen at `first`: the worst amount over `times`.
+fn describe(c: &Config, fault: Fault, first: f64, times: &[f64]) -> String {
+    let circle = c.circle();
+    let l = c.model.l;
+    let ts = |t: f64| sig(t, 6);
+    match fault {
+        Fault::NotFinite => format!(
+            "at t = {} s the inverse kinematics is not finite (center {:?} m, radius {} m, \
+             period {} s, model.l = {:?} m)",
+            ts(first),
+            c.trajectory.center,
+            c.trajectory.radius,
+            c.trajectory.period,
+            l
+        ),
+        Fault::OutOfReach { outer } => {
+            let dist = |t: f64| {
+                let p = circle.point(t);
+                p[0].hypot(p[1])
+            };
+            let (limit, amount): (f64, Box<dyn Fn(f64) -> f64>) = if outer {
+                let r = l[0] + l[1];
+                (r, Box::new(move |t| dist(t) - r))
+            } else {
+                let r = (l[0] - l[1]).abs();
+                (r, Box::new(move |t| r - dist(t)))
+            };
+            let (worst, at) = times
+                .iter()
+                .map(|&t| (amount(t), t))
+                .fold((f64::NEG_INFINITY, 0.0), |w, x| if x.0 > w.0 { x } else { w });
+            let what = if outer {
+                format!("beyond the reach l1 + l2 = {} m", sig(limit, 6))
+            } else {
+                format!("inside the inner limit |l1 − l2| = {} m", sig(limit, 6))
+            };
+            format!(
+                "at t = {} s the end point leaves the workspace of model.l: it is up to {} m {what} \
+                 (at t = {} s)",
+                ts(first),
+                sig(worst, 4),
+                ts(at)
+            )
+        }
+        Fault::NearSingular { stretched } => {
+            let c2 = |t: f64| reach(l, circle.point(t));
+            let (worst, at) = times
+                .iter()
+                .map(|&t| (c2(t).abs(), t))
+                .filter(|(a, _)| *a <= 1.0)
+                .fold((f64::NEG_INFINITY, 0.0), |w, x| if x.0 > w.0 { x } else { w });
+            let signed = if stretched { worst } else { -worst };
+            format!(
+                "at t = {} s the reference comes within {} of a kinematic singularity: cos θ2 \
+                 reaches {} (at t = {} s), {} from the singularity at θ2 = {} where θ̇* blows up \
+                 (bound |cos θ2| ≤ {COS_THETA2_BOUND}, θ2 at least {:.1}° from 0 and π)",
+                ts(first),
+                sig(1.0 - COS_THETA2_BOUND, 4),
+                sig(signed, 6),
+                ts(at),
+                sig(1.0 - worst, 4),
+                if stretched { "0" } else { "π" },
+                COS_THETA2_BOUND.acos().to_degrees()
+            )
+        }
+    }
+}
