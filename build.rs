@@ -19,9 +19,10 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let out = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
     let out = Path::new(&out);
-    for (name, emitted) in tvsmc_codegen::targets::all() {
+    let all = tvsmc_codegen::targets::all();
+    for (name, emitted) in &all {
         write(out, &format!("{name}.rs"), &emitted.code);
         write(out, &format!("{name}.md"), &emitted.report);
     }
-    write(out, "REPORT.md", &tvsmc_codegen::targets::report());
+    write(out, "REPORT.md", &tvsmc_codegen::targets::report(&all));
 }

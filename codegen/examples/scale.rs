@@ -1,7 +1,7 @@
 //! Scale study (issue 5): the generator on a planar n-link arm, n = 2 … max, μ = (2, …, 2).
 //!
 //!     cargo run --release -p tvsmc-codegen --example scale -- \
-//!         [--min 2] [--max 6] [--out out/scale] [--split N|none] [--no-one-body]
+//!         [--min 2] [--max 6] [--out out/scale] [--split N|none] [--no-one-body] [--callgrind]
 //!
 //! For each n, two emissions of `targets::nlink_with(n, …)`:
 //! - *split*: the emitter's default (or `--split N`): bodies longer than N statements are split
@@ -15,13 +15,18 @@
 //!    operation counts per function are read from the emitted report;
 //! 2. the code goes to `OUT/nN/<split|one>/gen.rs`, with a benchmark wrapper `main.rs`: a
 //!    `std`-backed `libm` shim, `mod gen { include!("gen.rs") }`, and a `main` that keeps every
-//!    emitted function alive, prints one evaluation of each known function and times it;
+//!    emitted function alive, prints one evaluation of each known function and times it (the
+//!    inputs pass through `black_box` by value, so that no constant is folded into the code,
+//!    and the functions are called through opaque fn pointers, so that none is inlined);
 //! 3. the wrapper is compiled with `rustc --edition 2021 -C opt-level=3 -C codegen-units=1`
 //!    (the binary that is timed) and, for *split*, again with `-C codegen-units=4` (the
 //!    workspace's release profile); rustc's wall clock and CPU time are recorded;
 //! 4. the binary runs: every checked result must equal the numeric path (`tvsmc-core`) to a
 //!    relative 1e-10; ns per evaluation: median over 3 runs (the two variants' binaries
-//!    alternating) of the median of 15 repeats of ≥ 10 ms each (the minimum goes to the CSV).
+//!    alternating) of the median of 15 repeats of ≥ 10 ms each (the minimum goes to the CSV);
+//! 5. with `--callgrind`, the binary also runs under `valgrind --tool=callgrind`: instructions
+//!    per evaluation of each function (inclusive of the libm calls), a measure that does not
+//!    depend on the machine's load.
 //!
 //! Prints a Markdown table and writes `OUT/scale.csv`, `OUT/scale.md`, `OUT/scale.png` and
 //! `OUT/scale.svg`. One rustc runs at a time (the machine has two cores).
@@ -377,12 +382,12 @@ fn wrapper(n: usize, code: &str) -> (String, BTreeMap<String, Vec<f64>>) {
         layout::design(&design),
     );
     let q_len = q_len(code).unwrap_or(n * s.jet_len);
-    if q_len % n != 0 {
+    let jet_len = q_len / n;
+    if jet_len * n != q_len {
         fail(&format!(
             "gains_from_jets reads q[{q_len}], not a multiple of n = {n}"
         ));
     }
-    let jet_len = q_len / n;
     let qs: Vec<Vec<f64>> = (0..Q_SAMPLES)
         .map(|k| from_jets_dyn(jet_len, &arm, &reference, &design, &s, 0.17 * k as f64).0)
         .collect();
@@ -795,6 +800,8 @@ fn study(n: usize, args: &Args) -> Row {
     if args.one_body {
         if tvsmc_codegen::targets::nlink_with(n, &one_opts).code == split_code {
             eprintln!("  n={n}: no body longer than the split threshold: one code");
+            // (a one-body build left by an earlier run with other settings would mislead)
+            let _ = std::fs::remove_dir_all(dir.join("one"));
             same = true;
         } else {
             one = Some(build(n, &one_opts, &dir.join("one"), &[1]).0);
@@ -910,19 +917,9 @@ fn markdown(rows: &[Row]) -> String {
         let one = r.one.as_ref();
         let _ = write!(s, "| {} |", r.n);
         for f in &timed {
-            let _ = write!(
-                s,
-                " {} / {} |",
-                ns_text(one, f),
-                ns_text(Some(&r.split), f)
-            );
+            let _ = write!(s, " {} / {} |", ns_text(one, f), ns_text(Some(&r.split), f));
             if with_ir {
-                let _ = write!(
-                    s,
-                    " {} / {} |",
-                    ir_text(one, f),
-                    ir_text(Some(&r.split), f)
-                );
+                let _ = write!(s, " {} / {} |", ir_text(one, f), ir_text(Some(&r.split), f));
             }
         }
         s.push('\n');
@@ -1180,7 +1177,7 @@ fn draw<DB: DrawingBackend>(
         .counts
         .iter()
         .map(|(name, _)| Series {
-            label: format!("{name}"),
+            label: name.to_string(),
             dashed: false,
             points: pts(&|r| {
                 r.counts

@@ -8,9 +8,10 @@
 //! function, so the text depends only on the traced computation: same trace, same bytes.
 //!
 //! A body longer than [`EmitOptions::split_at`] statements is split into `#[inline(never)]`
-//! parts run in sequence, which pass the values used later through one local array: LLVM's
-//! SLP vectorizer, which dominates rustc's time on straight-line code, grows quadratically with
-//! the length of a basic block (see `codegen/examples/scale.rs`).
+//! parts run in sequence, which write their outputs straight into the output struct and pass
+//! the values a later part reads through one local array: LLVM's SLP vectorizer, which
+//! dominates rustc's time on long straight-line code, grows quadratically with the length of a
+//! basic block (measured in `codegen/examples/scale.rs`).
 //!
 //! The body tokens are built with `quote` and formatted with `prettyplease`; the file
 //! frame and the report are rendered with `tera`. The file carries no inner attributes
@@ -39,17 +40,23 @@ pub struct FnSpec {
     pub outputs: Vec<(String, Vec<Sym>)>,
 }
 
-/// Statements per part above which [`EmitOptions::default`] splits a function body.
-pub const DEFAULT_SPLIT_AT: usize = 2500;
+/// Statements per body (and per part) above which [`EmitOptions::default`] splits a function
+/// body. Up to about this length rustc's time on one body is still about linear in its length
+/// and splitting only adds work (the values carried between parts: 1–12 % more instructions
+/// per evaluation on the 5- and 6-link arms); beyond it the one body's compile time grows
+/// faster than its length (LLVM's SLP vectorizer is quadratic in the length of a basic block).
+/// Every body of the paper's arm and of the 3-link arm is shorter, so their code is never
+/// split.
+pub const DEFAULT_SPLIT_AT: usize = 4000;
 
 /// How the emitter lays out function bodies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EmitOptions {
     /// A body of more than this many statements (input reads not counted) is split into
     /// `#[inline(never)]` parts `{name}_part{k}` of at most this many statements each, as equal
-    /// as possible, called in order by the public function; values used by a later part or by
-    /// the output go through a local `[f64; _]` array whose slots are reused once dead.
-    /// `None`: never split.
+    /// as possible, called in order by the public function. Each part writes the outputs it
+    /// computes into the output struct; values a later part reads go through a local
+    /// `carry: [f64; _]` array whose slots are reused once dead. `None`: never split.
     pub split_at: Option<usize>,
 }
 
@@ -809,5 +816,225 @@ mod tests {
         assert_eq!(e.code.matches("pub struct Out").count(), 1);
         assert!(e.code.contains("libm::sin(x0)") && e.code.contains("libm::cos(x0)"));
         syn::parse_str::<syn::File>(&e.code).unwrap();
+    }
+
+    /// A chain of dependent operations whose values are read far from where they are made,
+    /// with sin/cos pairs, outputs made early and late, a repeated output, a constant and an
+    /// input as outputs.
+    fn chain_spec() -> FnSpec {
+        reset();
+        let a = Sym::input(0, 0, 0.3);
+        let b = Sym::input(0, 1, -1.2);
+        let mut v = vec![a, b];
+        for k in 0..40 {
+            let (p, q) = (v[k], v[k / 3]);
+            let next = match k % 4 {
+                0 => p * q + 0.5,
+                1 => p.sin() - p.cos() * q,
+                2 => (p - q) / (q * q + 1.0),
+                _ => p * 1.5 - q,
+            };
+            v.push(next);
+        }
+        FnSpec {
+            name: "chain".into(),
+            doc: "A chain.".into(),
+            inputs: vec![("q".into(), 2)],
+            out_struct: "Chain".into(),
+            outputs: vec![
+                ("early".into(), vec![v[3], v[5], Sym::constant(2.0), b]),
+                ("late".into(), vec![v[41], v[30], v[3], v[20]]),
+            ],
+        }
+    }
+
+    fn emit_chain(split_at: Option<usize>) -> Emitted {
+        let spec = chain_spec();
+        emit_groups_with(
+            "",
+            &[(graph::take(), vec![spec])],
+            &EmitOptions { split_at },
+        )
+    }
+
+    fn tokens(t: &impl quote::ToTokens) -> String {
+        quote!(#t).to_string()
+    }
+
+    /// Variables `xN` read by a token stream.
+    fn reads(t: TokenStream, out: &mut Vec<String>) {
+        for tt in t {
+            match tt {
+                proc_macro2::TokenTree::Ident(i) => {
+                    let s = i.to_string();
+                    if s.starts_with('x') && s[1..].chars().all(|c| c.is_ascii_digit()) {
+                        out.push(s);
+                    }
+                }
+                proc_macro2::TokenTree::Group(g) => reads(g.stream(), out),
+                _ => {}
+            }
+        }
+    }
+
+    fn item_fn<'a>(file: &'a syn::File, name: &str) -> &'a syn::ItemFn {
+        file.items
+            .iter()
+            .find_map(|i| match i {
+                syn::Item::Fn(f) if f.sig.ident == name => Some(f),
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("no fn {name}"))
+    }
+
+    /// `name[index]` → (name, index) for a path or `out.field` base.
+    fn indexed(e: &syn::Expr) -> Option<(String, String)> {
+        match e {
+            syn::Expr::Index(i) => Some((tokens(&i.expr).replace(' ', ""), tokens(&i.index))),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn short_bodies_are_not_split() {
+        let one = emit_chain(None);
+        assert_eq!(emit_chain(Some(1000)), one);
+        assert_eq!(emit_chain(Some(DEFAULT_SPLIT_AT)), one);
+        assert!(!one.code.contains("_part"));
+    }
+
+    /// Runs the split body symbolically: every part reads only what it defines, loads from the
+    /// carry array, or reads from the inputs; every load finds the value the slot was last
+    /// written with; every statement is one of the one body's; the outputs are the same.
+    #[test]
+    fn split_body_computes_what_the_one_body_computes() {
+        let one_code = emit_chain(None).code;
+        let split = emit_chain(Some(5));
+        let code = &split.code;
+        let one: syn::File = syn::parse_str(&one_code).unwrap();
+        let file: syn::File = syn::parse_str(code).expect("split code parses");
+        assert_eq!(emit_chain(Some(5)), split, "deterministic");
+        assert!(code.contains("#[inline(never)]"));
+        assert!(code.contains("Emitted as "), "the doc says it is split");
+
+        // the one body: each `let` by text, and the output struct literal
+        let mut one_lets = std::collections::BTreeSet::new();
+        let mut one_inputs = BTreeMap::new();
+        let mut one_out = None;
+        for st in &item_fn(&one, "chain").block.stmts {
+            match st {
+                syn::Stmt::Local(l) => {
+                    one_lets.insert(tokens(l));
+                    let init = &l.init.as_ref().unwrap().expr;
+                    if indexed(init).is_some() {
+                        one_inputs.insert(tokens(&l.pat), tokens(init));
+                    }
+                }
+                syn::Stmt::Expr(syn::Expr::Struct(s), None) => one_out = Some(s.clone()),
+                _ => {}
+            }
+        }
+        let one_out = one_out.expect("one body ends in the output struct");
+
+        // the public function: the struct (computed entries 0), the carry array, the calls
+        let main = item_fn(&file, "chain");
+        let mut out_init = None;
+        let mut parts = Vec::new();
+        for st in &main.block.stmts {
+            match st {
+                syn::Stmt::Local(l) => {
+                    if let Some(init) = &l.init {
+                        if let syn::Expr::Struct(s) = &*init.expr {
+                            out_init = Some(s.clone());
+                        }
+                    }
+                }
+                syn::Stmt::Expr(syn::Expr::Call(c), Some(_)) => parts.push(tokens(&c.func)),
+                _ => {}
+            }
+        }
+        assert!(parts.len() > 3, "split into several parts: {parts:?}");
+        let n = parts.len();
+        let expected: Vec<String> = (0..n).map(|k| format!("chain_part{k}")).collect();
+        assert_eq!(parts, expected, "parts called in order");
+
+        let mut slots: BTreeMap<String, String> = BTreeMap::new();
+        let mut outs: BTreeMap<(String, String), String> = BTreeMap::new();
+        for p in &parts {
+            let f = item_fn(&file, p);
+            assert!(f.block.stmts.len() <= 3 * 5 + 10, "{p} is short");
+            let mut defined = std::collections::BTreeSet::new();
+            for st in &f.block.stmts {
+                match st {
+                    syn::Stmt::Local(l) => {
+                        let init = &l.init.as_ref().unwrap().expr;
+                        let mut names = Vec::new();
+                        reads(tokens(&l.pat).parse().unwrap(), &mut names);
+                        match indexed(init) {
+                            Some((base, s)) if base == "carry" => {
+                                assert_eq!(slots.get(&s), Some(&names[0]), "{p}: slot {s}");
+                            }
+                            Some((base, _)) => assert_eq!(base, "q", "{p}: input read"),
+                            None => {
+                                assert!(one_lets.contains(&tokens(l)), "{p}: {}", tokens(l));
+                                let mut used = Vec::new();
+                                reads(tokens(init).parse().unwrap(), &mut used);
+                                for u in used {
+                                    assert!(defined.contains(&u), "{p} reads {u} undefined");
+                                }
+                            }
+                        }
+                        defined.extend(names);
+                    }
+                    syn::Stmt::Expr(syn::Expr::Assign(a), Some(_)) => {
+                        let v = tokens(&a.right);
+                        assert!(defined.contains(&v), "{p} writes undefined {v}");
+                        let (base, i) = indexed(&a.left).expect("indexed write");
+                        if base == "carry" {
+                            slots.insert(i, v);
+                        } else {
+                            let field = base.strip_prefix("out.").expect("out.field").to_string();
+                            outs.insert((field, i), v);
+                        }
+                    }
+                    other => panic!("{p}: unexpected statement {}", tokens(other)),
+                }
+            }
+        }
+
+        // outputs: the one body's literal, with computed entries taken from the parts' writes
+        let out_init = out_init.expect("the public function builds the output struct");
+        let entries = |s: &syn::ExprStruct| -> Vec<(String, Vec<String>)> {
+            s.fields
+                .iter()
+                .map(|f| {
+                    let syn::Expr::Array(a) = &f.expr else {
+                        panic!("array field")
+                    };
+                    let name = tokens(&f.member);
+                    (name, a.elems.iter().map(tokens).collect())
+                })
+                .collect()
+        };
+        let mut got = entries(&out_init);
+        for (field, vals) in &mut got {
+            for (i, v) in vals.iter_mut().enumerate() {
+                if let Some(w) = outs.get(&(field.clone(), i.to_string())) {
+                    assert_eq!(v, "0.0", "a computed entry starts at 0");
+                    *v = w.clone();
+                }
+            }
+        }
+        // the one body reads outputs that are inputs through their `let`
+        let mut want = entries(&one_out);
+        for (_, vals) in &mut want {
+            for v in vals.iter_mut() {
+                if let Some(i) = one_inputs.get(v) {
+                    *v = i.clone();
+                }
+            }
+        }
+        assert_eq!(got, want);
+        assert!(outs.len() >= 5, "outputs written by the parts: {outs:?}");
     }
 }

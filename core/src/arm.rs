@@ -109,7 +109,11 @@ impl<S: Scalar> ArmModel<S> {
     fn mass_c<U: Lift<S>>(&self, c2: U) -> (U, U, U) {
         let hc = U::lift(self.h) * c2;
         let j2 = U::lift(self.j2);
-        (U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0, j2 + hc, j2)
+        (
+            U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0,
+            j2 + hc,
+            j2,
+        )
     }
 
     /// M(θ) and C(θ, θ̇) θ̇ with one sin/cos of θ2 (what the simulator calls at every stage).

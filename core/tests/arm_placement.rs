@@ -1,4 +1,5 @@
 //! The numeric path on the paper's arm along the paper's circle.
+#![allow(clippy::needless_range_loop)]
 
 use tvsmc_core::arm::{forward_kinematics, ArmParams};
 use tvsmc_core::numeric::{analyze, gains_at, RowsMethod, Structure};
