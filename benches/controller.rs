@@ -31,7 +31,12 @@ fn benches(c: &mut Criterion) {
             flat[i * ARM_JET_LEN + j] = q[i].derivative(j);
         }
     }
-    let x = [q[0].re() + 0.01, q[1].re() - 0.01, q[0].derivative(1), q[1].derivative(1)];
+    let x = [
+        q[0].re() + 0.01,
+        q[1].re() - 0.01,
+        q[0].derivative(1),
+        q[1].derivative(1),
+    ];
 
     c.bench_function("gains_generated", |b| {
         b.iter(|| arm::gains_from_jets(black_box(&flat), black_box(&mv), black_box(&dv)))
@@ -47,7 +52,12 @@ fn benches(c: &mut Criterion) {
     c.bench_function("step_numeric", |b| {
         b.iter(|| {
             let g = source.gains(black_box(1.3)).unwrap();
-            let dx = [x[0] - g.xs[0], x[1] - g.xs[1], x[2] - g.xs[2], x[3] - g.xs[3]];
+            let dx = [
+                x[0] - g.xs[0],
+                x[1] - g.xs[1],
+                x[2] - g.xs[2],
+                x[3] - g.xs[3],
+            ];
             let out = law.control(1.3, &g, &dx);
             [g.us[0] + out.du[0], g.us[1] + out.du[1]]
         })
@@ -56,7 +66,12 @@ fn benches(c: &mut Criterion) {
     cfg.simulation.duration = 1.0;
     let gsrc = GeneratedSource::new(&params, &circle, &design).unwrap();
     c.bench_function("simulate_1s_s2", |b| {
-        b.iter(|| tvsmc_runtime::scenario::simulate(black_box(&cfg), &gsrc).unwrap().samples.len())
+        b.iter(|| {
+            tvsmc_runtime::scenario::simulate(black_box(&cfg), &gsrc)
+                .unwrap()
+                .samples
+                .len()
+        })
     });
 }
 

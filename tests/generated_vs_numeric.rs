@@ -185,6 +185,7 @@ fn three_link_arm_along_its_reference_and_off_it() {
 }
 
 /// Ṫ + T(A − BΛ⁻¹D) − A*T, largest entry relative to the largest of Ṫ and TA.
+#[allow(clippy::too_many_arguments)]
 fn residual(
     n: usize,
     m: usize,
@@ -264,8 +265,18 @@ fn control_map_matches_numeric_gains_and_runtime_law() {
     let design = Design::default_for(2);
     let source = tvsmc_runtime::numeric::NumericSource::new(&params, &circle, &design).unwrap();
     let sliding = tvsmc::cli::bench::SLIDING;
-    let mut law = tvsmc_runtime::sliding::ContinuousSmc::new([[100.0, 20.0]; 2], [10.0; 2], [0.5; 2], [5.0; 2], [0.0; 2]);
-    let (rv, mv, dv) = (layout::circle(&circle), layout::arm_model(&params), layout::design(&design));
+    let mut law = tvsmc_runtime::sliding::ContinuousSmc::new(
+        [[100.0, 20.0]; 2],
+        [10.0; 2],
+        [0.5; 2],
+        [5.0; 2],
+        [0.0; 2],
+    );
+    let (rv, mv, dv) = (
+        layout::circle(&circle),
+        layout::arm_model(&params),
+        layout::design(&design),
+    );
     let dv: [f64; 6] = dv.as_slice().try_into().unwrap();
     let mut rng = Rng(77);
     for k in 0..300 {

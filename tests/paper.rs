@@ -17,8 +17,15 @@ fn paper_claims_hold_and_output_is_deterministic() {
     for r in &runs {
         let x = std::fs::read(a.join(&r.name).join("trajectory.csv")).unwrap();
         let y = std::fs::read(b.join(&r.name).join("trajectory.csv")).unwrap();
-        assert!(x == y, "{}: trajectory.csv differs between two runs", r.name);
+        assert!(
+            x == y,
+            "{}: trajectory.csv differs between two runs",
+            r.name
+        );
     }
-    assert_eq!(std::fs::read(a.join("summary.csv")).unwrap(), std::fs::read(b.join("summary.csv")).unwrap());
+    assert_eq!(
+        std::fs::read(a.join("summary.csv")).unwrap(),
+        std::fs::read(b.join("summary.csv")).unwrap()
+    );
     let _ = std::fs::remove_dir_all(&base);
 }

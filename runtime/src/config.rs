@@ -3,16 +3,18 @@
 //!
 //! Every key has a default, the paper's setup (Table 1, (57), (60)–(61), DESIGN.md §1), so an
 //! empty file is a valid config. Unknown keys are rejected ([`ConfigError::Parse`] names the key,
-//! the nearest valid one, and keeps toml's line and column); [`Config::validate`] checks every
-//! range before anything runs and names the offending field (`sliding.eta[1]`).
+//! the nearest valid one, and keeps toml's line and column; a wrong type or array length names
+//! the dotted key, `trajectory.radius`); [`Config::validate`] checks every range, and the
+//! trajectory over the horizon, before anything runs and names the offending field
+//! (`sliding.eta[1]`): the rules are in [`crate::validate`].
 //! [`default_config_text`] is the full default config as commented TOML (what `tvsmc config`
 //! prints); it parses to [`Config::default`].
 //!
 //! Per-channel values are arrays `[channel 1, channel 2]`; SI units throughout (kg, m, kg·m², s,
 //! rad, rad/s, N·m).
 
-use serde::{Deserialize, Serialize};
 use crate::validate;
+use serde::{Deserialize, Serialize};
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
@@ -58,14 +60,19 @@ pub enum GainPath {
 #[serde(deny_unknown_fields, default)]
 pub struct ArmSection {
     /// Link masses, kg.
+    #[serde(deserialize_with = "exact::array")]
     pub m: [f64; 2],
     /// Link lengths, m.
+    #[serde(deserialize_with = "exact::array")]
     pub l: [f64; 2],
     /// Joint to centre of gravity, m.
+    #[serde(deserialize_with = "exact::array")]
     pub r: [f64; 2],
     /// Inertia about the centre of gravity (Table 1), kg·m².
+    #[serde(deserialize_with = "exact::array")]
     pub j: [f64; 2],
     /// Coulomb friction levels of D(θ̇), N·m.
+    #[serde(deserialize_with = "exact::array")]
     pub friction: [f64; 2],
     /// Add m2 l1² to M11 (the rigid-body arm the paper's (57) leaves out).
     pub rigid_body: bool,
@@ -76,6 +83,7 @@ pub struct ArmSection {
 #[serde(deny_unknown_fields, default)]
 pub struct TrajectorySection {
     /// Centre (X, Y), m.
+    #[serde(deserialize_with = "exact::array")]
     pub center: [f64; 2],
     /// Radius, m.
     pub radius: f64,
@@ -87,8 +95,10 @@ pub struct TrajectorySection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PolePlacementSection {
+    #[serde(deserialize_with = "exact::array")]
     pub lambda: [f64; 2],
     /// `[[α0, α1], [α0, α1]]` per channel.
+    #[serde(deserialize_with = "exact::matrix")]
     pub alpha: [[f64; 2]; 2],
 }
 
@@ -110,16 +120,22 @@ pub enum LawKind {
 pub struct SlidingSection {
     pub law: LawKind,
     /// Continuous surface s^i(p) = p + s0 (33), 1/s.
+    #[serde(deserialize_with = "exact::array")]
     pub s0: [f64; 2],
     /// Switching gain q_i of (35).
+    #[serde(deserialize_with = "exact::array")]
     pub q: [f64; 2],
     /// Proportional reaching gain k_i of (35), f(σ) = σ, 1/s.
+    #[serde(deserialize_with = "exact::array")]
     pub k: [f64; 2],
     /// Boundary-layer width φ_i: sat(σ/φ) replaces sgn σ; 0 = off.
+    #[serde(deserialize_with = "exact::array")]
     pub boundary_layer: [f64; 2],
     /// Discrete reaching gain η_i of (46), in (0, 2).
+    #[serde(deserialize_with = "exact::array")]
     pub eta: [f64; 2],
     /// Discrete surface ξ^i(z) = z + ξ0 (44), |ξ0| < 1.
+    #[serde(deserialize_with = "exact::array")]
     pub xi0: [f64; 2],
     /// Sampling period Ts of the discrete law, s.
     pub sample_period: f64,
@@ -144,12 +160,15 @@ pub struct SimulationSection {
     /// Control period (torque held between ticks), s.
     pub control_period: f64,
     /// x(0) − x*(0) = (Δθ1, Δθ2, Δθ̇1, Δθ̇2), rad, rad/s.
+    #[serde(deserialize_with = "exact::array")]
     pub initial_offset: [f64; 4],
     /// Absolute x(0) (overrides `initial_offset`), rad, rad/s.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact::option", default)]
     pub initial_state: Option<[f64; 4]>,
     /// Symmetric torque limit per joint, N·m (applied and counted).
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact::option", default)]
     pub torque_limit: Option<[f64; 2]>,
     /// Karnopp zero-velocity band, rad/s.
     pub stick_velocity: f64,
@@ -177,6 +196,7 @@ pub enum DisturbanceKind {
 pub struct DisturbanceComponent {
     pub kind: DisturbanceKind,
     /// Per-channel amplitude, N·m.
+    #[serde(deserialize_with = "exact::array")]
     pub amplitude: [f64; 2],
     /// Start time, s.
     #[serde(default)]
@@ -194,6 +214,38 @@ pub struct DisturbanceComponent {
 
 fn infinity() -> f64 {
     f64::INFINITY
+}
+
+/// Fixed-length arrays that refuse extra elements (toml fills `[f64; 2]` from the first two
+/// elements of a longer array and ignores the rest; serde only reports arrays that are too short).
+mod exact {
+    use serde::de::{Deserialize, Deserializer, Error};
+
+    fn exact<E: Error, T, const N: usize>(v: Vec<T>) -> Result<[T; N], E> {
+        let n = v.len();
+        v.try_into()
+            .map_err(|_| E::invalid_length(n, &format!("an array of length {N}").as_str()))
+    }
+
+    pub fn array<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+        exact(Vec::<f64>::deserialize(d)?)
+    }
+
+    pub fn option<'de, D: Deserializer<'de>, const N: usize>(
+        d: D,
+    ) -> Result<Option<[f64; N]>, D::Error> {
+        Option::<Vec<f64>>::deserialize(d)?.map(exact).transpose()
+    }
+
+    pub fn matrix<'de, D: Deserializer<'de>, const R: usize, const C: usize>(
+        d: D,
+    ) -> Result<[[f64; C]; R], D::Error> {
+        let rows = Vec::<Vec<f64>>::deserialize(d)?
+            .into_iter()
+            .map(exact)
+            .collect::<Result<Vec<[f64; C]>, _>>()?;
+        exact(rows)
+    }
 }
 
 impl Default for Config {
@@ -311,7 +363,8 @@ pub enum ConfigError {
     #[error("{}", parse_message(.message, .key, .suggestion, .line, .column))]
     Parse {
         message: String,
-        /// The offending key, when toml names one (unknown field, missing field).
+        /// The offending key: the one toml names (unknown field, missing field), else the
+        /// dotted key whose value has the wrong type or length (`trajectory.radius`).
         key: Option<String>,
         /// The nearest valid key, for an unknown one.
         suggestion: Option<String>,
@@ -334,6 +387,11 @@ fn parse_message(
     let mut s = String::new();
     if let (Some(l), Some(c)) = (line, column) {
         s.push_str(&format!("line {l}, column {c}: "));
+    }
+    if let Some(k) = key {
+        if !message.contains(&format!("`{k}`")) {
+            s.push_str(&format!("`{k}`: "));
+        }
     }
     s.push_str(message);
     if let (Some(k), Some(sug)) = (key, suggestion) {
@@ -435,13 +493,16 @@ pub use crate::validate::COS_THETA2_BOUND;
 /// Turns a toml error into [`ConfigError::Parse`], keeping the key and the line/column.
 fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
     let message = e.message().to_string();
-    let (line, column) = match e.span() {
-        Some(span) => {
-            // The span is a byte offset; back off to a char boundary (never slice inside one).
-            let mut start = span.start.min(text.len());
-            while !text.is_char_boundary(start) {
-                start -= 1;
-            }
+    // The span is a byte offset; back off to a char boundary (never slice inside one).
+    let start = e.span().map(|span| {
+        let mut start = span.start.min(text.len());
+        while !text.is_char_boundary(start) {
+            start -= 1;
+        }
+        start
+    });
+    let (line, column) = match start {
+        Some(start) => {
             let before = &text[..start];
             let line = before.matches('\n').count() + 1;
             let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
@@ -449,11 +510,16 @@ fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
         }
         None => (None, None),
     };
-    let key = backticked(&message).into_iter().next().filter(|_| {
-        message.starts_with("unknown field")
-            || message.starts_with("missing field")
-            || message.starts_with("unknown variant")
-    });
+    let key = backticked(&message)
+        .into_iter()
+        .next()
+        .filter(|_| {
+            message.starts_with("unknown field")
+                || message.starts_with("missing field")
+                || message.starts_with("unknown variant")
+        })
+        // A wrong type or length: the key whose value is at the span.
+        .or_else(|| start.and_then(|s| key_at(text, s)));
     let suggestion =
         if message.starts_with("unknown field") || message.starts_with("unknown variant") {
             key.as_ref()
@@ -468,6 +534,47 @@ fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
         line,
         column,
     }
+}
+
+/// The dotted key whose value the byte offset `start` of `text` is in (`trajectory.radius`,
+/// `disturbance[1].end`), from the `key =` before it on its line and the table header above;
+/// `None` when the line has no `key =` before `start`.
+fn key_at(text: &str, start: usize) -> Option<String> {
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let rest = &text[line_start..];
+    let line = &rest[..rest.find('\n').unwrap_or(rest.len())];
+    let eq = line.find('=')?;
+    if line_start + eq >= start {
+        return None;
+    }
+    let key = line[..eq].trim().trim_matches('"');
+    if key.is_empty() || key.starts_with(['[', '#']) {
+        return None;
+    }
+    let mut table: Option<String> = None;
+    let mut arrays: Vec<(String, usize)> = Vec::new();
+    for l in text[..line_start].lines().map(str::trim) {
+        if let Some(h) = l.strip_prefix("[[") {
+            let name = h.split("]]").next().unwrap_or_default().trim().to_string();
+            let n = match arrays.iter_mut().find(|(a, _)| *a == name) {
+                Some((_, n)) => {
+                    *n += 1;
+                    *n
+                }
+                None => {
+                    arrays.push((name.clone(), 0));
+                    0
+                }
+            };
+            table = Some(format!("{name}[{n}]"));
+        } else if let Some(h) = l.strip_prefix('[') {
+            table = Some(h.split(']').next().unwrap_or_default().trim().to_string());
+        }
+    }
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key.to_string(),
+    })
 }
 
 /// The `quoted` words of a serde message, in order.
@@ -645,7 +752,48 @@ mod tests {
             panic!("{e:?}")
         };
         assert_eq!(*line, Some(2));
-        assert!(column.is_some());
+        assert_eq!(*column, Some(10));
+        assert_eq!(e.field(), Some("trajectory.radius"));
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("line 2, column 10: `trajectory.radius`: invalid type"),
+            "{msg}"
+        );
+        // A wrong length, in the second of two [[disturbance]] tables.
+        let text = "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\n\
+                    [[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0, 2.0]\n";
+        let e = Config::from_toml_str(text).unwrap_err();
+        assert_eq!(e.field(), Some("disturbance[1].amplitude"), "{e}");
+        assert!(e.to_string().starts_with("line 6, column 13: "), "{e}");
+        // Array lengths are fixed: too long, too short, nested, optional.
+        for (text, field) in [
+            ("[plant]\nm = [1.0, 2.0, 3.0]", "plant.m"),
+            ("[sliding]\neta = [1.0]", "sliding.eta"),
+            (
+                "[pole_placement]\nalpha = [[100.0, 20.0], [100.0]]",
+                "pole_placement.alpha",
+            ),
+            (
+                "[pole_placement]\nalpha = [[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]]",
+                "pole_placement.alpha",
+            ),
+            (
+                "[simulation]\ninitial_state = [0.0, 1.5, 0.0]",
+                "simulation.initial_state",
+            ),
+            (
+                "[simulation]\ntorque_limit = [20.0, 20.0, 20.0]",
+                "simulation.torque_limit",
+            ),
+        ] {
+            let e = Config::from_toml_str(text).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{text}: {e}");
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with("line 2, column ") && msg.contains("invalid length"),
+                "{msg}"
+            );
+        }
     }
 
     #[test]
@@ -670,5 +818,216 @@ mod tests {
             let e = Config::parse_and_validate(text).unwrap_err();
             assert_eq!(e.field(), Some(field), "{text}: {e}");
         }
+    }
+
+    /// The error of `text` (which must be refused), its field and message.
+    fn refused(text: &str) -> (String, String) {
+        match Config::parse_and_validate(text) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => (e.field().unwrap_or_default().to_string(), e.to_string()),
+        }
+    }
+
+    /// Each rule of `crate::validate`, one representative value (and the message's reason).
+    #[test]
+    fn every_range_class_is_refused_with_field_and_reason() {
+        let cases: &[(&str, &str, &str)] = &[
+            // Arms: masses, lengths, inertias > 0; 0 < r ≤ l; friction ≥ 0.
+            ("[plant]\nm = [3.43, -1.0]", "plant.m[1]", "must be > 0"),
+            ("[model]\nl = [0.0, 0.2]", "model.l[0]", "must be > 0"),
+            ("[plant]\nj = [0.208, 0.0]", "plant.j[1]", "must be > 0"),
+            ("[plant]\nr = [0.25, 0.1]", "plant.r[0]", "not within the link"),
+            ("[model]\nr = [0.1, 0.0]", "model.r[1]", "0 < r ≤ l"),
+            ("[plant]\nfriction = [2.0, -0.25]", "plant.friction[1]", "must be ≥ 0"),
+            ("[model]\nfriction = [-1.0, 0.25]", "model.friction[0]", "must be ≥ 0"),
+            // Pole placement: λ ≠ 0, α Hurwitz.
+            ("[pole_placement]\nlambda = [0.0, 1.0]", "pole_placement.lambda[0]", "nonzero"),
+            (
+                "[pole_placement]\nalpha = [[100.0, 20.0], [0.0, 20.0]]",
+                "pole_placement.alpha[1][0]",
+                "Hurwitz",
+            ),
+            (
+                "[pole_placement]\nalpha = [[100.0, -20.0], [100.0, 20.0]]",
+                "pole_placement.alpha[0][1]",
+                "Hurwitz",
+            ),
+            // Sliding: s Hurwitz, q, k ≥ 0, η in (0, 2), |ξ0| < 1, Ts > 0 and a multiple of Tc.
+            ("[sliding]\ns0 = [10.0, -1.0]", "sliding.s0[1]", "Hurwitz"),
+            ("[sliding]\nq = [-1.0, 1.0]", "sliding.q[0]", "must be ≥ 0"),
+            ("[sliding]\nk = [10.0, -0.5]", "sliding.k[1]", "must be ≥ 0"),
+            ("[sliding]\nboundary_layer = [-0.1, 0.0]", "sliding.boundary_layer[0]", "≥ 0"),
+            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]", "not in (0, 2)"),
+            ("[sliding]\neta = [0.0, 1.0]", "sliding.eta[0]", "not in (0, 2)"),
+            ("[sliding]\nxi0 = [-0.9, 1.0]", "sliding.xi0[1]", "unit circle"),
+            ("[sliding]\nxi0 = [-1.5, 0.0]", "sliding.xi0[0]", "unit circle"),
+            ("[sliding]\nsample_period = 0.0", "sliding.sample_period", "must be > 0"),
+            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period", "whole multiple"),
+            ("[sliding]\nsample_period = 0.0005", "sliding.sample_period", "whole multiple"),
+            (
+                "[pole_placement]\nalpha = [[1e308, 20.0], [100.0, 20.0]]\n[sliding]\nsample_period = 5.0",
+                "sliding.sample_period",
+                "discretization",
+            ),
+            // Simulation: duration > 0, Tc ≥ step and a multiple of it, bounded size.
+            ("[simulation]\nduration = 0.0", "simulation.duration", "must be > 0"),
+            ("[simulation]\nstep = -1e-4", "simulation.step", "must be > 0"),
+            (
+                "[simulation]\nstep = 0.002\ncontrol_period = 0.001\n[sliding]\nsample_period = 0.01",
+                "simulation.control_period",
+                "shorter than the integration step",
+            ),
+            (
+                "[simulation]\nstep = 0.0003",
+                "simulation.control_period",
+                "whole multiple of the integration step",
+            ),
+            ("[simulation]\nduration = 1e9", "simulation.duration", "control ticks"),
+            (
+                "[simulation]\nduration = 100.0\nstep = 1e-8\ncontrol_period = 1e-3",
+                "simulation.duration",
+                "integration steps",
+            ),
+            ("[simulation]\ntorque_limit = [20.0, 0.0]", "simulation.torque_limit[1]", "> 0"),
+            ("[simulation]\nmax_rate = -1.0", "simulation.max_rate", "> 0"),
+            (
+                "[simulation]\ninitial_offset = [2.0, 0.0, 0.0, 0.0]",
+                "simulation.initial_offset[0]",
+                "max_angle_error",
+            ),
+            // Disturbance.
+            (
+                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = -1.0",
+                "disturbance[0].start",
+                "≥ 0",
+            ),
+            (
+                "[[disturbance]]\nkind = \"pulse\"\namplitude = [1.0, 0.0]\nstart = 1.0",
+                "disturbance[0].end",
+                "finite end",
+            ),
+            (
+                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]",
+                "disturbance[0].frequency",
+                "> 0",
+            ),
+            // Scenario name (an output directory).
+            ("[scenario]\nname = \"../x\"", "scenario.name", "must not contain"),
+            ("[scenario]\nname = \"\"", "scenario.name", "empty"),
+        ];
+        for (text, field, why) in cases {
+            let (f, msg) = refused(text);
+            assert_eq!(&f, field, "{text}: {msg}");
+            assert!(msg.starts_with(&format!("{field}: ")), "{msg}");
+            assert!(msg.contains(why), "{text}: `{msg}` lacks `{why}`");
+        }
+    }
+
+    #[test]
+    fn non_finite_numbers_are_refused_except_a_disturbance_end() {
+        for (text, field) in [
+            ("[plant]\nm = [nan, 1.55]", "plant.m[0]"),
+            ("[model]\nr = [0.1, inf]", "model.r[1]"),
+            ("[trajectory]\ncenter = [-inf, 0.05]", "trajectory.center[0]"),
+            ("[trajectory]\nperiod = inf", "trajectory.period"),
+            ("[pole_placement]\nlambda = [nan, 1.0]", "pole_placement.lambda[0]"),
+            ("[sliding]\nxi0 = [nan, 0.0]", "sliding.xi0[0]"),
+            ("[sliding]\nq = [inf, 1.0]", "sliding.q[0]"),
+            ("[simulation]\nduration = inf", "simulation.duration"),
+            ("[simulation]\ninitial_state = [0.0, 1.5, nan, 0.0]", "simulation.initial_state[2]"),
+            (
+                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]\nfrequency = 1.0\nphase = nan",
+                "disturbance[0].phase",
+            ),
+            (
+                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nend = nan",
+                "disturbance[0].end",
+            ),
+        ] {
+            let (f, msg) = refused(text);
+            assert_eq!(f, field, "{text}: {msg}");
+            assert!(msg.contains("not a finite number") || msg.contains("before start"), "{msg}");
+        }
+        // Documented exception: a step that never ends.
+        Config::parse_and_validate(
+            "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = 5.0\nend = inf",
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn non_physical_mass_matrix_is_refused() {
+        // Link 1 almost without inertia under a heavy link 2: J1·J2 < h², so M(θ) of (57) is
+        // singular at some θ2 and indefinite at θ2 = 0 (all values pass their own ranges).
+        let text = "[model]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]";
+        let (f, msg) = refused(text);
+        assert_eq!(f, "model", "{msg}");
+        assert!(
+            msg.contains("not positive definite") && msg.contains("det M"),
+            "{msg}"
+        );
+        // The rigid-body arm (M11 += m2 l1²) has det M > 0 for every θ2.
+        Config::parse_and_validate(&format!("{text}\nrigid_body = true")).unwrap();
+        let (f, _) = refused("[plant]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]");
+        assert_eq!(f, "plant");
+    }
+
+    #[test]
+    fn trajectory_out_of_reach_names_first_time_and_amount() {
+        // Centre (0, 0.3), radius 0.12: |p|² = 0.1044 + 0.072 sin(ωt), ω = π/5. It leaves the
+        // reach 0.4 m when sin(ωt) = 0.7722 (t = 1.404 s); at worst |p| = 0.42 m at t = 2.5 s.
+        let text = "[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.12";
+        let e = Config::parse_and_validate(text).unwrap_err();
+        let ConfigError::Invalid { field, message } = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(field, "trajectory");
+        let first = ((0.16 - 0.1044) / 0.072f64).asin() / (core::f64::consts::PI / 5.0);
+        assert!((first - 1.404).abs() < 1e-3);
+        let first = format!("at t = {} s", sig6(first));
+        assert!(message.starts_with(&first), "{message} / {first}");
+        assert!(
+            message.contains("up to 0.02 m beyond the reach l1 + l2 = 0.4 m"),
+            "{message}"
+        );
+        assert!(message.contains("(at t = 2.5 s)"), "{message}");
+        // A simulation shorter than the first crossing does not use that part of the circle.
+        let short = format!("{text}\n[simulation]\nduration = 1.0");
+        let c = Config::parse_and_validate(&short).unwrap();
+        let lap = c.check_trajectory(c.trajectory.period).unwrap_err();
+        assert_eq!(lap, e);
+        // Inside the inner limit |l1 − l2| of unequal links.
+        let (f, msg) = refused("[model]\nl = [0.35, 0.1]\nr = [0.1, 0.05]");
+        assert_eq!(f, "trajectory");
+        assert!(
+            msg.contains("inside the inner limit |l1 − l2| = 0.25 m"),
+            "{msg}"
+        );
+    }
+
+    fn sig6(x: f64) -> f64 {
+        format!("{x:.5e}").parse().unwrap()
+    }
+
+    #[test]
+    fn trajectory_near_a_singularity_names_first_time_and_distance() {
+        // Radius 0.0995: at worst |p| = 0.3995 m, cos θ2 = 0.995 at t = 2.5 s.
+        let (f, msg) = refused("[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.0995");
+        assert_eq!(f, "trajectory");
+        assert!(msg.contains("kinematic singularity"), "{msg}");
+        assert!(msg.contains("cos θ2 reaches 0.995"), "{msg}");
+        assert!(msg.contains("(at t = 2.5 s)"), "{msg}");
+        assert!(msg.contains("singularity at θ2 = 0"), "{msg}");
+        let t: f64 = msg["trajectory: at t = ".len()..]
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(t > 1.0 && t < 2.5, "{msg}");
+        // Folded: the circle passes close to the shoulder (θ2 near π).
+        let (f, msg) = refused("[trajectory]\ncenter = [0.05, 0.0]\nradius = 0.04");
+        assert_eq!(f, "trajectory");
+        assert!(msg.contains("singularity at θ2 = π"), "{msg}");
     }
 }

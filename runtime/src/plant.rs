@@ -56,7 +56,10 @@ impl Arm {
             // Both joints slip (the common case): one solve, one reciprocal.
             let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
             let inv = 1.0 / (m11 * m22 - m12 * m12);
-            return ([(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv], fric);
+            return (
+                [(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv],
+                fric,
+            );
         }
         for _ in 0..3 {
             let (acc, hold) = solve_stuck(&mm, rhs, fric, stuck);

@@ -103,10 +103,15 @@ pub fn limit_torque(config: &Config, tau: [f64; 2]) -> ([f64; 2], [bool; 2]) {
 }
 
 fn check_finite(t: f64, what: &str, v: &[f64]) -> Result<(), RunError> {
+    const STATE: [&str; 4] = ["th1", "th2", "thd1", "thd2"];
     match v.iter().position(|x| !x.is_finite()) {
         Some(i) => Err(RunError::NonFinite {
             t,
-            quantity: format!("{what}{}", i + 1),
+            quantity: if what == "x" && i < 4 {
+                STATE[i].to_string()
+            } else {
+                format!("{what}{}", i + 1)
+            },
         }),
         None => Ok(()),
     }

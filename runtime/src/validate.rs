@@ -13,7 +13,8 @@
 //! - `[pole_placement]`: λ_i ≠ 0; α^i(p) = p² + α1 p + α0 Hurwitz (α0, α1 > 0).
 //! - `[sliding]`: s^i(p) = p + s0 Hurwitz (s0 > 0); q, k, boundary_layer ≥ 0; η in (0, 2);
 //!   |ξ0| < 1 (root of ξ(z) = z + ξ0 inside the unit circle); Ts > 0 and a whole multiple of the
-//!   control period.
+//!   control period; for the discrete law, Ts · |fastest root of α^i| ≤ [`MAX_POLE_TS`] (else the
+//!   discretization e^(A* Ts) underflows).
 //! - `[simulation]`: duration, step, control_period > 0; control_period ≥ step and a whole
 //!   multiple of it (the simulator substeps); at most [`MAX_TICKS`] control ticks and
 //!   [`MAX_STEPS`] integration steps; |initial_offset| of the angles within `max_angle_error`;
@@ -22,7 +23,7 @@
 //!   end); a sine's frequency > 0, others ≥ 0.
 //! - `[scenario] name`: a non-empty plain file name (it names an output directory).
 
-use crate::config::{ArmSection, Config, ConfigError, DisturbanceKind};
+use crate::config::{ArmSection, Config, ConfigError, DisturbanceKind, LawKind};
 use tvsmc_core::arm::reach;
 
 /// Trajectory bound on |cos θ2|: θ2 stays at least acos(0.99) = 8.1° away from 0 and π.
@@ -30,6 +31,9 @@ pub const COS_THETA2_BOUND: f64 = 0.99;
 /// Samples of the trajectory per lap (one every 0.1° of the circle), plus the exact extremes of
 /// the distance to the shoulder and a bisection for the first crossing.
 pub const SAMPLES_PER_LAP: usize = 3600;
+/// Largest |pole| · Ts of the discrete law: e^(−700) ≈ 1e−304 is about the smallest f64, past it
+/// the zero-order-hold discretization of the closed loop underflows.
+pub const MAX_POLE_TS: f64 = 700.0;
 /// Largest number of control ticks (recorded samples) in a run.
 pub const MAX_TICKS: f64 = 1e6;
 /// Largest number of RK4 steps in a run.
@@ -87,6 +91,16 @@ fn sig(x: f64, digits: usize) -> f64 {
     format!("{:.*e}", digits.saturating_sub(1), x)
         .parse()
         .unwrap_or(x)
+}
+
+/// `x` to 4 significant digits, in scientific notation when very small or large.
+fn num(x: f64) -> String {
+    let a = x.abs();
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&a) {
+        format!("{x:.3e}")
+    } else {
+        format!("{}", sig(x, 4))
+    }
 }
 
 /// Every rule of the module doc; the trajectory over `horizon` seconds from t = 0.
@@ -164,10 +178,10 @@ pub fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
                 "the mass matrix M(θ) is not positive definite at θ2 = 0: det M = J1·J2 − h² = {} \
                  ≤ 0 (J1 = j1 + m1 r1² = {}, J2 = j2 + m2 r2² = {}, h = m2 r2 l1 = {} kg·m²): not a \
                  physical arm; raise j[0] or m[0], lower m[1] r[1], or set rigid_body = true",
-                sig(det, 4),
-                sig(j1, 4),
-                sig(j2, 4),
-                sig(h, 4)
+                num(det),
+                num(j1),
+                num(j2),
+                num(h)
             ),
         ));
     }
@@ -223,7 +237,37 @@ fn sliding(c: &Config) -> Result<(), ConfigError> {
         }
     }
     positive("sliding.sample_period", s.sample_period)?;
+    if s.law == LawKind::Discrete {
+        for i in 0..2 {
+            let p = fastest_pole(c.pole_placement.alpha[i]);
+            if (p * s.sample_period).is_nan() || p * s.sample_period > MAX_POLE_TS {
+                return Err(invalid(
+                    "sliding.sample_period",
+                    format!(
+                        "{} s times the fastest root |p| = {} 1/s of α^{}(p) is {}, beyond \
+                         {MAX_POLE_TS}: the zero-order-hold discretization e^(A* Ts) of (42) \
+                         underflows; lower Ts or pole_placement.alpha[{i}]",
+                        s.sample_period,
+                        num(p),
+                        i + 1,
+                        num(p * s.sample_period)
+                    ),
+                ));
+            }
+        }
+    }
     Ok(())
+}
+
+/// The largest |root| of p² + α1 p + α0 (α0, α1 > 0).
+fn fastest_pole(alpha: [f64; 2]) -> f64 {
+    let [a0, a1] = alpha;
+    let disc = a1 * a1 - 4.0 * a0;
+    if disc >= 0.0 {
+        0.5 * (a1 + disc.sqrt())
+    } else {
+        a0.sqrt()
+    }
 }
 
 fn simulation(c: &Config) -> Result<(), ConfigError> {
@@ -261,25 +305,25 @@ fn simulation(c: &Config) -> Result<(), ConfigError> {
         ));
     }
     let ticks = sim.duration / sim.control_period;
-    if !(ticks <= MAX_TICKS) {
+    if ticks.is_nan() || ticks > MAX_TICKS {
         return Err(invalid(
             "simulation.duration",
             format!(
                 "{} s is {} control ticks of {} s, more than the limit {MAX_TICKS:e}",
                 sim.duration,
-                sig(ticks, 4),
+                num(ticks),
                 sim.control_period
             ),
         ));
     }
     let steps = sim.duration / sim.step;
-    if !(steps <= MAX_STEPS) {
+    if steps.is_nan() || steps > MAX_STEPS {
         return Err(invalid(
             "simulation.duration",
             format!(
                 "{} s is {} integration steps of {} s, more than the limit {MAX_STEPS:e}",
                 sim.duration,
-                sig(steps, 4),
+                num(steps),
                 sim.step
             ),
         ));
@@ -369,7 +413,7 @@ pub fn trajectory(c: &Config, horizon: f64) -> Result<(), ConfigError> {
     let l = c.model.l;
     let period = c.trajectory.period;
     let horizon = horizon.min(period);
-    if !(horizon >= 0.0) {
+    if horizon.is_nan() || horizon < 0.0 {
         return Ok(());
     }
     let fault = |t: f64| -> Option<Fault> {
@@ -462,10 +506,14 @@ fn describe(c: &Config, fault: Fault, first: f64, times: &[f64]) -> String {
                 let r = (l[0] - l[1]).abs();
                 (r, Box::new(move |t| r - dist(t)))
             };
-            let (worst, at) = times
-                .iter()
-                .map(|&t| (amount(t), t))
-                .fold((f64::NEG_INFINITY, 0.0), |w, x| if x.0 > w.0 { x } else { w });
+            let (worst, at) =
+                times
+                    .iter()
+                    .map(|&t| (amount(t), t))
+                    .fold(
+                        (f64::NEG_INFINITY, 0.0),
+                        |w, x| if x.0 > w.0 { x } else { w },
+                    );
             let what = if outer {
                 format!("beyond the reach l1 + l2 = {} m", sig(limit, 6))
             } else {
@@ -475,7 +523,7 @@ fn describe(c: &Config, fault: Fault, first: f64, times: &[f64]) -> String {
                 "at t = {} s the end point leaves the workspace of model.l: it is up to {} m {what} \
                  (at t = {} s)",
                 ts(first),
-                sig(worst, 4),
+                num(worst),
                 ts(at)
             )
         }
@@ -485,17 +533,20 @@ fn describe(c: &Config, fault: Fault, first: f64, times: &[f64]) -> String {
                 .iter()
                 .map(|&t| (c2(t).abs(), t))
                 .filter(|(a, _)| *a <= 1.0)
-                .fold((f64::NEG_INFINITY, 0.0), |w, x| if x.0 > w.0 { x } else { w });
+                .fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |w, x| if x.0 > w.0 { x } else { w },
+                );
             let signed = if stretched { worst } else { -worst };
             format!(
                 "at t = {} s the reference comes within {} of a kinematic singularity: cos θ2 \
                  reaches {} (at t = {} s), {} from the singularity at θ2 = {} where θ̇* blows up \
                  (bound |cos θ2| ≤ {COS_THETA2_BOUND}, θ2 at least {:.1}° from 0 and π)",
                 ts(first),
-                sig(1.0 - COS_THETA2_BOUND, 4),
+                num(1.0 - COS_THETA2_BOUND),
                 sig(signed, 6),
                 ts(at),
-                sig(1.0 - worst, 4),
+                num(1.0 - worst),
                 if stretched { "0" } else { "π" },
                 COS_THETA2_BOUND.acos().to_degrees()
             )

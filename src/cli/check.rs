@@ -1,7 +1,7 @@
 //! `tvsmc check`: STEP 1 along the reference, the residual of identity (26), the conditioning of
 //! R and T, each with the time where it is worst.
 
-use super::setup::load;
+use super::setup::load_lap;
 use super::CliError;
 use std::path::Path;
 use tvsmc_core::linalg::condition_number;
@@ -47,8 +47,10 @@ pub struct Report {
 /// Runs the checks on the numeric path (which carries R and Ṫ) over one period.
 pub fn measure(config: &Config) -> Result<Report, CliError> {
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
+    // The config is validated (design included): what fails here is STEP 1 at t = 0, i.e.
+    // controllability, which is what `check` reports (exit 1).
     let source = NumericSource::new(&model, &circle, &design)
-        .map_err(|e| CliError::Usage(format!("config: {e}")))?;
+        .map_err(|e| CliError::Run(format!("controllability: {e}")))?;
     let mu = source.structure().mu.clone();
     let plant = model.model::<f64>();
     let mut r = Report {
@@ -87,7 +89,7 @@ pub fn measure(config: &Config) -> Result<Report, CliError> {
 }
 
 pub fn run(config: Option<&Path>) -> Result<(), CliError> {
-    let config = load(config)?;
+    let config = load_lap(config)?;
     let r = measure(&config)?;
     println!(
         "samples            {} over one period ({} s)",
@@ -107,19 +109,25 @@ pub fn run(config: Option<&Path>) -> Result<(), CliError> {
         "cond(T)            {:.3e} (largest, at t = {} s)",
         r.cond_t.value, r.cond_t.t
     );
-    if !(r.residual.value <= IDENTITY_TOL) {
+    // Conditioning first: an ill-conditioned R or T is the cause of a large residual of (26).
+    for (name, w) in [("R", r.cond_r), ("T", r.cond_t)] {
+        if w.value.is_nan() || w.value > COND_LIMIT {
+            let singular = if w.value.is_infinite() {
+                " (numerically singular)"
+            } else {
+                ""
+            };
+            return Err(CliError::Run(format!(
+                "cond({name}) = {:.3e}{singular} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
+                w.value, w.t
+            )));
+        }
+    }
+    if r.residual.value.is_nan() || r.residual.value > IDENTITY_TOL {
         return Err(CliError::Run(format!(
             "identity (26) residual {:.3e} at t = {} s exceeds {IDENTITY_TOL:e}",
             r.residual.value, r.residual.t
         )));
-    }
-    for (name, w) in [("R", r.cond_r), ("T", r.cond_t)] {
-        if !(w.value <= COND_LIMIT) {
-            return Err(CliError::Run(format!(
-                "cond({name}) = {:.3e} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
-                w.value, w.t
-            )));
-        }
     }
     println!("ok");
     Ok(())

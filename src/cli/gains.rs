@@ -3,7 +3,7 @@
 //! Columns: `t, xs_0..xs_3, us_0..us_1`, then `A_i_j, B_i_j, T_i_j, D_i_j, L_i_j`, row-major,
 //! zero-based, shortest round-trip f64.
 
-use super::setup::{gain_source, load, path_of};
+use super::setup::{gain_source, load_lap, path_of};
 use super::{fmt_f64, time_grid, CliError, PathKind};
 use std::io::Write;
 use std::path::Path;
@@ -77,7 +77,7 @@ pub fn run(
     to: f64,
     step: f64,
 ) -> Result<(), CliError> {
-    let config = load(config)?;
+    let config = load_lap(config)?;
     let path = path_of(&config, path);
     let text = table(&config, path, from, to, step)?;
     std::io::stdout()

@@ -10,18 +10,13 @@ pub mod setup;
 use std::fmt::Write as _;
 
 /// Which implementation computes the gains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum PathKind {
     /// Straight-line code emitted by build.rs.
+    #[default]
     Generated,
     /// tvsmc-core on dual numbers at run time.
     Numeric,
-}
-
-impl Default for PathKind {
-    fn default() -> Self {
-        PathKind::Generated
-    }
 }
 
 /// A failed command: bad input (exit 2) or a failed run (exit 1).

@@ -56,8 +56,11 @@ pub fn simulate_one(config: &Config, path: PathKind) -> Result<Outcome, CliError
 /// Writes DIR/trajectory.csv and the plots of a finished run (each file atomically).
 pub fn write_one(o: &Outcome, dir: &Path) -> Result<(), CliError> {
     prepare_dir(dir)?;
-    write_atomic(&dir.join("trajectory.csv"), write_csv(&o.samples).as_bytes())
-        .map_err(|e| CliError::Run(e.to_string()))?;
+    write_atomic(
+        &dir.join("trajectory.csv"),
+        write_csv(&o.samples).as_bytes(),
+    )
+    .map_err(|e| CliError::Run(e.to_string()))?;
     plot::scenario_plots(dir, &o.name, &o.samples).map_err(|e| CliError::Run(e.to_string()))?;
     Ok(())
 }
@@ -151,12 +154,12 @@ pub fn paper_configs() -> Result<Vec<Config>, CliError> {
         .collect()
 }
 
+/// What `paper` measured: the runs and the paper's claims (holds?, statement).
+pub type PaperResult = (Vec<Outcome>, Vec<(bool, String)>);
+
 /// Runs every scenario, then (only when all succeeded) writes their outputs and the summary;
 /// returns the outcomes and the claims. A failed run leaves earlier results untouched.
-pub fn paper(
-    out: &Path,
-    path: Option<PathKind>,
-) -> Result<(Vec<Outcome>, Vec<(bool, String)>), CliError> {
+pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError> {
     prepare_dir(out)?;
     let runs = paper_configs()?
         .iter()

@@ -22,6 +22,19 @@ pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
         .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))
 }
 
+/// [`load`], then the trajectory over one whole lap: for the commands that evaluate the reference
+/// at any time (`gains`, `check`, `serve`), not only over the simulated duration.
+pub fn load_lap(path: Option<&Path>) -> Result<Config, CliError> {
+    let config = load(path)?;
+    config
+        .check_trajectory(config.trajectory.period)
+        .map_err(|e| match path {
+            Some(p) => CliError::Usage(format!("{}: {e}", p.display())),
+            None => CliError::Usage(e.to_string()),
+        })?;
+    Ok(config)
+}
+
 /// The path to use: the flag if given, else the config's `[scenario] path`.
 pub fn path_of(config: &Config, flag: Option<PathKind>) -> PathKind {
     flag.unwrap_or(match config.scenario.path {
