@@ -52,7 +52,7 @@ impl Arm {
         // Friction of slipping joints: F sgn θ̇ outside the band; for joints released inside the
         // band, F sgn(holding torque) (set below).
         let mut fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
-        if stuck == [false, false] {
+        if !stuck[0] && !stuck[1] {
             // Both joints slip (the common case): one solve, one reciprocal.
             let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
             let inv = 1.0 / (m11 * m22 - m12 * m12);
