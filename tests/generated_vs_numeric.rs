@@ -26,24 +26,18 @@ fn close(what: &str, t: f64, gen: &[f64], num: &[f64]) {
     }
 }
 
-fn compare(t: f64, g: &arm::Gains, n: &GainsAt) {
-    close("xs", t, &g.xs, &n.xs);
-    close("us", t, &g.us, &n.us);
-    close("A", t, &g.a, &n.a.values());
-    close("B", t, &g.b, &n.b.values());
-    close("T", t, &g.t, &n.t_mat.values());
-    close("D", t, &g.d, &n.d.values());
-    close("Λ", t, &g.lambda, &n.lambda.values());
-}
-
-fn compare3(t: f64, g: &arm3::Gains, n: &GainsAt) {
-    close("xs", t, &g.xs, &n.xs);
-    close("us", t, &g.us, &n.us);
-    close("A", t, &g.a, &n.a.values());
-    close("B", t, &g.b, &n.b.values());
-    close("T", t, &g.t, &n.t_mat.values());
-    close("D", t, &g.d, &n.d.values());
-    close("Λ", t, &g.lambda, &n.lambda.values());
+/// Every output of a generated `Gains` struct (of either plant) against the numeric path.
+macro_rules! compare {
+    ($t:expr, $g:expr, $n:expr) => {{
+        let (t, g, n): (f64, _, &GainsAt) = ($t, $g, $n);
+        close("xs", t, &g.xs, &n.xs);
+        close("us", t, &g.us, &n.us);
+        close("A", t, &g.a, &n.a.values());
+        close("B", t, &g.b, &n.b.values());
+        close("T", t, &g.t, &n.t_mat.values());
+        close("D", t, &g.d, &n.d.values());
+        close("Λ", t, &g.lambda, &n.lambda.values());
+    }};
 }
 
 /// Deterministic pseudo-random numbers in [−1, 1) (xorshift).
@@ -57,24 +51,35 @@ impl Rng {
     }
 }
 
-#[test]
-fn arm_along_the_circle() {
-    let params = ArmParams::paper();
-    let circle = Circle::paper();
-    let design = Design::default_for(2);
+/// `arm::gains` against the numeric path at `count` times `dt` apart.
+fn check_arm_along(
+    params: ArmParams,
+    circle: Circle<f64>,
+    design: Design<f64>,
+    count: usize,
+    dt: f64,
+) {
     let plant = params.model::<f64>();
     let s = analyze(&plant, &circle, 0.0).unwrap();
-    let (rv, mv, dv) = (
-        layout::circle(&circle),
-        layout::arm_model(&params),
-        layout::design(&design),
-    );
-    for k in 0..250 {
-        let t = k as f64 * 0.04;
-        let g = arm::gains(&[t], &rv, &mv, dv.as_slice().try_into().unwrap());
+    let (rv, mv) = (layout::circle(&circle), layout::arm_model(&params));
+    let dv: [f64; 6] = layout::design(&design).try_into().unwrap();
+    for k in 0..count {
+        let t = k as f64 * dt;
+        let g = arm::gains(&[t], &rv, &mv, &dv);
         let n = gains_at(&plant, &circle, &design, &s, t).unwrap();
-        compare(t, &g, &n);
+        compare!(t, &g, &n);
     }
+}
+
+#[test]
+fn arm_along_the_circle() {
+    check_arm_along(
+        ArmParams::paper(),
+        Circle::paper(),
+        Design::default_for(2),
+        250,
+        0.04,
+    );
 }
 
 #[test]
@@ -95,19 +100,7 @@ fn arm_with_other_parameters_along_the_circle() {
         lambda: vec![2.0, -0.5],
         alpha: vec![vec![36.0, 12.0], vec![64.0, 16.0]],
     };
-    let plant = params.model::<f64>();
-    let s = analyze(&plant, &circle, 0.0).unwrap();
-    let (rv, mv, dv) = (
-        layout::circle(&circle),
-        layout::arm_model(&params),
-        layout::design(&design),
-    );
-    for k in 0..200 {
-        let t = k as f64 * 0.021;
-        let g = arm::gains(&[t], &rv, &mv, dv.as_slice().try_into().unwrap());
-        let n = gains_at(&plant, &circle, &design, &s, t).unwrap();
-        compare(t, &g, &n);
-    }
+    check_arm_along(params, circle, design, 200, 0.021);
 }
 
 fn random_jets(rng: &mut Rng, dof: usize) -> (Vec<f64>, Vec<Jet<f64, L>>) {
@@ -144,7 +137,7 @@ fn arm_at_random_off_trajectory_jets() {
             dv.as_slice().try_into().unwrap(),
         );
         let n = gains_from_jets(&plant, &q, &design, &s, k as f64);
-        compare(k as f64, &g, &n);
+        compare!(k as f64, &g, &n);
     }
 }
 
@@ -169,7 +162,7 @@ fn three_link_arm_along_its_reference_and_off_it() {
             dv.as_slice().try_into().unwrap(),
         );
         let n = gains_at(&arm, &reference, &design, &s, t).unwrap();
-        compare3(t, &g, &n);
+        compare!(t, &g, &n);
     }
     let mut rng = Rng(12345);
     for k in 0..200 {
@@ -180,7 +173,7 @@ fn three_link_arm_along_its_reference_and_off_it() {
             dv.as_slice().try_into().unwrap(),
         );
         let n = gains_from_jets(&arm, &q, &design, &s, k as f64);
-        compare3(k as f64, &g, &n);
+        compare!(k as f64, &g, &n);
     }
 }
 
