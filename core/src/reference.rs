@@ -43,10 +43,10 @@ impl Circle<f64> {
 
     /// Desired end point at time t.
     pub fn point(&self, t: f64) -> [f64; 2] {
-        let w = 2.0 * core::f64::consts::PI / self.period;
+        let (s, c) = (2.0 * core::f64::consts::PI / self.period * t).sin_cos();
         [
-            self.center[0] + self.radius * (w * t).cos(),
-            self.center[1] + self.radius * (w * t).sin(),
+            self.center[0] + self.radius * c,
+            self.center[1] + self.radius * s,
         ]
     }
 
