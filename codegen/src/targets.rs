@@ -2,9 +2,11 @@
 //! numeric path (`tvsmc-core`) on [`Sym`], specialized to the μ and the elimination order that
 //! STEP 1 finds at a sample point.
 //!
-//! For each plant three functions are emitted:
+//! For each plant four functions are emitted:
 //! - `gains(t, reference, model, design)`: the reference jets (60)–(61) and everything after
 //!   them in one straight-line function, t → x*, u*, A, B, T, D, Λ;
+//! - `control(t, reference, model, design, x, sliding)`: the whole controller map
+//!   (t, x) → (τ, σ) of the continuous sliding law (33)–(41) on those gains;
 //! - `gains_from_jets(q, model, design)`: the same from given joint jets q*(t) (any trajectory);
 //! - `t_rate_from_jets(q, model, design)`: Ṫ, for checking identity (26) on the generated path.
 //!
@@ -28,7 +30,7 @@ use tvsmc_core::sliding::{continuous, Channel};
 
 /// Traced outputs, each row-major.
 struct Traced {
-    law: Option<Law>,
+    law: Law,
     xs: Vec<Sym>,
     us: Vec<Sym>,
     a: Vec<Sym>,
@@ -65,11 +67,11 @@ fn trace<P: Mechanical<Sym>, const N: usize>(
     let p = try_place_rows(&a, &b, &s.mu, design, &rows).expect("jet length chosen by analyze");
     let re = |j: &Jet<Sym, N>| j.re();
     Traced {
-        law: Some(Law {
+        law: Law {
             t: p.t.map(|j| j.re()),
             d: p.d.map(|j| j.re()),
             lambda: p.lambda.map(|j| j.re()),
-        }),
+        },
         xs: xs.iter().map(re).collect(),
         us: us.iter().map(re).collect(),
         a: flat(&a, re),
@@ -140,7 +142,6 @@ fn control_spec(
     tr: &Traced,
     dsym: &Design<Sym>,
     s: &Structure,
-    design: &Design<f64>,
     reference_len: usize,
     model_len: usize,
     dlen: usize,
@@ -149,7 +150,7 @@ fn control_spec(
 ) -> FnSpec {
     let n = x_sample.len();
     let m = s.mu.len();
-    let law = tr.law.as_ref().expect("traced with the law");
+    let law = &tr.law;
     let x: Vec<Sym> = (0..n).map(|i| Sym::input(4, i, x_sample[i])).collect();
     let g: Vec<Sym> = (0..3 * m).map(|i| Sym::input(5, i, sliding[i])).collect();
     let channels: Vec<Channel<Sym>> = (0..m)
@@ -170,7 +171,6 @@ fn control_spec(
         &dx,
     );
     let tau: Vec<Sym> = tr.us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
-    let _ = design;
     FnSpec {
         name: "control".into(),
         doc: CONTROL_DOC.into(),
@@ -216,7 +216,6 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
         &tr,
         &dsym,
         s,
-        design,
         reference_len,
         model_len,
         dlen,
