@@ -119,6 +119,16 @@ impl<S: Scalar> ArmModel<S> {
     /// M(θ) and C(θ, θ̇) θ̇ with one sin/cos of θ2 (what the simulator calls at every stage).
     pub fn mass_and_coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> ((U, U, U), [U; 2]) {
         let (s2, c2) = th2.sin_cos();
+        self.mass_and_coriolis_sc(s2, c2, thd)
+    }
+
+    /// M(θ) and C(θ, θ̇) θ̇ given (sin θ2, cos θ2).
+    pub fn mass_and_coriolis_sc<U: Lift<S>>(
+        &self,
+        s2: U,
+        c2: U,
+        thd: [U; 2],
+    ) -> ((U, U, U), [U; 2]) {
         (self.mass_c(c2), self.coriolis_sc(s2, thd))
     }
 }

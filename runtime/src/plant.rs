@@ -40,7 +40,18 @@ impl Arm {
     /// θ̈ for state x = (θ, θ̇) under the total input torque τ + d, with Karnopp friction.
     /// Also returns the friction torque D acting.
     pub fn acceleration(&self, x: &[f64; 4], torque: [f64; 2]) -> ([f64; 2], [f64; 2]) {
-        let ((m11, m12, m22), c) = self.model.mass_and_coriolis(x[1], [x[2], x[3]]);
+        self.acceleration_sc(x, x[1].sin_cos(), torque)
+    }
+
+    /// [`Arm::acceleration`] given (sin θ2, cos θ2) of the state.
+    #[inline]
+    fn acceleration_sc(
+        &self,
+        x: &[f64; 4],
+        (s2, c2): (f64, f64),
+        torque: [f64; 2],
+    ) -> ([f64; 2], [f64; 2]) {
+        let ((m11, m12, m22), c) = self.model.mass_and_coriolis_sc(s2, c2, [x[2], x[3]]);
         let mm = [[m11, m12], [m12, m22]];
         // Net torque before friction.
         let rhs = [torque[0] - c[0], torque[1] - c[1]];
@@ -118,10 +129,17 @@ impl Arm {
                 x[3] + s * k[3],
             ]
         };
-        let k1 = self.derivative(x, torque(t));
-        let k2 = self.derivative(&add(x, &k1, h / 2.0), torque(t + h / 2.0));
-        let k3 = self.derivative(&add(x, &k2, h / 2.0), torque(t + h / 2.0));
-        let k4 = self.derivative(&add(x, &k3, h), torque(t + h));
+        // sin/cos θ2 once per step; the later stages rotate it by their small increment of θ2.
+        let sc = x[1].sin_cos();
+        let stage = |y: &[f64; 4], u: [f64; 2]| {
+            let (a, _) = self.acceleration_sc(y, rotate(sc, y[1] - x[1]), u);
+            [y[2], y[3], a[0], a[1]]
+        };
+        let (u_mid, u_end) = (torque(t + h / 2.0), torque(t + h));
+        let k1 = stage(x, torque(t));
+        let k2 = stage(&add(x, &k1, h / 2.0), u_mid);
+        let k3 = stage(&add(x, &k2, h / 2.0), u_mid);
+        let k4 = stage(&add(x, &k3, h), u_end);
         let mut y = *x;
         for i in 0..4 {
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -136,6 +154,27 @@ fn sgn(x: f64) -> f64 {
 
 /// Solves M θ̈ = rhs − f with θ̈_i = 0 for stuck joints (their friction f_i unknown, returned as
 /// the holding torque) and f_j given for slipping joints.
+/// (sin(θ + δ), cos(θ + δ)) from (sin θ, cos θ) by the angle-addition formulas, with sin δ and
+/// cos δ from their Taylor series when |δ| ≤ 1/64 (the first omitted terms, δ⁹/9! and δ⁸/8!, are
+/// below 1e-19), else from `sin_cos`. An RK4 stage moves θ2 by h·θ̇2/2 or h·θ̇2 (≤ 5e-3 rad for
+/// the default step and rate bound), so the stages after the first need no transcendental call.
+#[inline]
+fn rotate((s, c): (f64, f64), d: f64) -> (f64, f64) {
+    let (sd, cd) = if d.abs() <= 1.0 / 64.0 {
+        // Horner in δ², multiplications by constant reciprocals only.
+        let d2 = d * d;
+        (
+            d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0)))),
+            1.0 - d2
+                * 0.5
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0)))),
+        )
+    } else {
+        d.sin_cos()
+    };
+    (s * cd + c * sd, c * cd - s * sd)
+}
+
 fn solve_stuck(
     mm: &[[f64; 2]; 2],
     rhs: [f64; 2],
@@ -217,5 +256,24 @@ mod tests {
             x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
         }
         assert!((energy(&x) - e0).abs() < 1e-9 * e0);
+    }
+}
+
+#[cfg(test)]
+mod rotate_tests {
+    use super::rotate;
+
+    #[test]
+    fn rotation_equals_sin_cos_of_the_sum() {
+        for k in 0..2000 {
+            let th = -3.0 + k as f64 * 0.003;
+            let d = (k as f64 * 0.37).sin() * 0.02;
+            let (s, c) = rotate(th.sin_cos(), d);
+            let (s0, c0) = (th + d).sin_cos();
+            assert!(
+                (s - s0).abs() < 4e-16 && (c - c0).abs() < 4e-16,
+                "θ = {th}, δ = {d}"
+            );
+        }
     }
 }
