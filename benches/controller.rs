@@ -25,12 +25,7 @@ fn benches(c: &mut Criterion) {
     let (mv, rv) = (layout::arm_model(&params), layout::circle(&circle));
     let dv: [f64; 6] = layout::design(&design).try_into().unwrap();
     let q = circle.joints(Jet::<f64, ARM_JET_LEN>::variable(1.3));
-    let mut flat = [0.0; 2 * ARM_JET_LEN];
-    for i in 0..2 {
-        for j in 0..ARM_JET_LEN {
-            flat[i * ARM_JET_LEN + j] = q[i].derivative(j);
-        }
-    }
+    let flat: [f64; 2 * ARM_JET_LEN] = layout::joint_jets(&q).try_into().unwrap();
     let x = [
         q[0].re() + 0.01,
         q[1].re() - 0.01,

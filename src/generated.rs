@@ -3,10 +3,10 @@
 
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::layout;
-use tvsmc_core::numeric::{analyze, check_design};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
-use tvsmc_runtime::gains::{GainError, GainSource, Gains, M, N};
+use tvsmc_runtime::gains::{GainError, GainSource, Gains};
+use tvsmc_runtime::numeric::arm_structure;
 
 /// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
 /// platform's libm, faster than the pure-Rust `libm` crate). The checked-in copy under
@@ -95,15 +95,12 @@ impl GeneratedSource {
         circle: &Circle<f64>,
         design: &Design<f64>,
     ) -> Result<Self, GainError> {
-        let s = analyze(&model.model::<f64>(), circle, 0.0)
-            .map_err(|e| GainError::Method(e.to_string()))?;
-        if s.mu != [2, 2] {
-            return Err(GainError::Method(format!(
-                "controllability indices {:?}; the generated code is specialized to μ = (2, 2)",
-                s.mu
-            )));
-        }
-        check_design(design, &s.mu).map_err(|e| GainError::Method(e.to_string()))?;
+        arm_structure(
+            model,
+            circle,
+            design,
+            "the generated code is specialized to",
+        )?;
         let mut d = [0.0; 6];
         d.copy_from_slice(&layout::design(design));
         Ok(Self {
@@ -114,26 +111,9 @@ impl GeneratedSource {
     }
 }
 
-/// Row-major flat array → `[[f64; C]; R]`.
-pub fn rows<const R: usize, const C: usize>(flat: &[f64]) -> [[f64; C]; R] {
-    let mut out = [[0.0; C]; R];
-    for (i, row) in out.iter_mut().enumerate() {
-        row.copy_from_slice(&flat[i * C..(i + 1) * C]);
-    }
-    out
-}
-
 /// The runtime's [`Gains`] from the generated struct.
 pub fn to_gains(g: &arm::Gains) -> Gains {
-    Gains {
-        xs: g.xs,
-        us: g.us,
-        a: rows::<N, N>(&g.a),
-        b: rows::<N, M>(&g.b),
-        t: rows::<N, N>(&g.t),
-        d: rows::<M, N>(&g.d),
-        lambda: rows::<M, M>(&g.lambda),
-    }
+    Gains::from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda)
 }
 
 impl GainSource for GeneratedSource {

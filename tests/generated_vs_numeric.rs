@@ -9,7 +9,7 @@ use tvsmc_core::layout::{self, ARM_JET_LEN};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::narm::NLinkArm;
 use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, GainsAt};
-use tvsmc_core::placement::{a_star, lambda_inv_d, Design};
+use tvsmc_core::placement::{residual, Design};
 use tvsmc_core::reference::Circle;
 
 const L: usize = ARM_JET_LEN;
@@ -177,40 +177,6 @@ fn three_link_arm_along_its_reference_and_off_it() {
     }
 }
 
-/// Ṫ + T(A − BΛ⁻¹D) − A*T, largest entry relative to the largest of Ṫ and TA.
-#[allow(clippy::too_many_arguments)]
-fn residual(
-    n: usize,
-    m: usize,
-    a: &[f64],
-    b: &[f64],
-    t: &[f64],
-    tdot: &[f64],
-    d: &[f64],
-    l: &[f64],
-    alpha: &[Vec<f64>],
-) -> f64 {
-    let mat = |r: usize, c: usize, v: &[f64]| Mat::from_fn(r, c, |i, j| v[i * c + j]);
-    let (a, b, t, tdot, d, l) = (
-        mat(n, n, a),
-        mat(n, m, b),
-        mat(n, n, t),
-        mat(n, n, tdot),
-        mat(m, n, d),
-        mat(m, m, l),
-    );
-    let closed = a.sub(&b.mul(&lambda_inv_d(&l, &d)));
-    let res = tdot
-        .add(&t.mul(&closed))
-        .sub(&a_star(&vec![2; m], alpha).mul(&t));
-    let scale = tdot
-        .values()
-        .iter()
-        .chain(t.mul(&a).values().iter())
-        .fold(0.0f64, |s, x| s.max(x.abs()));
-    res.values().iter().fold(0.0f64, |s, x| s.max(x.abs())) / scale
-}
-
 #[test]
 fn identity_26_on_the_generated_path() {
     let params = ArmParams::paper();
@@ -222,23 +188,18 @@ fn identity_26_on_the_generated_path() {
     for k in 0..200 {
         let t = k as f64 * 0.05;
         let q = tvsmc_core::reference::JointReference::joints(&circle, Jet::<f64, L>::variable(t));
-        let mut flat = [0.0; 2 * L];
-        for i in 0..2 {
-            for j in 0..L {
-                flat[i * L + j] = q[i].derivative(j);
-            }
-        }
+        let flat: [f64; 2 * L] = layout::joint_jets(&q).try_into().unwrap();
         let g = arm::gains_from_jets(&flat, &mv, &dv);
         let r = arm::t_rate_from_jets(&flat, &mv, &dv);
+        let mat = |r: usize, c: usize, v: &[f64]| Mat::from_fn(r, c, |i, j| v[i * c + j]);
         worst = worst.max(residual(
-            4,
-            2,
-            &g.a,
-            &g.b,
-            &g.t,
-            &r.t_dot,
-            &g.d,
-            &g.lambda,
+            &mat(4, 4, &g.a),
+            &mat(4, 2, &g.b),
+            &mat(4, 4, &g.t),
+            &mat(4, 4, &r.t_dot),
+            &mat(2, 4, &g.d),
+            &mat(2, 2, &g.lambda),
+            &[2, 2],
             &design.alpha,
         ));
     }

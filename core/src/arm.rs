@@ -93,11 +93,6 @@ impl<S: Scalar> ArmModel<S> {
         )
     }
 
-    /// C(θ, θ̇) θ̇ of (57).
-    pub fn coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> [U; 2] {
-        self.coriolis_sc(th2.sin(), thd)
-    }
-
     /// C(θ, θ̇) θ̇ given sin θ2.
     fn coriolis_sc<U: Lift<S>>(&self, s2: U, thd: [U; 2]) -> [U; 2] {
         let hs = U::lift(self.h) * s2;

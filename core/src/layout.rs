@@ -2,12 +2,21 @@
 //! these slots) and the callers (which fill them with f64). All SI units.
 
 use crate::arm::ArmParams;
+use crate::jet::Jet;
 use crate::narm::NLinkArm;
 use crate::placement::Design;
 use crate::reference::{Circle, JointSine};
 
 /// Jet length the generated arm code is specialized to (joint derivatives 0, 1, 2: enough with the rows of R⁻¹ from the mass matrix).
 pub const ARM_JET_LEN: usize = 3;
+
+/// Joint jets as the `q` input of `gains_from_jets`: `q[i·N + k]` = k-th time derivative of
+/// joint i.
+pub fn joint_jets<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
+    q.iter()
+        .flat_map(|j| (0..N).map(move |k| j.derivative(k)))
+        .collect()
+}
 
 /// Arm model: `[J1 + m1 r1², J2 + m2 r2², m2 r2 l1, extra M11 term]` (kg·m²).
 pub fn arm_model(p: &ArmParams) -> [f64; 4] {

@@ -4,7 +4,7 @@
 //! pivots by value, which a trace would freeze. Here the elimination order is an *input*: it is
 //! chosen once from f64 values at a sample point ([`pivot_order`]) and then used unchanged at
 //! every time, on every path, so the numeric and the generated path run the same arithmetic.
-//! `tvsmc check` monitors the pivots along the trajectory. For symmetric positive definite
+//! `tvsmc check` monitors the conditioning of R and T along the trajectory. For symmetric positive definite
 //! matrices (mass matrices) [`ldlt_solve`] needs no pivoting at all.
 
 use crate::real::Real;
@@ -192,11 +192,6 @@ impl<T: Real> Lu<T> {
         }
     }
 
-    /// The pivots U_kk (to monitor conditioning).
-    pub fn pivots(&self) -> Vec<T> {
-        (0..self.lu.rows()).map(|k| self.lu.get(k, k)).collect()
-    }
-
     /// Solves A y = b.
     pub fn solve(&self, b: &[T]) -> Vec<T> {
         let n = self.lu.rows();
@@ -245,11 +240,6 @@ impl<T: Real, const N: usize> JetLu<T, N> {
             coeffs,
             len,
         })
-    }
-
-    /// Pivots of A_0 (to monitor conditioning).
-    pub fn pivots(&self) -> Vec<T> {
-        self.lu0.pivots()
     }
 
     /// Solves A(t) y(t) = b(t) to the orders both A and b determine.

@@ -53,6 +53,8 @@ pub struct Structure {
     pub order: Vec<usize>,
     /// How the rows of R⁻¹ that (8) needs are obtained.
     pub rows: RowsMethod,
+    /// Length of the joint jets that determine R(t) (for [`r_at`]).
+    pub r_jet_len: usize,
     /// Length of the joint jets needed by the gains (the shortest that leaves every output
     /// jet valid, and T valid to first order for Ṫ; 2·max μ + 3 for the arm).
     pub jet_len: usize,
@@ -79,9 +81,7 @@ pub fn rows_of<S: crate::real::Scalar, P: Mechanical<S>, const N: usize>(
     order: &[usize],
 ) -> Vec<Vec<Jet<S, N>>> {
     match method {
-        RowsMethod::Inverse => r_inverse_rows(a, b, mu, order)
-            .map(|r| r.0)
-            .unwrap_or_default(),
+        RowsMethod::Inverse => r_inverse_rows(a, b, mu, order).unwrap_or_default(),
         RowsMethod::MassMatrix => mass_rows(plant, q),
     }
 }
@@ -94,17 +94,30 @@ pub struct GainsAt {
     pub us: Vec<f64>,
     pub a: Mat<f64>,
     pub b: Mat<f64>,
-    pub r: Mat<f64>,
-    pub r_pivots: Vec<f64>,
     pub t_mat: Mat<f64>,
     pub t_dot: Mat<f64>,
     pub d: Mat<f64>,
     pub lambda: Mat<f64>,
-    /// Relative residual of identity (26) at t.
-    pub residual: f64,
+    /// Controllability indices the gains were computed for.
+    pub mu: Vec<usize>,
 }
 
 impl GainsAt {
+    /// Relative residual of identity (26) at t ([`placement::residual`]), for the α the gains
+    /// were computed with. A check, computed on demand, not on the control path.
+    pub fn residual(&self, alpha: &[Vec<f64>]) -> f64 {
+        placement::residual(
+            &self.a,
+            &self.b,
+            &self.t_mat,
+            &self.t_dot,
+            &self.d,
+            &self.lambda,
+            &self.mu,
+            alpha,
+        )
+    }
+
     /// True when every number is finite.
     pub fn is_finite(&self) -> bool {
         let mats = [&self.a, &self.b, &self.t_mat, &self.d, &self.lambda];
@@ -180,9 +193,8 @@ fn probe_inverse<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     t: f64,
     mu: &[usize],
 ) -> Option<(Vec<usize>, bool)> {
-    let q = reference.joints(Jet::<f64, N>::variable(t));
-    let (xs, us) = mechanical_reference(plant, &q);
-    let (a, b) = linearize(plant, &xs, &us);
+    let (xs, _, a, b) = linearization::<P, R, N>(plant, reference, t);
+    let q = &xs[..plant.dof()];
     let r = r_matrix(&a, &b, mu);
     let n = r.rows();
     if (0..n).any(|i| (0..n).any(|j| r.get(i, j).is_empty())) {
@@ -190,10 +202,10 @@ fn probe_inverse<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     }
     let order = elimination_order(&r);
     let design = probe_design(mu);
-    let (general, _) = r_inverse_rows(&a, &b, mu, &order)?;
+    let general = r_inverse_rows(&a, &b, mu, &order)?;
     try_place_rows(&a, &b, mu, &design, &general)?;
-    let structural = mu.iter().all(|&k| k == 2) && 2 * q.len() == plant.n() && {
-        let by_mass = mass_rows(plant, &q);
+    let structural = mu.iter().all(|&k| k == 2) && {
+        let by_mass = mass_rows(plant, q);
         let scale = general
             .iter()
             .flatten()
@@ -214,10 +226,9 @@ fn probe_mass<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     t: f64,
     mu: &[usize],
 ) -> bool {
-    let q = reference.joints(Jet::<f64, N>::variable(t));
-    let (xs, us) = mechanical_reference(plant, &q);
-    let (a, b) = linearize(plant, &xs, &us);
-    try_place_rows(&a, &b, mu, &probe_design(mu), &mass_rows(plant, &q)).is_some()
+    let (xs, _, a, b) = linearization::<P, R, N>(plant, reference, t);
+    let rows = mass_rows(plant, &xs[..plant.dof()]);
+    try_place_rows(&a, &b, mu, &probe_design(mu), &rows).is_some()
 }
 
 fn probe_design(mu: &[usize]) -> Design<f64> {
@@ -242,6 +253,7 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
         }
         jet_len += 2;
     };
+    let r_jet_len = jet_len;
     // The mechanical rows, when they agree, need shorter jets (θ* to order 2 for the arm).
     let rows = if structural {
         RowsMethod::MassMatrix
@@ -259,6 +271,7 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
         margin: idx.margin,
         order,
         rows,
+        r_jet_len,
         jet_len,
     })
 }
@@ -288,21 +301,39 @@ pub fn gains_from_jets<P: Mechanical<f64>, const N: usize>(
     let rows = rows_of(plant, s.rows, q, &a, &b, &s.mu, &s.order);
     let p: Placement<f64, N> =
         try_place_rows(&a, &b, &s.mu, design, &rows).expect("jet length chosen by analyze");
-    let residual = placement::identity_residual(&a, &b, &p, &design.alpha);
     GainsAt {
         t,
         xs: xs.iter().map(|j| j.re()).collect(),
         us: us.iter().map(|j| j.re()).collect(),
         a: placement::values(&a),
         b: placement::values(&b),
-        r: placement::values(&r_matrix(&a, &b, &s.mu)),
-        r_pivots: p.r_pivots.iter().map(|j| j.re()).collect(),
         t_mat: placement::values(&p.t),
         t_dot: placement::rates(&p.t),
         d: placement::values(&p.d),
         lambda: placement::values(&p.lambda),
-        residual,
+        mu: s.mu.clone(),
     }
+}
+
+fn r_n<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
+    plant: &P,
+    reference: &R,
+    s: &Structure,
+    t: f64,
+) -> Mat<f64> {
+    let (_, _, a, b) = linearization::<P, R, N>(plant, reference, t);
+    placement::values(&r_matrix(&a, &b, &s.mu))
+}
+
+/// R(t) of (7) along the reference (for conditioning checks; the gains do not need it when
+/// the rows of R⁻¹ come from the mass matrix).
+pub fn r_at<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    s: &Structure,
+    t: f64,
+) -> Result<Mat<f64>, MethodError> {
+    dispatch!(s.r_jet_len, r_n(plant, reference, s, t))
 }
 
 /// The gains at time t, on the numeric path. Non-finite results are an error naming t.

@@ -46,9 +46,6 @@ impl Design<f64> {
 #[derive(Clone, Debug)]
 pub struct Placement<T, const N: usize> {
     pub mu: Vec<usize>,
-    /// Pivots of the elimination of Rᵀ (to monitor conditioning; empty when the rows of R⁻¹
-    /// come from structure, see `numeric::RowsMethod`).
-    pub r_pivots: Vec<Jet<T, N>>,
     /// T(t) of (25), n × n.
     pub t: Mat<Jet<T, N>>,
     /// D(t) of (15), m × n.
@@ -97,21 +94,17 @@ pub fn try_place<T: Real, const N: usize>(
     design: &Design<T>,
     order: &[usize],
 ) -> Option<Placement<T, N>> {
-    let (rows, pivots) = r_inverse_rows(a, b, mu, order)?;
-    let mut p = try_place_rows(a, b, mu, design, &rows)?;
-    p.r_pivots = pivots;
-    Some(p)
+    try_place_rows(a, b, mu, design, &r_inverse_rows(a, b, mu, order)?)
 }
 
-/// The rows μ1+…+μi of R⁻¹ (8), as jets, by solving Rᵀ y = e_r with the frozen order; and the
-/// pivots of Rᵀ. `None` when the jets do not determine even R's value.
-#[allow(clippy::type_complexity)]
+/// The rows μ1+…+μi of R⁻¹ (8), as jets, by solving Rᵀ y = e_r with the frozen order. `None`
+/// when the jets do not determine even R's value.
 pub fn r_inverse_rows<T: Real, const N: usize>(
     a: &Mat<Jet<T, N>>,
     b: &Mat<Jet<T, N>>,
     mu: &[usize],
     order: &[usize],
-) -> Option<(Vec<Vec<Jet<T, N>>>, Vec<Jet<T, N>>)> {
+) -> Option<Vec<Vec<Jet<T, N>>>> {
     let n = a.rows();
     let r = r_matrix(a, b, mu);
     let lu = JetLu::new(&r.transpose(), order)?;
@@ -125,7 +118,7 @@ pub fn r_inverse_rows<T: Real, const N: usize>(
             lu.solve(&e)
         })
         .collect();
-    Some((rows, lu.pivots().into_iter().map(Jet::constant).collect()))
+    Some(rows)
 }
 
 /// STEP 3–5 from given rows μ1+…+μi of R⁻¹ (`rows[i]`, unscaled): c̃_i = λ_i · rows[i],
@@ -173,7 +166,6 @@ pub fn try_place_rows<T: Real, const N: usize>(
     }
     Some(Placement {
         mu: mu.to_vec(),
-        r_pivots: Vec::new(),
         t: Mat::from_rows(n, &t_rows),
         d: Mat::from_rows(n, &d_rows),
         lambda: Mat::from_rows(m, &l_rows),
@@ -217,25 +209,45 @@ pub fn lambda_inv_d(lambda: &Mat<f64>, d: &Mat<f64>) -> Mat<f64> {
     Mat::from_columns(lambda.rows(), &cols)
 }
 
-/// The residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, largest entry relative to the largest entry
-/// of Ṫ and of T·A (so that it is scale-free).
+/// The residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, from f64 values: its largest entry relative
+/// to the largest entry of Ṫ and of T·A (so that it is scale-free).
+#[allow(clippy::too_many_arguments)]
+pub fn residual(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    t: &Mat<f64>,
+    t_dot: &Mat<f64>,
+    d: &Mat<f64>,
+    lambda: &Mat<f64>,
+    mu: &[usize],
+    alpha: &[Vec<f64>],
+) -> f64 {
+    let closed = a.sub(&b.mul(&lambda_inv_d(lambda, d)));
+    let res = t_dot.add(&t.mul(&closed)).sub(&a_star(mu, alpha).mul(t));
+    let scale = t_dot
+        .values()
+        .iter()
+        .chain(t.mul(a).values().iter())
+        .fold(0.0_f64, |s, x| s.max(x.abs()));
+    res.values().iter().fold(0.0_f64, |s, x| s.max(x.abs())) / scale.max(f64::MIN_POSITIVE)
+}
+
+/// [`residual`] of a placement on jets.
 pub fn identity_residual<T: Real, const N: usize>(
     a: &Mat<Jet<T, N>>,
     b: &Mat<Jet<T, N>>,
     p: &Placement<T, N>,
     alpha: &[Vec<f64>],
 ) -> f64 {
-    let (av, bv, tv) = (values(a), values(b), values(&p.t));
-    let tdot = rates(&p.t);
-    let k = lambda_inv_d(&values(&p.lambda), &values(&p.d));
-    let closed = av.sub(&bv.mul(&k));
-    let res = tdot
-        .add(&tv.mul(&closed))
-        .sub(&a_star(&p.mu, alpha).mul(&tv));
-    let scale = tdot
-        .values()
-        .iter()
-        .chain(tv.mul(&av).values().iter())
-        .fold(0.0_f64, |s, x| s.max(x.abs()));
-    res.values().iter().fold(0.0_f64, |s, x| s.max(x.abs())) / scale.max(f64::MIN_POSITIVE)
+    let (t, t_dot) = (values(&p.t), rates(&p.t));
+    residual(
+        &values(a),
+        &values(b),
+        &t,
+        &t_dot,
+        &values(&p.d),
+        &values(&p.lambda),
+        &p.mu,
+        alpha,
+    )
 }

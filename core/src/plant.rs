@@ -121,15 +121,6 @@ pub fn linearize<S: Scalar, P: Plant<S>, const N: usize>(
     (a, b)
 }
 
-/// f at the reference, (x*, u*) → ẋ as jets; the residual ẋ* − f(x*, u*) checks u*.
-pub fn rhs<S: Scalar, P: Plant<S>, const N: usize>(
-    plant: &P,
-    xs: &[Jet<S, N>],
-    us: &[Jet<S, N>],
-) -> Vec<Jet<S, N>> {
-    plant.f(xs, us)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -80,17 +80,13 @@ impl<S: Scalar> Real for S {
         DualNum::recip(&self)
     }
     fn signum(self) -> Self {
-        num_traits_signum(self)
+        signed::signum(self)
     }
 }
 
-/// num-traits' `Signed::signum`, a supertrait of `DualNum` (a module apart, where [`Real`] is
-/// not in scope, so that the method is not ambiguous). For `Sym` it is a copysign node; note
+/// num-traits' `Signed::signum`, a supertrait of `DualNum`, called from a module where [`Real`]
+/// is not in scope so that the method is not ambiguous. For `Sym` it is a copysign node; note
 /// that num-dual's `Dual::signum` branches on the value, so do not trace it over duals.
-fn num_traits_signum<S: Scalar>(x: S) -> S {
-    signed::signum(x)
-}
-
 mod signed {
     pub fn signum<S: super::Scalar>(x: S) -> S {
         x.signum()

@@ -50,7 +50,7 @@ fn mass_matrix_rows_equal_the_general_inverse_along_the_circle() {
                 );
             }
         }
-        assert!(b.residual < 1e-9);
+        assert!(b.residual(&design.alpha) < 1e-9);
     }
 }
 
@@ -62,7 +62,7 @@ fn identity_26_holds_along_the_circle() {
     for k in 0..=400 {
         let t = k as f64 * 0.025;
         let g = gains_at(&plant, &circle, &design, &s, t).unwrap();
-        worst = worst.max(g.residual);
+        worst = worst.max(g.residual(&design.alpha));
     }
     assert!(
         worst <= 1e-9,

@@ -32,6 +32,36 @@ pub struct Gains {
     pub lambda: [[f64; M]; M],
 }
 
+impl Gains {
+    /// From row-major flat values (as both the generated structs and `Mat::values` hold them).
+    ///
+    /// # Panics
+    /// When a slice has the wrong length (a programming error of the caller).
+    pub fn from_row_major(
+        xs: &[f64],
+        us: &[f64],
+        a: &[f64],
+        b: &[f64],
+        t: &[f64],
+        d: &[f64],
+        lambda: &[f64],
+    ) -> Self {
+        fn rows<const R: usize, const C: usize>(flat: &[f64]) -> [[f64; C]; R] {
+            assert_eq!(flat.len(), R * C, "a {R}×{C} matrix needs {} values", R * C);
+            std::array::from_fn(|i| std::array::from_fn(|j| flat[i * C + j]))
+        }
+        Gains {
+            xs: rows::<1, N>(xs)[0],
+            us: rows::<1, M>(us)[0],
+            a: rows(a),
+            b: rows(b),
+            t: rows(t),
+            d: rows(d),
+            lambda: rows(lambda),
+        }
+    }
+}
+
 /// Why gains could not be produced at some time.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GainError {

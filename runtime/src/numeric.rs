@@ -3,9 +3,10 @@
 //! Slower than the generated path but general and independent of the build: it is the
 //! reference the generated code is checked against, and `--path numeric` runs any law on it.
 
-use crate::gains::{GainError, GainSource, Gains, M, N};
+use crate::gains::{GainError, GainSource, Gains};
 use tvsmc_core::arm::{ArmModel, ArmParams};
-use tvsmc_core::numeric::{analyze, check_design, gains_at, GainsAt, Structure};
+use tvsmc_core::linalg::Mat;
+use tvsmc_core::numeric::{analyze, check_design, gains_at, r_at, GainsAt, MethodError, Structure};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 
@@ -25,20 +26,11 @@ impl NumericSource {
         circle: &Circle<f64>,
         design: &Design<f64>,
     ) -> Result<Self, GainError> {
-        let arm = model.model::<f64>();
-        let structure = analyze(&arm, circle, 0.0).map_err(|e| GainError::Method(e.to_string()))?;
-        if structure.mu != [2, 2] {
-            return Err(GainError::Method(format!(
-                "controllability indices {:?}; the runtime is built for μ = (2, 2)",
-                structure.mu
-            )));
-        }
-        check_design(design, &structure.mu).map_err(|e| GainError::Method(e.to_string()))?;
         Ok(Self {
-            model: arm,
+            model: model.model::<f64>(),
             circle: *circle,
             design: design.clone(),
-            structure,
+            structure: arm_structure(model, circle, design, "the runtime is built for")?,
         })
     }
 
@@ -47,25 +39,42 @@ impl NumericSource {
         &self.structure
     }
 
-    /// The full result at t (with R, Ṫ and the identity residual), for `tvsmc check`.
+    /// The full result at t (with Ṫ; its identity residual is [`GainsAt::residual`]).
     pub fn detail(&self, t: f64) -> Result<GainsAt, GainError> {
-        gains_at(&self.model, &self.circle, &self.design, &self.structure, t).map_err(|e| match e {
-            tvsmc_core::numeric::MethodError::NotFinite { t, what } => {
-                GainError::NotFinite { t, what }
-            }
-            e => GainError::Method(e.to_string()),
-        })
+        gains_at(&self.model, &self.circle, &self.design, &self.structure, t).map_err(method_error)
+    }
+
+    /// R(t) of (7), for the conditioning check of `tvsmc check`.
+    pub fn r_at(&self, t: f64) -> Result<Mat<f64>, GainError> {
+        r_at(&self.model, &self.circle, &self.structure, t).map_err(method_error)
     }
 }
 
-fn to_array<const R: usize, const C: usize>(m: &tvsmc_core::linalg::Mat<f64>) -> [[f64; C]; R] {
-    let mut out = [[0.0; C]; R];
-    for (i, row) in out.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            *v = m.get(i, j);
-        }
+fn method_error(e: MethodError) -> GainError {
+    match e {
+        MethodError::NotFinite { t, what } => GainError::NotFinite { t, what },
+        e => GainError::Method(e.to_string()),
     }
-    out
+}
+
+/// STEP 1 at t = 0 for the arm along the circle, required to give μ = (2, 2) (what the laws,
+/// and the generated code, are built for), and the design checked against it. `built` says who
+/// needs (2, 2), for the message.
+pub fn arm_structure(
+    model: &ArmParams,
+    circle: &Circle<f64>,
+    design: &Design<f64>,
+    built: &str,
+) -> Result<Structure, GainError> {
+    let s = analyze(&model.model::<f64>(), circle, 0.0).map_err(method_error)?;
+    if s.mu != [2, 2] {
+        return Err(GainError::Method(format!(
+            "controllability indices {:?}; {built} μ = (2, 2)",
+            s.mu
+        )));
+    }
+    check_design(design, &s.mu).map_err(method_error)?;
+    Ok(s)
 }
 
 impl GainSource for NumericSource {
@@ -74,19 +83,15 @@ impl GainSource for NumericSource {
             return Err(GainError::NonFinite(format!("t = {t}")));
         }
         let g = self.detail(t)?;
-        let mut xs = [0.0; N];
-        xs.copy_from_slice(&g.xs);
-        let mut us = [0.0; M];
-        us.copy_from_slice(&g.us);
-        Ok(Gains {
-            xs,
-            us,
-            a: to_array(&g.a),
-            b: to_array(&g.b),
-            t: to_array(&g.t_mat),
-            d: to_array(&g.d),
-            lambda: to_array(&g.lambda),
-        })
+        Ok(Gains::from_row_major(
+            &g.xs,
+            &g.us,
+            &g.a.values(),
+            &g.b.values(),
+            &g.t_mat.values(),
+            &g.d.values(),
+            &g.lambda.values(),
+        ))
     }
 
     fn name(&self) -> &'static str {

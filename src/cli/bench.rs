@@ -61,12 +61,7 @@ fn jet_inputs(
         .map(|k| {
             let t = k as f64 * circle.period / count as f64;
             let q = circle.joints(Jet::<f64, ARM_JET_LEN>::variable(t));
-            let mut flat = [0.0; 2 * ARM_JET_LEN];
-            for i in 0..2 {
-                for j in 0..ARM_JET_LEN {
-                    flat[i * ARM_JET_LEN + j] = q[i].derivative(j);
-                }
-            }
+            let flat = layout::joint_jets(&q).try_into().expect("2 joints");
             (flat, q)
         })
         .collect()

@@ -81,8 +81,9 @@ pub fn measure(config: &Config) -> Result<Report, CliError> {
             };
         }
         let g = source.detail(t).map_err(|e| CliError::Run(e.to_string()))?;
-        r.residual.update(g.residual, t);
-        r.cond_r.update(condition_number(&g.r), t);
+        let rt = source.r_at(t).map_err(|e| CliError::Run(e.to_string()))?;
+        r.residual.update(g.residual(&design.alpha), t);
+        r.cond_r.update(condition_number(&rt), t);
         r.cond_t.update(condition_number(&g.t_mat), t);
     }
     Ok(r)
