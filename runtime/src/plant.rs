@@ -11,6 +11,11 @@
 //! most, repeat (at most three solves for two joints). The model is a function of the state
 //! alone (no hidden mode), so RK4 stays a fixed-step method on a piecewise-smooth field; a stuck
 //! joint keeps its (in-band, tiny) velocity, a drift of at most `stick_velocity` rad/s.
+//!
+//! **Cost.** M and C depend on θ2 only through sin θ2 and cos θ2. [`Arm::rk4_step_sc`] takes them
+//! for the start state and hands them on for the end state by the angle-addition formulas (the
+//! RK4 stages do the same for their small increments), so a run of steps needs one `sin_cos` at
+//! its start: the simulator takes a fresh one at every control tick.
 
 use tvsmc_core::arm::{ArmModel, ArmParams};
 
@@ -20,15 +25,21 @@ pub struct Arm {
     params: ArmParams,
     model: ArmModel<f64>,
     stick_velocity: f64,
+    /// (J1 + m11_extra)·J2 and h², so det M = det0 − h2 cos² θ2.
+    det0: f64,
+    h2: f64,
 }
 
 impl Arm {
     /// The arm with `params` and a Karnopp band of `stick_velocity` rad/s.
     pub fn new(params: ArmParams, stick_velocity: f64) -> Self {
+        let model = params.model::<f64>();
         Self {
             params,
-            model: params.model::<f64>(),
+            model,
             stick_velocity,
+            det0: (model.j1 + model.m11_extra) * model.j2,
+            h2: model.h * model.h,
         }
     }
 
@@ -43,8 +54,10 @@ impl Arm {
         self.acceleration_sc(x, x[1].sin_cos(), torque)
     }
 
-    /// [`Arm::acceleration`] given (sin θ2, cos θ2) of the state.
-    #[inline]
+    /// [`Arm::acceleration`] given (sin θ2, cos θ2) of the state. The common case, both joints
+    /// outside the band (one solve, one reciprocal), is inlined into the integrator; a joint
+    /// inside the band goes to [`Arm::stick_slip`].
+    #[inline(always)]
     fn acceleration_sc(
         &self,
         x: &[f64; 4],
@@ -52,9 +65,27 @@ impl Arm {
         torque: [f64; 2],
     ) -> ([f64; 2], [f64; 2]) {
         let ((m11, m12, m22), c) = self.model.mass_and_coriolis_sc(s2, c2, [x[2], x[3]]);
-        let mm = [[m11, m12], [m12, m22]];
         // Net torque before friction.
         let rhs = [torque[0] - c[0], torque[1] - c[1]];
+        let level = self.params.friction;
+        if x[2].abs() < self.stick_velocity || x[3].abs() < self.stick_velocity {
+            return self.stick_slip([[m11, m12], [m12, m22]], rhs, x);
+        }
+        let fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
+        // det M = (J1' + J2 + 2hc) J2 − (J2 + hc)² = J1' J2 − h² c², without the cancellation.
+        let inv = 1.0 / (self.det0 - self.h2 * c2 * c2);
+        (
+            [(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv],
+            fric,
+        )
+    }
+
+    /// Karnopp's stick–slip resolution when a joint is inside the band: M, the net torque before
+    /// friction, and the state.
+    #[cold]
+    #[inline(never)]
+    fn stick_slip(&self, mm: [[f64; 2]; 2], rhs: [f64; 2], x: &[f64; 4]) -> ([f64; 2], [f64; 2]) {
         let level = self.params.friction;
         let mut stuck = [
             x[2].abs() < self.stick_velocity,
@@ -63,15 +94,6 @@ impl Arm {
         // Friction of slipping joints: F sgn θ̇ outside the band; for joints released inside the
         // band, F sgn(holding torque) (set below).
         let mut fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
-        if !stuck[0] && !stuck[1] {
-            // Both joints slip (the common case): one solve, one reciprocal.
-            let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
-            let inv = 1.0 / (m11 * m22 - m12 * m12);
-            return (
-                [(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv],
-                fric,
-            );
-        }
         for _ in 0..3 {
             let (acc, hold) = solve_stuck(&mm, rhs, fric, stuck);
             // The stuck joint whose holding torque exceeds its level by the largest ratio.
@@ -121,6 +143,20 @@ impl Arm {
         h: f64,
         torque: impl Fn(f64) -> [f64; 2],
     ) -> [f64; 4] {
+        self.rk4_step_sc(x, x[1].sin_cos(), t, h, torque).0
+    }
+
+    /// [`Arm::rk4_step`] given (sin θ2, cos θ2) of x; also returns them for the new state, by
+    /// rotation (so consecutive steps need no transcendental call).
+    #[inline]
+    pub fn rk4_step_sc(
+        &self,
+        x: &[f64; 4],
+        sc: (f64, f64),
+        t: f64,
+        h: f64,
+        torque: impl Fn(f64) -> [f64; 2],
+    ) -> ([f64; 4], (f64, f64)) {
         let add = |x: &[f64; 4], k: &[f64; 4], s: f64| {
             [
                 x[0] + s * k[0],
@@ -129,8 +165,7 @@ impl Arm {
                 x[3] + s * k[3],
             ]
         };
-        // sin/cos θ2 once per step; the later stages rotate it by their small increment of θ2.
-        let sc = x[1].sin_cos();
+        // The later stages rotate (sin, cos) θ2 by their small increment of θ2.
         let stage = |y: &[f64; 4], u: [f64; 2]| {
             let (a, _) = self.acceleration_sc(y, rotate(sc, y[1] - x[1]), u);
             [y[2], y[3], a[0], a[1]]
@@ -144,7 +179,7 @@ impl Arm {
         for i in 0..4 {
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
-        y
+        (y, rotate(sc, y[1] - x[1]))
     }
 }
 
@@ -152,8 +187,6 @@ fn sgn(x: f64) -> f64 {
     crate::sliding::sgn(x)
 }
 
-/// Solves M θ̈ = rhs − f with θ̈_i = 0 for stuck joints (their friction f_i unknown, returned as
-/// the holding torque) and f_j given for slipping joints.
 /// (sin(θ + δ), cos(θ + δ)) from (sin θ, cos θ) by the angle-addition formulas, with sin δ and
 /// cos δ from their Taylor series when |δ| ≤ 1/64 (the first omitted terms, δ⁹/9! and δ⁸/8!, are
 /// below 1e-19), else from `sin_cos`. An RK4 stage moves θ2 by h·θ̇2/2 or h·θ̇2 (≤ 5e-3 rad for
@@ -175,6 +208,8 @@ fn rotate((s, c): (f64, f64), d: f64) -> (f64, f64) {
     (s * cd + c * sd, c * cd - s * sd)
 }
 
+/// Solves M θ̈ = rhs − f with θ̈_i = 0 for stuck joints (their friction f_i unknown, returned as
+/// the holding torque) and f_j given for slipping joints.
 fn solve_stuck(
     mm: &[[f64; 2]; 2],
     rhs: [f64; 2],
@@ -256,6 +291,32 @@ mod tests {
             x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
         }
         assert!((energy(&x) - e0).abs() < 1e-9 * e0);
+    }
+
+    #[test]
+    fn carried_sin_cos_matches_fresh_steps() {
+        // Ten steps handing (sin, cos) θ2 on by rotation (as the simulator does within a control
+        // period) against ten steps each starting from a fresh sin_cos.
+        let a = arm();
+        let (mut x, mut y): ([f64; 4], [f64; 4]) = ([0.3, 1.0, 2.0, -5.0], [0.3, 1.0, 2.0, -5.0]);
+        let mut sc = y[1].sin_cos();
+        let u = |s: f64| [1.0 + s, -0.5];
+        for k in 0..10 {
+            let t = k as f64 * 1e-4;
+            x = a.rk4_step(&x, t, 1e-4, u);
+            (y, sc) = a.rk4_step_sc(&y, sc, t, 1e-4, u);
+        }
+        for i in 0..4 {
+            assert!(
+                (x[i] - y[i]).abs() <= 1e-14 * (1.0 + x[i].abs()),
+                "{x:?} vs {y:?}"
+            );
+        }
+        let (s, c) = y[1].sin_cos();
+        assert!(
+            (sc.0 - s).abs() < 1e-15 && (sc.1 - c).abs() < 1e-15,
+            "{sc:?}"
+        );
     }
 }
 

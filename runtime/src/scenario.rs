@@ -193,9 +193,11 @@ pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError
         if k == ticks {
             break;
         }
+        // (sin, cos) θ2 once per tick; each step hands them on to the next by rotation.
+        let mut sc = x[1].sin_cos();
         for j in 0..substeps {
             let ts = t + j as f64 * h;
-            x = arm.rk4_step(&x, ts, h, |s| {
+            (x, sc) = arm.rk4_step_sc(&x, sc, ts, h, |s| {
                 let d = disturbance::total(&config.disturbance, s);
                 [tau[0] + d[0], tau[1] + d[1]]
             });

@@ -25,6 +25,9 @@ use tvsmc_runtime::sliding::ContinuousSmc;
 /// The gains of the benchmark's continuous law (issue 5), `[s0_1, s0_2, q_1, q_2, k_1, k_2]`.
 pub const SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
 
+/// Runs of scenario 2 whose median wall time gives the simulator figures.
+const SIM_REPEATS: usize = 11;
+
 /// One measured figure.
 #[derive(Clone, Debug)]
 pub struct Figure {
@@ -171,12 +174,18 @@ pub fn measure(quick: bool) -> Result<Vec<Figure>, CliError> {
     }
     let gsrc = GeneratedSource::new(&params, &circle, &design)
         .map_err(|e| CliError::Run(e.to_string()))?;
-    let start = Instant::now();
-    let run = tvsmc_runtime::scenario::simulate(&short, &gsrc)
-        .map_err(|e| CliError::Run(e.to_string()))?;
-    let wall = start.elapsed().as_secs_f64();
+    // Median wall time over repeated runs (one run is ~20 ms, short enough to be disturbed).
+    let mut walls = Vec::new();
+    for _ in 0..if quick { 1 } else { SIM_REPEATS } {
+        let start = Instant::now();
+        let run = tvsmc_runtime::scenario::simulate(&short, &gsrc)
+            .map_err(|e| CliError::Run(e.to_string()))?;
+        walls.push(start.elapsed().as_secs_f64());
+        black_box(run.samples.len());
+    }
+    walls.sort_by(f64::total_cmp);
+    let wall = walls[walls.len() / 2];
     let steps = (short.simulation.duration / short.simulation.step).round();
-    black_box(run.samples.len());
     figs.push(Figure {
         key: "sim_steps_per_s",
         what: "simulator RK4 steps per second (s2, generated path)",
