@@ -111,6 +111,13 @@ impl<S: Scalar> ArmModel<S> {
         )
     }
 
+    /// det M(θ) given cos θ2, in closed form: (J1′ + J2 + 2hc) J2 − (J2 + hc)² = J1′ J2 − h² c²
+    /// (J1′ = J1 + m11_extra), without the cancellation of the expanded products.
+    pub fn mass_det_c<U: Lift<S>>(&self, c2: U) -> U {
+        let hc = U::lift(self.h) * c2;
+        U::lift((self.j1 + self.m11_extra) * self.j2) - hc * hc
+    }
+
     /// M(θ) and C(θ, θ̇) θ̇ with one sin/cos of θ2 (what the simulator calls at every stage).
     pub fn mass_and_coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> ((U, U, U), [U; 2]) {
         let (s2, c2) = th2.sin_cos();
@@ -198,6 +205,24 @@ mod tests {
         let [j1, j2] = p.j_joint();
         assert!((j1 - 0.2423).abs() < 1e-12 && (j2 - 0.0455).abs() < 1e-12);
         assert!((p.h() - 0.031).abs() < 1e-12);
+    }
+
+    #[test]
+    fn closed_form_det_is_the_mass_determinant() {
+        let mut p = ArmParams::paper();
+        for extra in [false, true] {
+            p.rigid_body = extra;
+            let m = p.model::<f64>();
+            for k in 0..50 {
+                let th2 = -3.0 + 0.12 * k as f64;
+                let (m11, m12, m22) = m.mass(th2);
+                let det = m11 * m22 - m12 * m12;
+                assert!(
+                    (m.mass_det_c(th2.cos()) - det).abs() <= 1e-12 * det,
+                    "θ2 = {th2}"
+                );
+            }
+        }
     }
 
     #[test]

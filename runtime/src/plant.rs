@@ -25,21 +25,15 @@ pub struct Arm {
     params: ArmParams,
     model: ArmModel<f64>,
     stick_velocity: f64,
-    /// (J1 + m11_extra)·J2 and h², so det M = det0 − h2 cos² θ2.
-    det0: f64,
-    h2: f64,
 }
 
 impl Arm {
     /// The arm with `params` and a Karnopp band of `stick_velocity` rad/s.
     pub fn new(params: ArmParams, stick_velocity: f64) -> Self {
-        let model = params.model::<f64>();
         Self {
             params,
-            model,
+            model: params.model::<f64>(),
             stick_velocity,
-            det0: (model.j1 + model.m11_extra) * model.j2,
-            h2: model.h * model.h,
         }
     }
 
@@ -67,14 +61,14 @@ impl Arm {
         let ((m11, m12, m22), c) = self.model.mass_and_coriolis_sc(s2, c2, [x[2], x[3]]);
         // Net torque before friction.
         let rhs = [torque[0] - c[0], torque[1] - c[1]];
+        // Friction of slipping joints: F sgn θ̇ (outside the band).
         let level = self.params.friction;
-        if x[2].abs() < self.stick_velocity || x[3].abs() < self.stick_velocity {
-            return self.stick_slip([[m11, m12], [m12, m22]], rhs, x);
-        }
         let fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        if x[2].abs() < self.stick_velocity || x[3].abs() < self.stick_velocity {
+            return self.stick_slip([[m11, m12], [m12, m22]], rhs, fric, x);
+        }
         let (r0, r1) = (rhs[0] - fric[0], rhs[1] - fric[1]);
-        // det M = (J1' + J2 + 2hc) J2 − (J2 + hc)² = J1' J2 − h² c², without the cancellation.
-        let inv = 1.0 / (self.det0 - self.h2 * c2 * c2);
+        let inv = 1.0 / self.model.mass_det_c(c2);
         (
             [(m22 * r0 - m12 * r1) * inv, (m11 * r1 - m12 * r0) * inv],
             fric,
@@ -82,18 +76,22 @@ impl Arm {
     }
 
     /// Karnopp's stick–slip resolution when a joint is inside the band: M, the net torque before
-    /// friction, and the state.
+    /// friction, the slipping friction F sgn θ̇, and the state.
     #[cold]
     #[inline(never)]
-    fn stick_slip(&self, mm: [[f64; 2]; 2], rhs: [f64; 2], x: &[f64; 4]) -> ([f64; 2], [f64; 2]) {
+    fn stick_slip(
+        &self,
+        mm: [[f64; 2]; 2],
+        rhs: [f64; 2],
+        mut fric: [f64; 2],
+        x: &[f64; 4],
+    ) -> ([f64; 2], [f64; 2]) {
         let level = self.params.friction;
         let mut stuck = [
             x[2].abs() < self.stick_velocity,
             x[3].abs() < self.stick_velocity,
         ];
-        // Friction of slipping joints: F sgn θ̇ outside the band; for joints released inside the
-        // band, F sgn(holding torque) (set below).
-        let mut fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        // Joints released inside the band get F sgn(holding torque) (set below).
         for _ in 0..3 {
             let (acc, hold) = solve_stuck(&mm, rhs, fric, stuck);
             // The stuck joint whose holding torque exceeds its level by the largest ratio.
