@@ -42,11 +42,6 @@ impl<T: Real, const N: usize> Jet<T, N> {
         }
     }
 
-    /// Is this the exact (structural) zero?
-    pub fn is_exact_zero(&self) -> bool {
-        self.zero
-    }
-
     /// The independent variable t around `t0`: `t0 + 1·(t − t0)`.
     pub fn variable(t0: T) -> Self {
         let mut j = Self::constant(t0);

@@ -4,8 +4,8 @@
 //! `tvsmc-codegen` the very same code is traced into straight-line Rust (the *generated path*).
 //! Nothing here branches on values (DESIGN.md §3), so a trace is valid at every time.
 //!
-//! Pipeline: [`reference`] (x*(t) as Taylor jets) → [`plant`] (f(x, u), linearized with dual
-//! numbers over jets, (54)–(55)) → [`placement`] (STEP 1–5, (3)–(25)).
+//! Pipeline: [`reference`](mod@reference) (x*(t) as Taylor jets) → [`plant`] (f(x, u),
+//! linearized with dual numbers over jets, (54)–(55)) → [`placement`] (STEP 1–5, (3)–(25)).
 
 // Index loops read like the recursions of the paper (c_k = Σ_j a_j b_{k−j}); keep them.
 #![allow(clippy::needless_range_loop)]

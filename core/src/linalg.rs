@@ -4,8 +4,9 @@
 //! pivots by value, which a trace would freeze. Here the elimination order is an *input*: it is
 //! chosen once from f64 values at a sample point ([`pivot_order`]) and then used unchanged at
 //! every time, on every path, so the numeric and the generated path run the same arithmetic.
-//! `tvsmc check` monitors the conditioning of R and T along the trajectory. For symmetric positive definite
-//! matrices (mass matrices) [`ldlt_solve`] needs no pivoting at all.
+//! `tvsmc check` monitors the conditioning of R and T along the trajectory with
+//! [`condition_number`], f64 analysis that is never traced and so may use nalgebra's SVD. For
+//! symmetric positive definite matrices (mass matrices) [`ldlt_solve`] needs no pivoting at all.
 
 use crate::real::Real;
 
@@ -301,61 +302,24 @@ pub fn ldlt_solve<T: Real>(m: &Mat<T>, b: &[T]) -> Vec<T> {
     y
 }
 
-/// 2-norm condition number of an f64 matrix, from the extreme singular values, computed by
-/// Jacobi eigenvalues of AᵀA (small matrices only; for reports).
+/// 2-norm condition number σ_max/σ_min of an f64 matrix, from its singular values (nalgebra's
+/// SVD; f64 analysis for reports, not traced).
+///
+/// ∞ when σ_min ≤ ε·σ_max (cond ≥ 1/ε ≈ 4.5e15): singular to working precision, the zero
+/// matrix included (nalgebra's SVD already returns 0 for singular values below about
+/// ε·max|a_ij|). A singular matrix whose σ_min round-off leaves above that gives a value of the
+/// order of 1/ε. NaN when an entry is not finite.
 pub fn condition_number(a: &Mat<f64>) -> f64 {
-    let ata = a.transpose().mul(a);
-    let ev = symmetric_eigenvalues(&ata);
-    let max = ev.iter().cloned().fold(0.0_f64, f64::max);
-    let min = ev.iter().cloned().fold(f64::INFINITY, f64::min);
-    if min <= 0.0 {
+    if a.data.iter().any(|x| !x.is_finite()) {
+        return f64::NAN;
+    }
+    let sv = nalgebra::DMatrix::from_row_slice(a.rows, a.cols, &a.data).singular_values();
+    let (max, min) = (sv.max(), sv.min());
+    if min <= f64::EPSILON * max {
         f64::INFINITY
     } else {
-        (max / min).sqrt()
+        max / min
     }
-}
-
-/// Eigenvalues of a symmetric f64 matrix by cyclic Jacobi rotations.
-pub fn symmetric_eigenvalues(a: &Mat<f64>) -> Vec<f64> {
-    let n = a.rows();
-    let mut m = a.clone();
-    for _sweep in 0..100 {
-        let mut off = 0.0;
-        for i in 0..n {
-            for j in 0..n {
-                if i != j {
-                    off += m.get(i, j) * m.get(i, j);
-                }
-            }
-        }
-        if off < 1e-30 * (1.0 + (0..n).map(|i| m.get(i, i).powi(2)).sum::<f64>()) {
-            break;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                let apq = m.get(p, q);
-                if apq == 0.0 {
-                    continue;
-                }
-                let theta = (m.get(q, q) - m.get(p, p)) / (2.0 * apq);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (m.get(k, p), m.get(k, q));
-                    m.set(k, p, c * akp - s * akq);
-                    m.set(k, q, s * akp + c * akq);
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (m.get(p, k), m.get(q, k));
-                    m.set(p, k, c * apk - s * aqk);
-                    m.set(q, k, s * apk + c * aqk);
-                }
-            }
-        }
-    }
-    (0..n).map(|i| m.get(i, i)).collect()
 }
 
 #[cfg(test)]
@@ -408,5 +372,126 @@ mod tests {
     fn condition_of_diagonal() {
         let m = Mat::from_rows(2, &[vec![10.0, 0.0], vec![0.0, 0.1]]);
         assert!((condition_number(&m) - 100.0).abs() < 1e-9);
+    }
+
+    /// Uniform in [−1, 1) from a 64-bit LCG (Knuth's MMIX constants): reproducible samples.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// U Σ Vᵀ for random orthogonal U, V (Q of the QR factorization of random matrices).
+    fn with_singular_values(sigma: &[f64], state: &mut u64) -> Mat<f64> {
+        let n = sigma.len();
+        let mut orthogonal = || {
+            nalgebra::DMatrix::from_fn(n, n, |_, _| uniform(state))
+                .qr()
+                .q()
+        };
+        let (u, v) = (orthogonal(), orthogonal());
+        let sigma = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(sigma));
+        let a = u * sigma * v.transpose();
+        Mat::from_fn(n, n, |i, j| a[(i, j)])
+    }
+
+    /// Random scale in [1e-3, 1e3).
+    fn scale(state: &mut u64) -> f64 {
+        10f64.powf(3.0 * uniform(state))
+    }
+
+    /// A backward-stable SVD gets σ_n to within a few n·ε·σ_1, so cond = σ_1/σ_n to a relative
+    /// n·ε·cond, with no upper bound once that reaches 1. So a cond past the 1e8 of
+    /// `tvsmc check` does not come out below it (AᵀA's eigenvalues gave 5e8 for 2e9).
+    #[test]
+    fn condition_number_of_known_singular_values() {
+        let mut state = 1;
+        for cond in [1.0_f64, 10.0, 1e3, 1e6, 1e8, 2e9, 1e10, 1e12, 1e14, 1e15] {
+            for n in 2..=6 {
+                for _ in 0..50 {
+                    let s = scale(&mut state);
+                    // σ_1 = s ≥ … ≥ σ_n = s / cond, geometrically spaced.
+                    let sigma: Vec<f64> = (0..n)
+                        .map(|i| s * cond.powf(-(i as f64) / (n - 1) as f64))
+                        .collect();
+                    let c = condition_number(&with_singular_values(&sigma, &mut state));
+                    let tol = 4.0 * n as f64 * f64::EPSILON * (cond + 1.0);
+                    let hi = if tol < 1.0 {
+                        cond / (1.0 - tol)
+                    } else {
+                        f64::INFINITY
+                    };
+                    assert!(
+                        cond / (1.0 + tol) <= c && c <= hi,
+                        "n = {n}, cond {cond:e}: {c:e}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn singular_matrices_have_infinite_condition() {
+        // Exactly singular in f64: the zero matrix, a zero column, dependent rows.
+        let exact = [
+            Mat::zeros(4, 4),
+            Mat::from_rows(
+                3,
+                &[
+                    vec![1.0, 0.0, 3.0],
+                    vec![4.0, 0.0, 6.0],
+                    vec![7.0, 0.0, 9.0],
+                ],
+            ),
+            Mat::from_rows(2, &[vec![1.0, 2.0], vec![2.0, 4.0]]),
+            Mat::from_rows(
+                3,
+                &[
+                    vec![1.0, 2.0, 3.0],
+                    vec![4.0, 5.0, 6.0],
+                    vec![7.0, 8.0, 9.0],
+                ],
+            ),
+            Mat::from_rows(
+                4,
+                &[
+                    vec![0.3, -1.7, 2.2, 0.1],
+                    vec![1.1, 0.4, -0.6, 2.5],
+                    vec![0.3, -1.7, 2.2, 0.1],
+                    vec![-0.9, 0.2, 0.8, 1.3],
+                ],
+            ),
+        ];
+        for a in &exact {
+            assert_eq!(condition_number(a), f64::INFINITY, "{a:?}");
+        }
+        // Rank 1 … n − 1 as U Σ Vᵀ: singular up to the rounding of the product, so σ_n comes
+        // out within a few n·ε·σ_1.
+        let mut state = 2;
+        for n in 2..=6 {
+            for rank in 1..n {
+                for _ in 0..50 {
+                    let s = scale(&mut state);
+                    let sigma: Vec<f64> = (0..n)
+                        .map(|i| if i < rank { s / (1 + i) as f64 } else { 0.0 })
+                        .collect();
+                    let c = condition_number(&with_singular_values(&sigma, &mut state));
+                    assert!(
+                        c >= 1.0 / (4.0 * n as f64 * f64::EPSILON),
+                        "n = {n}, rank {rank}: {c:e}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn non_finite_entries_give_nan() {
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut a = Mat::<f64>::identity(3);
+            a.set(1, 2, x);
+            assert!(condition_number(&a).is_nan(), "{x}");
+        }
     }
 }

@@ -121,7 +121,7 @@ pub fn r_inverse_rows<T: Real, const N: usize>(
     Some(rows)
 }
 
-/// STEP 3–5 from given rows μ1+…+μi of R⁻¹ (`rows[i]`, unscaled): c̃_i = λ_i · rows[i],
+/// STEP 3–5 from given rows μ1+…+μi of R⁻¹ (`rows[i]`, unscaled): c̃_i = λ_i · `rows[i]`,
 /// then (16), (15), (13). `None` when the jets are too short.
 pub fn try_place_rows<T: Real, const N: usize>(
     a: &Mat<Jet<T, N>>,

@@ -1,6 +1,8 @@
 //! The numeric path on the paper's arm along the paper's circle.
 #![allow(clippy::needless_range_loop)]
 
+mod common;
+
 use tvsmc_core::arm::{forward_kinematics, ArmParams};
 use tvsmc_core::numeric::{analyze, gains_at, RowsMethod, Structure};
 use tvsmc_core::placement::Design;
@@ -62,10 +64,11 @@ fn identity_26_holds_along_the_circle() {
     for k in 0..=400 {
         let t = k as f64 * 0.025;
         let g = gains_at(&plant, &circle, &design, &s, t).unwrap();
-        worst = worst.max(g.residual(&design.alpha));
+        worst = worst.max(common::check_identity(&g, &design.alpha));
     }
+    // Far inside the tolerance of `tvsmc check`: what it measures is round-off.
     assert!(
-        worst <= 1e-9,
+        worst <= 1e-3 * common::TOL,
         "largest relative residual of (26): {worst:e}"
     );
 }

@@ -1,12 +1,17 @@
 //! The pole-placement path for general (n, m, μ), beyond the arm.
 
+mod common;
+
 use nalgebra::DMatrix;
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use tvsmc_core::controllability::step1;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::linalg::{pivot_order, Lu, Mat};
+use tvsmc_core::numeric::GainsAt;
 use tvsmc_core::placement::{
-    elimination_order, identity_residual, lambda_inv_d, place, r_matrix, values, Design,
+    elimination_order, identity_residual, lambda_inv_d, place, r_matrix, rates, values, Design,
+    Placement,
 };
 
 const N: usize = 13;
@@ -30,8 +35,32 @@ fn constant(m: &[Vec<f64>]) -> Mat<J> {
     Mat::from_fn(m.len(), m[0].len(), |i, j| J::constant(m[i][j]))
 }
 
+/// The f64 data of identity (26) from a placement (no reference state: (26) does not need it).
+fn gains_of(a: &Mat<J>, b: &Mat<J>, p: &Placement<f64, N>) -> GainsAt {
+    GainsAt {
+        t: 0.0,
+        xs: vec![],
+        us: vec![],
+        a: values(a),
+        b: values(b),
+        t_mat: values(&p.t),
+        t_dot: rates(&p.t),
+        d: values(&p.d),
+        lambda: values(&p.lambda),
+        mu: p.mu.clone(),
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // A failing case is appended to general.proptest-regressions, next to this file and checked
+    // in, and replayed before the new cases on every run. (The default, SourceParallel, finds no
+    // lib.rs above tests/ and falls back to the same file with a warning.)
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        ..ProptestConfig::with_failure_persistence(
+            FileFailurePersistence::WithSource("proptest-regressions"),
+        )
+    })]
 
     /// Constant (A, B): the eigenvalues of A − BΛ⁻¹D are the roots of the chosen α^i.
     #[test]
@@ -64,6 +93,9 @@ proptest! {
         let design = Design { lambda, alpha };
         let order = elimination_order(&r_matrix(&aj, &bj, &mu));
         let p = place(&aj, &bj, &mu, &design, &order);
+        // Random pairs: (26) evaluates only to some 1e-9 here and perturbing T can leave it
+        // almost unchanged, so the check is that both computations of it agree.
+        common::residuals(&gains_of(&aj, &bj, &p), &design.alpha);
         let k_gain = lambda_inv_d(&values(&p.lambda), &values(&p.d));
         let closed = values(&aj).sub(&values(&bj).mul(&k_gain));
         // Each chosen root r is an eigenvalue: A − BK − rI is singular to working precision
@@ -139,6 +171,7 @@ fn check_ltv(a0: Vec<Vec<f64>>, b0: Vec<Vec<f64>>, expect_mu: Vec<usize>) {
         let p = place(&a, &b, &idx.mu, &design, &order);
         let res = identity_residual(&a, &b, &p, &design.alpha);
         assert!(res < 1e-9, "identity (26) residual {res:e} at t = {t}");
+        common::check_identity(&gains_of(&a, &b, &p), &design.alpha);
         // Λ is upper triangular with λ on the diagonal when μ is non-increasing, (14).
         let l = values(&p.lambda);
         for i in 0..m {
