@@ -1,6 +1,6 @@
 //! Prints the module emitted for a small traced computation (for eyeballing).
 use num_dual::{Dual, DualNum};
-use tvsmc_codegen::{emit_module, FnSpec, Sym};
+use tvsmc_codegen::{emit_module, EmitOptions, FnSpec, Sym};
 
 fn main() {
     let [t, a] = Sym::inputs(0, &[0.3, 1.7]);
@@ -20,6 +20,10 @@ fn main() {
             ),
         ],
     };
-    let e = emit_module("Demo module.\n\nSecond paragraph.", &[spec]);
+    let e = emit_module(
+        "Demo module.\n\nSecond paragraph.",
+        &[spec],
+        &EmitOptions::default(),
+    );
     println!("{}\n-----\n{}", e.code, e.report);
 }

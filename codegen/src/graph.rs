@@ -1,10 +1,12 @@
 //! The expression graph behind [`Sym`]: a thread-local, hash-consed arena of nodes.
 //!
-//! Every operation on a [`Sym`] goes through [`Graph::intern`], which first folds
-//! constants and trivial identities (x·0, x·1, x+0, x−x, −(−x), c⊕c, …) and then looks
-//! the normalized operation up in a hash map, so that the same operation on the same
-//! operands always yields the same node: structural sharing is common-subexpression
-//! elimination for free. Commutative operations have their operands ordered by node id.
+//! Every node of a [`Sym`] is made by a constructor of [`Graph`] ([`Graph::constant`],
+//! [`Graph::input`], [`Graph::add`], [`Graph::sub`], [`Graph::mul`], [`Graph::div`],
+//! [`Graph::neg`], [`Graph::un`], [`Graph::bin`]), which first folds constants and trivial
+//! identities (x·0, x·1, x+0, x−x, −(−x), c⊕c, …) and then looks the normalized operation up
+//! in a hash map, so that the same operation on the same operands always yields the same node:
+//! structural sharing is common-subexpression elimination for free. Commutative operations
+//! have their operands ordered by node id.
 //!
 //! Output is never produced by iterating a hash map: nodes are numbered in creation
 //! order and every walk over the graph ([`Graph::reachable`], [`eval`], [`count_ops`]) goes by
@@ -299,21 +301,6 @@ impl Graph {
 
     fn is_c(&self, id: NodeId, c: f64) -> bool {
         self.cst(id) == Some(c)
-    }
-
-    /// Intern `op` after constant folding and normalization; returns the resulting node.
-    pub fn intern(&mut self, op: Op) -> NodeId {
-        match op {
-            Op::Input { .. } => self.raw(op),
-            Op::Const(bits) => self.constant(f64::from_bits(bits)),
-            Op::Add(a, b) => self.add(a, b),
-            Op::Sub(a, b) => self.sub(a, b),
-            Op::Mul(a, b) => self.mul(a, b),
-            Op::Div(a, b) => self.div(a, b),
-            Op::Neg(a) => self.neg(a),
-            Op::Un(f, a) => self.un(f, a),
-            Op::Bin(f, a, b) => self.bin(f, a, b),
-        }
     }
 
     /// `a + b`
@@ -652,16 +639,6 @@ pub fn take() -> Graph {
     with(std::mem::take)
 }
 
-/// A copy of the current arena.
-pub fn snapshot() -> Graph {
-    with(|g| g.clone())
-}
-
-/// Number of nodes in the current arena.
-pub fn node_count() -> usize {
-    with(|g| g.len())
-}
-
 /// Check that `s` belongs to the current arena and return its id.
 pub(crate) fn check(g: &Graph, s: Sym) -> NodeId {
     assert!(
@@ -760,10 +737,10 @@ mod tests {
         reset();
         let (a, b) = (x(0), x(1));
         let e1 = (a * b).sin() + a;
-        let n = node_count();
+        let n = with(|g| g.len());
         let e2 = (a * b).sin() + a;
         assert_eq!(e1.id(), e2.id());
-        assert_eq!(node_count(), n, "no new node for the same expression");
+        assert_eq!(with(|g| g.len()), n, "no new node for the same expression");
         // commutativity
         assert_eq!((a * b).id(), (b * a).id());
         assert_eq!((a + b).id(), (b + a).id());
@@ -825,6 +802,6 @@ mod tests {
         let a = x(0) * x(1);
         let g = take();
         assert!(matches!(g.op(a.id()), Op::Mul(..)));
-        assert_eq!(node_count(), 0);
+        assert!(with(|g| g.is_empty()));
     }
 }

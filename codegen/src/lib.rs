@@ -3,11 +3,13 @@
 //! - [`sym`]: [`Sym`], the symbolic tracing scalar (implements `num_dual::DualNum`);
 //! - [`graph`]: the thread-local hash-consed expression arena, folding, interpreter
 //!   ([`graph::eval`]) and operation counts;
-//! - [`emit`]: turns traced outputs into a straight-line Rust module ([`emit_module`]).
+//! - [`emit`]: turns traced outputs into a straight-line Rust module ([`emit_module`]);
+//! - [`targets`]: what build.rs emits, the paper's arm and the n-link arm traced through
+//!   `tvsmc-core`.
 //!
 //! ```
 //! use num_dual::{Dual, DualNum};
-//! use tvsmc_codegen::{emit_module, graph, FnSpec, Sym};
+//! use tvsmc_codegen::{emit_module, graph, EmitOptions, FnSpec, Sym};
 //!
 //! graph::reset();
 //! let x = Sym::input(0, 0, 0.7); // x[0], sampled at 0.7
@@ -20,8 +22,9 @@
 //!     inputs: vec![("x".into(), 1)],
 //!     out_struct: "Deriv".into(),
 //!     outputs: vec![("dy".into(), vec![y.eps])],
-//! }]);
+//! }], &EmitOptions::default());
 //! assert!(e.code.contains("libm::sincos(x0)"));
+//! assert_eq!(e.fns[0].counts.calls["sincos"], 1);
 //! ```
 
 pub mod emit;
@@ -29,6 +32,6 @@ pub mod graph;
 pub mod sym;
 pub mod targets;
 
-pub use emit::{emit_module, EmitOptions, Emitted, FnSpec};
+pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec};
 pub use graph::{count_ops, eval, OpCounts};
 pub use sym::Sym;

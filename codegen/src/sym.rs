@@ -7,10 +7,19 @@
 //! `InnerDual = Sym`, `NDERIV = 0`), so `Dual<Sym>`, `Dual2<Sym>`, `Dual3<Sym>`, … trace
 //! derivative code just as they compute it numerically.
 //!
+//! **The tracer's invariant: traced code never branches on a value.** A trace records the one
+//! path that the sample values take; a branch on a value would be frozen into the emitted code
+//! at the sample point and be silently wrong past it. Comparisons compile (num-dual requires
+//! them: `PartialEq` and `PartialOrd` against a `Sym` or an `f64`, hence `==`, `<`, … built on
+//! them; `Signed::is_positive`, `is_negative`) and compare the sample values, so each one is
+//! counted; [`comparisons`] reads this thread's count. Those of `Dual<Sym>` and the like
+//! (num-dual's comparisons, and its `abs` and `signum`, which branch) compare the real parts,
+//! `Sym`s, and are counted too. A test of [`crate::targets`] traces every target and asserts
+//! that the count stays put. (Reading a sample, [`Sym::value`] or `re()`, is not counted: it
+//! is for checks and reports, never for a branch.)
+//!
 //! Semantics to keep in mind when tracing generic code:
-//! - **Comparisons** (`PartialEq`, `PartialOrd`, `PartialOrd<f64>`, `is_positive`,
-//!   `is_negative`) look at the *sample values*: a branch on them is frozen at the
-//!   sample point. Traced code should be branch-free.
+//! - **Comparisons** look at the *sample values* and are counted (above).
 //! - **`is_zero()` / `is_one()` are structural**: a `Sym` is zero only if it *is* the
 //!   constant-0 node (and one only if it is the constant-1 node), never merely because
 //!   its sample is 0. Skipping work on `is_zero()` is therefore safe: it only skips
@@ -24,6 +33,7 @@
 use crate::graph::{self, Func, Func2, Graph, NodeId, Op};
 use num_dual::{DualNum, DualStruct, Mappable};
 use num_traits::{FromPrimitive, Inv, Num, One, Signed, Zero};
+use std::cell::Cell;
 use std::fmt;
 use std::iter::{Product, Sum};
 use std::ops::{
@@ -40,6 +50,21 @@ pub struct Sym {
 
 /// Largest |n| for which `powi(n)` is expanded into multiplications.
 const MAX_POWI_EXPANSION: u32 = 16;
+
+thread_local! {
+    static COMPARISONS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// How many comparisons of sample values ([`Sym`] `==`, `<`, …, `is_positive`, `is_negative`)
+/// this thread has made so far. It only grows: read it before and after a trace (see the
+/// module doc).
+pub fn comparisons() -> u64 {
+    COMPARISONS.with(Cell::get)
+}
+
+fn compared() {
+    COMPARISONS.with(|c| c.set(c.get() + 1));
+}
 
 impl Sym {
     fn make(val: f64, f: impl FnOnce(&mut Graph) -> NodeId) -> Sym {
@@ -157,28 +182,34 @@ impl fmt::Display for Sym {
     }
 }
 
-/// Compares sample values (a traced comparison is frozen at the sample point).
+/// Compares sample values, counted (a traced comparison is frozen at the sample point).
 impl PartialEq for Sym {
     fn eq(&self, other: &Sym) -> bool {
+        compared();
         self.val == other.val
     }
 }
 
-/// Compares sample values (a traced comparison is frozen at the sample point).
+/// Compares sample values, counted (a traced comparison is frozen at the sample point).
 impl PartialOrd for Sym {
     fn partial_cmp(&self, other: &Sym) -> Option<std::cmp::Ordering> {
+        compared();
         self.val.partial_cmp(&other.val)
     }
 }
 
+/// Compares the sample value, counted.
 impl PartialEq<f64> for Sym {
     fn eq(&self, other: &f64) -> bool {
+        compared();
         self.val == *other
     }
 }
 
+/// Compares the sample value, counted.
 impl PartialOrd<f64> for Sym {
     fn partial_cmp(&self, other: &f64) -> Option<std::cmp::Ordering> {
+        compared();
         self.val.partial_cmp(other)
     }
 }
@@ -349,12 +380,14 @@ impl Signed for Sym {
     fn signum(&self) -> Sym {
         Sym::one().bin(Func2::Copysign, *self)
     }
-    /// Sample-based.
+    /// Sample-based, counted as a comparison.
     fn is_positive(&self) -> bool {
+        compared();
         self.val.is_sign_positive()
     }
-    /// Sample-based.
+    /// Sample-based, counted as a comparison.
     fn is_negative(&self) -> bool {
+        compared();
         self.val.is_sign_negative()
     }
 }
@@ -689,6 +722,29 @@ mod tests {
         );
         assert_eq!(Sym::from_i64(3).unwrap().as_const(), Some(3.0));
         assert_eq!(Sym::from(4.0).as_const(), Some(4.0));
+    }
+
+    #[test]
+    fn comparisons_are_counted() {
+        reset();
+        let a = Sym::input(0, 0, 1.0);
+        let b = Sym::input(0, 1, 2.0);
+        let before = comparisons();
+        let _ = (a + b * 2.0).sin().abs().signum();
+        assert_eq!(
+            comparisons(),
+            before,
+            "arithmetic and functions compare nothing"
+        );
+        assert!(a < b);
+        assert_eq!(comparisons(), before + 1);
+        assert!(a != b && b > 1.5 && a.is_positive() && !a.is_negative());
+        assert_eq!(comparisons(), before + 5);
+        // num-dual compares the real parts: Dual's `<` and its `abs` (a branch on is_positive)
+        let (da, db) = (Dual::new(a, Sym::one()), Dual::new(b, Sym::one()));
+        assert!(da < db);
+        let _ = da.abs();
+        assert_eq!(comparisons(), before + 7);
     }
 
     #[test]

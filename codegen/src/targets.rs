@@ -14,12 +14,12 @@
 //! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
 //! given per plant below.
 
-use crate::emit::{emit_groups_with, EmitOptions, Emitted, FnSpec};
+use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec};
 use crate::graph;
 use crate::sym::Sym;
 use tvsmc_core::arm::{ArmModel, ArmParams};
 use tvsmc_core::jet::Jet;
-use tvsmc_core::layout;
+use tvsmc_core::layout::{self, ARM_JET_LEN};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::narm::NLinkArm;
 use tvsmc_core::numeric::{analyze, rows_of, Structure};
@@ -264,15 +264,20 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
         out_struct: "TRate".into(),
         outputs: vec![("t_dot".into(), tr.t_dot)],
     }];
-    emit_groups_with(
+    emit_groups(
         doc,
         &[(timed_graph, timed), (graph::take(), from_jets)],
         opts,
     )
 }
 
-/// The jet length the arm's generated code is specialized to.
-pub use tvsmc_core::layout::ARM_JET_LEN;
+/// How build.rs emits: the default layout, in files headed as written by build.rs.
+fn build_rs() -> EmitOptions {
+    EmitOptions {
+        generated_by: "tvsmc build.rs",
+        ..EmitOptions::default()
+    }
+}
 
 /// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
 pub fn arm() -> Emitted {
@@ -318,12 +323,12 @@ pub fn arm() -> Emitted {
         &design,
         &arm_x_sample(&q_sample),
         &DEFAULT_SLIDING,
-        &EmitOptions::default(),
+        &build_rs(),
     )
 }
 
 /// Default continuous-law gains of the benchmark map: s0 = 10, q = 0.5, k = 5 per channel.
-pub const DEFAULT_SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
+const DEFAULT_SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
 
 /// A sample state near the reference (only the sample values of the trace depend on it).
 fn arm_x_sample<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
@@ -335,12 +340,16 @@ fn arm_x_sample<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
 
 /// A planar n-link rigid arm (recursive Newton–Euler) along a joint-space sine reference.
 pub fn nlink(n: usize) -> Emitted {
-    nlink_with(n, &EmitOptions::default())
+    nlink_with(n, &build_rs())
 }
+
+/// The jet length the n-link arm's generated code is specialized to: `gains_from_jets` reads
+/// `q[i·NLINK_JET_LEN + k]`.
+pub const NLINK_JET_LEN: usize = 3;
 
 /// [`nlink`] with explicit [`EmitOptions`] (the scale study compares split and unsplit bodies).
 pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
-    const L: usize = 3;
+    const L: usize = NLINK_JET_LEN;
     let arm = NLinkArm::uniform(n);
     let reference = layout::nlink_default_reference(n);
     let design = Design::default_for(n);
@@ -404,4 +413,23 @@ pub fn report(emitted: &[(&str, Emitted)]) -> String {
         s.push_str(&format!("\n## `{name}.rs`\n\n{}", e.report));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::sym::comparisons;
+
+    /// The tracer's invariant (see [`crate::sym`]): no traced code compares values.
+    #[test]
+    fn tracing_every_target_compares_no_value() {
+        let before = comparisons();
+        let all = super::all();
+        assert!(!all.is_empty());
+        assert_eq!(
+            comparisons() - before,
+            0,
+            "tracing {:?} compared sample values: a branch frozen at the sample point",
+            all.iter().map(|(name, _)| name).collect::<Vec<_>>()
+        );
+    }
 }

@@ -2,10 +2,13 @@
 #![allow(dead_code)] // each test binary uses a different part
 
 use num_dual::{Dual, DualNum};
-use tvsmc_codegen::{emit_module, Emitted, FnSpec, Sym};
+use tvsmc_codegen::{emit_module, EmitOptions, Emitted, FnSpec, Sym};
 
 /// Path of the checked-in emitted sample, relative to the crate root.
 pub const FIXTURE: &str = "tests/data/sample_gen.rs";
+
+/// The command that writes [`FIXTURE`] (named in its first line).
+pub const UPDATE_FIXTURE: &str = "UPDATE_EXPECT=1 cargo test -p tvsmc-codegen --test fixture_fresh";
 
 /// A branch-free pendulum-like model: returns `f(q, p)` (2 values).
 pub fn model<D: DualNum<Primitive = f64> + Copy>(q: [D; 2], p: [D; 3]) -> [D; 2] {
@@ -49,10 +52,12 @@ pub fn emit_sample() -> (Emitted, Vec<Sym>) {
         outputs: vec![("f".into(), f.to_vec()), ("jac".into(), jac.to_vec())],
     };
     let outs: Vec<Sym> = f.iter().chain(&jac).copied().collect();
-    (
-        emit_module("Sample module emitted by tvsmc-codegen's tests.", &[spec]),
-        outs,
-    )
+    let opts = EmitOptions {
+        generated_by: UPDATE_FIXTURE,
+        ..EmitOptions::default()
+    };
+    let doc = "Sample module emitted by tvsmc-codegen's tests.";
+    (emit_module(doc, &[spec], &opts), outs)
 }
 
 /// Deterministic pseudo-random numbers in [lo, hi) (xorshift64*).
