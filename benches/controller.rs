@@ -12,9 +12,9 @@ use tvsmc_core::numeric::{analyze, gains_from_jets};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
 use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::law::ContinuousSmc;
 use tvsmc_runtime::law::Law;
-use tvsmc_runtime::numeric::NumericSource;
-use tvsmc_runtime::sliding::ContinuousSmc;
+use tvsmc_runtime::numeric_source::NumericSource;
 
 fn benches(c: &mut Criterion) {
     let params = ArmParams::paper();

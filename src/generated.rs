@@ -6,7 +6,7 @@ use tvsmc_core::layout;
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains};
-use tvsmc_runtime::numeric::arm_structure;
+use tvsmc_runtime::numeric_source::arm_structure;
 
 /// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
 /// platform's libm, faster than the pure-Rust `libm` crate). The checked-in copy under

@@ -20,26 +20,35 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run the paper's five experiments (§5) and write trajectories, plots and a summary.
+    #[command(after_help = "Example: tvsmc paper --out out/paper")]
     Paper {
-        /// Output directory.
+        /// Output directory (created if missing; one subdirectory per scenario).
         #[arg(long, default_value = "out/paper")]
         out: PathBuf,
-        /// Gain path (default: the config's, generated).
+        /// Which implementation computes the gains (default: generated).
         #[arg(long, value_enum)]
         path: Option<PathKind>,
     },
     /// Run one scenario from a config file.
+    #[command(
+        after_help = "Example: tvsmc simulate --config configs/s2-pp-dsmc.toml --out out/s2"
+    )]
     Simulate {
+        /// TOML config of the run (see `tvsmc config` for every key).
         #[arg(long)]
         config: PathBuf,
+        /// Output directory: trajectory.csv, plots, summary.csv.
         #[arg(long)]
         out: PathBuf,
+        /// Which implementation computes the gains (default: the config's `[scenario] path`).
         #[arg(long, value_enum)]
         path: Option<PathKind>,
     },
     /// Print the full default config, commented with units (itself a valid config).
+    #[command(after_help = "Example: tvsmc config > my-run.toml")]
     Config,
     /// Print x*, u*, A, B, T, D, Λ along the reference as CSV.
+    #[command(after_help = "Example: tvsmc gains --from 0 --to 1 --step 0.1 > gains.csv")]
     Gains {
         /// TOML config (default: the embedded paper setup).
         #[arg(long)]
@@ -58,20 +67,26 @@ enum Command {
         step: f64,
     },
     /// STEP 1 along the reference, identity (26), conditioning of R and T.
+    #[command(after_help = "Example: tvsmc check --config configs/s1-pp-csmc.toml")]
     Check {
+        /// TOML config (default: the embedded paper setup).
         #[arg(long)]
         config: Option<PathBuf>,
     },
     /// Measure ns per evaluation (generated and numeric), simulator speed, `paper` wall time.
+    #[command(after_help = "Example: tvsmc bench --kv")]
     Bench {
         /// Print `key=value` lines instead of a table.
         #[arg(long)]
         kv: bool,
     },
     /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out.
+    #[command(after_help = "Example: echo '0 -0.16 0.58 0.19 -0.11' | tvsmc serve")]
     Serve {
+        /// TOML config (default: the embedded paper setup).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// Which implementation computes the gains (default: the config's, generated).
         #[arg(long, value_enum)]
         path: Option<PathKind>,
     },

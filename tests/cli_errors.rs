@@ -124,6 +124,34 @@ fn unknown_key_names_the_key_and_the_nearest_valid_one() {
         "`simulatoin`",
         &["did you mean `simulation`?", "line 1"],
     );
+    let o = tvsmc(&[
+        "gains",
+        "--config",
+        s(&config(&dir, "[trajectory]\nraduis = 0.1\n")),
+    ]);
+    refused(
+        &o,
+        "line 2, column 1: `trajectory.raduis`: unknown key `raduis`; did you mean `radius`?",
+        &[],
+    );
+}
+
+#[test]
+fn bad_element_is_named_by_its_key_path_and_line() {
+    // In a multi-line array: the element, on its own line.
+    simulate_refuses(
+        "multi-line-array",
+        "[sliding]\neta = [\n  1.0,\n  \"fast\",\n]\n",
+        "line 4, column 3: `sliding.eta[1]`",
+        "invalid type: string \"fast\", expected f64",
+    );
+    // In an inline table: the key inside it, not the table.
+    simulate_refuses(
+        "inline-table",
+        "plant = { m = [1.0, \"x\"] }\n",
+        "line 1, column 21: `plant.m[1]`",
+        "invalid type: string \"x\", expected f64",
+    );
 }
 
 #[test]
@@ -334,13 +362,14 @@ fn trajectory_through_a_singularity_names_the_first_time_and_the_distance() {
 
 #[test]
 fn loss_of_controllability_is_reported_by_check_with_the_time() {
-    // A design model with an almost inertia-free link 1 (j1 = 1e-9 kg·m², m1 = 1e-6 kg) and
+    // A design model with an almost inertia-free link 1 (j1 = 1e-10 kg·m², m1 = 1e-7 kg) and
     // almost no coupling (r2 = 1e-6 m): every range holds and M(θ) stays positive definite, but
-    // cond M ~ J2/J1 ~ 1e8, and R(t) = [b1 b1¹ b2 b2¹] with B = [0; M⁻¹] inherits it.
+    // cond M ~ J2/J1 ~ 1e9 (1.2e9 measured), and R(t) = [b1 b1¹ b2 b2¹] with B = [0; M⁻¹]
+    // inherits it: 12× past the limit.
     let dir = temp("uncontrollable");
     let cfg = config(
         &dir,
-        "[model]\nm = [1e-6, 1.55]\nr = [1e-3, 1e-6]\nj = [1e-9, 0.03]\n",
+        "[model]\nm = [1e-7, 1.55]\nr = [1e-3, 1e-6]\nj = [1e-10, 0.03]\n",
     );
     let o = tvsmc(&["check", "--config", s(&cfg)]);
     assert_eq!(o.code, 1, "{}\n{}", o.stdout, o.stderr);
@@ -547,7 +576,7 @@ fn gains_with_a_bad_config_prints_nothing_on_stdout() {
     let dir = temp("gains-bad");
     for (text, field) in [
         ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]"),
-        ("[plant]\nm = [3.43, \"x\"]", "plant.m"),
+        ("[plant]\nm = [3.43, \"x\"]", "plant.m[1]"),
         ("[trajectory]\nradius = 0.3", "trajectory"),
         ("not toml at all = = =", "line 1"),
     ] {

@@ -9,14 +9,15 @@
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use proptest::test_runner::{Config as RunnerConfig, TestCaseError, TestRunner};
+use proptest::test_runner::{
+    Config as RunnerConfig, FileFailurePersistence, TestCaseError, TestRunner,
+};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::Instant;
 use tvsmc::generated::GeneratedSource;
 use tvsmc_runtime::config::{default_config_text, Config};
 use tvsmc_runtime::gains::{GainSource, Gains, M, N};
-use tvsmc_runtime::law;
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::scenarios::SCENARIOS;
 
 /// Cases per property: (mutations, bytes, laws, gains).
@@ -48,7 +49,9 @@ fn seeds() -> Vec<&'static str> {
     s
 }
 
-/// Runs `cases` cases of `test`; panics with the (shrunk) failing input.
+/// Runs `cases` cases of `test`; panics with the (shrunk) failing input. A failure's seed is
+/// saved in `tests/fuzz.proptest-regressions` (check it in), and every case saved there runs
+/// first on the next run, so a failure found once is reproduced.
 fn check<S: Strategy>(
     name: &str,
     cases: u32,
@@ -57,7 +60,10 @@ fn check<S: Strategy>(
 ) -> u32 {
     let mut runner = TestRunner::new(RunnerConfig {
         cases,
-        failure_persistence: None,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
+            "proptest-regressions",
+        ))),
+        source_file: Some(file!()),
         max_shrink_iters: 2000,
         ..RunnerConfig::default()
     });
@@ -275,7 +281,7 @@ fn parse_property(text: &str) -> Result<(), TestCaseError> {
                 .map_err(|e| TestCaseError::fail(format!("round trip: {e}")))?;
             prop_assert_eq!(&back, &c);
             prop_assert!(back.validate().is_ok());
-            if let Ok(mut l) = law::build(&c) {
+            if let Ok(mut l) = c.law() {
                 let _ = l.control(1.0, &paper_gains(), &[0.01, -0.02, 0.1, -0.1]);
             }
         }
@@ -414,7 +420,7 @@ fn fuzz_laws(cases: u32) -> u32 {
         wild_case,
         |(k, g, dx, ts)| {
             let c = &configs[k % configs.len()];
-            let mut l = law::build(c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let mut l = c.law().map_err(|e| TestCaseError::fail(e.to_string()))?;
             let (g, dx) = (gains_from(&g), [dx[0], dx[1], dx[2], dx[3]]);
             for t in ts {
                 let _ = l.control(t, &g, &dx);
@@ -428,7 +434,7 @@ fn fuzz_laws(cases: u32) -> u32 {
         tame_case,
         |(k, g, dx, ts)| {
             let c = &configs[k % configs.len()];
-            let mut l = law::build(c).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let mut l = c.law().map_err(|e| TestCaseError::fail(e.to_string()))?;
             let mut g = gains_from(&g);
             // Λ = diag(λ) + a small off-diagonal part: |det Λ| ≥ 0.25.
             g.lambda = [
@@ -502,7 +508,7 @@ fn fuzz_gains(cases: u32) -> u32 {
                 );
                 // Moderate times: the law on these gains is finite for a bounded Δx.
                 if t.abs() <= 1e6 {
-                    let mut l = law::build(config).unwrap();
+                    let mut l = config.law().unwrap();
                     let o = l.control(t, &g, &[dx[0], dx[1], dx[2], dx[3]]);
                     prop_assert!(
                         o.du.iter().chain(&o.sigma).all(|x| x.is_finite()),

@@ -217,9 +217,10 @@ fn control_map_matches_numeric_gains_and_runtime_law() {
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
-    let source = tvsmc_runtime::numeric::NumericSource::new(&params, &circle, &design).unwrap();
+    let source =
+        tvsmc_runtime::numeric_source::NumericSource::new(&params, &circle, &design).unwrap();
     let sliding = tvsmc::cli::bench::SLIDING;
-    let mut law = tvsmc_runtime::sliding::ContinuousSmc::new(
+    let mut law = tvsmc_runtime::law::ContinuousSmc::new(
         [[100.0, 20.0]; 2],
         [10.0; 2],
         [0.5; 2],

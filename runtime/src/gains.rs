@@ -7,6 +7,8 @@
 //! Sizes are those of the 2-link arm of the paper: n = 4 states, m = 2 inputs, μ = (2, 2).
 //! All matrices are row-major `[row][col]`, SI units (rad, rad/s, N·m).
 
+use tvsmc_core::numeric::MethodError;
+
 /// State dimension of the arm, x = (θ1, θ2, θ̇1, θ̇2).
 pub const N: usize = 4;
 /// Input dimension of the arm, u = (τ1, τ2).
@@ -71,9 +73,23 @@ pub enum GainError {
     /// The result contains NaN or infinity (e.g. a kinematic singularity).
     #[error("gains at t = {t} s are not finite ({what})")]
     NotFinite { t: f64, what: String },
-    /// Any other failure of the method (loss of controllability, out of reach, ...).
-    #[error("{0}")]
-    Method(String),
+    /// STEP 1 found controllability indices the gain source is not built for.
+    #[error("controllability indices {mu:?}; {built} μ = (2, 2)")]
+    Structure { mu: Vec<usize>, built: &'static str },
+    /// Any other failure of the method (loss of controllability, a design that does not fit μ,
+    /// a jet too long, ...).
+    #[error(transparent)]
+    Method(MethodError),
+}
+
+impl From<MethodError> for GainError {
+    /// A non-finite result is reported as [`GainError::NotFinite`] whichever path found it.
+    fn from(e: MethodError) -> Self {
+        match e {
+            MethodError::NotFinite { t, what } => GainError::NotFinite { t, what },
+            e => GainError::Method(e),
+        }
+    }
 }
 
 /// A source of gains along the reference trajectory.

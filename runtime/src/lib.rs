@@ -2,20 +2,18 @@
 //! metrics. Every law consumes a [`gains::GainSource`], implemented by the generated and the
 //! numeric path alike.
 
+pub mod claims;
 pub mod config;
 pub mod disturbance;
 pub mod gains;
 pub mod law;
 pub mod metrics;
-pub mod numeric;
+pub mod numeric_source;
 pub mod output;
-pub mod plant;
 pub mod plot;
-pub mod pole;
 pub mod record;
 pub mod scenario;
 pub mod scenarios;
 pub mod serve;
-pub mod sliding;
+pub mod simulator;
 pub mod summary;
-pub mod validate;

@@ -1,5 +1,6 @@
-//! Scalar metrics of one run, computed from the recorded [`Sample`]s, and the checks of the
-//! paper's claims about the approach of σ to the surface (§3.3, (48)).
+//! Scalar metrics of one run, computed from the recorded [`Sample`]s, and the measures behind the
+//! paper's claims about the approach of σ to the surface (§3.3, (48)), which
+//! [`crate::claims`] checks.
 //!
 //! # Definitions
 //!
@@ -27,9 +28,8 @@
 //!
 //! σ is recorded every control tick (e.g. 1 ms) while the discrete law samples every Ts
 //! (e.g. 10 ms). [`sigma_at_instants`] picks σ at the sample instants t_k = k·Ts (the first recorded
-//! tick at or after each instant); [`sign_alternation_sampled`] and [`monotone_approach`] work on
-//! those values. [`sign_alternation`] instead collapses runs of equal consecutive values (σ held
-//! between samples) and needs no period.
+//! tick at or after each instant); [`alternation_fraction`] and [`monotone_until_band`] work on
+//! those values.
 //!
 //! - The *sign-alternation fraction* of a sequence σ_0, σ_1, … is the fraction of consecutive pairs
 //!   with σ_k σ_(k+1) < 0 (a zero never alternates). (48) with 1 < η < 2 gives σ(k+1) =
@@ -38,6 +38,9 @@
 //!   happens inside the band is not checked. (48) with 0 < η ≤ 1.
 
 use crate::record::Sample;
+
+/// The transient the reported metrics leave out, s: the convergence from the initial offset.
+pub const TRANSIENT_S: f64 = 2.0;
 
 /// Metrics of one run; see the [module documentation](self) for the definitions.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -168,22 +171,6 @@ pub fn monotone_until_band(values: &[f64], band: f64) -> bool {
     true
 }
 
-/// Sign-alternation fraction of σ_`channel` (0-based) over t ≥ `from_t`, on the sequence of its
-/// *distinct consecutive* values (runs of equal values, σ held between samples, count once).
-///
-/// # Panics
-/// If `channel` > 1.
-pub fn sign_alternation(samples: &[Sample], channel: usize, from_t: f64) -> f64 {
-    let mut values: Vec<f64> = Vec::new();
-    for s in samples.iter().filter(|s| s.t >= from_t) {
-        let v = s.sigma[channel];
-        if values.last() != Some(&v) {
-            values.push(v);
-        }
-    }
-    alternation_fraction(&values)
-}
-
 /// (t_k, σ_`channel`) at the sample instants t_k = k·`sample_period` ≥ `from_t`: for each instant,
 /// the first recorded sample with t ≥ t_k (within 10⁻⁹ relative tolerance). Instants with no
 /// recorded tick before the next instant are skipped.
@@ -213,37 +200,6 @@ pub fn sigma_at_instants(
         }
     }
     out
-}
-
-/// Sign-alternation fraction of σ_`channel` at the sample instants of period `sample_period`
-/// from `from_t` on (see [`sigma_at_instants`]).
-pub fn sign_alternation_sampled(
-    samples: &[Sample],
-    channel: usize,
-    from_t: f64,
-    sample_period: f64,
-) -> f64 {
-    let values: Vec<f64> = sigma_at_instants(samples, channel, from_t, sample_period)
-        .into_iter()
-        .map(|(_, v)| v)
-        .collect();
-    alternation_fraction(&values)
-}
-
-/// Whether |σ_`channel`| is non-increasing at the sample instants (period `sample_period`, from
-/// `from_t` on) until it is within `band`.
-pub fn monotone_approach(
-    samples: &[Sample],
-    channel: usize,
-    from_t: f64,
-    sample_period: f64,
-    band: f64,
-) -> bool {
-    let values: Vec<f64> = sigma_at_instants(samples, channel, from_t, sample_period)
-        .into_iter()
-        .map(|(_, v)| v)
-        .collect();
-    monotone_until_band(&values, band)
 }
 
 #[cfg(test)]
@@ -362,47 +318,54 @@ mod tests {
         })
     }
 
+    /// σ_`channel` at the instants of period `ts` from `from_t` on.
+    fn sampled(s: &[Sample], channel: usize, from_t: f64, ts: f64) -> Vec<f64> {
+        sigma_at_instants(s, channel, from_t, ts)
+            .into_iter()
+            .map(|(_, v)| v)
+            .collect()
+    }
+
     #[test]
     fn eta_above_one_alternates() {
         let s = discrete_sigma(1.5, 0.01, 0.2);
-        assert_eq!(sign_alternation(&s, 0, 0.0), 1.0);
-        assert_eq!(sign_alternation_sampled(&s, 0, 0.0, 0.01), 1.0);
-        assert_eq!(sign_alternation_sampled(&s, 1, 0.05, 0.01), 1.0);
+        assert_eq!(alternation_fraction(&sampled(&s, 0, 0.0, 0.01)), 1.0);
+        assert_eq!(alternation_fraction(&sampled(&s, 1, 0.05, 0.01)), 1.0);
         // Magnitudes halve: monotone in |σ| although the sign alternates.
-        assert!(monotone_approach(&s, 0, 0.0, 0.01, 1e-6));
+        assert!(monotone_until_band(&sampled(&s, 0, 0.0, 0.01), 1e-6));
     }
 
     #[test]
     fn eta_below_one_is_monotone_and_does_not_alternate() {
         let s = discrete_sigma(0.5, 0.01, 0.3);
-        assert_eq!(sign_alternation(&s, 0, 0.0), 0.0);
-        assert_eq!(sign_alternation_sampled(&s, 0, 0.0, 0.01), 0.0);
-        assert!(monotone_approach(&s, 0, 0.0, 0.01, 1e-6));
-        assert!(monotone_approach(&s, 1, 0.0, 0.01, 1e-6));
+        assert_eq!(alternation_fraction(&sampled(&s, 0, 0.0, 0.01)), 0.0);
+        assert!(monotone_until_band(&sampled(&s, 0, 0.0, 0.01), 1e-6));
+        assert!(monotone_until_band(&sampled(&s, 1, 0.0, 0.01), 1e-6));
     }
 
     #[test]
     fn growth_outside_the_band_is_not_monotone() {
         let s = discrete_sigma(-0.2, 0.01, 0.2); // |σ| grows by 1.2 per step
-        assert!(!monotone_approach(&s, 0, 0.0, 0.01, 1e-3));
+        assert!(!monotone_until_band(&sampled(&s, 0, 0.0, 0.01), 1e-3));
         // Inside the band, growth is tolerated.
         assert!(monotone_until_band(&[1.0, 0.5, 0.01, 0.02, 0.015], 0.05));
         assert!(!monotone_until_band(&[1.0, 0.5, 0.6, 0.01], 0.05));
     }
 
     #[test]
-    fn sampled_variant_sees_a_continuously_recomputed_sigma() {
+    fn instants_see_a_continuously_recomputed_sigma() {
         // σ recomputed every tick (no held runs) but alternating at the 10 ms instants only:
-        // σ(t) = (−0.5)^k (1 + 0.01 (t − kTs)) inside sample k. The distinct-value variant sees
-        // mostly same-sign neighbours; the sampled one sees the alternation.
+        // σ(t) = (−0.5)^k (1 + 0.01 (t − kTs)) inside sample k. Tick to tick it mostly keeps its
+        // sign; at the instants it alternates.
         let ts = 0.01;
         let s = run(0.2, |t, s| {
             let k = ((t + 1e-12) / ts).floor() as i32;
             let v = (-0.5f64).powi(k) * (1.0 + 0.01 * (t - k as f64 * ts));
             s.sigma = [v, v];
         });
-        assert!(sign_alternation(&s, 0, 0.0) < 0.2);
-        assert_eq!(sign_alternation_sampled(&s, 0, 0.0, ts), 1.0);
+        let every_tick: Vec<f64> = s.iter().map(|s| s.sigma[0]).collect();
+        assert!(alternation_fraction(&every_tick) < 0.2);
+        assert_eq!(alternation_fraction(&sampled(&s, 0, 0.0, ts)), 1.0);
         let inst = sigma_at_instants(&s, 0, 0.0, ts);
         assert_eq!(inst.len(), 21);
         for (k, (t, _)) in inst.iter().enumerate() {

@@ -6,7 +6,7 @@
 use crate::gains::{GainError, GainSource, Gains};
 use tvsmc_core::arm::{ArmModel, ArmParams};
 use tvsmc_core::linalg::Mat;
-use tvsmc_core::numeric::{analyze, check_design, gains_at, r_at, GainsAt, MethodError, Structure};
+use tvsmc_core::numeric::{analyze, check_design, gains_at, r_at, GainsAt, Structure};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
 
@@ -41,19 +41,18 @@ impl NumericSource {
 
     /// The full result at t (with Ṫ; its identity residual is [`GainsAt::residual`]).
     pub fn detail(&self, t: f64) -> Result<GainsAt, GainError> {
-        gains_at(&self.model, &self.circle, &self.design, &self.structure, t).map_err(method_error)
+        Ok(gains_at(
+            &self.model,
+            &self.circle,
+            &self.design,
+            &self.structure,
+            t,
+        )?)
     }
 
     /// R(t) of (7), for the conditioning check of `tvsmc check`.
     pub fn r_at(&self, t: f64) -> Result<Mat<f64>, GainError> {
-        r_at(&self.model, &self.circle, &self.structure, t).map_err(method_error)
-    }
-}
-
-fn method_error(e: MethodError) -> GainError {
-    match e {
-        MethodError::NotFinite { t, what } => GainError::NotFinite { t, what },
-        e => GainError::Method(e.to_string()),
+        Ok(r_at(&self.model, &self.circle, &self.structure, t)?)
     }
 }
 
@@ -64,16 +63,13 @@ pub fn arm_structure(
     model: &ArmParams,
     circle: &Circle<f64>,
     design: &Design<f64>,
-    built: &str,
+    built: &'static str,
 ) -> Result<Structure, GainError> {
-    let s = analyze(&model.model::<f64>(), circle, 0.0).map_err(method_error)?;
+    let s = analyze(&model.model::<f64>(), circle, 0.0)?;
     if s.mu != [2, 2] {
-        return Err(GainError::Method(format!(
-            "controllability indices {:?}; {built} μ = (2, 2)",
-            s.mu
-        )));
+        return Err(GainError::Structure { mu: s.mu, built });
     }
-    check_design(design, &s.mu).map_err(method_error)?;
+    check_design(design, &s.mu)?;
     Ok(s)
 }
 

@@ -15,10 +15,9 @@
 use crate::config::{Config, ConfigError};
 use crate::disturbance;
 use crate::gains::{GainError, GainSource};
-use crate::law::{self, LawOutput};
-use crate::plant::Arm;
+use crate::law::{LawError, LawOutput};
 use crate::record::Sample;
-use crate::sliding::{sgn, SlidingError};
+use crate::simulator::{coulomb, Arm};
 use tvsmc_core::arm::forward_kinematics;
 
 /// Why a run failed.
@@ -27,7 +26,7 @@ pub enum RunError {
     #[error("invalid config: {0}")]
     Config(#[from] ConfigError),
     #[error("{0}")]
-    Law(#[from] SlidingError),
+    Law(#[from] LawError),
     #[error("gains failed at t = {t} s: {source}")]
     Gains { t: f64, source: GainError },
     #[error("simulation produced a non-finite {quantity} at t = {t} s")]
@@ -84,8 +83,7 @@ fn tick_time(k: usize, tc: f64) -> f64 {
 /// The friction feed-forward D̂(θ̇*) = F̂ sgn θ̇* of the design model.
 pub fn friction_feedforward(config: &Config, thd_ref: [f64; 2]) -> [f64; 2] {
     if config.feedforward.friction {
-        let f = config.model.friction;
-        [f[0] * sgn(thd_ref[0]), f[1] * sgn(thd_ref[1])]
+        coulomb(config.model.friction, thd_ref)
     } else {
         [0.0; 2]
     }
@@ -122,7 +120,7 @@ pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError
     config.validate()?;
     let sim = &config.simulation;
     let arm = Arm::new(config.plant_params(), sim.stick_velocity);
-    let mut law = law::build(config)?;
+    let mut law = config.law()?;
     let tc = sim.control_period;
     let substeps = config.substeps();
     let h = tc / substeps as f64;

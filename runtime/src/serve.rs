@@ -13,7 +13,7 @@ use std::io::{BufRead, Write};
 
 use crate::config::Config;
 use crate::gains::GainSource;
-use crate::law;
+
 use crate::scenario::{friction_feedforward, limit_torque, RunError};
 
 /// Why serving stopped.
@@ -60,7 +60,7 @@ pub fn serve(
     mut errors: impl Write,
 ) -> Result<(), ServeError> {
     config.validate().map_err(RunError::from)?;
-    let mut law = law::build(config).map_err(RunError::from)?;
+    let mut law = config.law().map_err(RunError::from)?;
     for (n, line) in input.lines().enumerate() {
         let line = line?;
         let trimmed = line.trim();

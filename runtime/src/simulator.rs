@@ -63,7 +63,7 @@ impl Arm {
         let rhs = [torque[0] - c[0], torque[1] - c[1]];
         // Friction of slipping joints: F sgn θ̇ (outside the band).
         let level = self.params.friction;
-        let fric = [level[0] * sgn(x[2]), level[1] * sgn(x[3])];
+        let fric = coulomb(level, [x[2], x[3]]);
         if x[2].abs() < self.stick_velocity || x[3].abs() < self.stick_velocity {
             return self.stick_slip([[m11, m12], [m12, m22]], rhs, fric, x);
         }
@@ -181,8 +181,20 @@ impl Arm {
     }
 }
 
+/// Coulomb friction F_i sgn v_i per joint (57), with sgn(0) = 0: the slipping friction of the
+/// plant and the design model's friction feed-forward.
+pub fn coulomb(level: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    [level[0] * sgn(v[0]), level[1] * sgn(v[1])]
+}
+
 fn sgn(x: f64) -> f64 {
-    crate::sliding::sgn(x)
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 /// (sin(θ + δ), cos(θ + δ)) from (sin θ, cos θ) by the angle-addition formulas, with sin δ and

@@ -8,7 +8,7 @@ use tvsmc_core::jet::Jet;
 use tvsmc_core::linalg::Mat;
 use tvsmc_runtime::config::Config;
 use tvsmc_runtime::gains::{GainError, GainSource};
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::numeric_source::NumericSource;
 
 type J = Jet<f64, 6>;
 

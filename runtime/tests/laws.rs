@@ -7,9 +7,8 @@
 //! exactly ω̇ = A*ω + B*v with ω = TΔx (26), (29).
 
 use tvsmc_runtime::gains::Gains;
-use tvsmc_runtime::law::Law;
-use tvsmc_runtime::pole::{a_star, feedback, PolePlacement};
-use tvsmc_runtime::sliding::{sgn, zoh, ContinuousSmc, DiscreteSmc};
+use tvsmc_runtime::law::discrete::zoh;
+use tvsmc_runtime::law::{sgn, ContinuousSmc, DiscreteSmc, Law, PolePlacement};
 
 const ALPHA: [[f64; 2]; 2] = [[100.0, 20.0], [100.0, 20.0]];
 
@@ -51,6 +50,23 @@ fn inv4(a: &M4) -> M4 {
 }
 
 /// The test system: gains and (A, B).
+/// A_i* of (21) for μ_i = 2, written out here (not the runtime's) so the test system is
+/// independent of the code under test.
+fn a_star(alpha: [f64; 2]) -> [[f64; 2]; 2] {
+    [[0.0, 1.0], [-alpha[0], -alpha[1]]]
+}
+
+/// Λ⁻¹(−D x + v) (27) by the explicit 2×2 inverse.
+fn feedback(g: &Gains, x: &[f64; 4], v: [f64; 2]) -> [f64; 2] {
+    let l = &g.lambda;
+    let det = l[0][0] * l[1][1] - l[0][1] * l[1][0];
+    let r: [f64; 2] = std::array::from_fn(|i| v[i] - (0..4).map(|k| g.d[i][k] * x[k]).sum::<f64>());
+    [
+        (l[1][1] * r[0] - l[0][1] * r[1]) / det,
+        (l[0][0] * r[1] - l[1][0] * r[0]) / det,
+    ]
+}
+
 fn system() -> Gains {
     let t: M4 = [
         [0.34, 0.07, 0.0, 0.0],
@@ -110,7 +126,12 @@ fn omega(g: &Gains, x: &[f64; 4]) -> [f64; 4] {
 
 /// RK4 of ẋ = A x + B Λ⁻¹(−D x + v) with v held.
 fn rk4(g: &Gains, x: &[f64; 4], v: [f64; 2], h: f64) -> [f64; 4] {
-    let f = |x: &[f64; 4]| xdot(g, x, feedback(g, x, v));
+    rk4_with(g, x, h, |x| feedback(g, x, v))
+}
+
+/// RK4 of ẋ = A x + B u(x).
+fn rk4_with(g: &Gains, x: &[f64; 4], h: f64, mut u: impl FnMut(&[f64; 4]) -> [f64; 2]) -> [f64; 4] {
+    let mut f = |x: &[f64; 4]| xdot(g, x, u(x));
     let add = |x: &[f64; 4], k: &[f64; 4], s: f64| -> [f64; 4] {
         std::array::from_fn(|i| x[i] + s * k[i])
     };
@@ -310,9 +331,8 @@ fn pole_placement_alone_decays_with_the_double_pole_at_minus_ten() {
     let w0 = omega(&g, &x);
     let h = 1e-4;
     for n in 1..=5000 {
-        let du = law.control(0.0, &g, &x).du;
-        assert_eq!(du, feedback(&g, &x, [0.0; 2]));
-        x = rk4(&g, &x, [0.0; 2], h);
+        // The law itself closes the loop at every RK4 stage.
+        x = rk4_with(&g, &x, h, |x| law.control(0.0, &g, x).du);
         if n % 500 == 0 {
             let t = n as f64 * h;
             let w = omega(&g, &x);

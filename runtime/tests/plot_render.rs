@@ -1,15 +1,12 @@
 //! The figures of `plot`, drawn from synthetic runs: every file is written, atomically, the SVG is
-//! byte-for-byte reproducible, errors name the file, and a paper-sized batch plots quickly.
-//!
-//! `gallery_for_inspection` leaves a full set in `$TMPDIR/tvsmc-plots` to look at.
+//! byte-for-byte reproducible, errors name the file. (The real figures are what `tvsmc paper`
+//! writes; its wall time, plots included, is a figure of `tvsmc bench`.)
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use tvsmc_runtime::plot::{overlay_error, scenario_plots, PlotError};
 use tvsmc_runtime::record::Sample;
-use tvsmc_runtime::{metrics, summary};
 
 const L1: f64 = 0.2;
 const L2: f64 = 0.2;
@@ -220,10 +217,9 @@ fn unwritable_directory_is_an_error_naming_it() {
     std::fs::write(&blocker, b"x").unwrap();
     let s = synthetic(1.0, 0.0, 0.0, false, false);
     let err = scenario_plots(&blocker.join("sub"), "x", &s).unwrap_err();
-    assert!(
-        err.to_string().contains("file/sub") || err.to_string().contains("file"),
-        "{err}"
-    );
+    // The message names the directory that could not be made.
+    let want = blocker.join("sub").display().to_string();
+    assert!(err.to_string().contains(&want), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -236,75 +232,4 @@ fn non_finite_values_do_not_break_plotting() {
     s[702].sigma[1] = f64::NAN;
     scenario_plots(&dir, "nan", &s).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// Five 10 s scenarios at 1 ms plus the overlay, as `tvsmc paper` plots them.
-#[test]
-fn paper_sized_batch_timing() {
-    let dir = scratch("timing");
-    let runs: Vec<(String, Vec<Sample>)> = [
-        ("s1-pp-csmc", synthetic(10.0, 1e-4, 1.0, false, true)),
-        ("s2-pp-dsmc", synthetic(10.0, 1e-4, 0.02, false, true)),
-        ("s3-pp-dsmc-dist", synthetic(10.0, 2e-4, 0.02, true, true)),
-        ("s4-pp-dist", synthetic(10.0, 2e-3, 0.0, true, false)),
-        (
-            "s5-pp-dsmc-eta1.5",
-            synthetic(10.0, 1e-4, 0.05, false, true),
-        ),
-    ]
-    .into_iter()
-    .map(|(n, s)| (n.to_string(), s))
-    .collect();
-    let start = Instant::now();
-    for (name, s) in &runs {
-        scenario_plots(&dir.join(name), name, s).unwrap();
-    }
-    overlay_error(
-        &dir.join("error_s3_vs_s4"),
-        &[("s3", &runs[2].1), ("s4", &runs[3].1)],
-    )
-    .unwrap();
-    let elapsed = start.elapsed();
-    eprintln!(
-        "plotted 5 scenarios + overlay (52 files) in {:.0} ms",
-        elapsed.as_secs_f64() * 1e3
-    );
-    // Generous bound for debug builds on a loaded machine; the figure is reported above.
-    assert!(elapsed.as_secs_f64() < 20.0, "{elapsed:?}");
-    std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// Leaves a full set of figures in `$TMPDIR/tvsmc-plots` for a person to look at.
-#[test]
-fn gallery_for_inspection() {
-    let dir = std::env::temp_dir().join("tvsmc-plots");
-    let csmc = synthetic(10.0, 1e-4, 1.0, false, true);
-    let dsmc = synthetic(10.0, 2e-4, 0.02, true, true);
-    let pp = synthetic(10.0, 2e-3, 0.0, true, false);
-    scenario_plots(&dir.join("s1-pp-csmc"), "s1-pp-csmc", &csmc).unwrap();
-    scenario_plots(&dir.join("s3-pp-dsmc-dist"), "s3-pp-dsmc-dist", &dsmc).unwrap();
-    scenario_plots(&dir.join("s4-pp-dist"), "s4-pp-dist", &pp).unwrap();
-    overlay_error(
-        &dir.join("error_s3_vs_s4"),
-        &[("s3-pp-dsmc-dist", &dsmc), ("s4-pp-dist", &pp)],
-    )
-    .unwrap();
-    let rows: Vec<(String, metrics::Metrics)> = [
-        ("s1-pp-csmc", &csmc),
-        ("s3-pp-dsmc-dist", &dsmc),
-        ("s4-pp-dist", &pp),
-    ]
-    .into_iter()
-    .map(|(n, s)| (n.to_string(), metrics::compute(s, 2.0)))
-    .collect();
-    assert!(rows[1].1.rms_err_mm < rows[2].1.rms_err_mm);
-    assert!(rows[0].1.chatter > 5.0 * rows[1].1.chatter);
-    let notes = vec![format!(
-        "synthetic data: RMS error ratio s3/s4 = {:.3}",
-        rows[1].1.rms_err_mm / rows[2].1.rms_err_mm
-    )];
-    std::fs::write(dir.join("summary.md"), summary::summary_md(&rows, &notes)).unwrap();
-    std::fs::write(dir.join("summary.csv"), summary::summary_csv(&rows)).unwrap();
-    eprintln!("{}", summary::table(&rows));
-    eprintln!("figures in {}", dir.display());
 }

@@ -1,12 +1,19 @@
 //! The scenario runner end to end on the numeric gain path: determinism of the CSV, a clear error
-//! for a diverging run, the shipped scenarios and the paper's claims they must show.
+//! for a diverging run, the shipped scenarios, the paper's claims they must show ([`claims`]) and
+//! their figures against the recorded ones (`common/figures.rs`).
 
+mod common {
+    pub mod figures;
+}
+use common::figures;
+use tvsmc_runtime::claims::{self, Observed};
 use tvsmc_runtime::config::{Config, LawKind};
-use tvsmc_runtime::metrics;
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
+use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::record::Sample;
 use tvsmc_runtime::scenario::{run, simulate, write_csv, RunError};
 use tvsmc_runtime::scenarios::SCENARIOS;
+use tvsmc_runtime::summary;
 
 fn source(c: &Config) -> NumericSource {
     NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap()
@@ -100,75 +107,46 @@ fn shipped_scenarios_parse_validate_and_are_named_after_their_file() {
     );
 }
 
-/// σ at the discrete sample instants k·Ts (rows are one per 1 ms tick, Ts = 10 ms).
-fn sampled_sigma(samples: &[Sample], channel: usize, every: usize, n: usize) -> Vec<f64> {
-    samples
-        .iter()
-        .step_by(every)
-        .take(n)
-        .map(|s| s.sigma[channel])
-        .collect()
-}
-
 #[test]
-fn the_paper_claims_hold_in_simulation() {
-    let runs: Vec<(String, Vec<Sample>)> = SCENARIOS
+fn the_paper_claims_hold_and_the_figures_match_the_recorded_ones() {
+    let configs: Vec<Config> = SCENARIOS
         .iter()
-        .map(|(name, text)| {
-            let c = Config::parse_and_validate(text).unwrap();
-            (
-                name.to_string(),
-                run(&c, &source(&c)).unwrap_or_else(|e| panic!("{name}: {e}")),
-            )
+        .map(|(_, text)| Config::parse_and_validate(text).unwrap())
+        .collect();
+    let runs: Vec<(Vec<Sample>, Metrics)> = configs
+        .iter()
+        .map(|c| {
+            let s = run(c, &source(c)).unwrap_or_else(|e| panic!("{}: {e}", c.scenario.name));
+            let m = metrics::compute(&s, TRANSIENT_S);
+            (s, m)
         })
         .collect();
-    let m: Vec<metrics::Metrics> = runs.iter().map(|(_, s)| metrics::compute(s, 2.0)).collect();
-    // All converge: end-point error over the last second below 2 mm (s3 carries the disturbance),
-    // 0.01 mm for the undisturbed ones.
-    for (i, (name, _)) in runs.iter().enumerate() {
-        let bound = if name.contains("dist") {
-            if name.starts_with("s4") {
-                25.0
-            } else {
-                2.0
-            }
-        } else {
-            0.01
-        };
-        assert!(
-            m[i].final_err_mm < bound,
-            "{name}: final error {} mm",
-            m[i].final_err_mm
-        );
+    let observed: Vec<Observed> = configs
+        .iter()
+        .zip(&runs)
+        .map(|(c, (samples, metrics))| Observed {
+            name: &c.scenario.name,
+            config: c,
+            samples,
+            metrics,
+        })
+        .collect();
+    let claims = claims::check(&observed);
+    // Two ratios, two reaching claims for each of s2 and s5, five convergence claims.
+    assert_eq!(claims.len(), 11, "{claims:#?}");
+    for c in &claims {
+        assert!(c.holds, "{c}");
     }
-    // s1 chatters ≥ 5× s2.
+    let rows: Vec<(String, Metrics)> = configs
+        .iter()
+        .zip(&runs)
+        .map(|(c, r)| (c.scenario.name.clone(), r.1))
+        .collect();
+    let bad = figures::regressions(&summary::summary_csv(&rows));
     assert!(
-        m[0].chatter >= 5.0 * m[1].chatter,
-        "chatter {} vs {}",
-        m[0].chatter,
-        m[1].chatter
+        bad.is_empty(),
+        "figures moved by more than ×{}:\n{}",
+        figures::FACTOR,
+        bad.join("\n")
     );
-    // s3 RMS error ≤ 0.5× s4.
-    assert!(
-        m[2].rms_err_mm <= 0.5 * m[3].rms_err_mm,
-        "rms {} vs {}",
-        m[2].rms_err_mm,
-        m[3].rms_err_mm
-    );
-    // η = 1.5 alternates over the reaching phase; η = 1 approaches monotonically.
-    for ch in 0..2 {
-        let s5 = sampled_sigma(&runs[4].1, ch, 10, 5);
-        assert!(
-            s5.windows(2).all(|w| w[0] * w[1] < 0.0),
-            "s5 σ{}: {s5:?}",
-            ch + 1
-        );
-        let s2 = sampled_sigma(&runs[1].1, ch, 10, 30);
-        let band = 0.1 * s2[0].abs();
-        assert!(
-            metrics::monotone_until_band(&s2, band),
-            "s2 σ{}: {s2:?}",
-            ch + 1
-        );
-    }
 }

@@ -3,8 +3,7 @@
 
 use tvsmc_runtime::config::Config;
 use tvsmc_runtime::gains::GainSource;
-use tvsmc_runtime::law;
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::serve::serve;
 
 #[test]
@@ -35,7 +34,7 @@ fn answers_valid_lines_and_reports_bad_ones() {
         "{err}"
     );
     // Same answers as the law driven directly with the same t values.
-    let mut l = law::build(&c).unwrap();
+    let mut l = c.law().unwrap();
     let states = [
         (0.0, [x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3]]),
         (0.005, [x0[0] - 0.04, x0[1] + 0.09, x0[2], x0[3]]),

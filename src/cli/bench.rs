@@ -18,9 +18,9 @@ use tvsmc_core::numeric::{analyze, gains_from_jets};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
 use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::law::ContinuousSmc;
 use tvsmc_runtime::law::Law;
-use tvsmc_runtime::numeric::NumericSource;
-use tvsmc_runtime::sliding::ContinuousSmc;
+use tvsmc_runtime::numeric_source::NumericSource;
 
 /// The gains of the benchmark's continuous law (issue 5), `[s0_1, s0_2, q_1, q_2, k_1, k_2]`.
 pub const SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
@@ -70,14 +70,14 @@ fn jet_inputs(
         .collect()
 }
 
-/// Runs every measurement. `quick` shortens the repeats (for tests).
-pub fn measure(quick: bool) -> Result<Vec<Figure>, CliError> {
-    let (repeats, batch) = if quick { (3, 200) } else { (31, 20_000) };
+/// Runs every measurement.
+pub fn measure() -> Result<Vec<Figure>, CliError> {
+    let (repeats, batch) = (31, 20_000);
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
     let plant = params.model::<f64>();
-    let s = analyze(&plant, &circle, 0.0).map_err(|e| CliError::Run(e.to_string()))?;
+    let s = analyze(&plant, &circle, 0.0)?;
     let (mv, rv) = (layout::arm_model(&params), layout::circle(&circle));
     let dv: [f64; 6] = layout::design(&design).try_into().expect("6 design values");
     let jets = jet_inputs(&circle, 256);
@@ -139,8 +139,7 @@ pub fn measure(quick: bool) -> Result<Vec<Figure>, CliError> {
         value: gen_step,
         unit: "ns",
     });
-    let source =
-        NumericSource::new(&params, &circle, &design).map_err(|e| CliError::Run(e.to_string()))?;
+    let source = NumericSource::new(&params, &circle, &design)?;
     let mut law = ContinuousSmc::new([[100.0, 20.0]; 2], [10.0; 2], [0.5; 2], [5.0; 2], [0.0; 2]);
     let num_step = ns_per_call(repeats, batch / 20, |k| {
         let t = (k % 10_000) as f64 * 1e-3;
@@ -168,24 +167,19 @@ pub fn measure(quick: bool) -> Result<Vec<Figure>, CliError> {
         .iter()
         .find(|c| c.scenario.name.starts_with("s2-"))
         .expect("s2 ships");
-    let mut short = s2.clone();
-    if quick {
-        short.simulation.duration = 1.0;
-    }
-    let gsrc = GeneratedSource::new(&params, &circle, &design)
-        .map_err(|e| CliError::Run(e.to_string()))?;
+    let gsrc = GeneratedSource::new(&params, &circle, &design)?;
     // Median wall time over repeated runs (one run is ~20 ms, short enough to be disturbed).
     let mut walls = Vec::new();
-    for _ in 0..if quick { 1 } else { SIM_REPEATS } {
+    for _ in 0..SIM_REPEATS {
         let start = Instant::now();
-        let run = tvsmc_runtime::scenario::simulate(&short, &gsrc)
-            .map_err(|e| CliError::Run(e.to_string()))?;
+        let run = tvsmc_runtime::scenario::simulate(s2, &gsrc)
+            .map_err(|e| CliError::simulation(&s2.scenario.name, e))?;
         walls.push(start.elapsed().as_secs_f64());
         black_box(run.samples.len());
     }
     walls.sort_by(f64::total_cmp);
     let wall = walls[walls.len() / 2];
-    let steps = (short.simulation.duration / short.simulation.step).round();
+    let steps = (s2.simulation.duration / s2.simulation.step).round();
     figs.push(Figure {
         key: "sim_steps_per_s",
         what: "simulator RK4 steps per second (s2, generated path)",
@@ -195,28 +189,26 @@ pub fn measure(quick: bool) -> Result<Vec<Figure>, CliError> {
     figs.push(Figure {
         key: "sim_realtime_factor",
         what: "simulated seconds per wall second (s2)",
-        value: short.simulation.duration / wall,
+        value: s2.simulation.duration / wall,
         unit: "×",
     });
 
-    if !quick {
-        let dir = std::env::temp_dir().join(format!("tvsmc-bench-paper-{}", std::process::id()));
-        let start = Instant::now();
-        super::run::paper(&dir, None)?;
-        let wall = start.elapsed().as_secs_f64();
-        let _ = std::fs::remove_dir_all(&dir);
-        figs.push(Figure {
-            key: "paper_wall_s",
-            what: "wall time of `tvsmc paper` (5 scenarios, plots)",
-            value: wall,
-            unit: "s",
-        });
-    }
+    let dir = std::env::temp_dir().join(format!("tvsmc-bench-paper-{}", std::process::id()));
+    let start = Instant::now();
+    super::run::paper(&dir, None)?;
+    let wall = start.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    figs.push(Figure {
+        key: "paper_wall_s",
+        what: "wall time of `tvsmc paper` (5 scenarios, plots)",
+        value: wall,
+        unit: "s",
+    });
     Ok(figs)
 }
 
 pub fn run(kv: bool) -> Result<(), CliError> {
-    let figs = measure(false)?;
+    let figs = measure()?;
     for f in &figs {
         if kv {
             println!("{}={}", f.key, f.value);

@@ -7,7 +7,7 @@ use std::path::Path;
 use tvsmc_core::linalg::condition_number;
 use tvsmc_core::numeric::controllability_at;
 use tvsmc_runtime::config::Config;
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::numeric_source::NumericSource;
 
 /// Largest accepted relative residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, relative to the largest
 /// entry of Ṫ and TA.
@@ -49,8 +49,7 @@ pub fn measure(config: &Config) -> Result<Report, CliError> {
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
     // The config is validated (design included): what fails here is STEP 1 at t = 0, i.e.
     // controllability, which is what `check` reports (exit 1).
-    let source = NumericSource::new(&model, &circle, &design)
-        .map_err(|e| CliError::Run(format!("controllability: {e}")))?;
+    let source = NumericSource::new(&model, &circle, &design).map_err(CliError::Source)?;
     let mu = source.structure().mu.clone();
     let plant = model.model::<f64>();
     let mut r = Report {
@@ -66,10 +65,9 @@ pub fn measure(config: &Config) -> Result<Report, CliError> {
     };
     for k in 0..SAMPLES {
         let t = circle.period * k as f64 / SAMPLES as f64;
-        let idx =
-            controllability_at(&plant, &circle, t).map_err(|e| CliError::Run(e.to_string()))?;
+        let idx = controllability_at(&plant, &circle, t)?;
         if idx.mu != mu {
-            return Err(CliError::Run(format!(
+            return Err(CliError::Check(format!(
                 "at t = {t} s STEP 1 gives μ = {:?}, but μ = {mu:?} at t = 0: the structure changes",
                 idx.mu
             )));
@@ -80,8 +78,8 @@ pub fn measure(config: &Config) -> Result<Report, CliError> {
                 t,
             };
         }
-        let g = source.detail(t).map_err(|e| CliError::Run(e.to_string()))?;
-        let rt = source.r_at(t).map_err(|e| CliError::Run(e.to_string()))?;
+        let g = source.detail(t)?;
+        let rt = source.r_at(t)?;
         r.residual.update(g.residual(&design.alpha), t);
         r.cond_r.update(condition_number(&rt), t);
         r.cond_t.update(condition_number(&g.t_mat), t);
@@ -118,14 +116,14 @@ pub fn run(config: Option<&Path>) -> Result<(), CliError> {
             } else {
                 ""
             };
-            return Err(CliError::Run(format!(
+            return Err(CliError::Check(format!(
                 "cond({name}) = {:.3e}{singular} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
                 w.value, w.t
             )));
         }
     }
     if r.residual.value.is_nan() || r.residual.value > IDENTITY_TOL {
-        return Err(CliError::Run(format!(
+        return Err(CliError::Check(format!(
             "identity (26) residual {:.3e} at t = {} s exceeds {IDENTITY_TOL:e}",
             r.residual.value, r.residual.t
         )));

@@ -63,7 +63,7 @@ pub fn table(
     for t in grid {
         let g = source
             .gains(t)
-            .map_err(|e| CliError::Run(format!("gains at t = {t} s: {e}")))?;
+            .map_err(|source| CliError::Gains { t, source })?;
         out.push_str(&row(t, &g));
         out.push('\n');
     }
@@ -83,5 +83,5 @@ pub fn run(
     std::io::stdout()
         .lock()
         .write_all(text.as_bytes())
-        .map_err(|e| CliError::Run(format!("writing to stdout: {e}")))
+        .map_err(CliError::Stdout)
 }

@@ -8,6 +8,14 @@ pub mod serve;
 pub mod setup;
 
 use std::fmt::Write as _;
+use std::path::PathBuf;
+use tvsmc_core::numeric::MethodError;
+use tvsmc_runtime::config::ConfigError;
+use tvsmc_runtime::gains::GainError;
+use tvsmc_runtime::output::OutputError;
+use tvsmc_runtime::plot::PlotError;
+use tvsmc_runtime::scenario::RunError;
+use tvsmc_runtime::serve::ServeError;
 
 /// Which implementation computes the gains.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -19,20 +27,82 @@ pub enum PathKind {
     Numeric,
 }
 
-/// A failed command: bad input (exit 2) or a failed run (exit 1).
+/// A failed command: bad input (exit 2) or a failed run (exit 1), with its typed cause.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
+    /// A bad flag or argument value (exit 2).
     #[error("{0}")]
     Usage(String),
+    /// The `--config` file cannot be read (exit 2).
+    #[error("--config {}: cannot read the file: {source}", path.display())]
+    ReadConfig {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// A config that does not parse or validate (exit 2); `path` is its file, `None` for the
+    /// embedded default.
+    #[error("{}{source}", path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default())]
+    Config {
+        path: Option<PathBuf>,
+        source: Box<ConfigError>,
+    },
+    /// The config asks for gains the method cannot give (its μ, its design) (exit 2).
+    #[error("config: {0}")]
+    Design(#[source] GainError),
+    /// One of the embedded scenario configs does not validate: a bug (exit 1).
+    #[error("embedded scenario {name}: {source}")]
+    Embedded {
+        name: String,
+        source: Box<ConfigError>,
+    },
+    /// A simulated run failed (exit 1).
+    #[error("{scenario}: {source}")]
+    Simulation {
+        scenario: String,
+        source: Box<RunError>,
+    },
+    /// The gains failed at time `t` (exit 1).
+    #[error("gains at t = {t} s: {source}")]
+    Gains { t: f64, source: GainError },
+    /// STEP 1 or the numeric path failed (exit 1).
+    #[error(transparent)]
+    Method(#[from] MethodError),
+    /// A gain source could not be built for a check or a measurement (exit 1).
+    #[error(transparent)]
+    Source(#[from] GainError),
+    /// An output file could not be written (exit 1).
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// A figure could not be drawn or written (exit 1).
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    /// The controller process failed (exit 1).
+    #[error(transparent)]
+    Serve(#[from] ServeError),
+    /// Writing to standard output failed (exit 1).
+    #[error("writing to stdout: {0}")]
+    Stdout(#[source] std::io::Error),
+    /// A check past its bound (exit 1).
     #[error("{0}")]
-    Run(String),
+    Check(String),
 }
 
 impl CliError {
+    /// A failed run of `scenario`.
+    pub fn simulation(scenario: &str, source: RunError) -> Self {
+        CliError::Simulation {
+            scenario: scenario.to_string(),
+            source: Box::new(source),
+        }
+    }
+
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Usage(_) => 2,
-            CliError::Run(_) => 1,
+            CliError::Usage(_)
+            | CliError::ReadConfig { .. }
+            | CliError::Config { .. }
+            | CliError::Design(_) => 2,
+            _ => 1,
         }
     }
 }

@@ -4,16 +4,14 @@
 use super::setup::{gain_source, load, path_of};
 use super::{CliError, PathKind};
 use std::path::{Path, PathBuf};
+use tvsmc_runtime::claims::{self, Claim, Observed};
 use tvsmc_runtime::config::{Config, LawKind};
-use tvsmc_runtime::metrics::{self, Metrics};
+use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
 use tvsmc_runtime::output::write_atomic;
 use tvsmc_runtime::record::Sample;
 use tvsmc_runtime::scenario::{simulate, write_csv};
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::{plot, summary};
-
-/// Metrics exclude the first TRANSIENT_S seconds (the convergence from the initial offset).
-pub const TRANSIENT_S: f64 = 2.0;
 
 /// One finished scenario.
 pub struct Outcome {
@@ -42,7 +40,7 @@ fn prepare_dir(dir: &Path) -> Result<(), CliError> {
 pub fn simulate_one(config: &Config, path: PathKind) -> Result<Outcome, CliError> {
     let gains = gain_source(config, path)?;
     let run = simulate(config, gains.as_ref())
-        .map_err(|e| CliError::Run(format!("{}: {e}", config.scenario.name)))?;
+        .map_err(|e| CliError::simulation(&config.scenario.name, e))?;
     let metrics = metrics::compute(&run.samples, TRANSIENT_S);
     Ok(Outcome {
         name: config.scenario.name.clone(),
@@ -59,65 +57,23 @@ pub fn write_one(o: &Outcome, dir: &Path) -> Result<(), CliError> {
     write_atomic(
         &dir.join("trajectory.csv"),
         write_csv(&o.samples).as_bytes(),
-    )
-    .map_err(|e| CliError::Run(e.to_string()))?;
-    plot::scenario_plots(dir, &o.name, &o.samples).map_err(|e| CliError::Run(e.to_string()))?;
+    )?;
+    plot::scenario_plots(dir, &o.name, &o.samples)?;
     Ok(())
 }
 
-/// The paper's claims (§5), measured. Each note says what was measured and whether it holds.
-pub fn claims(runs: &[Outcome]) -> Vec<(bool, String)> {
-    let get = |n: &str| runs.iter().find(|r| r.name.starts_with(n));
-    let mut out = Vec::new();
-    if let (Some(s1), Some(s2)) = (get("s1-"), get("s2-")) {
-        let ratio = s1.metrics.chatter / s2.metrics.chatter;
-        out.push((ratio >= 5.0, format!("chattering s1 / s2 = {ratio:.4e} (claim: ≥ 5; continuous SMC chatters, discrete does not)")));
-    }
-    if let (Some(s3), Some(s4)) = (get("s3-"), get("s4-")) {
-        let ratio = s3.metrics.rms_err_mm / s4.metrics.rms_err_mm;
-        out.push((ratio <= 0.5, format!("RMS end-point error s3 / s4 = {ratio:.4} (claim: ≤ 0.5; discrete SMC rejects the disturbance better than pole placement alone)")));
-    }
-    for (prefix, monotone) in [("s2-", true), ("s5-", false)] {
-        let Some(r) = get(prefix) else { continue };
-        let ts = r.config.sliding.sample_period;
-        let eta = r.config.sliding.eta[0];
-        // The reaching phase: the first 10 samples, while |σ| is well above the steady level.
-        let sig: Vec<f64> = metrics::sigma_at_instants(&r.samples, 0, 0.0, ts)
-            .iter()
-            .take(10)
-            .map(|p| p.1)
-            .collect();
-        if monotone {
-            let ok = metrics::monotone_until_band(&sig, 1e-3 * sig[0].abs());
-            out.push((
-                ok,
-                format!(
-                    "{}: η = {eta}, |σ1| at the first 10 samples is non-increasing: {ok}",
-                    r.name
-                ),
-            ));
-        } else {
-            let frac = metrics::alternation_fraction(&sig);
-            out.push((
-                frac >= 0.99,
-                format!(
-                    "{}: η = {eta}, σ1 changes sign in {:.0}% of the first 10 sample steps",
-                    r.name,
-                    frac * 100.0
-                ),
-            ));
-        }
-    }
-    for r in runs {
-        let bound = if r.config.disturbance.is_empty() {
-            0.1
-        } else {
-            25.0
-        };
-        let e = r.metrics.final_err_mm;
-        out.push((e <= bound, format!("{}: converged, max end-point error over the last second {e:.4} mm (bound {bound} mm)", r.name)));
-    }
-    out
+/// The paper's claims (§5) measured on `runs` ([`claims::check`]).
+pub fn claims(runs: &[Outcome]) -> Vec<Claim> {
+    let observed: Vec<Observed> = runs
+        .iter()
+        .map(|r| Observed {
+            name: &r.name,
+            config: &r.config,
+            samples: &r.samples,
+            metrics: &r.metrics,
+        })
+        .collect();
+    claims::check(&observed)
 }
 
 /// `tvsmc simulate --config FILE --out DIR`.
@@ -130,8 +86,7 @@ pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result
     write_atomic(
         &out.join("summary.csv"),
         summary::summary_csv(&rows).as_bytes(),
-    )
-    .map_err(|e| CliError::Run(e.to_string()))?;
+    )?;
     print!("{}", summary::table(&rows));
     if o.saturations != [0, 0] {
         println!(
@@ -148,14 +103,16 @@ pub fn paper_configs() -> Result<Vec<Config>, CliError> {
     SCENARIOS
         .iter()
         .map(|(name, text)| {
-            Config::parse_and_validate(text)
-                .map_err(|e| CliError::Run(format!("embedded scenario {name}: {e}")))
+            Config::parse_and_validate(text).map_err(|source| CliError::Embedded {
+                name: name.to_string(),
+                source: Box::new(source),
+            })
         })
         .collect()
 }
 
-/// What `paper` measured: the runs and the paper's claims (holds?, statement).
-pub type PaperResult = (Vec<Outcome>, Vec<(bool, String)>);
+/// What `paper` measured: the runs and the paper's claims.
+pub type PaperResult = (Vec<Outcome>, Vec<Claim>);
 
 /// Runs every scenario, then (only when all succeeded) writes their outputs and the summary;
 /// returns the outcomes and the claims. A failed run leaves earlier results untouched.
@@ -179,15 +136,11 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
                 (s3.name.as_str(), &s3.samples[..]),
                 (s4.name.as_str(), &s4.samples[..]),
             ],
-        )
-        .map_err(|e| CliError::Run(e.to_string()))?;
+        )?;
     }
     let claims = claims(&runs);
     let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
-    let mut notes: Vec<String> = claims
-        .iter()
-        .map(|(ok, s)| format!("{} {s}", if *ok { "[holds]" } else { "[FAILS]" }))
-        .collect();
+    let mut notes: Vec<String> = claims.iter().map(Claim::to_string).collect();
     notes.push(format!(
         "laws: {}",
         runs.iter()
@@ -206,13 +159,11 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
     write_atomic(
         &out.join("summary.csv"),
         summary::summary_csv(&rows).as_bytes(),
-    )
-    .map_err(|e| CliError::Run(e.to_string()))?;
+    )?;
     write_atomic(
         &out.join("summary.md"),
         summary::summary_md(&rows, &notes).as_bytes(),
-    )
-    .map_err(|e| CliError::Run(e.to_string()))?;
+    )?;
     Ok((runs, claims))
 }
 
@@ -222,8 +173,8 @@ pub fn paper_cmd(out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
     let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
     print!("{}", summary::table(&rows));
     println!();
-    for (ok, s) in &claims {
-        println!("{} {s}", if *ok { "[holds]" } else { "[FAILS]" });
+    for c in &claims {
+        println!("{c}");
     }
     println!(
         "\nwrote {} (summary.md, summary.csv, one directory per scenario)",

@@ -15,5 +15,5 @@ pub fn run(config: Option<&Path>, path: Option<PathKind>) -> Result<(), CliError
         std::io::stdout(),
         std::io::stderr(),
     )
-    .map_err(|e| CliError::Run(e.to_string()))
+    .map_err(CliError::from)
 }

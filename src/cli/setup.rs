@@ -5,21 +5,21 @@ use crate::generated::GeneratedSource;
 use std::path::Path;
 use tvsmc_runtime::config::{Config, GainPath};
 use tvsmc_runtime::gains::GainSource;
-use tvsmc_runtime::numeric::NumericSource;
+use tvsmc_runtime::numeric_source::NumericSource;
 
 /// A validated config from `path`, or the embedded default. Errors are bad input (exit 2).
 pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
     let Some(path) = path else {
         return Ok(Config::default());
     };
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        CliError::Usage(format!(
-            "--config {}: cannot read the file: {e}",
-            path.display()
-        ))
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::ReadConfig {
+        path: path.to_path_buf(),
+        source,
     })?;
-    Config::parse_and_validate(&text)
-        .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))
+    Config::parse_and_validate(&text).map_err(|source| CliError::Config {
+        path: Some(path.to_path_buf()),
+        source: Box::new(source),
+    })
 }
 
 /// [`load`], then the trajectory over one whole lap: for the commands that evaluate the reference
@@ -28,9 +28,9 @@ pub fn load_lap(path: Option<&Path>) -> Result<Config, CliError> {
     let config = load(path)?;
     config
         .check_trajectory(config.trajectory.period)
-        .map_err(|e| match path {
-            Some(p) => CliError::Usage(format!("{}: {e}", p.display())),
-            None => CliError::Usage(e.to_string()),
+        .map_err(|source| CliError::Config {
+            path: path.map(Path::to_path_buf),
+            source: Box::new(source),
         })?;
     Ok(config)
 }
@@ -46,11 +46,12 @@ pub fn path_of(config: &Config, flag: Option<PathKind>) -> PathKind {
 /// The gain source for the controller side of `config`.
 pub fn gain_source(config: &Config, path: PathKind) -> Result<Box<dyn GainSource>, CliError> {
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
-    let bad = |e: tvsmc_runtime::gains::GainError| CliError::Usage(format!("config: {e}"));
     Ok(match path {
-        PathKind::Numeric => Box::new(NumericSource::new(&model, &circle, &design).map_err(bad)?),
+        PathKind::Numeric => {
+            Box::new(NumericSource::new(&model, &circle, &design).map_err(CliError::Design)?)
+        }
         PathKind::Generated => {
-            Box::new(GeneratedSource::new(&model, &circle, &design).map_err(bad)?)
+            Box::new(GeneratedSource::new(&model, &circle, &design).map_err(CliError::Design)?)
         }
     })
 }

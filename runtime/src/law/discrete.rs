@@ -1,111 +1,20 @@
-//! Sliding-mode laws on the pole-placed closed loop ω̇_i = A_i* ω_i + b_i* v_i (29)–(32),
-//! μ = (2, 2), b_i* = (0, 1).
+//! Discrete sliding mode (42)–(52) on the pole-placed closed loop ω̇_i = A_i* ω_i + b_i* v_i
+//! (29)–(32), μ = (2, 2), b_i* = (0, 1).
 //!
-//! - [`ContinuousSmc`], (33)–(41): S_i = [s0_i, 1], σ_i = S_iᵀω_i,
-//!   v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), so that σ̇_i = −q_i sgn σ_i − k_i σ_i.
-//!   With a boundary layer φ_i > 0, sat(σ_i/φ_i) replaces sgn σ_i.
-//! - [`DiscreteSmc`], (42)–(52): the exact zero-order-hold discretization Φ_i = e^{A_i* Ts},
-//!   Γ_i = ∫₀^Ts e^{A_i* s} ds b_i* ([`zoh`]), and the general law of DESIGN.md §2,
-//!   v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i], which gives σ(k+1) = (1 − η)σ(k) on the
-//!   nominal system. It is (46) in companion coordinates: (Φ_i, Γ_i) is not in the companion form
-//!   (43), so the surface [ξ0_i, 1] of (45) is applied to the companion coordinates ω̃_i = P_i ω_i
-//!   (P_i Φ_i P_i⁻¹ = F_i*, P_i Γ_i = g_i*), i.e. S_i = P_iᵀ[ξ0_i, 1]ᵀ in ω coordinates; the sliding
-//!   motion then has its discrete pole at z = −ξ0_i as ξ^i(z) = z + ξ0_i says. S_i is scaled so its
-//!   ω_{i,1} coefficient is 1, like the continuous surface (σ has the same units in both laws; the
-//!   scale changes nothing else). v is computed at the sample instants t = k Ts and held between
-//!   them, while the −Λ⁻¹DΔx part runs at the control rate (49).
+//! The exact zero-order-hold discretization Φ_i = e^{A_i* Ts}, Γ_i = ∫₀^Ts e^{A_i* s} ds b_i*
+//! ([`zoh`]), and the general law of DESIGN.md §2,
+//! v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i], which gives σ(k+1) = (1 − η)σ(k) on the
+//! nominal system. It is (46) in companion coordinates: (Φ_i, Γ_i) is not in the companion form
+//! (43), so the surface [ξ0_i, 1] of (45) is applied to the companion coordinates ω̃_i = P_i ω_i
+//! (P_i Φ_i P_i⁻¹ = F_i*, P_i Γ_i = g_i*), i.e. S_i = P_iᵀ[ξ0_i, 1]ᵀ in ω coordinates; the sliding
+//! motion then has its discrete pole at z = −ξ0_i as ξ^i(z) = z + ξ0_i says. S_i is scaled so its
+//! ω_{i,1} coefficient is 1, like the continuous surface (σ has the same units in both laws; the
+//! scale changes nothing else). v is computed at the sample instants t = k Ts and held between
+//! them, while the −Λ⁻¹DΔx part runs at the control rate (49).
 
+use super::pole_placement::{a_star, channel, feedback, omega};
+use super::{Law, LawError, LawOutput};
 use crate::gains::{Gains, M, N};
-use crate::law::{Law, LawOutput};
-use crate::pole::{a_star, channel, feedback, omega};
-
-/// Why a discrete law cannot be built.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum SlidingError {
-    #[error("sliding.sample_period: {0} s must be finite and > 0")]
-    SamplePeriod(f64),
-    #[error("discrete sliding surface of channel {channel} is degenerate (the ZOH system is not controllable at Ts)")]
-    Degenerate { channel: usize },
-}
-
-/// sgn with sgn(0) = 0.
-pub fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
-/// sat(x) = clamp(x, −1, 1).
-pub fn sat(x: f64) -> f64 {
-    x.clamp(-1.0, 1.0)
-}
-
-/// Continuous sliding mode (33)–(41).
-#[derive(Clone, Debug)]
-pub struct ContinuousSmc {
-    a: [[[f64; 2]; 2]; M],
-    s0: [f64; M],
-    q: [f64; M],
-    k: [f64; M],
-    phi: [f64; M],
-}
-
-impl ContinuousSmc {
-    /// `alpha[i] = [α0, α1]` of the pole placement, surface p + s0, gains q, k, boundary layer φ
-    /// (0 = off, sgn).
-    pub fn new(
-        alpha: [[f64; 2]; M],
-        s0: [f64; M],
-        q: [f64; M],
-        k: [f64; M],
-        phi: [f64; M],
-    ) -> Self {
-        Self {
-            a: [a_star(alpha[0]), a_star(alpha[1])],
-            s0,
-            q,
-            k,
-            phi,
-        }
-    }
-
-    /// σ_i and v_i of (35)–(36) for one channel.
-    pub fn channel_law(&self, i: usize, w: [f64; 2]) -> (f64, f64) {
-        let s = [self.s0[i], 1.0];
-        let sigma = s[0] * w[0] + s[1] * w[1];
-        let a = &self.a[i];
-        let saw =
-            s[0] * (a[0][0] * w[0] + a[0][1] * w[1]) + s[1] * (a[1][0] * w[0] + a[1][1] * w[1]);
-        let switch = if self.phi[i] > 0.0 {
-            sat(sigma / self.phi[i])
-        } else {
-            sgn(sigma)
-        };
-        (sigma, -(saw + self.q[i] * switch + self.k[i] * sigma))
-    }
-}
-
-impl Law for ContinuousSmc {
-    fn control(&mut self, _t: f64, g: &Gains, dx: &[f64; N]) -> LawOutput {
-        let w = omega(g, dx);
-        let mut out = LawOutput::default();
-        for i in 0..M {
-            let (s, v) = self.channel_law(i, channel(&w, i));
-            out.sigma[i] = s;
-            out.v[i] = v;
-        }
-        out.du = feedback(g, dx, out.v);
-        out
-    }
-    fn reset(&mut self) {}
-    fn name(&self) -> &'static str {
-        "continuous sliding mode"
-    }
-}
 
 type M3 = [[f64; 3]; 3];
 
@@ -174,7 +83,7 @@ pub struct DiscreteSmc {
     /// Φ_i, Γ_i.
     phi: [[[f64; 2]; 2]; M],
     gamma: [[f64; 2]; M],
-    /// S_i in ω coordinates (scaled, S_i[1] = 1).
+    /// S_i in ω coordinates (scaled, `S_i[1] = 1`).
     s: [[f64; 2]; M],
     /// Sample index of the held v.
     last: Option<i64>,
@@ -188,9 +97,9 @@ impl DiscreteSmc {
         xi0: [f64; M],
         eta: [f64; M],
         ts: f64,
-    ) -> Result<Self, SlidingError> {
+    ) -> Result<Self, LawError> {
         if !(ts.is_finite() && ts > 0.0) {
-            return Err(SlidingError::SamplePeriod(ts));
+            return Err(LawError::SamplePeriod(ts));
         }
         let mut phi = [[[0.0; 2]; 2]; M];
         let mut gamma = [[0.0; 2]; M];
@@ -210,7 +119,7 @@ impl DiscreteSmc {
             ];
             let raw = [xi0[i] * p1[0] + p2[0], xi0[i] * p1[1] + p2[1]];
             if !(det.is_finite() && det != 0.0 && raw[1].is_finite() && raw[1].abs() > 1e-300) {
-                return Err(SlidingError::Degenerate { channel: i });
+                return Err(LawError::Degenerate { channel: i });
             }
             s[i] = [raw[0] / raw[1], 1.0];
             phi[i] = f;
@@ -227,7 +136,7 @@ impl DiscreteSmc {
         })
     }
 
-    /// The surface S_i in ω coordinates (scaled so that S_i[1] = 1).
+    /// The surface S_i in ω coordinates (scaled so that `S_i[1] = 1`).
     pub fn surface(&self, i: usize) -> [f64; 2] {
         self.s[i]
     }

@@ -4,15 +4,15 @@
 //! With v = 0 this is the pole-placement-only law (18): the closed loop is equivalent through T(t)
 //! to ω̇_i = A_i* ω_i, whose characteristic polynomial is α^i(p) = p² + α1 p + α0 (12).
 
+use super::{Law, LawOutput};
 use crate::gains::{Gains, M, N};
-use crate::law::{Law, LawOutput};
 
 /// A_i* of (21) for μ_i = 2: `[[0, 1], [−α0, −α1]]`.
 pub fn a_star(alpha: [f64; 2]) -> [[f64; 2]; 2] {
     [[0.0, 1.0], [-alpha[0], -alpha[1]]]
 }
 
-/// ω = T(t) Δx of (24); channel i is (ω[2i], ω[2i+1]) for μ = (2, 2).
+/// ω = T(t) Δx of (24); channel i is `(ω[2i], ω[2i+1])` for μ = (2, 2).
 pub fn omega(g: &Gains, dx: &[f64; N]) -> [f64; N] {
     let mut w = [0.0; N];
     for (r, wr) in w.iter_mut().enumerate() {

@@ -1,19 +1,29 @@
 //! The TOML configuration of one run: plant, design model, trajectory (60)–(61), pole placement
-//! (12), sliding laws (33)–(52), friction feed-forward, simulation and input disturbance.
+//! (12), sliding laws (33)–(52), friction feed-forward, simulation and input disturbance. This
+//! module is the schema and its defaults; [`validate`] holds the range rules and `error` the
+//! mapping of a parse error to [`ConfigError`].
 //!
 //! Every key has a default, the paper's setup (Table 1, (57), (60)–(61), DESIGN.md §1), so an
-//! empty file is a valid config. Unknown keys are rejected ([`ConfigError::Parse`] names the key,
-//! the nearest valid one, and keeps toml's line and column; a wrong type or array length names
-//! the dotted key, `trajectory.radius`); [`Config::validate`] checks every range, and the
-//! trajectory over the horizon, before anything runs and names the offending field
-//! (`sliding.eta[1]`): the rules are in [`crate::validate`].
+//! empty file is a valid config. A refused parse ([`ConfigError::Parse`]) names the exact key path
+//! of the offending value (`trajectory.radius`, `plant.m[1]`, `disturbance[1].amplitude`, also
+//! inside an inline table or a multi-line array) with toml's line and column; an unknown key or
+//! value also gets the nearest valid one ("did you mean `radius`?"). [`Config::validate`] checks
+//! every range, and the trajectory over the horizon, before anything runs and names the offending
+//! field (`sliding.eta[1]`): the rules are listed in [`validate`].
 //! [`default_config_text`] is the full default config as commented TOML (what `tvsmc config`
 //! prints); it parses to [`Config::default`].
 //!
 //! Per-channel values are arrays `[channel 1, channel 2]`; SI units throughout (kg, m, kg·m², s,
 //! rad, rad/s, N·m).
 
-use crate::validate;
+mod error;
+mod law;
+pub mod validate;
+
+pub use error::ConfigError;
+/// Trajectory bound on |cos θ2| (see [`validate`]).
+pub use validate::COS_THETA2_BOUND;
+
 use serde::{Deserialize, Serialize};
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::placement::Design;
@@ -356,64 +366,14 @@ impl Default for SimulationSection {
     }
 }
 
-/// Why a config was refused.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum ConfigError {
-    /// Not valid TOML, a wrong type, or an unknown key.
-    #[error("{}", parse_message(.message, .key, .suggestion, .line, .column))]
-    Parse {
-        message: String,
-        /// The offending key: the one toml names (unknown field, missing field), else the
-        /// dotted key whose value has the wrong type or length (`trajectory.radius`).
-        key: Option<String>,
-        /// The nearest valid key, for an unknown one.
-        suggestion: Option<String>,
-        /// 1-based line and column, when known.
-        line: Option<usize>,
-        column: Option<usize>,
-    },
-    /// A value out of its range.
-    #[error("{field}: {message}")]
-    Invalid { field: String, message: String },
-}
-
-fn parse_message(
-    message: &str,
-    key: &Option<String>,
-    suggestion: &Option<String>,
-    line: &Option<usize>,
-    column: &Option<usize>,
-) -> String {
-    let mut s = String::new();
-    if let (Some(l), Some(c)) = (line, column) {
-        s.push_str(&format!("line {l}, column {c}: "));
-    }
-    if let Some(k) = key {
-        if !message.contains(&format!("`{k}`")) {
-            s.push_str(&format!("`{k}`: "));
-        }
-    }
-    s.push_str(message);
-    if let (Some(k), Some(sug)) = (key, suggestion) {
-        s.push_str(&format!(" (unknown key `{k}`; did you mean `{sug}`?)"));
-    }
-    s
-}
-
-impl ConfigError {
-    /// The field or key this error is about, if any.
-    pub fn field(&self) -> Option<&str> {
-        match self {
-            ConfigError::Parse { key, .. } => key.as_deref(),
-            ConfigError::Invalid { field, .. } => Some(field),
-        }
-    }
-}
-
 impl Config {
-    /// Parses a config (all keys optional, unknown keys refused). Does not [`validate`](Self::validate).
+    /// Parses a config (all keys optional, unknown keys refused), tracking the key path of the
+    /// value being read for the error. Does not [`validate`](Self::validate).
     pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
-        toml::from_str(text).map_err(|e| parse_error(text, &e))
+        let de = toml::de::Deserializer::parse(text)
+            .map_err(|e| ConfigError::from_toml(text, None, &e))?;
+        serde_path_to_error::deserialize(de)
+            .map_err(|e| ConfigError::from_toml(text, Some(e.path()), e.inner()))
     }
 
     /// Parses and validates.
@@ -469,7 +429,7 @@ impl Config {
     }
 
     /// Checks every range before anything runs, and the trajectory over [`horizon`](Self::horizon);
-    /// the error names the field. The rules are listed in [`crate::validate`].
+    /// the error names the field. The rules are listed in [`validate`].
     pub fn validate(&self) -> Result<(), ConfigError> {
         validate::config(self, self.horizon())
     }
@@ -485,130 +445,6 @@ impl Config {
     pub fn check_trajectory(&self, horizon: f64) -> Result<(), ConfigError> {
         validate::trajectory(self, horizon)
     }
-}
-
-/// Trajectory bound on |cos θ2| (see [`crate::validate`]).
-pub use crate::validate::COS_THETA2_BOUND;
-
-/// Turns a toml error into [`ConfigError::Parse`], keeping the key and the line/column.
-fn parse_error(text: &str, e: &toml::de::Error) -> ConfigError {
-    let message = e.message().to_string();
-    // The span is a byte offset; back off to a char boundary (never slice inside one).
-    let start = e.span().map(|span| {
-        let mut start = span.start.min(text.len());
-        while !text.is_char_boundary(start) {
-            start -= 1;
-        }
-        start
-    });
-    let (line, column) = match start {
-        Some(start) => {
-            let before = &text[..start];
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            (Some(line), Some(column))
-        }
-        None => (None, None),
-    };
-    let key = backticked(&message)
-        .into_iter()
-        .next()
-        .filter(|_| {
-            message.starts_with("unknown field")
-                || message.starts_with("missing field")
-                || message.starts_with("unknown variant")
-        })
-        // A wrong type or length: the key whose value is at the span.
-        .or_else(|| start.and_then(|s| key_at(text, s)));
-    let suggestion =
-        if message.starts_with("unknown field") || message.starts_with("unknown variant") {
-            key.as_ref()
-                .and_then(|k| nearest(k, &backticked(&message)[1..]))
-        } else {
-            None
-        };
-    ConfigError::Parse {
-        message,
-        key,
-        suggestion,
-        line,
-        column,
-    }
-}
-
-/// The dotted key whose value the byte offset `start` of `text` is in (`trajectory.radius`,
-/// `disturbance[1].end`), from the `key =` before it on its line and the table header above;
-/// `None` when the line has no `key =` before `start`.
-fn key_at(text: &str, start: usize) -> Option<String> {
-    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
-    let rest = &text[line_start..];
-    let line = &rest[..rest.find('\n').unwrap_or(rest.len())];
-    let eq = line.find('=')?;
-    if line_start + eq >= start {
-        return None;
-    }
-    let key = line[..eq].trim().trim_matches('"');
-    if key.is_empty() || key.starts_with(['[', '#']) {
-        return None;
-    }
-    let mut table: Option<String> = None;
-    let mut arrays: Vec<(String, usize)> = Vec::new();
-    for l in text[..line_start].lines().map(str::trim) {
-        if let Some(h) = l.strip_prefix("[[") {
-            let name = h.split("]]").next().unwrap_or_default().trim().to_string();
-            let n = match arrays.iter_mut().find(|(a, _)| *a == name) {
-                Some((_, n)) => {
-                    *n += 1;
-                    *n
-                }
-                None => {
-                    arrays.push((name.clone(), 0));
-                    0
-                }
-            };
-            table = Some(format!("{name}[{n}]"));
-        } else if let Some(h) = l.strip_prefix('[') {
-            table = Some(h.split(']').next().unwrap_or_default().trim().to_string());
-        }
-    }
-    Some(match table {
-        Some(t) => format!("{t}.{key}"),
-        None => key.to_string(),
-    })
-}
-
-/// The `quoted` words of a serde message, in order.
-fn backticked(s: &str) -> Vec<String> {
-    s.split('`')
-        .skip(1)
-        .step_by(2)
-        .map(str::to_string)
-        .collect()
-}
-
-/// The candidate with the smallest edit distance to `word` (if any is reasonably close).
-fn nearest(word: &str, candidates: &[String]) -> Option<String> {
-    candidates
-        .iter()
-        .map(|c| (levenshtein(word, c), c))
-        .min_by_key(|(d, _)| *d)
-        .filter(|(d, c)| *d <= c.len().max(word.len()) / 2 + 1)
-        .map(|(_, c)| c.clone())
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 /// The full default config as commented TOML, units for every key. Parses to
@@ -726,11 +562,23 @@ mod tests {
         );
     }
 
+    /// The parse error of `text` (which must be refused): key path, line, column, message.
+    fn parse_error(text: &str) -> (Option<String>, Option<usize>, Option<usize>, String) {
+        let e = Config::from_toml_str(text).unwrap_err();
+        let ConfigError::Parse {
+            key, line, column, ..
+        } = &e
+        else {
+            panic!("{e:?}")
+        };
+        (key.clone(), *line, *column, e.to_string())
+    }
+
     #[test]
     fn unknown_key_is_named_with_position_and_suggestion() {
         let e = Config::from_toml_str("[sliding]\nlaw = \"discrete\"\netta = [1.0, 1.0]\n")
             .unwrap_err();
-        assert_eq!(e.field(), Some("etta"));
+        assert_eq!(e.field(), Some("sliding.etta"));
         let ConfigError::Parse {
             suggestion, line, ..
         } = &e
@@ -740,9 +588,104 @@ mod tests {
         assert_eq!(suggestion.as_deref(), Some("eta"));
         assert_eq!(*line, Some(3));
         let msg = e.to_string();
-        assert!(msg.contains("etta") && msg.contains("line 3"), "{msg}");
-        let e = Config::from_toml_str("[simulatoin]\n").unwrap_err();
-        assert_eq!(e.field(), Some("simulatoin"));
+        assert!(
+            msg.starts_with(
+                "line 3, column 1: `sliding.etta`: unknown key `etta`; did you mean `eta`? \
+                 (expected one of `law`, `s0`"
+            ),
+            "{msg}"
+        );
+        for (text, key, line, column, hint) in [
+            (
+                "[simulatoin]\n",
+                "simulatoin",
+                1,
+                2,
+                "did you mean `simulation`?",
+            ),
+            (
+                "[trajectory]\nraduis = 0.1\n",
+                "trajectory.raduis",
+                2,
+                1,
+                "did you mean `radius`?",
+            ),
+            (
+                "plant = { m = [1.0, 1.0], colour = 1 }",
+                "plant.colour",
+                1,
+                27,
+                "unknown key `colour` (expected one of `m`, `l`",
+            ),
+            // An unknown value of an enum.
+            (
+                "[sliding]\nlaw = \"discrte\"",
+                "sliding.law",
+                2,
+                7,
+                "unknown value `discrte`; did you mean `discrete`? (expected one of `none`",
+            ),
+            (
+                "[[disturbance]]\nkind = \"stpe\"\namplitude = [1.0, 0.0]",
+                "disturbance[0].kind",
+                2,
+                8,
+                "did you mean `step`?",
+            ),
+        ] {
+            let (k, l, c, msg) = parse_error(text);
+            assert_eq!(k.as_deref(), Some(key), "{text}: {msg}");
+            assert_eq!((l, c), (Some(line), Some(column)), "{text}: {msg}");
+            assert!(msg.contains(hint), "{text}: `{msg}` lacks `{hint}`");
+        }
+    }
+
+    #[test]
+    fn bad_element_is_named_by_its_key_path() {
+        // A multi-line array: the element's own line.
+        let (k, l, c, msg) = parse_error("[plant]\nm = [\n  3.43,\n  \"x\",\n]\n");
+        assert_eq!(k.as_deref(), Some("plant.m[1]"), "{msg}");
+        assert_eq!((l, c), (Some(4), Some(3)));
+        assert!(
+            msg.starts_with("line 4, column 3: `plant.m[1]`: invalid type: string \"x\""),
+            "{msg}"
+        );
+        // An inline table, a nested array, an array of tables.
+        for (text, key, line, column) in [
+            ("plant = { m = [1.0, \"x\"] }", "plant.m[1]", 1, 21),
+            (
+                "[pole_placement]\nalpha = [[100.0, 20.0], [true, 20.0]]",
+                "pole_placement.alpha[1][0]",
+                2,
+                26,
+            ),
+            (
+                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\n\
+                 [[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]\nfrequency = \"1 Hz\"",
+                "disturbance[1].frequency",
+                7,
+                13,
+            ),
+        ] {
+            let (k, l, c, msg) = parse_error(text);
+            assert_eq!(k.as_deref(), Some(key), "{text}: {msg}");
+            assert_eq!((l, c), (Some(line), Some(column)), "{text}: {msg}");
+            assert!(msg.contains("invalid type"), "{msg}");
+        }
+        // A wrong length in an inline table names the key and the length.
+        let (k, l, c, msg) = parse_error("plant = { m = [1.0, 2.0, 3.0] }");
+        assert_eq!(k.as_deref(), Some("plant.m"), "{msg}");
+        assert_eq!((l, c), (Some(1), Some(15)));
+        assert!(
+            msg.contains("invalid length 3, expected an array of length 2"),
+            "{msg}"
+        );
+        // A missing key names its table; a syntax error has a position but no key.
+        let (k, _, _, msg) = parse_error("[[disturbance]]\namplitude = [1.0, 0.0]");
+        assert_eq!(k.as_deref(), Some("disturbance[0]"), "{msg}");
+        assert!(msg.contains("missing field `kind`"), "{msg}");
+        let (k, l, _, _) = parse_error("not toml at all = = =");
+        assert_eq!((k, l), (None, Some(1)));
     }
 
     #[test]
@@ -794,240 +737,5 @@ mod tests {
                 "{msg}"
             );
         }
-    }
-
-    #[test]
-    fn validate_names_the_field() {
-        let cases: [(&str, &str); 8] = [
-            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]"),
-            ("[sliding]\nxi0 = [1.0, 0.0]", "sliding.xi0[0]"),
-            ("[plant]\nm = [0.0, 1.0]", "plant.m[0]"),
-            ("[model]\nr = [0.1, 0.3]", "model.r[1]"),
-            (
-                "[pole_placement]\nlambda = [1.0, 0.0]",
-                "pole_placement.lambda[1]",
-            ),
-            (
-                "[pole_placement]\nalpha = [[100.0, -1.0], [100.0, 20.0]]",
-                "pole_placement.alpha[0][1]",
-            ),
-            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period"),
-            ("[trajectory]\nradius = 0.3", "trajectory"),
-        ];
-        for (text, field) in cases {
-            let e = Config::parse_and_validate(text).unwrap_err();
-            assert_eq!(e.field(), Some(field), "{text}: {e}");
-        }
-    }
-
-    /// The error of `text` (which must be refused), its field and message.
-    fn refused(text: &str) -> (String, String) {
-        match Config::parse_and_validate(text) {
-            Ok(_) => panic!("accepted:\n{text}"),
-            Err(e) => (e.field().unwrap_or_default().to_string(), e.to_string()),
-        }
-    }
-
-    /// Each rule of `crate::validate`, one representative value (and the message's reason).
-    #[test]
-    fn every_range_class_is_refused_with_field_and_reason() {
-        let cases: &[(&str, &str, &str)] = &[
-            // Arms: masses, lengths, inertias > 0; 0 < r ≤ l; friction ≥ 0.
-            ("[plant]\nm = [3.43, -1.0]", "plant.m[1]", "must be > 0"),
-            ("[model]\nl = [0.0, 0.2]", "model.l[0]", "must be > 0"),
-            ("[plant]\nj = [0.208, 0.0]", "plant.j[1]", "must be > 0"),
-            ("[plant]\nr = [0.25, 0.1]", "plant.r[0]", "not within the link"),
-            ("[model]\nr = [0.1, 0.0]", "model.r[1]", "0 < r ≤ l"),
-            ("[plant]\nfriction = [2.0, -0.25]", "plant.friction[1]", "must be ≥ 0"),
-            ("[model]\nfriction = [-1.0, 0.25]", "model.friction[0]", "must be ≥ 0"),
-            // Pole placement: λ ≠ 0, α Hurwitz.
-            ("[pole_placement]\nlambda = [0.0, 1.0]", "pole_placement.lambda[0]", "nonzero"),
-            (
-                "[pole_placement]\nalpha = [[100.0, 20.0], [0.0, 20.0]]",
-                "pole_placement.alpha[1][0]",
-                "Hurwitz",
-            ),
-            (
-                "[pole_placement]\nalpha = [[100.0, -20.0], [100.0, 20.0]]",
-                "pole_placement.alpha[0][1]",
-                "Hurwitz",
-            ),
-            // Sliding: s Hurwitz, q, k ≥ 0, η in (0, 2), |ξ0| < 1, Ts > 0 and a multiple of Tc.
-            ("[sliding]\ns0 = [10.0, -1.0]", "sliding.s0[1]", "Hurwitz"),
-            ("[sliding]\nq = [-1.0, 1.0]", "sliding.q[0]", "must be ≥ 0"),
-            ("[sliding]\nk = [10.0, -0.5]", "sliding.k[1]", "must be ≥ 0"),
-            ("[sliding]\nboundary_layer = [-0.1, 0.0]", "sliding.boundary_layer[0]", "≥ 0"),
-            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]", "not in (0, 2)"),
-            ("[sliding]\neta = [0.0, 1.0]", "sliding.eta[0]", "not in (0, 2)"),
-            ("[sliding]\nxi0 = [-0.9, 1.0]", "sliding.xi0[1]", "unit circle"),
-            ("[sliding]\nxi0 = [-1.5, 0.0]", "sliding.xi0[0]", "unit circle"),
-            ("[sliding]\nsample_period = 0.0", "sliding.sample_period", "must be > 0"),
-            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period", "whole multiple"),
-            ("[sliding]\nsample_period = 0.0005", "sliding.sample_period", "whole multiple"),
-            (
-                "[pole_placement]\nalpha = [[1e308, 20.0], [100.0, 20.0]]\n[sliding]\nsample_period = 5.0",
-                "sliding.sample_period",
-                "discretization",
-            ),
-            // Simulation: duration > 0, Tc ≥ step and a multiple of it, bounded size.
-            ("[simulation]\nduration = 0.0", "simulation.duration", "must be > 0"),
-            ("[simulation]\nstep = -1e-4", "simulation.step", "must be > 0"),
-            (
-                "[simulation]\nstep = 0.002\ncontrol_period = 0.001\n[sliding]\nsample_period = 0.01",
-                "simulation.control_period",
-                "shorter than the integration step",
-            ),
-            (
-                "[simulation]\nstep = 0.0003",
-                "simulation.control_period",
-                "whole multiple of the integration step",
-            ),
-            ("[simulation]\nduration = 1e9", "simulation.duration", "control ticks"),
-            (
-                "[simulation]\nduration = 100.0\nstep = 1e-8\ncontrol_period = 1e-3",
-                "simulation.duration",
-                "integration steps",
-            ),
-            ("[simulation]\ntorque_limit = [20.0, 0.0]", "simulation.torque_limit[1]", "> 0"),
-            ("[simulation]\nmax_rate = -1.0", "simulation.max_rate", "> 0"),
-            (
-                "[simulation]\ninitial_offset = [2.0, 0.0, 0.0, 0.0]",
-                "simulation.initial_offset[0]",
-                "max_angle_error",
-            ),
-            // Disturbance.
-            (
-                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = -1.0",
-                "disturbance[0].start",
-                "≥ 0",
-            ),
-            (
-                "[[disturbance]]\nkind = \"pulse\"\namplitude = [1.0, 0.0]\nstart = 1.0",
-                "disturbance[0].end",
-                "finite end",
-            ),
-            (
-                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]",
-                "disturbance[0].frequency",
-                "> 0",
-            ),
-            // Scenario name (an output directory).
-            ("[scenario]\nname = \"../x\"", "scenario.name", "must not contain"),
-            ("[scenario]\nname = \"\"", "scenario.name", "empty"),
-        ];
-        for (text, field, why) in cases {
-            let (f, msg) = refused(text);
-            assert_eq!(&f, field, "{text}: {msg}");
-            assert!(msg.starts_with(&format!("{field}: ")), "{msg}");
-            assert!(msg.contains(why), "{text}: `{msg}` lacks `{why}`");
-        }
-    }
-
-    #[test]
-    fn non_finite_numbers_are_refused_except_a_disturbance_end() {
-        for (text, field) in [
-            ("[plant]\nm = [nan, 1.55]", "plant.m[0]"),
-            ("[model]\nr = [0.1, inf]", "model.r[1]"),
-            ("[trajectory]\ncenter = [-inf, 0.05]", "trajectory.center[0]"),
-            ("[trajectory]\nperiod = inf", "trajectory.period"),
-            ("[pole_placement]\nlambda = [nan, 1.0]", "pole_placement.lambda[0]"),
-            ("[sliding]\nxi0 = [nan, 0.0]", "sliding.xi0[0]"),
-            ("[sliding]\nq = [inf, 1.0]", "sliding.q[0]"),
-            ("[simulation]\nduration = inf", "simulation.duration"),
-            ("[simulation]\ninitial_state = [0.0, 1.5, nan, 0.0]", "simulation.initial_state[2]"),
-            (
-                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]\nfrequency = 1.0\nphase = nan",
-                "disturbance[0].phase",
-            ),
-            (
-                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nend = nan",
-                "disturbance[0].end",
-            ),
-        ] {
-            let (f, msg) = refused(text);
-            assert_eq!(f, field, "{text}: {msg}");
-            assert!(msg.contains("not a finite number") || msg.contains("before start"), "{msg}");
-        }
-        // Documented exception: a step that never ends.
-        Config::parse_and_validate(
-            "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = 5.0\nend = inf",
-        )
-        .unwrap();
-    }
-
-    #[test]
-    fn non_physical_mass_matrix_is_refused() {
-        // Link 1 almost without inertia under a heavy link 2: J1·J2 < h², so M(θ) of (57) is
-        // singular at some θ2 and indefinite at θ2 = 0 (all values pass their own ranges).
-        let text = "[model]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]";
-        let (f, msg) = refused(text);
-        assert_eq!(f, "model", "{msg}");
-        assert!(
-            msg.contains("not positive definite") && msg.contains("det M"),
-            "{msg}"
-        );
-        // The rigid-body arm (M11 += m2 l1²) has det M > 0 for every θ2.
-        Config::parse_and_validate(&format!("{text}\nrigid_body = true")).unwrap();
-        let (f, _) = refused("[plant]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]");
-        assert_eq!(f, "plant");
-    }
-
-    #[test]
-    fn trajectory_out_of_reach_names_first_time_and_amount() {
-        // Centre (0, 0.3), radius 0.12: |p|² = 0.1044 + 0.072 sin(ωt), ω = π/5. It leaves the
-        // reach 0.4 m when sin(ωt) = 0.7722 (t = 1.404 s); at worst |p| = 0.42 m at t = 2.5 s.
-        let text = "[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.12";
-        let e = Config::parse_and_validate(text).unwrap_err();
-        let ConfigError::Invalid { field, message } = &e else {
-            panic!("{e:?}")
-        };
-        assert_eq!(field, "trajectory");
-        let first = ((0.16 - 0.1044) / 0.072f64).asin() / (core::f64::consts::PI / 5.0);
-        assert!((first - 1.404).abs() < 1e-3);
-        let first = format!("at t = {} s", sig6(first));
-        assert!(message.starts_with(&first), "{message} / {first}");
-        assert!(
-            message.contains("up to 0.02 m beyond the reach l1 + l2 = 0.4 m"),
-            "{message}"
-        );
-        assert!(message.contains("(at t = 2.5 s)"), "{message}");
-        // A simulation shorter than the first crossing does not use that part of the circle.
-        let short = format!("{text}\n[simulation]\nduration = 1.0");
-        let c = Config::parse_and_validate(&short).unwrap();
-        let lap = c.check_trajectory(c.trajectory.period).unwrap_err();
-        assert_eq!(lap, e);
-        // Inside the inner limit |l1 − l2| of unequal links.
-        let (f, msg) = refused("[model]\nl = [0.35, 0.1]\nr = [0.1, 0.05]");
-        assert_eq!(f, "trajectory");
-        assert!(
-            msg.contains("inside the inner limit |l1 − l2| = 0.25 m"),
-            "{msg}"
-        );
-    }
-
-    fn sig6(x: f64) -> f64 {
-        format!("{x:.5e}").parse().unwrap()
-    }
-
-    #[test]
-    fn trajectory_near_a_singularity_names_first_time_and_distance() {
-        // Radius 0.0995: at worst |p| = 0.3995 m, cos θ2 = 0.995 at t = 2.5 s.
-        let (f, msg) = refused("[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.0995");
-        assert_eq!(f, "trajectory");
-        assert!(msg.contains("kinematic singularity"), "{msg}");
-        assert!(msg.contains("cos θ2 reaches 0.995"), "{msg}");
-        assert!(msg.contains("(at t = 2.5 s)"), "{msg}");
-        assert!(msg.contains("singularity at θ2 = 0"), "{msg}");
-        let t: f64 = msg["trajectory: at t = ".len()..]
-            .split(' ')
-            .next()
-            .unwrap()
-            .parse()
-            .unwrap();
-        assert!(t > 1.0 && t < 2.5, "{msg}");
-        // Folded: the circle passes close to the shoulder (θ2 near π).
-        let (f, msg) = refused("[trajectory]\ncenter = [0.05, 0.0]\nradius = 0.04");
-        assert_eq!(f, "trajectory");
-        assert!(msg.contains("singularity at θ2 = π"), "{msg}");
     }
 }

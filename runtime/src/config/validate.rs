@@ -1,7 +1,7 @@
-//! Validation of a [`Config`] before anything runs: every range of every key, the mass matrices,
-//! the size of the run, and the reference trajectory over the horizon. Each error is a
-//! [`ConfigError::Invalid`] naming the field (`sliding.eta[1]`, or the section for a condition
-//! on several keys) and saying why.
+//! Validation of a [`Config`] before anything runs ([`Config::validate`]): every range of every
+//! key, the mass matrices, the size of the run, and the reference trajectory over the horizon.
+//! Each error is a [`ConfigError::Invalid`] naming the field (`sliding.eta[1]`, or the section
+//! for a condition on several keys) and saying why.
 //!
 //! Rules (all numbers must be finite unless a rule says otherwise):
 //! - `[plant]`, `[model]`: m, l, j > 0; 0 < r ≤ l; friction ≥ 0; M(θ) positive definite for
@@ -9,7 +9,8 @@
 //!   h = m2 r2 l1; otherwise the arm is not physical and M(θ) is singular somewhere).
 //! - `[trajectory]`: radius, period > 0; the end point stays within reach and |cos θ2| ≤
 //!   [`COS_THETA2_BOUND`] (θ2 at least 8.1° from the singularities θ2 = 0, π where θ̇* blows up)
-//!   over the horizon, checked by [`trajectory`] (first time and amount in the error).
+//!   over the horizon, also alone by [`Config::check_trajectory`] (first time and amount in the
+//!   error).
 //! - `[pole_placement]`: λ_i ≠ 0; α^i(p) = p² + α1 p + α0 Hurwitz (α0, α1 > 0).
 //! - `[sliding]`: s^i(p) = p + s0 Hurwitz (s0 > 0); q, k, boundary_layer ≥ 0; η in (0, 2);
 //!   |ξ0| < 1 (root of ξ(z) = z + ξ0 inside the unit circle); Ts > 0 and a whole multiple of the
@@ -23,7 +24,7 @@
 //!   end); a sine's frequency > 0, others ≥ 0.
 //! - `[scenario] name`: a non-empty plain file name (it names an output directory).
 
-use crate::config::{ArmSection, Config, ConfigError, DisturbanceKind, LawKind};
+use super::{ArmSection, Config, ConfigError, DisturbanceKind, LawKind};
 use tvsmc_core::arm::reach;
 
 /// Trajectory bound on |cos θ2|: θ2 stays at least acos(0.99) = 8.1° away from 0 and π.
@@ -39,7 +40,7 @@ pub const MAX_TICKS: f64 = 1e6;
 /// Largest number of RK4 steps in a run.
 pub const MAX_STEPS: f64 = 1e9;
 
-pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
     ConfigError::Invalid {
         field: field.into(),
         message: message.into(),
@@ -104,7 +105,7 @@ fn num(x: f64) -> String {
 }
 
 /// Every rule of the module doc; the trajectory over `horizon` seconds from t = 0.
-pub fn config(c: &Config, horizon: f64) -> Result<(), ConfigError> {
+pub(super) fn config(c: &Config, horizon: f64) -> Result<(), ConfigError> {
     scenario_name(&c.scenario.name)?;
     arm("plant", &c.plant)?;
     arm("model", &c.model)?;
@@ -142,7 +143,7 @@ fn scenario_name(name: &str) -> Result<(), ConfigError> {
 }
 
 /// The ranges of one arm, and M(θ) positive definite for every θ2.
-pub fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
+fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
     for i in 0..2 {
         positive(&format!("{sec}.m[{i}]"), arm.m[i])?;
         positive(&format!("{sec}.l[{i}]"), arm.l[i])?;
@@ -408,7 +409,7 @@ enum Fault {
 /// The grid has [`SAMPLES_PER_LAP`] points per lap plus the two exact extremes of the distance to
 /// the shoulder, |p|² = |c|² + ρ² + 2ρ|c| cos(ωt − φ), so the worst value is exact and no
 /// excursion between samples is missed.
-pub fn trajectory(c: &Config, horizon: f64) -> Result<(), ConfigError> {
+pub(super) fn trajectory(c: &Config, horizon: f64) -> Result<(), ConfigError> {
     let circle = c.circle();
     let l = c.model.l;
     let period = c.trajectory.period;
@@ -551,5 +552,245 @@ fn describe(c: &Config, fault: Fault, first: f64, times: &[f64]) -> String {
                 COS_THETA2_BOUND.acos().to_degrees()
             )
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_names_the_field() {
+        let cases: [(&str, &str); 8] = [
+            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]"),
+            ("[sliding]\nxi0 = [1.0, 0.0]", "sliding.xi0[0]"),
+            ("[plant]\nm = [0.0, 1.0]", "plant.m[0]"),
+            ("[model]\nr = [0.1, 0.3]", "model.r[1]"),
+            (
+                "[pole_placement]\nlambda = [1.0, 0.0]",
+                "pole_placement.lambda[1]",
+            ),
+            (
+                "[pole_placement]\nalpha = [[100.0, -1.0], [100.0, 20.0]]",
+                "pole_placement.alpha[0][1]",
+            ),
+            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period"),
+            ("[trajectory]\nradius = 0.3", "trajectory"),
+        ];
+        for (text, field) in cases {
+            let e = Config::parse_and_validate(text).unwrap_err();
+            assert_eq!(e.field(), Some(field), "{text}: {e}");
+        }
+    }
+
+    /// The error of `text` (which must be refused), its field and message.
+    fn refused(text: &str) -> (String, String) {
+        match Config::parse_and_validate(text) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(e) => (e.field().unwrap_or_default().to_string(), e.to_string()),
+        }
+    }
+
+    /// Each rule of this module, one representative value (and the message's reason).
+    #[test]
+    fn every_range_class_is_refused_with_field_and_reason() {
+        let cases: &[(&str, &str, &str)] = &[
+            // Arms: masses, lengths, inertias > 0; 0 < r ≤ l; friction ≥ 0.
+            ("[plant]\nm = [3.43, -1.0]", "plant.m[1]", "must be > 0"),
+            ("[model]\nl = [0.0, 0.2]", "model.l[0]", "must be > 0"),
+            ("[plant]\nj = [0.208, 0.0]", "plant.j[1]", "must be > 0"),
+            ("[plant]\nr = [0.25, 0.1]", "plant.r[0]", "not within the link"),
+            ("[model]\nr = [0.1, 0.0]", "model.r[1]", "0 < r ≤ l"),
+            ("[plant]\nfriction = [2.0, -0.25]", "plant.friction[1]", "must be ≥ 0"),
+            ("[model]\nfriction = [-1.0, 0.25]", "model.friction[0]", "must be ≥ 0"),
+            // Pole placement: λ ≠ 0, α Hurwitz.
+            ("[pole_placement]\nlambda = [0.0, 1.0]", "pole_placement.lambda[0]", "nonzero"),
+            (
+                "[pole_placement]\nalpha = [[100.0, 20.0], [0.0, 20.0]]",
+                "pole_placement.alpha[1][0]",
+                "Hurwitz",
+            ),
+            (
+                "[pole_placement]\nalpha = [[100.0, -20.0], [100.0, 20.0]]",
+                "pole_placement.alpha[0][1]",
+                "Hurwitz",
+            ),
+            // Sliding: s Hurwitz, q, k ≥ 0, η in (0, 2), |ξ0| < 1, Ts > 0 and a multiple of Tc.
+            ("[sliding]\ns0 = [10.0, -1.0]", "sliding.s0[1]", "Hurwitz"),
+            ("[sliding]\nq = [-1.0, 1.0]", "sliding.q[0]", "must be ≥ 0"),
+            ("[sliding]\nk = [10.0, -0.5]", "sliding.k[1]", "must be ≥ 0"),
+            ("[sliding]\nboundary_layer = [-0.1, 0.0]", "sliding.boundary_layer[0]", "≥ 0"),
+            ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]", "not in (0, 2)"),
+            ("[sliding]\neta = [0.0, 1.0]", "sliding.eta[0]", "not in (0, 2)"),
+            ("[sliding]\nxi0 = [-0.9, 1.0]", "sliding.xi0[1]", "unit circle"),
+            ("[sliding]\nxi0 = [-1.5, 0.0]", "sliding.xi0[0]", "unit circle"),
+            ("[sliding]\nsample_period = 0.0", "sliding.sample_period", "must be > 0"),
+            ("[sliding]\nsample_period = 0.0105", "sliding.sample_period", "whole multiple"),
+            ("[sliding]\nsample_period = 0.0005", "sliding.sample_period", "whole multiple"),
+            (
+                "[pole_placement]\nalpha = [[1e308, 20.0], [100.0, 20.0]]\n[sliding]\nsample_period = 5.0",
+                "sliding.sample_period",
+                "discretization",
+            ),
+            // Simulation: duration > 0, Tc ≥ step and a multiple of it, bounded size.
+            ("[simulation]\nduration = 0.0", "simulation.duration", "must be > 0"),
+            ("[simulation]\nstep = -1e-4", "simulation.step", "must be > 0"),
+            (
+                "[simulation]\nstep = 0.002\ncontrol_period = 0.001\n[sliding]\nsample_period = 0.01",
+                "simulation.control_period",
+                "shorter than the integration step",
+            ),
+            (
+                "[simulation]\nstep = 0.0003",
+                "simulation.control_period",
+                "whole multiple of the integration step",
+            ),
+            ("[simulation]\nduration = 1e9", "simulation.duration", "control ticks"),
+            (
+                "[simulation]\nduration = 100.0\nstep = 1e-8\ncontrol_period = 1e-3",
+                "simulation.duration",
+                "integration steps",
+            ),
+            ("[simulation]\ntorque_limit = [20.0, 0.0]", "simulation.torque_limit[1]", "> 0"),
+            ("[simulation]\nmax_rate = -1.0", "simulation.max_rate", "> 0"),
+            (
+                "[simulation]\ninitial_offset = [2.0, 0.0, 0.0, 0.0]",
+                "simulation.initial_offset[0]",
+                "max_angle_error",
+            ),
+            // Disturbance.
+            (
+                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = -1.0",
+                "disturbance[0].start",
+                "≥ 0",
+            ),
+            (
+                "[[disturbance]]\nkind = \"pulse\"\namplitude = [1.0, 0.0]\nstart = 1.0",
+                "disturbance[0].end",
+                "finite end",
+            ),
+            (
+                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]",
+                "disturbance[0].frequency",
+                "> 0",
+            ),
+            // Scenario name (an output directory).
+            ("[scenario]\nname = \"../x\"", "scenario.name", "must not contain"),
+            ("[scenario]\nname = \"\"", "scenario.name", "empty"),
+        ];
+        for (text, field, why) in cases {
+            let (f, msg) = refused(text);
+            assert_eq!(&f, field, "{text}: {msg}");
+            assert!(msg.starts_with(&format!("{field}: ")), "{msg}");
+            assert!(msg.contains(why), "{text}: `{msg}` lacks `{why}`");
+        }
+    }
+
+    #[test]
+    fn non_finite_numbers_are_refused_except_a_disturbance_end() {
+        for (text, field) in [
+            ("[plant]\nm = [nan, 1.55]", "plant.m[0]"),
+            ("[model]\nr = [0.1, inf]", "model.r[1]"),
+            ("[trajectory]\ncenter = [-inf, 0.05]", "trajectory.center[0]"),
+            ("[trajectory]\nperiod = inf", "trajectory.period"),
+            ("[pole_placement]\nlambda = [nan, 1.0]", "pole_placement.lambda[0]"),
+            ("[sliding]\nxi0 = [nan, 0.0]", "sliding.xi0[0]"),
+            ("[sliding]\nq = [inf, 1.0]", "sliding.q[0]"),
+            ("[simulation]\nduration = inf", "simulation.duration"),
+            ("[simulation]\ninitial_state = [0.0, 1.5, nan, 0.0]", "simulation.initial_state[2]"),
+            (
+                "[[disturbance]]\nkind = \"sine\"\namplitude = [1.0, 0.0]\nfrequency = 1.0\nphase = nan",
+                "disturbance[0].phase",
+            ),
+            (
+                "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nend = nan",
+                "disturbance[0].end",
+            ),
+        ] {
+            let (f, msg) = refused(text);
+            assert_eq!(f, field, "{text}: {msg}");
+            assert!(msg.contains("not a finite number") || msg.contains("before start"), "{msg}");
+        }
+        // Documented exception: a step that never ends.
+        Config::parse_and_validate(
+            "[[disturbance]]\nkind = \"step\"\namplitude = [1.0, 0.0]\nstart = 5.0\nend = inf",
+        )
+        .unwrap();
+    }
+
+    #[test]
+    fn non_physical_mass_matrix_is_refused() {
+        // Link 1 almost without inertia under a heavy link 2: J1·J2 < h², so M(θ) of (57) is
+        // singular at some θ2 and indefinite at θ2 = 0 (all values pass their own ranges).
+        let text = "[model]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]";
+        let (f, msg) = refused(text);
+        assert_eq!(f, "model", "{msg}");
+        assert!(
+            msg.contains("not positive definite") && msg.contains("det M"),
+            "{msg}"
+        );
+        // The rigid-body arm (M11 += m2 l1²) has det M > 0 for every θ2.
+        Config::parse_and_validate(&format!("{text}\nrigid_body = true")).unwrap();
+        let (f, _) = refused("[plant]\nm = [0.01, 10.0]\nr = [0.01, 0.2]\nj = [1e-4, 1e-4]");
+        assert_eq!(f, "plant");
+    }
+
+    #[test]
+    fn trajectory_out_of_reach_names_first_time_and_amount() {
+        // Centre (0, 0.3), radius 0.12: |p|² = 0.1044 + 0.072 sin(ωt), ω = π/5. It leaves the
+        // reach 0.4 m when sin(ωt) = 0.7722 (t = 1.404 s); at worst |p| = 0.42 m at t = 2.5 s.
+        let text = "[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.12";
+        let e = Config::parse_and_validate(text).unwrap_err();
+        let ConfigError::Invalid { field, message } = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(field, "trajectory");
+        let first = ((0.16 - 0.1044) / 0.072f64).asin() / (core::f64::consts::PI / 5.0);
+        assert!((first - 1.404).abs() < 1e-3);
+        let first = format!("at t = {} s", sig6(first));
+        assert!(message.starts_with(&first), "{message} / {first}");
+        assert!(
+            message.contains("up to 0.02 m beyond the reach l1 + l2 = 0.4 m"),
+            "{message}"
+        );
+        assert!(message.contains("(at t = 2.5 s)"), "{message}");
+        // A simulation shorter than the first crossing does not use that part of the circle.
+        let short = format!("{text}\n[simulation]\nduration = 1.0");
+        let c = Config::parse_and_validate(&short).unwrap();
+        let lap = c.check_trajectory(c.trajectory.period).unwrap_err();
+        assert_eq!(lap, e);
+        // Inside the inner limit |l1 − l2| of unequal links.
+        let (f, msg) = refused("[model]\nl = [0.35, 0.1]\nr = [0.1, 0.05]");
+        assert_eq!(f, "trajectory");
+        assert!(
+            msg.contains("inside the inner limit |l1 − l2| = 0.25 m"),
+            "{msg}"
+        );
+    }
+
+    fn sig6(x: f64) -> f64 {
+        format!("{x:.5e}").parse().unwrap()
+    }
+
+    #[test]
+    fn trajectory_near_a_singularity_names_first_time_and_distance() {
+        // Radius 0.0995: at worst |p| = 0.3995 m, cos θ2 = 0.995 at t = 2.5 s.
+        let (f, msg) = refused("[trajectory]\ncenter = [0.0, 0.3]\nradius = 0.0995");
+        assert_eq!(f, "trajectory");
+        assert!(msg.contains("kinematic singularity"), "{msg}");
+        assert!(msg.contains("cos θ2 reaches 0.995"), "{msg}");
+        assert!(msg.contains("(at t = 2.5 s)"), "{msg}");
+        assert!(msg.contains("singularity at θ2 = 0"), "{msg}");
+        let t: f64 = msg["trajectory: at t = ".len()..]
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(t > 1.0 && t < 2.5, "{msg}");
+        // Folded: the circle passes close to the shoulder (θ2 near π).
+        let (f, msg) = refused("[trajectory]\ncenter = [0.05, 0.0]\nradius = 0.04");
+        assert_eq!(f, "trajectory");
+        assert!(msg.contains("singularity at θ2 = π"), "{msg}");
     }
 }
