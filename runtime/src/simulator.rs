@@ -187,13 +187,12 @@ pub fn coulomb(level: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     [level[0] * sgn(v[0]), level[1] * sgn(v[1])]
 }
 
+/// sgn with sgn(0) = sgn(NaN) = 0.
 fn sgn(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
+    if x == 0.0 || x.is_nan() {
         0.0
+    } else {
+        x.signum()
     }
 }
 
