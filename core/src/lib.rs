@@ -11,6 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod arm;
+pub mod chain;
 pub mod controllability;
 pub mod jet;
 pub mod layout;
