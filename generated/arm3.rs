@@ -2,7 +2,7 @@
 // A planar 3-link rigid arm (recursive Newton–Euler, no gravity) along a joint-space sine reference.
 // Specialized by STEP 1 to μ = [2, 2, 2], elimination order of Rᵀ [3, 5, 1, 2, 4, 0], jets of length 3.
 // model = [m_1..3, l_1..3, r_1..3, J_1..3] (kg, m, m, kg·m², J about the centre);
-// reference = [offset_1..3, amplitude_1..3, phase_1..3, period] (rad, rad, rad, s);
+// reference = [center_1..3, amplitude_1..3, phase_1..3, period] (rad, rad, rad, s);
 // design = [λ_1..3, then α^i_0, α^i_1 per joint].
 
 /// Outputs of [`gains`].

@@ -363,7 +363,7 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
         "A planar {n}-link rigid arm (recursive Newton–Euler, no gravity) along a joint-space sine reference.\n\
          Specialized by STEP 1 to μ = {:?}, elimination order of Rᵀ {:?}, jets of length {L}.\n\
          model = [m_1..{n}, l_1..{n}, r_1..{n}, J_1..{n}] (kg, m, m, kg·m², J about the centre);\n\
-         reference = [offset_1..{n}, amplitude_1..{n}, phase_1..{n}, period] (rad, rad, rad, s);\n\
+         reference = [center_1..{n}, amplitude_1..{n}, phase_1..{n}, period] (rad, rad, rad, s);\n\
          design = [λ_1..{n}, then α^i_0, α^i_1 per joint].",
         s.mu, s.order
     );
@@ -384,10 +384,11 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
             j: input(arg, 3 * n, n, &mv),
         },
         |arg| JointSine {
-            offset: input(arg, 0, n, &rv),
+            center: input(arg, 0, n, &rv),
             amplitude: input(arg, n, n, &rv),
             phase: input(arg, 2 * n, n, &rv),
-            period: Sym::input(arg, 3 * n, rv[3 * n]),
+            // One period input shared by every joint (the same node: 2π/period is formed once).
+            period: vec![Sym::input(arg, 3 * n, rv[3 * n]); n],
         },
         t0,
         &q_sample,

@@ -64,23 +64,32 @@ pub fn nlink_model(a: &NLinkArm<f64>) -> Vec<f64> {
         .collect()
 }
 
-/// n-link reference: `[offset_1..n, amplitude_1..n, phase_1..n, period]` (rad, rad, rad, s).
+/// n-link reference: `[center_1..n, amplitude_1..n, phase_1..n, period]` (rad, rad, rad, s):
+/// the traced n-link target shares one period between its joints.
+///
+/// # Panics
+/// When the joints' periods differ (the layout has one).
 pub fn nlink_reference(r: &JointSine<f64>) -> Vec<f64> {
-    r.offset
+    assert!(
+        r.period.windows(2).all(|w| w[0] == w[1]),
+        "the n-link layout has one period for every joint, got {:?}",
+        r.period
+    );
+    r.center
         .iter()
         .chain(&r.amplitude)
         .chain(&r.phase)
         .copied()
-        .chain([r.period])
+        .chain([r.period[0]])
         .collect()
 }
 
 /// The joint-space reference used for the n-link arms.
 pub fn nlink_default_reference(n: usize) -> JointSine<f64> {
     JointSine {
-        offset: (0..n).map(|i| if i == 0 { 0.2 } else { 0.6 }).collect(),
+        center: (0..n).map(|i| if i == 0 { 0.2 } else { 0.6 }).collect(),
         amplitude: (0..n).map(|i| 0.3 / (i + 1) as f64).collect(),
+        period: vec![10.0; n],
         phase: (0..n).map(|i| 0.7 * i as f64).collect(),
-        period: 10.0,
     }
 }

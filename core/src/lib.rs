@@ -15,6 +15,7 @@ pub mod chain;
 pub mod controllability;
 pub mod jet;
 pub mod layout;
+pub mod limits;
 pub mod linalg;
 pub mod narm;
 pub mod numeric;
@@ -23,6 +24,7 @@ pub mod plant;
 pub mod real;
 pub mod reference;
 pub mod sliding;
+pub mod waypoints;
 
 pub use jet::Jet;
 pub use real::{Real, Scalar};

@@ -3,7 +3,8 @@
 //! [`Circle`] is the paper's end-point circle X* = cx + r cos(2πt/P), Y* = cy + r sin(2πt/P),
 //! mapped to joint space by the inverse kinematics of DESIGN.md §1 on Taylor jets, so θ*(t) and
 //! all its time derivatives are exact. [`JointSine`] is a joint-space reference for arms where
-//! inverse kinematics is not unique (the n-link arm).
+//! inverse kinematics is not unique (the n-link arm, URDF robots); [`crate::waypoints`] gives
+//! joint positions at given times through quintic segments.
 
 use crate::arm::{inverse_kinematics, reach};
 use crate::jet::Jet;
@@ -97,25 +98,25 @@ impl<S: Scalar> JointReference<S> for Circle<S> {
     }
 }
 
-/// q*_i(t) = offset_i + amplitude_i sin(2π t / period + phase_i).
+/// q*_i(t) = center_i + amplitude_i sin(2π t / period_i + phase_i) (rad or m, s, rad).
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointSine<S> {
-    pub offset: Vec<S>,
+    pub center: Vec<S>,
     pub amplitude: Vec<S>,
+    pub period: Vec<S>,
     pub phase: Vec<S>,
-    pub period: S,
 }
 
 impl<S: Scalar> JointReference<S> for JointSine<S> {
     fn dof(&self) -> usize {
-        self.offset.len()
+        self.center.len()
     }
     fn joints<const N: usize>(&self, t: Jet<S, N>) -> Vec<Jet<S, N>> {
-        let w = Jet::constant(S::cst(2.0 * core::f64::consts::PI) / self.period);
         (0..self.dof())
             .map(|i| {
+                let w = Jet::constant(S::cst(2.0 * core::f64::consts::PI) / self.period[i]);
                 let arg = w * t + Jet::constant(self.phase[i]);
-                Jet::constant(self.offset[i]) + Jet::constant(self.amplitude[i]) * arg.sin()
+                Jet::constant(self.center[i]) + Jet::constant(self.amplitude[i]) * arg.sin()
             })
             .collect()
     }
