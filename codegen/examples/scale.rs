@@ -271,7 +271,7 @@ fn inputs(n: usize, path: &Path) -> BTreeMap<&'static str, Vec<f64>> {
     let design = Design::default_for(n);
     let s = analyze(&arm, &reference, 0.0).expect("STEP 1 on the n-link arm");
     let at = gains_at(&arm, &reference, &design, &s, T_CHECK).expect("numeric gains");
-    // x = x*(t) + (0.01 rad, −0.02 rad/s); s0 = 10, q = 0.5, k = 5 (DESIGN.md defaults)
+    // x = x*(t) + (0.01 rad, −0.02 rad/s); s0 = 10, q = 0.5, k = 5 (as `tvsmc bench`)
     let x: Vec<f64> = (at.xs.iter().enumerate())
         .map(|(i, v)| v + if i < n { 0.01 } else { -0.02 })
         .collect();

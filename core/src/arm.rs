@@ -1,4 +1,4 @@
-//! The 2-link arm of §5: model (56)–(59), Table 1, kinematics (DESIGN.md §1).
+//! The 2-link arm of §5: model (56)–(59), Table 1, kinematics (docs/conventions.md §1).
 //!
 //! The design model is the paper's, friction-free: M = [[J1+J2+2h c2, J2+h c2], [J2+h c2, J2]],
 //! C = [[−2h θ̇2 s2, −h θ̇2 s2], [h θ̇1 s2, 0]], with J_i the inertia about the joint

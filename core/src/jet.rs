@@ -1,4 +1,4 @@
-//! Truncated Taylor series in time: the carrier of every time-varying quantity (DESIGN.md §3).
+//! Truncated Taylor series in time: the carrier of every time-varying quantity (docs/conventions.md §5).
 //!
 //! A `Jet<T, N>` holds normalized Taylor coefficients `c[k] = f⁽ᵏ⁾(t)/k!` of a function around the
 //! current time, valid up to order `len - 1` (`len ≤ N`). Products truncate to the shorter of the

@@ -21,7 +21,7 @@ pub struct Design<T> {
 }
 
 impl Design<f64> {
-    /// DESIGN.md §1 default for μ = (2, …, 2): λ_i = 1, α^i(p) = p² + 20p + 100.
+    /// The default of docs/conventions.md §1 for μ = (2, …, 2): λ_i = 1, α^i(p) = p² + 20p + 100.
     pub fn default_for(m: usize) -> Self {
         Self {
             lambda: vec![1.0; m],

@@ -1,7 +1,7 @@
 //! Reference trajectories as joint jets q*(t), (60)–(61).
 //!
 //! [`Circle`] is the paper's end-point circle X* = cx + r cos(2πt/P), Y* = cy + r sin(2πt/P),
-//! mapped to joint space by the inverse kinematics of DESIGN.md §1 on Taylor jets, so θ*(t) and
+//! mapped to joint space by the inverse kinematics of docs/conventions.md §1 on Taylor jets, so θ*(t) and
 //! all its time derivatives are exact. [`JointSine`] is a joint-space reference for arms where
 //! inverse kinematics is not unique (the n-link arm, URDF robots); [`crate::waypoints`] gives
 //! joint positions at given times through quintic segments.

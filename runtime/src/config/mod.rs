@@ -3,7 +3,7 @@
 //! module is the schema and its defaults; [`validate`] holds the range rules and `error` the
 //! mapping of a parse error to [`ConfigError`].
 //!
-//! Every key has a default, the paper's setup (Table 1, (57), (60)–(61), DESIGN.md §1), so an
+//! Every key has a default, the paper's setup (Table 1, (57), (60)–(61), docs/conventions.md §1), so an
 //! empty file is a valid config. A refused parse ([`ConfigError::Parse`]) names the exact key path
 //! of the offending value (`trajectory.radius`, `plant.m[1]`, `disturbance[1].amplitude`, also
 //! inside an inline table or a multi-line array) with toml's line and column; an unknown key or
@@ -453,7 +453,7 @@ pub fn default_config_text() -> &'static str {
     DEFAULT_CONFIG_TEXT
 }
 
-const DEFAULT_CONFIG_TEXT: &str = r#"# tvsmc configuration: the paper's setup (Table 1, (57), (60)-(61), DESIGN.md section 1).
+const DEFAULT_CONFIG_TEXT: &str = r#"# tvsmc configuration: the paper's setup (Table 1, (57), (60)-(61), docs/conventions.md section 1).
 # Every key is optional; a missing key takes the value shown here. Unknown keys are errors.
 # Per-channel values are arrays [channel 1, channel 2]. SI units throughout.
 

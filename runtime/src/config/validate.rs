@@ -161,7 +161,7 @@ fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
         }
         non_negative(&format!("{sec}.friction[{i}]"), arm.friction[i])?;
     }
-    // M = [[J1 + J2 + 2h c2 (+ m2 l1²), J2 + h c2], [J2 + h c2, J2]] (DESIGN.md §1): M22 = J2 > 0,
+    // M = [[J1 + J2 + 2h c2 (+ m2 l1²), J2 + h c2], [J2 + h c2, J2]] (docs/conventions.md §1): M22 = J2 > 0,
     // det M = (J1 (+ m2 l1²)) J2 − h² cos² θ2, smallest at θ2 = 0, π.
     let p = arm.params();
     let [j1, j2] = p.j_joint();
