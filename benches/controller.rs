@@ -11,7 +11,7 @@ use tvsmc_core::layout::{self, ARM_JET_LEN};
 use tvsmc_core::numeric::{analyze, gains_from_jets};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
-use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::law::ContinuousSmc;
 use tvsmc_runtime::law::Law;
 use tvsmc_runtime::numeric_source::NumericSource;
@@ -43,18 +43,21 @@ fn benches(c: &mut Criterion) {
         b.iter(|| arm::control(black_box(&[1.3]), &rv, &mv, &dv, black_box(&x), &SLIDING))
     });
     let source = NumericSource::new(&params, &circle, &design).unwrap();
-    let mut law = ContinuousSmc::new([[100.0, 20.0]; 2], [10.0; 2], [0.5; 2], [5.0; 2], [0.0; 2]);
+    let mut law = ContinuousSmc::new(
+        &[[100.0, 20.0]; 2],
+        &[10.0; 2],
+        &[0.5; 2],
+        &[5.0; 2],
+        &[0.0; 2],
+    );
+    let (mut g, mut out) = (Gains::zeros(4, 2), law.output());
     c.bench_function("step_numeric", |b| {
         b.iter(|| {
-            let g = source.gains(black_box(1.3)).unwrap();
-            let dx = [
-                x[0] - g.xs[0],
-                x[1] - g.xs[1],
-                x[2] - g.xs[2],
-                x[3] - g.xs[3],
-            ];
-            let out = law.control(1.3, &g, &dx);
-            [g.us[0] + out.du[0], g.us[1] + out.du[1]]
+            source.gains_into(black_box(1.3), &mut g).unwrap();
+            let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs()[i]);
+            law.control(1.3, &g, &dx, &mut out);
+            let us = g.us();
+            [us[0] + out.du[0], us[1] + out.du[1]]
         })
     });
     let mut cfg = tvsmc::cli::run::paper_configs().unwrap().remove(1);

@@ -111,13 +111,13 @@ impl GeneratedSource {
     }
 }
 
-/// The runtime's [`Gains`] from the generated struct.
-pub fn to_gains(g: &arm::Gains) -> Gains {
-    Gains::from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda)
-}
-
 impl GainSource for GeneratedSource {
-    fn gains(&self, t: f64) -> Result<Gains, GainError> {
+    /// The arm's x = (θ1, θ2, θ̇1, θ̇2) and u = (τ1, τ2).
+    fn dims(&self) -> (usize, usize) {
+        (4, 2)
+    }
+
+    fn gains_into(&self, t: f64, out: &mut Gains) -> Result<(), GainError> {
         if !t.is_finite() {
             return Err(GainError::NonFinite(format!("t = {t}")));
         }
@@ -129,7 +129,8 @@ impl GainSource for GeneratedSource {
                 what: "the generated gains".into(),
             });
         }
-        Ok(to_gains(&g))
+        out.copy_from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda);
+        Ok(())
     }
 
     fn name(&self) -> &'static str {

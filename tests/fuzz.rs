@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::Instant;
 use tvsmc::generated::GeneratedSource;
 use tvsmc_runtime::config::{default_config_text, Config};
-use tvsmc_runtime::gains::{GainSource, Gains, M, N};
+use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::scenarios::SCENARIOS;
 
@@ -262,9 +262,9 @@ fn mutate(seed: &str, ops: &[Op]) -> String {
 }
 
 /// The paper's gains at t = 1 s.
-fn paper_gains() -> Gains {
+fn paper_gains() -> &'static Gains {
     static G: std::sync::OnceLock<Gains> = std::sync::OnceLock::new();
-    *G.get_or_init(|| {
+    G.get_or_init(|| {
         let c = Config::default();
         let s = GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
         s.gains(1.0).unwrap()
@@ -282,7 +282,8 @@ fn parse_property(text: &str) -> Result<(), TestCaseError> {
             prop_assert_eq!(&back, &c);
             prop_assert!(back.validate().is_ok());
             if let Ok(mut l) = c.law() {
-                let _ = l.control(1.0, &paper_gains(), &[0.01, -0.02, 0.1, -0.1]);
+                let mut out = l.output();
+                l.control(1.0, paper_gains(), &[0.01, -0.02, 0.1, -0.1], &mut out);
             }
         }
         Err(e) => {
@@ -364,18 +365,17 @@ fn wild() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// The arm's state and input dimensions.
+const N: usize = 4;
+const M: usize = 2;
+
+/// Gains of the arm's sizes from `v` (x*, u*, A, B, T, D, Λ row-major; 1.0 past its end).
 fn gains_from(v: &[f64]) -> Gains {
     let mut it = v.iter().copied();
-    let mut next = || it.next().unwrap_or(1.0);
-    Gains {
-        xs: std::array::from_fn(|_| next()),
-        us: std::array::from_fn(|_| next()),
-        a: std::array::from_fn(|_| std::array::from_fn(|_| next())),
-        b: std::array::from_fn(|_| std::array::from_fn(|_| next())),
-        t: std::array::from_fn(|_| std::array::from_fn(|_| next())),
-        d: std::array::from_fn(|_| std::array::from_fn(|_| next())),
-        lambda: std::array::from_fn(|_| std::array::from_fn(|_| next())),
-    }
+    let mut next = |k: usize| -> Vec<f64> { (0..k).map(|_| it.next().unwrap_or(1.0)).collect() };
+    let (xs, us, a, b) = (next(N), next(M), next(N * N), next(N * M));
+    let (t, d, lambda) = (next(N * N), next(M * N), next(M * M));
+    Gains::from_row_major(N, M, &xs, &us, &a, &b, &t, &d, &lambda)
 }
 
 const GAIN_VALUES: usize = N + M + N * N + N * M + N * N + M * N + M * M;
@@ -421,9 +421,10 @@ fn fuzz_laws(cases: u32) -> u32 {
         |(k, g, dx, ts)| {
             let c = &configs[k % configs.len()];
             let mut l = c.law().map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let (g, dx) = (gains_from(&g), [dx[0], dx[1], dx[2], dx[3]]);
+            let mut out = l.output();
+            let g = gains_from(&g);
             for t in ts {
-                let _ = l.control(t, &g, &dx);
+                l.control(t, &g, &dx, &mut out);
             }
             Ok(())
         },
@@ -435,15 +436,19 @@ fn fuzz_laws(cases: u32) -> u32 {
         |(k, g, dx, ts)| {
             let c = &configs[k % configs.len()];
             let mut l = c.law().map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let mut g = gains_from(&g);
+            let mut o = l.output();
             // Λ = diag(λ) + a small off-diagonal part: |det Λ| ≥ 0.25.
-            g.lambda = [
-                [1.0 + g.lambda[0][0].abs() * 1e-3, g.lambda[0][1] * 1e-4],
-                [g.lambda[1][0] * 1e-4, -(0.5 + g.lambda[1][1].abs() * 1e-3)],
-            ];
-            let dx = [dx[0], dx[1], dx[2], dx[3]];
+            let mut g = g;
+            let lam = &mut g[GAIN_VALUES - M * M..];
+            (lam[0], lam[1], lam[2], lam[3]) = (
+                1.0 + lam[0].abs() * 1e-3,
+                lam[1] * 1e-4,
+                lam[2] * 1e-4,
+                -(0.5 + lam[3].abs() * 1e-3),
+            );
+            let g = gains_from(&g);
             for t in ts {
-                let o = l.control(t, &g, &dx);
+                l.control(t, &g, &dx, &mut o);
                 let all = o.du.iter().chain(&o.v).chain(&o.sigma);
                 prop_assert!(
                     all.clone().all(|x| x.is_finite()),
@@ -496,20 +501,16 @@ fn fuzz_gains(cases: u32) -> u32 {
         match r {
             Ok(g) => {
                 prop_assert!(t.is_finite(), "gains at non-finite t = {t}");
-                let all = g.xs.iter().chain(&g.us).chain(g.a.iter().flatten());
-                let all = all.chain(g.b.iter().flatten()).chain(g.t.iter().flatten());
-                let all = all
-                    .chain(g.d.iter().flatten())
-                    .chain(g.lambda.iter().flatten());
                 prop_assert!(
-                    all.clone().all(|x| x.is_finite()),
+                    g.values().all(|x| x.is_finite()),
                     "{} at t = {t}",
                     source.name()
                 );
                 // Moderate times: the law on these gains is finite for a bounded Δx.
                 if t.abs() <= 1e6 {
                     let mut l = config.law().unwrap();
-                    let o = l.control(t, &g, &[dx[0], dx[1], dx[2], dx[3]]);
+                    let mut o = l.output();
+                    l.control(t, &g, &dx, &mut o);
                     prop_assert!(
                         o.du.iter().chain(&o.sigma).all(|x| x.is_finite()),
                         "{} at t = {t}: {o:?}",

@@ -221,12 +221,13 @@ fn control_map_matches_numeric_gains_and_runtime_law() {
         tvsmc_runtime::numeric_source::NumericSource::new(&params, &circle, &design).unwrap();
     let sliding = tvsmc::cli::bench::SLIDING;
     let mut law = tvsmc_runtime::law::ContinuousSmc::new(
-        [[100.0, 20.0]; 2],
-        [10.0; 2],
-        [0.5; 2],
-        [5.0; 2],
-        [0.0; 2],
+        &[[100.0, 20.0]; 2],
+        &[10.0; 2],
+        &[0.5; 2],
+        &[5.0; 2],
+        &[0.0; 2],
     );
+    let mut out = law.output();
     let (rv, mv, dv) = (
         layout::circle(&circle),
         layout::arm_model(&params),
@@ -237,11 +238,12 @@ fn control_map_matches_numeric_gains_and_runtime_law() {
     for k in 0..300 {
         let t = k as f64 * 0.033;
         let g = source.gains(t).unwrap();
-        let x: [f64; 4] = std::array::from_fn(|i| g.xs[i] + 0.05 * rng.next());
-        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs[i]);
-        let out = law.control(t, &g, &dx);
+        let (xs, us) = (g.xs(), g.us());
+        let x: [f64; 4] = std::array::from_fn(|i| xs[i] + 0.05 * rng.next());
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
+        law.control(t, &g, &dx, &mut out);
         let c = arm::control(&[t], &rv, &mv, &dv, &x, &sliding);
-        let tau = [g.us[0] + out.du[0], g.us[1] + out.du[1]];
+        let tau = [us[0] + out.du[0], us[1] + out.du[1]];
         close("tau", t, &c.tau, &tau);
         close("sigma", t, &c.sigma, &out.sigma);
     }

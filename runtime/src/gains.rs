@@ -4,42 +4,74 @@
 //! (`tvsmc_core` run on dual numbers at run time) implement [`GainSource`], so a law never
 //! knows which one it runs on and tests can swap them.
 //!
-//! Sizes are those of the 2-link arm of the paper: n = 4 states, m = 2 inputs, μ = (2, 2).
-//! All matrices are row-major `[row][col]`, SI units (rad, rad/s, N·m).
+//! Sizes are run-time values: n states, m inputs (the paper's 2-link arm: n = 4, m = 2,
+//! x = (θ1, θ2, θ̇1, θ̇2), u = (τ1, τ2)). Matrices are stored row-major in flat slices; entry
+//! (i, j) is zero-based. SI units (rad, rad/s, N·m; for a prismatic joint m, m/s, N).
+//!
+//! The hot call is [`GainSource::gains_into`]: it fills a [`Gains`] the caller allocated once
+//! ([`Gains::zeros`] with [`GainSource::dims`]), so a control tick allocates nothing on the
+//! generated path. [`GainSource::gains`] allocates a fresh [`Gains`], for tests and the CLI.
 
 use tvsmc_core::numeric::MethodError;
 
-/// State dimension of the arm, x = (θ1, θ2, θ̇1, θ̇2).
-pub const N: usize = 4;
-/// Input dimension of the arm, u = (τ1, τ2).
-pub const M: usize = 2;
-
 /// Everything the laws need at one time t, from the linearization (54)–(55) and the
-/// pole-placement procedure (7)–(25).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// pole-placement procedure (7)–(25), for n states and m inputs.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Gains {
-    /// Reference state x*(t).
-    pub xs: [f64; N],
-    /// Reference input u*(t) (friction-free inverse dynamics).
-    pub us: [f64; M],
-    /// A(t) = ∂f/∂x along the reference (55).
-    pub a: [[f64; N]; N],
-    /// B(t) = ∂f/∂u along the reference (55).
-    pub b: [[f64; M]; N],
-    /// T(t) of (25): ω = T Δx, rows c̃1⁰, c̃1¹, c̃2⁰, c̃2¹.
-    pub t: [[f64; N]; N],
-    /// D(t) of (15).
-    pub d: [[f64; N]; M],
-    /// Λ(t) of (14), (17).
-    pub lambda: [[f64; M]; M],
+    n: usize,
+    m: usize,
+    /// x*(t), n.
+    xs: Vec<f64>,
+    /// u*(t), m.
+    us: Vec<f64>,
+    /// A(t), n × n.
+    a: Vec<f64>,
+    /// B(t), n × m.
+    b: Vec<f64>,
+    /// T(t), n × n.
+    t: Vec<f64>,
+    /// D(t), m × n.
+    d: Vec<f64>,
+    /// Λ(t), m × m.
+    lambda: Vec<f64>,
+}
+
+/// Copies `src` into `dst`, naming the quantity when the lengths differ.
+fn fill(dst: &mut [f64], src: &[f64], what: &str) {
+    assert_eq!(
+        src.len(),
+        dst.len(),
+        "{what}: {} values given, {} expected",
+        src.len(),
+        dst.len()
+    );
+    dst.copy_from_slice(src);
 }
 
 impl Gains {
+    /// All zeros, for n states and m inputs (the buffer [`GainSource::gains_into`] fills).
+    pub fn zeros(n: usize, m: usize) -> Self {
+        Gains {
+            n,
+            m,
+            xs: vec![0.0; n],
+            us: vec![0.0; m],
+            a: vec![0.0; n * n],
+            b: vec![0.0; n * m],
+            t: vec![0.0; n * n],
+            d: vec![0.0; m * n],
+            lambda: vec![0.0; m * m],
+        }
+    }
+
     /// From row-major flat values (as both the generated structs and `Mat::values` hold them).
     ///
     /// # Panics
-    /// When a slice has the wrong length (a programming error of the caller).
+    /// When a slice has the wrong length for (n, m) (a programming error of the caller).
+    #[allow(clippy::too_many_arguments)]
     pub fn from_row_major(
+        n: usize,
+        m: usize,
         xs: &[f64],
         us: &[f64],
         a: &[f64],
@@ -48,19 +80,114 @@ impl Gains {
         d: &[f64],
         lambda: &[f64],
     ) -> Self {
-        fn rows<const R: usize, const C: usize>(flat: &[f64]) -> [[f64; C]; R] {
-            assert_eq!(flat.len(), R * C, "a {R}×{C} matrix needs {} values", R * C);
-            std::array::from_fn(|i| std::array::from_fn(|j| flat[i * C + j]))
-        }
-        Gains {
-            xs: rows::<1, N>(xs)[0],
-            us: rows::<1, M>(us)[0],
-            a: rows(a),
-            b: rows(b),
-            t: rows(t),
-            d: rows(d),
-            lambda: rows(lambda),
-        }
+        let mut g = Gains::zeros(n, m);
+        g.copy_from_row_major(xs, us, a, b, t, d, lambda);
+        g
+    }
+
+    /// Overwrites every value from row-major flat slices, in place (no allocation).
+    ///
+    /// # Panics
+    /// When a slice has the wrong length for this (n, m).
+    #[allow(clippy::too_many_arguments)]
+    pub fn copy_from_row_major(
+        &mut self,
+        xs: &[f64],
+        us: &[f64],
+        a: &[f64],
+        b: &[f64],
+        t: &[f64],
+        d: &[f64],
+        lambda: &[f64],
+    ) {
+        fill(&mut self.xs, xs, "x*");
+        fill(&mut self.us, us, "u*");
+        fill(&mut self.a, a, "A");
+        fill(&mut self.b, b, "B");
+        fill(&mut self.t, t, "T");
+        fill(&mut self.d, d, "D");
+        fill(&mut self.lambda, lambda, "Λ");
+    }
+
+    /// State dimension n.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Input dimension m.
+    pub fn m(&self) -> usize {
+        self.m
+    }
+
+    /// (n, m).
+    pub fn dims(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+
+    /// Reference state x*(t) (n values).
+    pub fn xs(&self) -> &[f64] {
+        &self.xs
+    }
+
+    /// Reference input u*(t) (m values; friction-free inverse dynamics).
+    pub fn us(&self) -> &[f64] {
+        &self.us
+    }
+
+    /// A(t)_ij = ∂f_i/∂x_j along the reference (55).
+    pub fn a(&self, i: usize, j: usize) -> f64 {
+        self.a[i * self.n + j]
+    }
+
+    /// B(t)_ij = ∂f_i/∂u_j along the reference (55).
+    pub fn b(&self, i: usize, j: usize) -> f64 {
+        self.b[i * self.m + j]
+    }
+
+    /// T(t)_ij of (25): ω = T Δx. For μ = (2, …, 2) rows 2i and 2i + 1 are c̃_i⁰ and c̃_i¹.
+    pub fn t(&self, i: usize, j: usize) -> f64 {
+        self.t[i * self.n + j]
+    }
+
+    /// D(t)_ij of (15).
+    pub fn d(&self, i: usize, j: usize) -> f64 {
+        self.d[i * self.n + j]
+    }
+
+    /// Λ(t)_ij of (14), (17).
+    pub fn lambda(&self, i: usize, j: usize) -> f64 {
+        self.lambda[i * self.m + j]
+    }
+
+    /// Row i of T (n values).
+    pub fn t_row(&self, i: usize) -> &[f64] {
+        &self.t[i * self.n..(i + 1) * self.n]
+    }
+
+    /// Row i of D (n values).
+    pub fn d_row(&self, i: usize) -> &[f64] {
+        &self.d[i * self.n..(i + 1) * self.n]
+    }
+
+    /// Λ row-major (m² values).
+    pub fn lambda_values(&self) -> &[f64] {
+        &self.lambda
+    }
+
+    /// Every value in the order x*, u*, A, B, T, D, Λ, each matrix row-major (the column order
+    /// of `tvsmc gains`).
+    pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
+        [
+            &self.xs,
+            &self.us,
+            &self.a,
+            &self.b,
+            &self.t,
+            &self.d,
+            &self.lambda,
+        ]
+        .into_iter()
+        .flat_map(|v| v.iter().copied())
     }
 }
 
@@ -94,8 +221,24 @@ impl From<MethodError> for GainError {
 
 /// A source of gains along the reference trajectory.
 pub trait GainSource {
-    /// Gains at time `t` (seconds).
-    fn gains(&self, t: f64) -> Result<Gains, GainError>;
+    /// (n, m): the state and input dimensions of the gains this source produces.
+    fn dims(&self) -> (usize, usize);
+
+    /// Gains at time `t` (seconds), written into `out` (the hot call: no allocation on the
+    /// generated path). On an error `out` may hold partial values.
+    ///
+    /// # Panics
+    /// When `out.dims()` is not [`GainSource::dims`].
+    fn gains_into(&self, t: f64, out: &mut Gains) -> Result<(), GainError>;
+
+    /// Gains at time `t` (seconds) in a freshly allocated [`Gains`] (tests, the CLI).
+    fn gains(&self, t: f64) -> Result<Gains, GainError> {
+        let (n, m) = self.dims();
+        let mut g = Gains::zeros(n, m);
+        self.gains_into(t, &mut g)?;
+        Ok(g)
+    }
+
     /// Short name for reports: "generated" or "numeric".
     fn name(&self) -> &'static str;
 }

@@ -2,6 +2,8 @@
 //!
 //! Slower than the generated path but general and independent of the build: it is the
 //! reference the generated code is checked against, and `--path numeric` runs any law on it.
+//! It allocates inside `tvsmc_core` (its matrices and jets are `Vec`-backed), unlike the
+//! generated path; [`GainSource::gains_into`] itself only copies into the caller's buffer.
 
 use crate::gains::{GainError, GainSource, Gains};
 use tvsmc_core::arm::{ArmModel, ArmParams};
@@ -74,12 +76,17 @@ pub fn arm_structure(
 }
 
 impl GainSource for NumericSource {
-    fn gains(&self, t: f64) -> Result<Gains, GainError> {
+    fn dims(&self) -> (usize, usize) {
+        let mu = &self.structure.mu;
+        (mu.iter().sum(), mu.len())
+    }
+
+    fn gains_into(&self, t: f64, out: &mut Gains) -> Result<(), GainError> {
         if !t.is_finite() {
             return Err(GainError::NonFinite(format!("t = {t}")));
         }
         let g = self.detail(t)?;
-        Ok(Gains::from_row_major(
+        out.copy_from_row_major(
             &g.xs,
             &g.us,
             &g.a.values(),
@@ -87,7 +94,8 @@ impl GainSource for NumericSource {
             &g.t_mat.values(),
             &g.d.values(),
             &g.lambda.values(),
-        ))
+        );
+        Ok(())
     }
 
     fn name(&self) -> &'static str {

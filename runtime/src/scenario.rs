@@ -14,8 +14,8 @@
 
 use crate::config::{Config, ConfigError};
 use crate::disturbance;
-use crate::gains::{GainError, GainSource};
-use crate::law::{LawError, LawOutput};
+use crate::gains::{GainError, GainSource, Gains};
+use crate::law::LawError;
 use crate::record::Sample;
 use crate::simulator::{coulomb, Arm};
 use tvsmc_core::arm::forward_kinematics;
@@ -115,9 +115,18 @@ fn check_finite(t: f64, what: &str, v: &[f64]) -> Result<(), RunError> {
     }
 }
 
+/// The first two values of a per-joint slice (the simulator and the samples are 2-joint).
+fn pair(v: &[f64]) -> [f64; 2] {
+    [v[0], v[1]]
+}
+
 /// Runs `config` and reports the samples and the saturation counts.
+///
+/// # Panics
+/// When `gains` is not sized for the arm (n = 4, m = 2): the simulator is the paper's arm.
 pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError> {
     config.validate()?;
+    assert_eq!(gains.dims(), (4, 2), "the simulator is the 2-link arm");
     let sim = &config.simulation;
     let arm = Arm::new(config.plant_params(), sim.stick_velocity);
     let mut law = config.law()?;
@@ -127,26 +136,32 @@ pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError
     let ticks = (sim.duration / tc).round() as usize;
     let circle = config.circle();
     let links = config.plant.l;
-    let gain_at = |t: f64| {
+    let gain_at = |t: f64, g: &mut Gains| {
         gains
-            .gains(t)
+            .gains_into(t, g)
             .map_err(|source| RunError::Gains { t, source })
     };
 
-    let g0 = gain_at(0.0)?;
+    // Buffers of the loop, allocated once.
+    let mut g = Gains::zeros(4, 2);
+    let mut out = law.output();
+    gain_at(0.0, &mut g)?;
     let mut x = match sim.initial_state {
         Some(x0) => x0,
-        None => std::array::from_fn(|i| g0.xs[i] + sim.initial_offset[i]),
+        None => std::array::from_fn(|i| g.xs()[i] + sim.initial_offset[i]),
     };
     let mut samples = Vec::with_capacity(ticks + 1);
     let mut saturations = [0usize; 2];
     for k in 0..=ticks {
         let t = tick_time(k, tc);
-        let g = if k == 0 { g0 } else { gain_at(t)? };
-        check_finite(t, "x*", &g.xs)?;
-        check_finite(t, "u*", &g.us)?;
+        if k > 0 {
+            gain_at(t, &mut g)?;
+        }
+        let (xs, us) = (g.xs(), g.us());
+        check_finite(t, "x*", xs)?;
+        check_finite(t, "u*", us)?;
         check_finite(t, "x", &x)?;
-        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs[i]);
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
         for i in 0..2 {
             if dx[i].abs() > sim.max_angle_error {
                 return Err(RunError::Diverged {
@@ -165,12 +180,12 @@ pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError
                 });
             }
         }
-        let LawOutput { du, sigma, .. } = law.control(t, &g, &dx);
+        law.control(t, &g, &dx, &mut out);
+        let (du, sigma) = (pair(&out.du), pair(&out.sigma));
         check_finite(t, "du", &du)?;
         check_finite(t, "sigma", &sigma)?;
-        let ff = friction_feedforward(config, [g.xs[2], g.xs[3]]);
-        let (tau, clipped) =
-            limit_torque(config, [g.us[0] + du[0] + ff[0], g.us[1] + du[1] + ff[1]]);
+        let ff = friction_feedforward(config, [xs[2], xs[3]]);
+        let (tau, clipped) = limit_torque(config, [us[0] + du[0] + ff[0], us[1] + du[1] + ff[1]]);
         check_finite(t, "tau", &tau)?;
         for i in 0..2 {
             saturations[i] += usize::from(clipped[i]);
@@ -179,8 +194,8 @@ pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError
             t,
             th: [x[0], x[1]],
             thd: [x[2], x[3]],
-            th_ref: [g.xs[0], g.xs[1]],
-            thd_ref: [g.xs[2], g.xs[3]],
+            th_ref: [xs[0], xs[1]],
+            thd_ref: [xs[2], xs[3]],
             xy: forward_kinematics(links, [x[0], x[1]]),
             xy_ref: circle.point(t),
             tau,

@@ -12,7 +12,7 @@
 use std::io::{BufRead, Write};
 
 use crate::config::Config;
-use crate::gains::GainSource;
+use crate::gains::{GainSource, Gains};
 
 use crate::scenario::{friction_feedforward, limit_torque, RunError};
 
@@ -52,6 +52,9 @@ pub fn parse_line(line: &str) -> Result<[f64; 5], String> {
 }
 
 /// Serves until end of input. Returns an error only when the config is invalid or i/o fails.
+///
+/// # Panics
+/// When `gains` is not sized for the arm (n = 4, m = 2).
 pub fn serve(
     config: &Config,
     gains: &dyn GainSource,
@@ -61,6 +64,13 @@ pub fn serve(
 ) -> Result<(), ServeError> {
     config.validate().map_err(RunError::from)?;
     let mut law = config.law().map_err(RunError::from)?;
+    assert_eq!(
+        gains.dims(),
+        (4, 2),
+        "the line protocol is the 2-link arm's"
+    );
+    let mut g = Gains::zeros(4, 2);
+    let mut out = law.output();
     for (n, line) in input.lines().enumerate() {
         let line = line?;
         let trimmed = line.trim();
@@ -68,16 +78,17 @@ pub fn serve(
             continue;
         }
         let reply = parse_line(trimmed).and_then(|[t, th1, th2, thd1, thd2]| {
-            let g = gains
-                .gains(t)
+            gains
+                .gains_into(t, &mut g)
                 .map_err(|e| format!("gains at t = {t} s: {e}"))?;
+            let (xs, us) = (g.xs(), g.us());
             let x = [th1, th2, thd1, thd2];
-            let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs[i]);
-            let out = law.control(t, &g, &dx);
-            let ff = friction_feedforward(config, [g.xs[2], g.xs[3]]);
+            let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
+            law.control(t, &g, &dx, &mut out);
+            let ff = friction_feedforward(config, [xs[2], xs[3]]);
             let (tau, _) = limit_torque(
                 config,
-                [g.us[0] + out.du[0] + ff[0], g.us[1] + out.du[1] + ff[1]],
+                [us[0] + out.du[0] + ff[0], us[1] + out.du[1] + ff[1]],
             );
             if tau.iter().chain(&out.sigma).all(|v| v.is_finite()) {
                 Ok(format!(

@@ -1,34 +1,48 @@
-//! Each law's defining property on the nominal linear system (DESIGN.md §2, issue 4):
+//! Each law's defining property on the nominal linear system (docs/conventions.md §3):
 //! the discrete law gives σ(k+1) = (1 − η)σ(k); the continuous law gives σ̇ = −q sgn σ − kσ off
-//! the surface; pole placement alone decays with the poles of p² + 20p + 100.
+//! the surface; pole placement alone decays with the poles of p² + α1 p + α0.
 //!
-//! The test system is LTI with a non-trivial T, D and Λ: pick T, Λ, D, then
-//! B = T⁻¹B*Λ and A = T⁻¹A*T + BΛ⁻¹D, so that under Δu = Λ⁻¹(−DΔx + v) the closed loop is
-//! exactly ω̇ = A*ω + B*v with ω = TΔx (26), (29).
+//! The test systems are LTI with a non-trivial T, D and Λ, for m = 1, 2 and 3 channels (n = 2m),
+//! so that each branch of the solve with Λ (27) runs: 1/λ, Cramer's rule, pivoted elimination
+//! (the 3-channel Λ has a zero in its top-left corner, which needs a row exchange). Pick T, Λ,
+//! D, then B = T⁻¹B*Λ and A = T⁻¹A*T + BΛ⁻¹D, so that under Δu = Λ⁻¹(−DΔx + v) the closed loop
+//! is exactly ω̇ = A*ω + B*v with ω = TΔx (26), (29).
 
 use tvsmc_runtime::gains::Gains;
 use tvsmc_runtime::law::discrete::zoh;
 use tvsmc_runtime::law::{sgn, ContinuousSmc, DiscreteSmc, Law, PolePlacement};
 
-const ALPHA: [[f64; 2]; 2] = [[100.0, 20.0], [100.0, 20.0]];
+type Mat = Vec<Vec<f64>>;
 
-type M4 = [[f64; 4]; 4];
-
-fn mul(a: &M4, b: &M4) -> M4 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..4).map(|k| a[i][k] * b[k][j]).sum()))
+fn mul(a: &Mat, b: &Mat) -> Mat {
+    (0..a.len())
+        .map(|i| {
+            (0..b[0].len())
+                .map(|j| (0..b.len()).map(|k| a[i][k] * b[k][j]).sum())
+                .collect()
+        })
+        .collect()
 }
 
-fn inv4(a: &M4) -> M4 {
+fn add(a: &Mat, b: &Mat) -> Mat {
+    a.iter()
+        .zip(b)
+        .map(|(r, s)| r.iter().zip(s).map(|(x, y)| x + y).collect())
+        .collect()
+}
+
+fn inv(a: &Mat) -> Mat {
     // Gauss–Jordan with partial pivoting (test helper).
-    let mut m: Vec<Vec<f64>> = (0..4)
+    let n = a.len();
+    let mut m: Mat = (0..n)
         .map(|i| {
-            let mut r = a[i].to_vec();
-            r.extend((0..4).map(|j| if i == j { 1.0 } else { 0.0 }));
+            let mut r = a[i].clone();
+            r.extend((0..n).map(|j| if i == j { 1.0 } else { 0.0 }));
             r
         })
         .collect();
-    for c in 0..4 {
-        let p = (c..4)
+    for c in 0..n {
+        let p = (c..n)
             .max_by(|&x, &y| m[x][c].abs().partial_cmp(&m[y][c].abs()).unwrap())
             .unwrap();
         m.swap(c, p);
@@ -36,7 +50,7 @@ fn inv4(a: &M4) -> M4 {
         for v in m[c].iter_mut() {
             *v /= d;
         }
-        for r in 0..4 {
+        for r in 0..n {
             if r != c {
                 let f = m[r][c];
                 let row = m[c].clone();
@@ -46,114 +60,224 @@ fn inv4(a: &M4) -> M4 {
             }
         }
     }
-    std::array::from_fn(|i| std::array::from_fn(|j| m[i][4 + j]))
+    m.into_iter().map(|r| r[n..].to_vec()).collect()
 }
 
-/// The test system: gains and (A, B).
+fn flat(a: &Mat) -> Vec<f64> {
+    a.concat()
+}
+
 /// A_i* of (21) for μ_i = 2, written out here (not the runtime's) so the test system is
 /// independent of the code under test.
 fn a_star(alpha: [f64; 2]) -> [[f64; 2]; 2] {
     [[0.0, 1.0], [-alpha[0], -alpha[1]]]
 }
 
-/// Λ⁻¹(−D x + v) (27) by the explicit 2×2 inverse.
-fn feedback(g: &Gains, x: &[f64; 4], v: [f64; 2]) -> [f64; 2] {
-    let l = &g.lambda;
-    let det = l[0][0] * l[1][1] - l[0][1] * l[1][0];
-    let r: [f64; 2] = std::array::from_fn(|i| v[i] - (0..4).map(|k| g.d[i][k] * x[k]).sum::<f64>());
-    [
-        (l[1][1] * r[0] - l[0][1] * r[1]) / det,
-        (l[0][0] * r[1] - l[1][0] * r[0]) / det,
-    ]
+/// A test system: its gains and the α its A was built for.
+struct System {
+    g: Gains,
+    alpha: Vec<[f64; 2]>,
 }
 
-fn system() -> Gains {
-    let t: M4 = [
-        [0.34, 0.07, 0.0, 0.0],
-        [0.004, 0.002, 0.34, 0.07],
-        [0.07, 0.0455, 0.0, 0.0],
-        [0.002, 0.001, 0.07, 0.0455],
-    ];
-    let lambda = [[1.3, 0.2], [-0.1, 0.8]];
-    let d = [[34.0, 7.2, 6.8, 1.4], [7.2, 4.5, 1.4, 0.9]];
-    let ti = inv4(&t);
-    let mut astar = [[0.0; 4]; 4];
-    for i in 0..2 {
-        let a = a_star(ALPHA[i]);
+impl System {
+    fn m(&self) -> usize {
+        self.alpha.len()
+    }
+
+    /// Λ⁻¹(−D x + v) (27) by the test's own inverse.
+    fn feedback(&self, x: &[f64], v: &[f64]) -> Vec<f64> {
+        let (n, m) = self.g.dims();
+        let lambda: Mat = (0..m)
+            .map(|i| (0..m).map(|j| self.g.lambda(i, j)).collect())
+            .collect();
+        let li = inv(&lambda);
+        let r: Vec<f64> = (0..m)
+            .map(|i| v[i] - (0..n).map(|k| self.g.d(i, k) * x[k]).sum::<f64>())
+            .collect();
+        (0..m)
+            .map(|i| (0..m).map(|j| li[i][j] * r[j]).sum())
+            .collect()
+    }
+
+    fn xdot(&self, x: &[f64], du: &[f64]) -> Vec<f64> {
+        let (n, m) = self.g.dims();
+        (0..n)
+            .map(|i| {
+                (0..n).map(|k| self.g.a(i, k) * x[k]).sum::<f64>()
+                    + (0..m).map(|j| self.g.b(i, j) * du[j]).sum::<f64>()
+            })
+            .collect()
+    }
+
+    fn omega(&self, x: &[f64]) -> Vec<f64> {
+        let n = self.g.n();
+        (0..n)
+            .map(|i| (0..n).map(|k| self.g.t(i, k) * x[k]).sum())
+            .collect()
+    }
+
+    /// RK4 of ẋ = A x + B u(x).
+    fn rk4_with(&self, x: &[f64], h: f64, mut u: impl FnMut(&[f64]) -> Vec<f64>) -> Vec<f64> {
+        let mut f = |x: &[f64]| self.xdot(x, &u(x));
+        let add = |x: &[f64], k: &[f64], s: f64| -> Vec<f64> {
+            x.iter().zip(k).map(|(x, k)| x + s * k).collect()
+        };
+        let k1 = f(x);
+        let k2 = f(&add(x, &k1, h / 2.0));
+        let k3 = f(&add(x, &k2, h / 2.0));
+        let k4 = f(&add(x, &k3, h));
+        (0..x.len())
+            .map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+            .collect()
+    }
+
+    /// RK4 of ẋ = A x + B Λ⁻¹(−D x + v) with v held.
+    fn rk4(&self, x: &[f64], v: &[f64], h: f64) -> Vec<f64> {
+        self.rk4_with(x, h, |x| self.feedback(x, v))
+    }
+}
+
+/// T = [c̃_i⁰; c̃_i¹] with the structure of a mechanical plant, c̃_i⁰ = [M_i, 0],
+/// c̃_i¹ = [Ṁ_i, M_i]; then B and A from T, Λ, D and α as the module doc says.
+fn system(mass: Mat, mass_dot: Mat, lambda: Mat, d: Mat, alpha: Vec<[f64; 2]>) -> System {
+    let m = alpha.len();
+    let n = 2 * m;
+    let mut t = vec![vec![0.0; n]; n];
+    let mut astar = vec![vec![0.0; n]; n];
+    // B*Λ: row 2i + 1 is row i of Λ.
+    let mut bsl = vec![vec![0.0; m]; n];
+    for i in 0..m {
+        for j in 0..m {
+            t[2 * i][j] = mass[i][j];
+            t[2 * i + 1][j] = mass_dot[i][j];
+            t[2 * i + 1][m + j] = mass[i][j];
+        }
+        let a = a_star(alpha[i]);
         for r in 0..2 {
             for c in 0..2 {
                 astar[2 * i + r][2 * i + c] = a[r][c];
             }
         }
+        bsl[2 * i + 1] = lambda[i].clone();
     }
-    // B*Λ: rows 1 and 3 are the rows of Λ.
-    let bsl: [[f64; 2]; 4] = [[0.0; 2], lambda[0], [0.0; 2], lambda[1]];
-    let b: [[f64; 2]; 4] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| (0..4).map(|k| ti[i][k] * bsl[k][j]).sum())
-    });
-    // BΛ⁻¹D.
-    let det = lambda[0][0] * lambda[1][1] - lambda[0][1] * lambda[1][0];
-    let li = [
-        [lambda[1][1] / det, -lambda[0][1] / det],
-        [-lambda[1][0] / det, lambda[0][0] / det],
+    let ti = inv(&t);
+    let b = mul(&ti, &bsl);
+    let a = add(
+        &mul(&mul(&ti, &astar), &t),
+        &mul(&b, &mul(&inv(&lambda), &d)),
+    );
+    let g = Gains::from_row_major(
+        n,
+        m,
+        &vec![0.0; n],
+        &vec![0.0; m],
+        &flat(&a),
+        &flat(&b),
+        &flat(&t),
+        &flat(&d),
+        &flat(&lambda),
+    );
+    System { g, alpha }
+}
+
+/// m = 1, 2, 3.
+fn systems() -> Vec<System> {
+    vec![
+        system(
+            vec![vec![0.5]],
+            vec![vec![0.01]],
+            vec![vec![1.7]],
+            vec![vec![50.0, 3.0]],
+            vec![[64.0, 16.0]],
+        ),
+        system(
+            vec![vec![0.34, 0.07], vec![0.07, 0.0455]],
+            vec![vec![0.004, 0.002], vec![0.002, 0.001]],
+            vec![vec![1.3, 0.2], vec![-0.1, 0.8]],
+            vec![vec![34.0, 7.2, 6.8, 1.4], vec![7.2, 4.5, 1.4, 0.9]],
+            vec![[100.0, 20.0]; 2],
+        ),
+        system(
+            vec![
+                vec![0.34, 0.07, 0.02],
+                vec![0.07, 0.0455, 0.01],
+                vec![0.02, 0.01, 0.03],
+            ],
+            vec![
+                vec![0.004, 0.002, 0.001],
+                vec![0.002, 0.001, 0.0005],
+                vec![0.001, 0.0005, 0.0002],
+            ],
+            vec![
+                vec![0.0, 0.9, 0.2],
+                vec![1.1, 0.1, -0.3],
+                vec![0.2, -0.4, 0.7],
+            ],
+            vec![
+                vec![34.0, 7.2, 1.0, 6.8, 1.4, 0.3],
+                vec![7.2, 4.5, -2.0, 1.4, 0.9, 0.1],
+                vec![-1.0, 3.0, 9.0, 0.2, -0.5, 1.8],
+            ],
+            vec![[100.0, 20.0], [64.0, 16.0], [225.0, 30.0]],
+        ),
+    ]
+}
+
+/// A state of `sys` from a fixed pattern (off the sliding surfaces).
+fn state(sys: &System, k: usize) -> Vec<f64> {
+    let pattern = [
+        [0.05, -0.05, 0.1, 0.2, 0.03, -0.4],
+        [-0.01, 0.03, -0.4, 0.0, 0.02, 0.1],
+        [0.2, 0.1, 0.0, -1.0, -0.06, 0.5],
     ];
-    let lid: [[f64; 4]; 2] =
-        std::array::from_fn(|i| std::array::from_fn(|j| li[i][0] * d[0][j] + li[i][1] * d[1][j]));
-    let tat = mul(&mul(&ti, &astar), &t);
-    let a: M4 = std::array::from_fn(|i| {
-        std::array::from_fn(|j| tat[i][j] + b[i][0] * lid[0][j] + b[i][1] * lid[1][j])
-    });
-    Gains {
-        xs: [0.0; 4],
-        us: [0.0; 2],
-        a,
-        b,
-        t,
-        d,
-        lambda,
-    }
-}
-
-fn xdot(g: &Gains, x: &[f64; 4], du: [f64; 2]) -> [f64; 4] {
-    std::array::from_fn(|i| {
-        (0..4).map(|k| g.a[i][k] * x[k]).sum::<f64>() + g.b[i][0] * du[0] + g.b[i][1] * du[1]
-    })
-}
-
-fn omega(g: &Gains, x: &[f64; 4]) -> [f64; 4] {
-    std::array::from_fn(|i| (0..4).map(|k| g.t[i][k] * x[k]).sum())
-}
-
-/// RK4 of ẋ = A x + B Λ⁻¹(−D x + v) with v held.
-fn rk4(g: &Gains, x: &[f64; 4], v: [f64; 2], h: f64) -> [f64; 4] {
-    rk4_with(g, x, h, |x| feedback(g, x, v))
-}
-
-/// RK4 of ẋ = A x + B u(x).
-fn rk4_with(g: &Gains, x: &[f64; 4], h: f64, mut u: impl FnMut(&[f64; 4]) -> [f64; 2]) -> [f64; 4] {
-    let mut f = |x: &[f64; 4]| xdot(g, x, u(x));
-    let add = |x: &[f64; 4], k: &[f64; 4], s: f64| -> [f64; 4] {
-        std::array::from_fn(|i| x[i] + s * k[i])
-    };
-    let k1 = f(x);
-    let k2 = f(&add(x, &k1, h / 2.0));
-    let k3 = f(&add(x, &k2, h / 2.0));
-    let k4 = f(&add(x, &k3, h));
-    std::array::from_fn(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+    let m = sys.m();
+    // Positions first, then rates: x = (q, q̇).
+    let p = &pattern[k % 3];
+    (0..m)
+        .map(|i| p[i])
+        .chain((0..m).map(|i| p[3 + i]))
+        .collect()
 }
 
 #[test]
-fn test_system_is_equivalent_to_a_star() {
+fn test_systems_are_equivalent_to_a_star() {
     // T(A − BΛ⁻¹D)T⁻¹ = A*: check ω̇ = A*ω for a few states.
-    let g = system();
-    let x = [0.01, -0.02, 0.3, 0.1];
-    let w = omega(&g, &x);
-    let wd = omega(&g, &xdot(&g, &x, feedback(&g, &x, [0.0; 2])));
-    for i in 0..2 {
-        let a = a_star(ALPHA[i]);
-        for r in 0..2 {
-            let expect = a[r][0] * w[2 * i] + a[r][1] * w[2 * i + 1];
-            assert!((wd[2 * i + r] - expect).abs() < 1e-12, "{wd:?}");
+    for sys in systems() {
+        for k in 0..3 {
+            let x = state(&sys, k);
+            let w = sys.omega(&x);
+            let wd = sys.omega(&sys.xdot(&x, &sys.feedback(&x, &vec![0.0; sys.m()])));
+            for (i, &alpha) in sys.alpha.iter().enumerate() {
+                let a = a_star(alpha);
+                for r in 0..2 {
+                    let expect = a[r][0] * w[2 * i] + a[r][1] * w[2 * i + 1];
+                    assert!((wd[2 * i + r] - expect).abs() < 1e-12, "{wd:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn feedback_solves_with_lambda_on_every_branch() {
+    // Pole placement alone is Δu = −Λ⁻¹DΔx: against the test's own inverse for m = 1, 2, 3
+    // (m = 3 pivots: Λ_00 = 0).
+    for sys in systems() {
+        let mut law = PolePlacement::new(sys.m());
+        let mut out = law.output();
+        for k in 0..3 {
+            let x = state(&sys, k);
+            law.control(0.0, &sys.g, &x, &mut out);
+            let want = sys.feedback(&x, &vec![0.0; sys.m()]);
+            for (got, want) in out.du.iter().zip(&want) {
+                assert!(
+                    (got - want).abs() <= 1e-13 * (1.0 + want.abs()),
+                    "m = {}: {:?} vs {want:?}",
+                    sys.m(),
+                    out.du
+                );
+            }
+            assert!(out.v.iter().chain(&out.sigma).all(|&s| s == 0.0));
         }
     }
 }
@@ -197,13 +321,17 @@ fn zoh_matches_the_closed_form_for_a_double_pole() {
 
 #[test]
 fn discrete_law_gives_one_minus_eta_on_the_exact_discretization() {
+    // Three channels with their own α, ξ0 and η.
+    let alpha = [[100.0, 20.0], [64.0, 16.0], [225.0, 30.0]];
     for eta in [0.3, 1.0, 1.5, 1.9] {
         for xi0 in [-0.9, 0.0, 0.5] {
-            let law = DiscreteSmc::new(ALPHA, [xi0, xi0], [eta, eta], 0.01).unwrap();
-            let mut w = [[0.02, -0.3], [-0.004, 0.05]];
-            let mut sigma: [f64; 2] = std::array::from_fn(|i| law.sigma(i, w[i]));
+            let etas = [eta, 1.0, 2.0 - eta];
+            let xi0s = [xi0, -xi0, 0.25];
+            let law = DiscreteSmc::new(&alpha, &xi0s, &etas, 0.01).unwrap();
+            let mut w = [[0.02, -0.3], [-0.004, 0.05], [0.01, 0.2]];
+            let mut sigma: [f64; 3] = std::array::from_fn(|i| law.sigma(i, w[i]));
             for _ in 0..8 {
-                for i in 0..2 {
+                for i in 0..3 {
                     let v = law.channel_law(i, w[i]);
                     let (phi, gamma) = law.discretization(i);
                     let wi = w[i];
@@ -212,10 +340,12 @@ fn discrete_law_gives_one_minus_eta_on_the_exact_discretization() {
                         phi[1][0] * wi[0] + phi[1][1] * wi[1] + gamma[1] * v,
                     ];
                     let next = law.sigma(i, w[i]);
-                    let want = (1.0 - eta) * sigma[i];
+                    let want = (1.0 - etas[i]) * sigma[i];
                     assert!(
                         (next - want).abs() <= 1e-12 * (1.0 + sigma[i].abs()),
-                        "η {eta} ξ0 {xi0}: {next} vs {want}"
+                        "channel {i} η {} ξ0 {}: {next} vs {want}",
+                        etas[i],
+                        xi0s[i]
                     );
                     sigma[i] = next;
                 }
@@ -229,7 +359,7 @@ fn discrete_surface_has_its_pole_at_minus_xi0() {
     // On the surface (η = 1, from the second sample on) the companion coordinate ω̃1 evolves as
     // ω̃1(k+1) = −ξ0 ω̃1(k): check the ratio of successive sampled states along the sliding motion.
     let xi0 = -0.8;
-    let law = DiscreteSmc::new(ALPHA, [xi0; 2], [1.0; 2], 0.01).unwrap();
+    let law = DiscreteSmc::new(&[[100.0, 20.0]; 2], &[xi0; 2], &[1.0; 2], 0.01).unwrap();
     let mut w = [0.02, -0.3];
     let (phi, gamma) = law.discretization(0);
     let step = |w: [f64; 2]| {
@@ -257,33 +387,37 @@ fn discrete_surface_has_its_pole_at_minus_xi0() {
 #[test]
 fn discrete_law_in_the_loop_with_zoh_and_fast_pole_placement() {
     // The full law object (sample clock, hold) on the x system, integrated finely with the
-    // −Λ⁻¹DΔx part recomputed continuously and v held over Ts.
-    let g = system();
+    // −Λ⁻¹DΔx part recomputed continuously and v held over Ts; m = 1, 2, 3.
     let ts = 0.01;
-    for eta in [1.0, 1.5] {
-        let mut law = DiscreteSmc::new(ALPHA, [-0.9; 2], [eta; 2], ts).unwrap();
-        let mut x = [0.05, -0.05, 0.1, 0.2];
-        let mut prev: Option<[f64; 2]> = None;
-        for k in 0..6 {
-            let t = k as f64 * ts;
-            let out = law.control(t, &g, &x);
-            if let Some(p) = prev {
-                for (i, pi) in p.iter().enumerate() {
-                    let want = (1.0 - eta) * pi;
-                    assert!(
-                        (out.sigma[i] - want).abs() < 1e-9 * (1.0 + pi.abs()),
-                        "η {eta} k {k}: {} vs {want}",
-                        out.sigma[i]
-                    );
+    for sys in systems() {
+        let m = sys.m();
+        for eta in [1.0, 1.5] {
+            let mut law = DiscreteSmc::new(&sys.alpha, &vec![-0.9; m], &vec![eta; m], ts).unwrap();
+            let mut out = law.output();
+            let mut x = state(&sys, 0);
+            let mut prev: Option<Vec<f64>> = None;
+            for k in 0..6 {
+                let t = k as f64 * ts;
+                law.control(t, &sys.g, &x, &mut out);
+                if let Some(p) = &prev {
+                    for (i, pi) in p.iter().enumerate() {
+                        let want = (1.0 - eta) * pi;
+                        assert!(
+                            (out.sigma[i] - want).abs() < 1e-9 * (1.0 + pi.abs()),
+                            "m {m} η {eta} k {k} channel {i}: {} vs {want}",
+                            out.sigma[i]
+                        );
+                    }
                 }
-            }
-            prev = Some(out.sigma);
-            // Between samples the law must keep v (a tick inside the period does not resample).
-            let held = law.held();
-            let mid = law.control(t + ts / 2.0, &g, &[0.0; 4]);
-            assert_eq!(mid.v, held);
-            for _ in 0..1000 {
-                x = rk4(&g, &x, held, ts / 1000.0);
+                prev = Some(out.sigma.clone());
+                // Between samples the law must keep v (a tick inside the period does not
+                // resample).
+                let held = law.held().to_vec();
+                law.control(t + ts / 2.0, &sys.g, &vec![0.0; 2 * m], &mut out);
+                assert_eq!(out.v, held);
+                for _ in 0..1000 {
+                    x = sys.rk4(&x, &held, ts / 1000.0);
+                }
             }
         }
     }
@@ -291,65 +425,75 @@ fn discrete_law_in_the_loop_with_zoh_and_fast_pole_placement() {
 
 #[test]
 fn continuous_law_gives_the_reaching_law_off_the_surface() {
-    let g = system();
-    let (q, k) = ([0.7, 1.3], [5.0, 12.0]);
-    for phi in [0.0, 1e-3] {
-        let mut law = ContinuousSmc::new(ALPHA, [10.0, 4.0], q, k, [phi; 2]);
-        for x in [
-            [0.05, -0.05, 0.1, 0.2],
-            [-0.01, 0.03, -0.4, 0.0],
-            [0.2, 0.1, 0.0, -1.0],
-        ] {
-            let out = law.control(0.0, &g, &x);
-            let wd = omega(&g, &xdot(&g, &x, out.du));
-            let s0 = [10.0, 4.0];
-            for i in 0..2 {
-                let sd = s0[i] * wd[2 * i] + wd[2 * i + 1];
-                let sig = out.sigma[i];
-                let sw = if phi > 0.0 {
-                    (sig / phi).clamp(-1.0, 1.0)
-                } else {
-                    sgn(sig)
-                };
-                let want = -q[i] * sw - k[i] * sig;
-                assert!(
-                    (sd - want).abs() < 1e-11 * (1.0 + want.abs()),
-                    "σ̇ {sd} vs {want}"
-                );
-                assert!(sig.abs() > 1e-6, "the test states are off the surface");
+    for sys in systems() {
+        let m = sys.m();
+        let (s0, q, k) = (
+            &[10.0, 4.0, 7.0][..m],
+            &[0.7, 1.3, 0.4][..m],
+            &[5.0, 12.0, 3.0][..m],
+        );
+        for phi in [0.0, 1e-3] {
+            let mut law = ContinuousSmc::new(&sys.alpha, s0, q, k, &vec![phi; m]);
+            let mut out = law.output();
+            for n in 0..3 {
+                let x = state(&sys, n);
+                law.control(0.0, &sys.g, &x, &mut out);
+                let wd = sys.omega(&sys.xdot(&x, &out.du));
+                for i in 0..m {
+                    let sd = s0[i] * wd[2 * i] + wd[2 * i + 1];
+                    let sig = out.sigma[i];
+                    let sw = if phi > 0.0 {
+                        (sig / phi).clamp(-1.0, 1.0)
+                    } else {
+                        sgn(sig)
+                    };
+                    let want = -q[i] * sw - k[i] * sig;
+                    assert!(
+                        (sd - want).abs() < 1e-11 * (1.0 + want.abs()),
+                        "m {m} channel {i}: σ̇ {sd} vs {want}"
+                    );
+                    assert!(sig.abs() > 1e-6, "the test states are off the surface");
+                }
             }
         }
     }
 }
 
 #[test]
-fn pole_placement_alone_decays_with_the_double_pole_at_minus_ten() {
-    // ω̈ + 20ω̇ + 100ω = 0: ω(t) = e^{−10t}(ω(0) + (ω̇(0) + 10 ω(0)) t).
-    let g = system();
-    let mut law = PolePlacement;
-    let mut x = [0.05, -0.05, 0.1, 0.2];
-    let w0 = omega(&g, &x);
-    let h = 1e-4;
-    for n in 1..=5000 {
-        // The law itself closes the loop at every RK4 stage.
-        x = rk4_with(&g, &x, h, |x| law.control(0.0, &g, x).du);
-        if n % 500 == 0 {
-            let t = n as f64 * h;
-            let w = omega(&g, &x);
-            for i in 0..2 {
-                let (a, b) = (w0[2 * i], w0[2 * i + 1]);
-                let want = (-10.0 * t).exp() * (a + (b + 10.0 * a) * t);
-                let want_d = (-10.0 * t).exp() * (b - 10.0 * (b + 10.0 * a) * t);
-                assert!(
-                    (w[2 * i] - want).abs() < 1e-10,
-                    "t {t}: {} vs {want}",
-                    w[2 * i]
-                );
-                assert!(
-                    (w[2 * i + 1] - want_d).abs() < 1e-9,
-                    "t {t}: {} vs {want_d}",
-                    w[2 * i + 1]
-                );
+fn pole_placement_alone_decays_with_the_double_pole_of_each_channel() {
+    // α(p) = (p + a)², a = α1/2: ω(t) = e^{−at}(ω(0) + (ω̇(0) + a ω(0)) t).
+    for sys in systems() {
+        let mut law = PolePlacement::new(sys.m());
+        let mut out = law.output();
+        let mut x = state(&sys, 0);
+        let w0 = sys.omega(&x);
+        let h = 1e-4;
+        for n in 1..=5000 {
+            // The law itself closes the loop at every RK4 stage.
+            x = sys.rk4_with(&x, h, |x| {
+                law.control(0.0, &sys.g, x, &mut out);
+                out.du.clone()
+            });
+            if n % 500 == 0 {
+                let t = n as f64 * h;
+                let w = sys.omega(&x);
+                for (i, alpha) in sys.alpha.iter().enumerate() {
+                    let a = alpha[1] / 2.0;
+                    assert_eq!(alpha[0], a * a, "a double pole");
+                    let (p, d) = (w0[2 * i], w0[2 * i + 1]);
+                    let want = (-a * t).exp() * (p + (d + a * p) * t);
+                    let want_d = (-a * t).exp() * (d - a * (d + a * p) * t);
+                    assert!(
+                        (w[2 * i] - want).abs() < 1e-10,
+                        "t {t}: {} vs {want}",
+                        w[2 * i]
+                    );
+                    assert!(
+                        (w[2 * i + 1] - want_d).abs() < 1e-9,
+                        "t {t}: {} vs {want_d}",
+                        w[2 * i + 1]
+                    );
+                }
             }
         }
     }

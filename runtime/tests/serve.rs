@@ -11,7 +11,7 @@ fn answers_valid_lines_and_reports_bad_ones() {
     let c = Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s2-pp-dsmc").unwrap())
         .unwrap();
     let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
-    let x0 = g.gains(0.0).unwrap().xs;
+    let x0 = g.gains(0.0).unwrap().xs().to_vec();
     let input = format!(
         "{} {} {} {} {}\n\n0.005, {}, {}, {}, {}\n0.01 1 2 3\n0.01 a 2 3 4\n# comment\n0.01\t{} {} {} {}\n",
         0.0, x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3],
@@ -35,6 +35,7 @@ fn answers_valid_lines_and_reports_bad_ones() {
     );
     // Same answers as the law driven directly with the same t values.
     let mut l = c.law().unwrap();
+    let mut o = l.output();
     let states = [
         (0.0, [x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3]]),
         (0.005, [x0[0] - 0.04, x0[1] + 0.09, x0[2], x0[3]]),
@@ -42,10 +43,11 @@ fn answers_valid_lines_and_reports_bad_ones() {
     ];
     for (k, (t, x)) in states.iter().enumerate() {
         let gt = g.gains(*t).unwrap();
-        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - gt.xs[i]);
-        let o = l.control(*t, &gt, &dx);
-        let ff = tvsmc_runtime::scenario::friction_feedforward(&c, [gt.xs[2], gt.xs[3]]);
-        let tau = [gt.us[0] + o.du[0] + ff[0], gt.us[1] + o.du[1] + ff[1]];
+        let (xs, us) = (gt.xs(), gt.us());
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
+        l.control(*t, &gt, &dx, &mut o);
+        let ff = tvsmc_runtime::scenario::friction_feedforward(&c, [xs[2], xs[3]]);
+        let tau = [us[0] + o.du[0] + ff[0], us[1] + o.du[1] + ff[1]];
         assert_eq!(lines[k], vec![tau[0], tau[1], o.sigma[0], o.sigma[1]]);
     }
 }

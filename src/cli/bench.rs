@@ -17,7 +17,7 @@ use tvsmc_core::layout::{self, ARM_JET_LEN};
 use tvsmc_core::numeric::{analyze, gains_from_jets};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
-use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::law::ContinuousSmc;
 use tvsmc_runtime::law::Law;
 use tvsmc_runtime::numeric_source::NumericSource;
@@ -140,19 +140,24 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "ns",
     });
     let source = NumericSource::new(&params, &circle, &design)?;
-    let mut law = ContinuousSmc::new([[100.0, 20.0]; 2], [10.0; 2], [0.5; 2], [5.0; 2], [0.0; 2]);
+    let mut law = ContinuousSmc::new(
+        &[[100.0, 20.0]; 2],
+        &[10.0; 2],
+        &[0.5; 2],
+        &[5.0; 2],
+        &[0.0; 2],
+    );
+    let (mut g, mut out) = (Gains::zeros(4, 2), law.output());
     let num_step = ns_per_call(repeats, batch / 20, |k| {
         let t = (k % 10_000) as f64 * 1e-3;
         let x = &states[k % states.len()];
-        let g = source.gains(black_box(t)).expect("numeric gains");
-        let dx = [
-            x[0] - g.xs[0],
-            x[1] - g.xs[1],
-            x[2] - g.xs[2],
-            x[3] - g.xs[3],
-        ];
-        let out = law.control(t, &g, &dx);
-        black_box(([g.us[0] + out.du[0], g.us[1] + out.du[1]], out.sigma));
+        source
+            .gains_into(black_box(t), &mut g)
+            .expect("numeric gains");
+        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - g.xs()[i]);
+        law.control(t, &g, &dx, &mut out);
+        let us = g.us();
+        black_box(([us[0] + out.du[0], us[1] + out.du[1]], &out.sigma));
     });
     figs.push(Figure {
         key: "step_numeric_ns",

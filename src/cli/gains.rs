@@ -1,26 +1,26 @@
 //! `tvsmc gains`: x*, u*, A, B, T, D, Λ along the reference as CSV on stdout.
 //!
-//! Columns: `t, xs_0..xs_3, us_0..us_1`, then `A_i_j, B_i_j, T_i_j, D_i_j, L_i_j`, row-major,
-//! zero-based, shortest round-trip f64.
+//! Columns: `t, xs_0..xs_{n-1}, us_0..us_{m-1}`, then `A_i_j, B_i_j, T_i_j, D_i_j, L_i_j`,
+//! row-major, zero-based, shortest round-trip f64 (n = 4, m = 2 for the paper's arm).
 
 use super::setup::{gain_source, load_lap, path_of};
 use super::{fmt_f64, time_grid, CliError, PathKind};
 use std::io::Write;
 use std::path::Path;
 use tvsmc_runtime::config::Config;
-use tvsmc_runtime::gains::{Gains, M, N};
+use tvsmc_runtime::gains::Gains;
 
-/// The CSV header.
-pub fn header() -> String {
+/// The CSV header for n states and m inputs.
+pub fn header(n: usize, m: usize) -> String {
     let mut cols: Vec<String> = vec!["t".into()];
-    cols.extend((0..N).map(|i| format!("xs_{i}")));
-    cols.extend((0..M).map(|i| format!("us_{i}")));
+    cols.extend((0..n).map(|i| format!("xs_{i}")));
+    cols.extend((0..m).map(|i| format!("us_{i}")));
     for (name, rows, ncols) in [
-        ("A", N, N),
-        ("B", N, M),
-        ("T", N, N),
-        ("D", M, N),
-        ("L", M, M),
+        ("A", n, n),
+        ("B", n, m),
+        ("T", n, n),
+        ("D", m, n),
+        ("L", m, m),
     ] {
         for i in 0..rows {
             for j in 0..ncols {
@@ -35,16 +35,10 @@ pub fn header() -> String {
 pub fn row(t: f64, g: &Gains) -> String {
     let mut s = String::with_capacity(1024);
     fmt_f64(&mut s, t);
-    let mut push = |x: f64| {
+    for x in g.values() {
         s.push(',');
         fmt_f64(&mut s, x);
-    };
-    g.xs.iter().chain(&g.us).for_each(|&x| push(x));
-    g.a.iter().flatten().for_each(|&x| push(x));
-    g.b.iter().flatten().for_each(|&x| push(x));
-    g.t.iter().flatten().for_each(|&x| push(x));
-    g.d.iter().flatten().for_each(|&x| push(x));
-    g.lambda.iter().flatten().for_each(|&x| push(x));
+    }
     s
 }
 
@@ -58,11 +52,13 @@ pub fn table(
 ) -> Result<String, CliError> {
     let grid = time_grid(from, to, step)?;
     let source = gain_source(config, path)?;
-    let mut out = header();
+    let (n, m) = source.dims();
+    let mut out = header(n, m);
     out.push('\n');
+    let mut g = Gains::zeros(n, m);
     for t in grid {
-        let g = source
-            .gains(t)
+        source
+            .gains_into(t, &mut g)
             .map_err(|source| CliError::Gains { t, source })?;
         out.push_str(&row(t, &g));
         out.push('\n');

@@ -1,8 +1,8 @@
 //! Discrete sliding mode (42)–(52) on the pole-placed closed loop ω̇_i = A_i* ω_i + b_i* v_i
-//! (29)–(32), μ = (2, 2), b_i* = (0, 1).
+//! (29)–(32), for each of the m channels, μ_i = 2, b_i* = (0, 1).
 //!
 //! The exact zero-order-hold discretization Φ_i = e^{A_i* Ts}, Γ_i = ∫₀^Ts e^{A_i* s} ds b_i*
-//! ([`zoh`]), and the general law of DESIGN.md §2,
+//! ([`zoh`]), and the general law of docs/conventions.md §3,
 //! v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i], which gives σ(k+1) = (1 − η)σ(k) on the
 //! nominal system. It is (46) in companion coordinates: (Φ_i, Γ_i) is not in the companion form
 //! (43), so the surface [ξ0_i, 1] of (45) is applied to the companion coordinates ω̃_i = P_i ω_i
@@ -10,11 +10,12 @@
 //! motion then has its discrete pole at z = −ξ0_i as ξ^i(z) = z + ξ0_i says. S_i is scaled so its
 //! ω_{i,1} coefficient is 1, like the continuous surface (σ has the same units in both laws; the
 //! scale changes nothing else). v is computed at the sample instants t = k Ts and held between
-//! them, while the −Λ⁻¹DΔx part runs at the control rate (49).
+//! them, while the −Λ⁻¹DΔx part runs at the control rate (49). Ts in s; η_i and ξ0_i are
+//! dimensionless; σ_i has the units of the continuous law's (N·m·s for a revolute joint, λ_i = 1).
 
-use super::pole_placement::{a_star, channel, feedback, omega};
-use super::{Law, LawError, LawOutput};
-use crate::gains::{Gains, M, N};
+use super::pole_placement::{a_star, omega_channel, Feedback};
+use super::{check_channels, check_sizes, Law, LawError, LawOutput};
+use crate::gains::Gains;
 
 type M3 = [[f64; 3]; 3];
 
@@ -75,92 +76,119 @@ pub fn zoh(a: [[f64; 2]; 2], ts: f64) -> ([[f64; 2]; 2], [f64; 2]) {
     ([[e[0][0], e[0][1]], [e[1][0], e[1][1]]], [e[0][2], e[1][2]])
 }
 
-/// Discrete sliding mode (42)–(52), ZOH on v with the sample clock t = k Ts.
+/// One channel's constants.
 #[derive(Clone, Debug)]
-pub struct DiscreteSmc {
-    ts: f64,
-    eta: [f64; M],
+struct Channel {
+    eta: f64,
     /// Φ_i, Γ_i.
-    phi: [[[f64; 2]; 2]; M],
-    gamma: [[f64; 2]; M],
+    phi: [[f64; 2]; 2],
+    gamma: [f64; 2],
     /// S_i in ω coordinates (scaled, `S_i[1] = 1`).
-    s: [[f64; 2]; M],
-    /// Sample index of the held v.
-    last: Option<i64>,
-    held_v: [f64; M],
+    s: [f64; 2],
 }
 
-impl DiscreteSmc {
-    /// `alpha[i] = [α0, α1]` of the pole placement, ξ0_i of (44), η_i of (46), Ts.
-    pub fn new(
-        alpha: [[f64; 2]; M],
-        xi0: [f64; M],
-        eta: [f64; M],
-        ts: f64,
-    ) -> Result<Self, LawError> {
-        if !(ts.is_finite() && ts > 0.0) {
-            return Err(LawError::SamplePeriod(ts));
+impl Channel {
+    /// ZOH of A_i* at Ts and the surface of ξ^i(z) = z + ξ0 in ω coordinates; `None` when the
+    /// sampled channel is not controllable at Ts (reported as [`LawError::Degenerate`]).
+    fn new(alpha: [f64; 2], xi0: f64, eta: f64, ts: f64) -> Option<Self> {
+        let (f, g) = zoh(a_star(alpha), ts);
+        // Controllability matrix C = [Γ, ΦΓ]; p1 = row 2 of C⁻¹, p2 = p1 Φ (companion form).
+        let fg = [
+            f[0][0] * g[0] + f[0][1] * g[1],
+            f[1][0] * g[0] + f[1][1] * g[1],
+        ];
+        let det = g[0] * fg[1] - fg[0] * g[1];
+        let p1 = [-g[1] / det, g[0] / det];
+        let p2 = [
+            p1[0] * f[0][0] + p1[1] * f[1][0],
+            p1[0] * f[0][1] + p1[1] * f[1][1],
+        ];
+        let raw = [xi0 * p1[0] + p2[0], xi0 * p1[1] + p2[1]];
+        if !(det.is_finite() && det != 0.0 && raw[1].is_finite() && raw[1].abs() > 1e-300) {
+            return None;
         }
-        let mut phi = [[[0.0; 2]; 2]; M];
-        let mut gamma = [[0.0; 2]; M];
-        let mut s = [[0.0; 2]; M];
-        for i in 0..M {
-            let (f, g) = zoh(a_star(alpha[i]), ts);
-            // Controllability matrix C = [Γ, ΦΓ]; p1 = row 2 of C⁻¹, p2 = p1 Φ (companion form).
-            let fg = [
-                f[0][0] * g[0] + f[0][1] * g[1],
-                f[1][0] * g[0] + f[1][1] * g[1],
-            ];
-            let det = g[0] * fg[1] - fg[0] * g[1];
-            let p1 = [-g[1] / det, g[0] / det];
-            let p2 = [
-                p1[0] * f[0][0] + p1[1] * f[1][0],
-                p1[0] * f[0][1] + p1[1] * f[1][1],
-            ];
-            let raw = [xi0[i] * p1[0] + p2[0], xi0[i] * p1[1] + p2[1]];
-            if !(det.is_finite() && det != 0.0 && raw[1].is_finite() && raw[1].abs() > 1e-300) {
-                return Err(LawError::Degenerate { channel: i });
-            }
-            s[i] = [raw[0] / raw[1], 1.0];
-            phi[i] = f;
-            gamma[i] = g;
-        }
-        Ok(Self {
-            ts,
+        Some(Channel {
             eta,
-            phi,
-            gamma,
-            s,
-            last: None,
-            held_v: [0.0; M],
+            phi: f,
+            gamma: g,
+            s: [raw[0] / raw[1], 1.0],
         })
     }
 
-    /// The surface S_i in ω coordinates (scaled so that `S_i[1] = 1`).
-    pub fn surface(&self, i: usize) -> [f64; 2] {
-        self.s[i]
-    }
-
-    /// Φ_i and Γ_i.
-    pub fn discretization(&self, i: usize) -> ([[f64; 2]; 2], [f64; 2]) {
-        (self.phi[i], self.gamma[i])
-    }
-
     /// σ_i = S_iᵀ ω_i.
-    pub fn sigma(&self, i: usize, w: [f64; 2]) -> f64 {
-        self.s[i][0] * w[0] + self.s[i][1] * w[1]
+    fn sigma(&self, w: [f64; 2]) -> f64 {
+        self.s[0] * w[0] + self.s[1] * w[1]
     }
 
-    /// v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i] for one channel at a sample instant.
-    pub fn channel_law(&self, i: usize, w: [f64; 2]) -> f64 {
-        let (s, f, g) = (self.s[i], self.phi[i], self.gamma[i]);
+    /// v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i].
+    fn law(&self, w: [f64; 2]) -> f64 {
+        let (s, f, g) = (self.s, self.phi, self.gamma);
         let sg = s[0] * g[0] + s[1] * g[1];
         let fw = [
             f[0][0] * w[0] + f[0][1] * w[1] - w[0],
             f[1][0] * w[0] + f[1][1] * w[1] - w[1],
         ];
         let sfw = s[0] * fw[0] + s[1] * fw[1];
-        -(sfw + self.eta[i] * self.sigma(i, w)) / sg
+        -(sfw + self.eta * self.sigma(w)) / sg
+    }
+}
+
+/// Discrete sliding mode (42)–(52) for m channels, ZOH on v with the sample clock t = k Ts.
+#[derive(Clone, Debug)]
+pub struct DiscreteSmc {
+    ts: f64,
+    channels: Vec<Channel>,
+    /// Sample index of the held v.
+    last: Option<i64>,
+    held_v: Vec<f64>,
+    feedback: Feedback,
+}
+
+impl DiscreteSmc {
+    /// Per channel i (m = `alpha.len()`): `alpha[i] = [α0, α1]` of the pole placement, ξ0_i of
+    /// (44), η_i of (46); the sampling period Ts (s).
+    ///
+    /// # Panics
+    /// When `xi0` or `eta` does not have m values.
+    pub fn new(alpha: &[[f64; 2]], xi0: &[f64], eta: &[f64], ts: f64) -> Result<Self, LawError> {
+        let m = alpha.len();
+        check_channels(m, &[("xi0", xi0), ("eta", eta)]);
+        if !(ts.is_finite() && ts > 0.0) {
+            return Err(LawError::SamplePeriod(ts));
+        }
+        let channels = (0..m)
+            .map(|i| {
+                Channel::new(alpha[i], xi0[i], eta[i], ts)
+                    .ok_or(LawError::Degenerate { channel: i })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Self {
+            ts,
+            channels,
+            last: None,
+            held_v: vec![0.0; m],
+            feedback: Feedback::new(m),
+        })
+    }
+
+    /// The surface S_i in ω coordinates (scaled so that `S_i[1] = 1`).
+    pub fn surface(&self, i: usize) -> [f64; 2] {
+        self.channels[i].s
+    }
+
+    /// Φ_i and Γ_i.
+    pub fn discretization(&self, i: usize) -> ([[f64; 2]; 2], [f64; 2]) {
+        (self.channels[i].phi, self.channels[i].gamma)
+    }
+
+    /// σ_i = S_iᵀ ω_i.
+    pub fn sigma(&self, i: usize, w: [f64; 2]) -> f64 {
+        self.channels[i].sigma(w)
+    }
+
+    /// v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i] for one channel at a sample instant.
+    pub fn channel_law(&self, i: usize, w: [f64; 2]) -> f64 {
+        self.channels[i].law(w)
     }
 
     /// The index k of the sample period containing t (t = k Ts starts period k).
@@ -168,35 +196,34 @@ impl DiscreteSmc {
         (t / self.ts + 1e-9).floor() as i64
     }
 
-    /// The v currently held.
-    pub fn held(&self) -> [f64; M] {
-        self.held_v
+    /// The v currently held (m values).
+    pub fn held(&self) -> &[f64] {
+        &self.held_v
     }
 }
 
 impl Law for DiscreteSmc {
-    fn control(&mut self, t: f64, g: &Gains, dx: &[f64; N]) -> LawOutput {
-        let w = omega(g, dx);
+    fn channels(&self) -> usize {
+        self.channels.len()
+    }
+    fn control(&mut self, t: f64, g: &Gains, dx: &[f64], out: &mut LawOutput) {
+        check_sizes(self.channels.len(), g, dx, out);
         let k = self.sample_index(t);
-        if self.last != Some(k) {
-            self.last = Some(k);
-            for i in 0..M {
-                self.held_v[i] = self.channel_law(i, channel(&w, i));
+        let sample = self.last != Some(k);
+        self.last = Some(k);
+        for (i, c) in self.channels.iter().enumerate() {
+            let w = omega_channel(g, dx, i);
+            if sample {
+                self.held_v[i] = c.law(w);
             }
+            out.v[i] = self.held_v[i];
+            out.sigma[i] = c.sigma(w);
         }
-        let mut out = LawOutput {
-            v: self.held_v,
-            ..Default::default()
-        };
-        for i in 0..M {
-            out.sigma[i] = self.sigma(i, channel(&w, i));
-        }
-        out.du = feedback(g, dx, out.v);
-        out
+        self.feedback.apply(g, dx, &out.v, &mut out.du);
     }
     fn reset(&mut self) {
         self.last = None;
-        self.held_v = [0.0; M];
+        self.held_v.fill(0.0);
     }
     fn name(&self) -> &'static str {
         "discrete sliding mode"

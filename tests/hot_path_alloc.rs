@@ -1,0 +1,130 @@
+//! The per-tick hot path allocates nothing: the generated gains written into the caller's
+//! buffer, each law (m = 2 and m = 3, the pivoted solve with Λ) written into the caller's
+//! output, and a whole simulated run, whose number of allocations (validation aside) does not
+//! depend on its length. Counted by a global allocator that counts the calls of the current thread.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use tvsmc::generated::GeneratedSource;
+use tvsmc_runtime::config::Config;
+use tvsmc_runtime::gains::{GainSource, Gains};
+use tvsmc_runtime::law::{ContinuousSmc, DiscreteSmc, Law, PolePlacement};
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every call is forwarded unchanged to the system allocator; counting touches only a
+// const-initialized thread-local `Cell` (no allocation, no destructor).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+fn scenario(name: &str) -> Config {
+    Config::parse_and_validate(tvsmc_runtime::scenarios::scenario(name).unwrap()).unwrap()
+}
+
+#[test]
+fn generated_gains_and_the_laws_do_not_allocate_per_tick() {
+    let c = Config::default();
+    let source = GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
+    let mut g = Gains::zeros(4, 2);
+    for name in ["s1-pp-csmc", "s2-pp-dsmc", "s4-pp-dist"] {
+        let mut law = scenario(name).law().unwrap();
+        let mut out = law.output();
+        let n = allocations(|| {
+            for k in 0..200 {
+                let t = k as f64 * 1e-3;
+                source.gains_into(t, &mut g).unwrap();
+                let dx: [f64; 4] = std::array::from_fn(|i| 1e-3 * (i + 1) as f64);
+                law.control(t, &g, &dx, &mut out);
+            }
+        });
+        assert_eq!(n, 0, "{name}: {}", law.name());
+    }
+}
+
+#[test]
+fn three_channel_laws_do_not_allocate_per_tick() {
+    let (n, m) = (6, 3);
+    let t: Vec<f64> = (0..n * n)
+        .map(|k| if k % (n + 1) == 0 { 1.0 } else { 0.01 })
+        .collect();
+    let d: Vec<f64> = (0..m * n).map(|k| k as f64).collect();
+    // A zero top-left entry: the pivoted elimination exchanges rows.
+    let lambda = [0.0, 0.9, 0.2, 1.1, 0.1, -0.3, 0.2, -0.4, 0.7];
+    let g = Gains::from_row_major(
+        n, m, &[0.0; 6], &[0.0; 3], &[0.0; 36], &[0.0; 18], &t, &d, &lambda,
+    );
+    let alpha = [[100.0, 20.0]; 3];
+    let laws: Vec<Box<dyn Law>> = vec![
+        Box::new(PolePlacement::new(m)),
+        Box::new(ContinuousSmc::new(
+            &alpha, &[10.0; 3], &[1.0; 3], &[5.0; 3], &[0.0; 3],
+        )),
+        Box::new(DiscreteSmc::new(&alpha, &[-0.9; 3], &[1.0; 3], 0.01).unwrap()),
+    ];
+    for mut law in laws {
+        let mut out = law.output();
+        let dx = [0.01, -0.02, 0.03, 0.1, -0.1, 0.2];
+        let n = allocations(|| {
+            for k in 0..100 {
+                law.control(k as f64 * 1e-3, &g, &dx, &mut out);
+            }
+        });
+        assert_eq!(n, 0, "{}", law.name());
+        assert!(out.du.iter().all(|x| x.is_finite()), "{out:?}");
+    }
+}
+
+#[test]
+fn a_simulated_run_allocates_the_same_for_any_length() {
+    let source = {
+        let c = Config::default();
+        GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap()
+    };
+    for name in ["s1-pp-csmc", "s3-pp-dsmc-dist"] {
+        let run = |duration: f64| {
+            let mut c = scenario(name);
+            c.simulation.duration = duration;
+            // `simulate` validates the config first, and validation samples the trajectory over
+            // the run (a list that grows with it): not part of the loop, so not counted.
+            let validation = allocations(|| c.validate().unwrap());
+            allocations(|| {
+                tvsmc_runtime::scenario::simulate(&c, &source).unwrap();
+            }) - validation
+        };
+        let (short, long) = (run(0.2), run(1.0));
+        assert_eq!(short, long, "{name}: 0.2 s of simulation vs 1 s");
+    }
+}
