@@ -12,6 +12,7 @@ pub mod numeric_source;
 pub mod output;
 pub mod plot;
 pub mod record;
+pub mod robot;
 pub mod scenario;
 pub mod scenarios;
 pub mod serve;

@@ -10,19 +10,22 @@ use tvsmc_core::arm::{ArmModel, ArmParams};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::numeric::{analyze, check_design, gains_at, r_at, GainsAt, Structure};
 use tvsmc_core::placement::Design;
-use tvsmc_core::reference::Circle;
+use tvsmc_core::plant::Mechanical;
+use tvsmc_core::reference::{Circle, JointReference};
 
-/// Gains of the arm along a circle, computed numerically.
+/// Gains of a mechanical plant `P` along a joint reference `R`, computed numerically: by
+/// default the paper's arm along its circle.
 #[derive(Clone, Debug)]
-pub struct NumericSource {
-    model: ArmModel<f64>,
-    circle: Circle<f64>,
+pub struct NumericSource<P = ArmModel<f64>, R = Circle<f64>> {
+    model: P,
+    reference: R,
     design: Design<f64>,
     structure: Structure,
 }
 
 impl NumericSource {
-    /// STEP 1 and the elimination order at t = 0; the design is checked against μ.
+    /// The paper's arm along a circle: STEP 1 and the elimination order at t = 0; the design is
+    /// checked against μ.
     pub fn new(
         model: &ArmParams,
         circle: &Circle<f64>,
@@ -30,10 +33,46 @@ impl NumericSource {
     ) -> Result<Self, GainError> {
         Ok(Self {
             model: model.model::<f64>(),
-            circle: *circle,
+            reference: *circle,
             design: design.clone(),
             structure: arm_structure(model, circle, design, "the runtime is built for")?,
         })
+    }
+}
+
+impl<P: Mechanical<f64>, R: JointReference<f64>> NumericSource<P, R> {
+    /// Any mechanical plant along any joint reference: STEP 1 at t = `t0`, which must give
+    /// μ = (2, …, 2) (what the laws are built for), and the design checked against μ.
+    pub fn mechanical(
+        plant: P,
+        reference: R,
+        design: &Design<f64>,
+        t0: f64,
+    ) -> Result<Self, GainError> {
+        let s = analyze(&plant, &reference, t0)?;
+        if s.mu.iter().any(|&m| m != 2) {
+            return Err(GainError::Structure {
+                mu: s.mu,
+                built: "the laws are built for",
+            });
+        }
+        check_design(design, &s.mu)?;
+        Ok(Self {
+            model: plant,
+            reference,
+            design: design.clone(),
+            structure: s,
+        })
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &P {
+        &self.model
+    }
+
+    /// The reference.
+    pub fn reference(&self) -> &R {
+        &self.reference
     }
 
     /// The structure found by STEP 1.
@@ -45,7 +84,7 @@ impl NumericSource {
     pub fn detail(&self, t: f64) -> Result<GainsAt, GainError> {
         Ok(gains_at(
             &self.model,
-            &self.circle,
+            &self.reference,
             &self.design,
             &self.structure,
             t,
@@ -54,7 +93,7 @@ impl NumericSource {
 
     /// R(t) of (7), for the conditioning check of `tvsmc check`.
     pub fn r_at(&self, t: f64) -> Result<Mat<f64>, GainError> {
-        Ok(r_at(&self.model, &self.circle, &self.structure, t)?)
+        Ok(r_at(&self.model, &self.reference, &self.structure, t)?)
     }
 }
 
@@ -75,7 +114,7 @@ pub fn arm_structure(
     Ok(s)
 }
 
-impl GainSource for NumericSource {
+impl<P: Mechanical<f64>, R: JointReference<f64>> GainSource for NumericSource<P, R> {
     fn dims(&self) -> (usize, usize) {
         let mu = &self.structure.mu;
         (mu.iter().sum(), mu.len())
