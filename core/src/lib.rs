@@ -2,7 +2,7 @@
 //!
 //! Run on `f64` and num-dual types this is the *numeric path*; run on the symbolic scalar of
 //! `tvsmc-codegen` the very same code is traced into straight-line Rust (the *generated path*).
-//! Nothing here branches on values (DESIGN.md §3), so a trace is valid at every time.
+//! Nothing here branches on values (docs/conventions.md §5), so a trace is valid at every time.
 //!
 //! Pipeline: [`reference`](mod@reference) (x*(t) as Taylor jets) → [`plant`] (f(x, u),
 //! linearized with dual numbers over jets, (54)–(55)) → [`placement`] (STEP 1–5, (3)–(25)).
@@ -24,6 +24,7 @@ pub mod plant;
 pub mod real;
 pub mod reference;
 pub mod sliding;
+pub mod spatial;
 pub mod waypoints;
 
 pub use jet::Jet;

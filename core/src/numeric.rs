@@ -40,7 +40,7 @@ pub enum MethodError {
 }
 
 /// Longest jet the numeric path dispatches to.
-pub const MAX_JET_LEN: usize = 25;
+pub const MAX_JET_LEN: usize = 33;
 
 /// The structure found at a sample time.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,7 +139,8 @@ macro_rules! dispatch {
             10..=11 => Ok($f::<_, _, 11>($($arg),*)),
             12..=13 => Ok($f::<_, _, 13>($($arg),*)),
             14..=17 => Ok($f::<_, _, 17>($($arg),*)),
-            18..=MAX_JET_LEN => Ok($f::<_, _, MAX_JET_LEN>($($arg),*)),
+            18..=25 => Ok($f::<_, _, 25>($($arg),*)),
+            26..=MAX_JET_LEN => Ok($f::<_, _, MAX_JET_LEN>($($arg),*)),
             l => Err(MethodError::JetTooLong(l)),
         }
     };
