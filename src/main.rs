@@ -44,9 +44,19 @@ enum Command {
         #[arg(long, value_enum)]
         path: Option<PathKind>,
     },
-    /// Print the full default config, commented with units (itself a valid config).
-    #[command(after_help = "Example: tvsmc config > my-run.toml")]
-    Config,
+    /// Print the full default config, commented with units (itself a valid config); with
+    /// `--robot` and `--tip`, the default config of that URDF robot.
+    #[command(
+        after_help = "Examples: tvsmc config > my-run.toml\n          tvsmc config --robot robots/panda.urdf --tip panda_link8 > panda.toml"
+    )]
+    Config {
+        /// A URDF file: print the default config of a run on this robot.
+        #[arg(long, requires = "tip")]
+        robot: Option<PathBuf>,
+        /// The link the robot's chain ends at (with --robot).
+        #[arg(long, requires = "robot")]
+        tip: Option<String>,
+    },
     /// Print x*, u*, A, B, T, D, Λ along the reference as CSV.
     #[command(after_help = "Example: tvsmc gains --from 0 --to 1 --step 0.1 > gains.csv")]
     Gains {
@@ -80,7 +90,8 @@ enum Command {
         #[arg(long)]
         kv: bool,
     },
-    /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out.
+    /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out
+    /// (a robot config: `t q_1..q_n qd_1..qd_n` in, `tau_1..tau_n sigma_1..sigma_n` out).
     #[command(after_help = "Example: echo '0 -0.16 0.58 0.19 -0.11' | tvsmc serve")]
     Serve {
         /// TOML config (default: the embedded paper setup).
@@ -127,8 +138,12 @@ fn run(args: Cli) -> Result<(), CliError> {
     match args.command {
         Command::Paper { out, path } => cli::run::paper_cmd(&out, path),
         Command::Simulate { config, out, path } => cli::run::simulate_cmd(&config, &out, path),
-        Command::Config => {
-            print!("{}", tvsmc_runtime::config::default_config_text());
+        Command::Config { robot, tip } => {
+            let text = match (robot, tip) {
+                (Some(urdf), Some(tip)) => cli::setup::robot_config(&urdf, &tip)?,
+                _ => tvsmc_runtime::config::default_config_text().to_string(),
+            };
+            print!("{text}");
             Ok(())
         }
         Command::Gains {

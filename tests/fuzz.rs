@@ -1,5 +1,6 @@
 //! Fuzzing every way in: random bytes and random mutations of the valid configs (the default
-//! text and the shipped scenarios) at `Config::parse_and_validate`; random finite states and
+//! text and the shipped scenarios) at `Config::parse_and_validate`, mutations of the shipped
+//! robot configs at `RunConfig::parse`; random finite states and
 //! gains at the laws; random times at both gain sources (generated and numeric). Nothing may
 //! panic (the runner catches a panic and reports the input); a law gives finite outputs for
 //! bounded inputs, and a gain source finite gains or an error.
@@ -15,17 +16,18 @@ use proptest::test_runner::{
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::Instant;
 use tvsmc::generated::GeneratedSource;
-use tvsmc_runtime::config::{default_config_text, Config};
+use tvsmc_runtime::config::{default_config_text, Config, RunConfig};
 use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::scenarios::SCENARIOS;
 
-/// Cases per property: (mutations, bytes, laws, gains).
+/// Cases per property: (mutations, bytes, laws, gains, robot-config mutations).
 struct Budget {
     mutations: u32,
     bytes: u32,
     laws: u32,
     gains: u32,
+    robot: u32,
 }
 
 const SMALL: Budget = Budget {
@@ -33,6 +35,7 @@ const SMALL: Budget = Budget {
     bytes: 1000,
     laws: 2000,
     gains: 1000,
+    robot: 1000,
 };
 
 const LARGE: Budget = Budget {
@@ -40,6 +43,7 @@ const LARGE: Budget = Budget {
     bytes: 10_000,
     laws: 25_000,
     gains: 10_000,
+    robot: 5_000,
 };
 
 /// The valid configs every mutation starts from.
@@ -327,6 +331,31 @@ fn fuzz_mutations(cases: u32) -> u32 {
         )
 }
 
+/// Mutations of the shipped robot configs (their URDFs read from `robots/`): resolving must not
+/// panic; an accepted config builds its law (or reports an error); an error has a message.
+fn fuzz_robot_mutations(cases: u32) -> u32 {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    let seeds: Vec<String> = ["panda-joint-sine.toml", "ur5-joint-sine.toml"]
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap())
+        .collect();
+    check(
+        "robot config mutations",
+        cases,
+        mutation_strategy(),
+        |(k, ops)| {
+            match RunConfig::parse(&mutate(&seeds[k % seeds.len()], &ops), &dir) {
+                Ok(RunConfig::Robot(c)) => {
+                    let _ = c.law();
+                }
+                Ok(RunConfig::Arm(_)) => {}
+                Err(e) => prop_assert!(!e.to_string().is_empty()),
+            }
+            Ok(())
+        },
+    )
+}
+
 fn fuzz_bytes(cases: u32) -> u32 {
     let seeds = seeds();
     let strategy = (
@@ -536,8 +565,11 @@ fn fuzz_gains(cases: u32) -> u32 {
 
 fn run_all(b: &Budget) -> u32 {
     let start = Instant::now();
-    let n =
-        fuzz_mutations(b.mutations) + fuzz_bytes(b.bytes) + fuzz_laws(b.laws) + fuzz_gains(b.gains);
+    let n = fuzz_mutations(b.mutations)
+        + fuzz_bytes(b.bytes)
+        + fuzz_laws(b.laws)
+        + fuzz_gains(b.gains)
+        + fuzz_robot_mutations(b.robot);
     eprintln!("fuzz total: {n} cases in {:.2?}", start.elapsed());
     n
 }
@@ -550,6 +582,11 @@ fn fuzz_parser_mutations() {
 #[test]
 fn fuzz_parser_bytes() {
     fuzz_bytes(SMALL.bytes);
+}
+
+#[test]
+fn fuzz_robot_config_mutations() {
+    fuzz_robot_mutations(SMALL.robot);
 }
 
 #[test]

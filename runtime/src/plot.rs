@@ -55,13 +55,18 @@ const PATH_POINTS: usize = 4000;
 
 const C1: RGBColor = RGBColor(31, 119, 180); // channel 1, run 1: blue
 const C2: RGBColor = RGBColor(214, 39, 40); // channel 2, run 2: red
-const PALETTE: [RGBColor; 6] = [
+/// Lines of one figure in order (runs, or a robot's joints): matplotlib's `tab10` colours.
+pub(crate) const PALETTE: [RGBColor; 10] = [
     C1,
     C2,
     RGBColor(44, 160, 44),
     RGBColor(255, 127, 14),
     RGBColor(148, 103, 189),
     RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
 ];
 const REF_COLOR: RGBColor = RGBColor(40, 40, 40);
 const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
@@ -100,16 +105,16 @@ fn ensure_font() -> Result<(), String> {
 }
 
 /// One drawn line.
-struct Line {
-    label: String,
-    color: RGBColor,
-    width: u32,
-    dashed: bool,
-    points: Vec<(f64, f64)>,
+pub(crate) struct Line {
+    pub(crate) label: String,
+    pub(crate) color: RGBColor,
+    pub(crate) width: u32,
+    pub(crate) dashed: bool,
+    pub(crate) points: Vec<(f64, f64)>,
 }
 
 /// A point marker with a legend entry.
-struct Marker {
+pub(crate) struct Marker {
     label: String,
     color: RGBColor,
     filled: bool,
@@ -117,14 +122,14 @@ struct Marker {
 }
 
 /// One panel of a time figure.
-struct Panel {
-    caption: Option<String>,
-    y_label: String,
-    lines: Vec<Line>,
-    log_y: bool,
+pub(crate) struct Panel {
+    pub(crate) caption: Option<String>,
+    pub(crate) y_label: String,
+    pub(crate) lines: Vec<Line>,
+    pub(crate) log_y: bool,
 }
 
-enum Figure {
+pub(crate) enum Figure {
     /// Panels stacked vertically, sharing the time axis.
     Time {
         title: String,
@@ -387,7 +392,7 @@ fn disturbance_figure(title: &str, samples: &[Sample]) -> Figure {
 }
 
 /// Draws `fig` to `stem.png` and `stem.svg`, atomically.
-fn render(
+pub(crate) fn render(
     stem: &Path,
     empty: bool,
     fig: &Figure,
@@ -673,7 +678,12 @@ fn draw_lines<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64, f64)>
 
 /// [t_first, t_last] over the samples (finite times), or [0, 1] if there are none.
 fn time_range<'a>(samples: impl Iterator<Item = &'a Sample>) -> Range<f64> {
-    let (lo, hi) = bounds(samples.map(|s| s.t)).unwrap_or((0.0, 1.0));
+    time_span(samples.map(|s| s.t))
+}
+
+/// [t_first, t_last] over the finite times, or [0, 1] if there are none.
+pub(crate) fn time_span(times: impl Iterator<Item = f64>) -> Range<f64> {
+    let (lo, hi) = bounds(times).unwrap_or((0.0, 1.0));
     if hi > lo {
         lo..hi
     } else {
@@ -726,7 +736,7 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 /// Keeps, per bucket, the first, minimum, maximum and last point (in order), so that a series of
 /// any length draws as at most `4 * BUCKETS` points with its envelope intact. Drops non-finite
 /// points.
-fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+pub(crate) fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let points: Vec<(f64, f64)> = points
         .iter()
         .copied()

@@ -71,7 +71,7 @@ pub fn run(config: &Config, gains: &dyn GainSource) -> Result<Vec<Sample>, RunEr
 
 /// The time of control tick k: k / rate when the control rate is a whole number per second
 /// (so the recorded times are the decimal ones), else k·Tc.
-fn tick_time(k: usize, tc: f64) -> f64 {
+pub(crate) fn tick_time(k: usize, tc: f64) -> f64 {
     let rate = (1.0 / tc).round();
     if rate >= 1.0 && ((1.0 / tc) - rate).abs() <= 1e-9 * rate {
         k as f64 / rate

@@ -267,7 +267,8 @@ fn fmt_short(x: f64) -> String {
     }
 }
 
-fn csv_field(s: &str) -> String {
+/// `s` as one CSV field, quoted (RFC 4180) when it holds a comma, quote or line break.
+pub(crate) fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {

@@ -1,14 +1,15 @@
 //! `tvsmc gains`: x*, u*, A, B, T, D, Λ along the reference as CSV on stdout.
 //!
 //! Columns: `t, xs_0..xs_{n-1}, us_0..us_{m-1}`, then `A_i_j, B_i_j, T_i_j, D_i_j, L_i_j`,
-//! row-major, zero-based, shortest round-trip f64 (n = 4, m = 2 for the paper's arm).
+//! row-major, zero-based, shortest round-trip f64 (n = 4, m = 2 for the paper's arm; n = 2m,
+//! m = the number of joints for a URDF robot).
 
-use super::setup::{gain_source, load_lap, path_of};
+use super::setup::{gain_source, load_any, path_of, robot_gain_source};
 use super::{fmt_f64, time_grid, CliError, PathKind};
 use std::io::Write;
 use std::path::Path;
-use tvsmc_runtime::config::Config;
-use tvsmc_runtime::gains::Gains;
+use tvsmc_runtime::config::{Config, RunConfig};
+use tvsmc_runtime::gains::{GainSource, Gains};
 
 /// The CSV header for n states and m inputs.
 pub fn header(n: usize, m: usize) -> String {
@@ -52,11 +53,16 @@ pub fn table(
 ) -> Result<String, CliError> {
     let grid = time_grid(from, to, step)?;
     let source = gain_source(config, path)?;
+    table_of(source.as_ref(), &grid)
+}
+
+/// The table of `source` at the times of `grid`.
+pub fn table_of(source: &dyn GainSource, grid: &[f64]) -> Result<String, CliError> {
     let (n, m) = source.dims();
     let mut out = header(n, m);
     out.push('\n');
     let mut g = Gains::zeros(n, m);
-    for t in grid {
+    for &t in grid {
         source
             .gains_into(t, &mut g)
             .map_err(|source| CliError::Gains { t, source })?;
@@ -73,9 +79,13 @@ pub fn run(
     to: f64,
     step: f64,
 ) -> Result<(), CliError> {
-    let config = load_lap(config)?;
-    let path = path_of(&config, path);
-    let text = table(&config, path, from, to, step)?;
+    let text = match load_any(config)? {
+        RunConfig::Arm(c) => table(&c, path_of(&c, path), from, to, step)?,
+        RunConfig::Robot(c) => {
+            let grid = time_grid(from, to, step)?;
+            table_of(&robot_gain_source(&c, path)?, &grid)?
+        }
+    };
     std::io::stdout()
         .lock()
         .write_all(text.as_bytes())

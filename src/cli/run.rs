@@ -1,15 +1,17 @@
 //! `tvsmc simulate` (one scenario) and `tvsmc paper` (the paper's five experiments, §5):
 //! trajectory.csv, plots, metrics, and the summary with the paper's claims checked.
 
-use super::setup::{gain_source, load, path_of};
+use super::setup::{gain_source, load_run, path_of, robot_gain_source};
 use super::{CliError, PathKind};
 use std::path::{Path, PathBuf};
 use tvsmc_runtime::claims::{self, Claim, Observed};
-use tvsmc_runtime::config::{Config, LawKind};
+use tvsmc_runtime::config::{Config, LawKind, RobotConfig, RunConfig};
 use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
 use tvsmc_runtime::output::write_atomic;
 use tvsmc_runtime::record::Sample;
-use tvsmc_runtime::scenario::{simulate, write_csv};
+use tvsmc_runtime::robot::output::{summary_text, write_outputs};
+use tvsmc_runtime::robot::run::simulate as simulate_robot;
+use tvsmc_runtime::scenario::{simulate, write_csv, RunError};
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::{plot, summary};
 
@@ -76,9 +78,12 @@ pub fn claims(runs: &[Outcome]) -> Vec<Claim> {
     claims::check(&observed)
 }
 
-/// `tvsmc simulate --config FILE --out DIR`.
+/// `tvsmc simulate --config FILE --out DIR`: the arm's config or a robot's (a `[robot]` table).
 pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
-    let config = load(Some(config))?;
+    let config = match load_run(config)? {
+        RunConfig::Arm(c) => *c,
+        RunConfig::Robot(c) => return simulate_robot_cmd(&c, out, path),
+    };
     prepare_dir(out)?;
     let o = simulate_one(&config, path_of(&config, path))?;
     write_one(&o, out)?;
@@ -94,6 +99,27 @@ pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result
             o.saturations
         );
     }
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// `tvsmc simulate` for a URDF robot (numeric path): DIR/trajectory.csv, summary.csv,
+/// summary.md and the figures ([`write_outputs`]), the summary printed.
+fn simulate_robot_cmd(
+    config: &RobotConfig,
+    out: &Path,
+    path: Option<PathKind>,
+) -> Result<(), CliError> {
+    let name = &config.run.name;
+    let gains = robot_gain_source(config, path)?;
+    let mut law = config
+        .law()
+        .map_err(|e| CliError::simulation(name, RunError::from(e)))?;
+    prepare_dir(out)?;
+    let result = simulate_robot(&config.run, &gains, law.as_mut())
+        .map_err(|e| CliError::simulation(name, e))?;
+    let metrics = write_outputs(out, &result)?;
+    print!("{}", summary_text(&result, &metrics));
     println!("wrote {}", out.display());
     Ok(())
 }

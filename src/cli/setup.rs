@@ -3,9 +3,11 @@
 use super::{CliError, PathKind};
 use crate::generated::GeneratedSource;
 use std::path::Path;
-use tvsmc_runtime::config::{Config, GainPath};
+use tvsmc_runtime::config::robot::{robot_config_text, RobotSource};
+use tvsmc_runtime::config::{Config, GainPath, LoadError, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
+use tvsmc_urdf::UrdfError;
 
 /// A validated config from `path`, or the embedded default. Errors are bad input (exit 2).
 pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
@@ -25,7 +27,11 @@ pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
 /// [`load`], then the trajectory over one whole lap: for the commands that evaluate the reference
 /// at any time (`gains`, `check`, `serve`), not only over the simulated duration.
 pub fn load_lap(path: Option<&Path>) -> Result<Config, CliError> {
-    let config = load(path)?;
+    lap_checked(load(path)?, path)
+}
+
+/// `config` (read from `path`) with its trajectory checked over one whole lap.
+fn lap_checked(config: Config, path: Option<&Path>) -> Result<Config, CliError> {
     config
         .check_trajectory(config.trajectory.period)
         .map_err(|source| CliError::Config {
@@ -53,5 +59,66 @@ pub fn gain_source(config: &Config, path: PathKind) -> Result<Box<dyn GainSource
         PathKind::Generated => {
             Box::new(GeneratedSource::new(&model, &circle, &design).map_err(CliError::Design)?)
         }
+    })
+}
+
+/// A validated config of either kind from `path` (a robot config has a `[robot]` table; its
+/// relative paths are from the file's directory). Errors are bad input (exit 2).
+pub fn load_run(path: &Path) -> Result<RunConfig, CliError> {
+    RunConfig::load(path).map_err(|e| match e {
+        LoadError::Read(source) => CliError::ReadConfig {
+            path: path.to_path_buf(),
+            source,
+        },
+        LoadError::Config(source) => CliError::Config {
+            path: Some(path.to_path_buf()),
+            source: Box::new(source),
+        },
+    })
+}
+
+/// For the commands that evaluate the reference at any time (`gains`, `check`, `serve`): the
+/// config of either kind from `path`, or the embedded default (the arm). An arm's trajectory is
+/// checked over a whole lap ([`load_lap`]); a robot's over its duration, by [`load_run`].
+pub fn load_any(path: Option<&Path>) -> Result<RunConfig, CliError> {
+    match path.map(load_run).transpose()? {
+        None => Ok(RunConfig::Arm(Box::new(load_lap(None)?))),
+        Some(RunConfig::Arm(c)) => Ok(RunConfig::Arm(Box::new(lap_checked(*c, path)?))),
+        Some(robot) => Ok(robot),
+    }
+}
+
+/// The gain source of a robot config: the numeric path, the only one for URDF robots so far
+/// (`--path generated` is bad input, exit 2).
+pub fn robot_gain_source(
+    config: &RobotConfig,
+    flag: Option<PathKind>,
+) -> Result<RobotSource, CliError> {
+    if flag == Some(PathKind::Generated) {
+        return Err(CliError::Usage(
+            "--path generated: the generated path for URDF robots is not compiled in yet; \
+             --path numeric works (the default for a robot config)"
+                .into(),
+        ));
+    }
+    config.gain_source().map_err(CliError::Design)
+}
+
+/// `tvsmc config --robot URDF --tip LINK`: the default config of that robot, commented.
+pub fn robot_config(urdf: &Path, tip: &str) -> Result<String, CliError> {
+    let robot = tvsmc_urdf::parse_file(urdf, tip, &Default::default()).map_err(|e| {
+        let flag = match &e {
+            UrdfError::File { error, .. } if matches!(**error, UrdfError::TipNotFound { .. }) => {
+                format!("--tip {tip}")
+            }
+            _ => "--robot".to_string(),
+        };
+        CliError::Usage(format!("{flag}: {e}"))
+    })?;
+    robot_config_text(&urdf.to_string_lossy(), &robot).map_err(|e| {
+        CliError::Usage(format!(
+            "--robot {}: the default config of this robot does not validate: {e}",
+            urdf.display()
+        ))
     })
 }

@@ -1,27 +1,63 @@
 //! From the `[sliding]` and `[pole_placement]` sections to the law object that runs: the one
-//! place that knows both the TOML schema and the laws' constructors.
+//! place that knows both the TOML schema and the laws' constructors (for the arm's config and a
+//! robot's alike).
 
 use super::{Config, LawKind};
 use crate::law::{ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement};
 
-impl Config {
-    /// The law this config asks for (`[sliding] law`, with `[pole_placement] alpha` for A*),
-    /// one channel per entry of `alpha`.
-    pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
-        let s = &self.sliding;
-        let alpha = &self.pole_placement.alpha;
-        Ok(match s.law {
+/// The `[sliding]` values of m channels (one entry per channel in each slice).
+pub(crate) struct SlidingGains<'a> {
+    pub law: LawKind,
+    pub s0: &'a [f64],
+    pub q: &'a [f64],
+    pub k: &'a [f64],
+    pub boundary_layer: &'a [f64],
+    pub eta: &'a [f64],
+    pub xi0: &'a [f64],
+    pub sample_period: f64,
+}
+
+impl SlidingGains<'_> {
+    /// The law these values ask for, with `alpha` (one pair per channel) for A*.
+    pub(crate) fn law(&self, alpha: &[[f64; 2]]) -> Result<Box<dyn Law>, LawError> {
+        Ok(match self.law {
             LawKind::None => Box::new(PolePlacement::new(alpha.len())),
             LawKind::Continuous => Box::new(ContinuousSmc::new(
                 alpha,
-                &s.s0,
-                &s.q,
-                &s.k,
-                &s.boundary_layer,
+                self.s0,
+                self.q,
+                self.k,
+                self.boundary_layer,
             )),
-            LawKind::Discrete => {
-                Box::new(DiscreteSmc::new(alpha, &s.xi0, &s.eta, s.sample_period)?)
-            }
+            LawKind::Discrete => Box::new(DiscreteSmc::new(
+                alpha,
+                self.xi0,
+                self.eta,
+                self.sample_period,
+            )?),
         })
+    }
+}
+
+impl Config {
+    /// The `[sliding]` section as slices.
+    pub(crate) fn sliding_gains(&self) -> SlidingGains<'_> {
+        let s = &self.sliding;
+        SlidingGains {
+            law: s.law,
+            s0: &s.s0,
+            q: &s.q,
+            k: &s.k,
+            boundary_layer: &s.boundary_layer,
+            eta: &s.eta,
+            xi0: &s.xi0,
+            sample_period: s.sample_period,
+        }
+    }
+
+    /// The law this config asks for (`[sliding] law`, with `[pole_placement] alpha` for A*),
+    /// one channel per entry of `alpha`.
+    pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
+        self.sliding_gains().law(&self.pole_placement.alpha)
     }
 }

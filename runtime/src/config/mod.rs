@@ -18,9 +18,11 @@
 
 mod error;
 mod law;
+pub mod robot;
 pub mod validate;
 
 pub use error::ConfigError;
+pub use robot::{LoadError, RobotConfig, RunConfig};
 /// Trajectory bound on |cos θ2| (see [`validate`]).
 pub use validate::COS_THETA2_BOUND;
 
@@ -226,6 +228,14 @@ fn infinity() -> f64 {
     f64::INFINITY
 }
 
+/// Deserializes `text`, tracking the key path of the value being read for the error.
+fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
+    let de =
+        toml::de::Deserializer::parse(text).map_err(|e| ConfigError::from_toml(text, None, &e))?;
+    serde_path_to_error::deserialize(de)
+        .map_err(|e| ConfigError::from_toml(text, Some(e.path()), e.inner()))
+}
+
 /// Fixed-length arrays that refuse extra elements (toml fills `[f64; 2]` from the first two
 /// elements of a longer array and ignores the rest; serde only reports arrays that are too short).
 mod exact {
@@ -370,10 +380,7 @@ impl Config {
     /// Parses a config (all keys optional, unknown keys refused), tracking the key path of the
     /// value being read for the error. Does not [`validate`](Self::validate).
     pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
-        let de = toml::de::Deserializer::parse(text)
-            .map_err(|e| ConfigError::from_toml(text, None, &e))?;
-        serde_path_to_error::deserialize(de)
-            .map_err(|e| ConfigError::from_toml(text, Some(e.path()), e.inner()))
+        parse_toml(text)
     }
 
     /// Parses and validates.

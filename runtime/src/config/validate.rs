@@ -1,7 +1,9 @@
 //! Validation of a [`Config`] before anything runs ([`Config::validate`]): every range of every
 //! key, the mass matrices, the size of the run, and the reference trajectory over the horizon.
 //! Each error is a [`ConfigError::Invalid`] naming the field (`sliding.eta[1]`, or the section
-//! for a condition on several keys) and saying why.
+//! for a condition on several keys) and saying why. The rules of `[pole_placement]`,
+//! `[sliding]`, the timing of `[simulation]` and `[[disturbance]]` are written for any number of
+//! channels and shared with the robot configs (`config::robot`).
 //!
 //! Rules (all numbers must be finite unless a rule says otherwise):
 //! - `[plant]`, `[model]`: m, l, j > 0; 0 < r ≤ l; friction ≥ 0; M(θ) positive definite for
@@ -24,6 +26,7 @@
 //!   end); a sine's frequency > 0, others ≥ 0.
 //! - `[scenario] name`: a non-empty plain file name (it names an output directory).
 
+use super::law::SlidingGains;
 use super::{ArmSection, Config, ConfigError, DisturbanceKind, LawKind};
 use tvsmc_core::arm::reach;
 
@@ -40,14 +43,14 @@ pub const MAX_TICKS: f64 = 1e6;
 /// Largest number of RK4 steps in a run.
 pub const MAX_STEPS: f64 = 1e9;
 
-fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+pub(super) fn invalid(field: impl Into<String>, message: impl Into<String>) -> ConfigError {
     ConfigError::Invalid {
         field: field.into(),
         message: message.into(),
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+pub(super) fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -55,7 +58,7 @@ fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
-fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+pub(super) fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
     finite(field, v)?;
     if v > 0.0 {
         Ok(())
@@ -64,7 +67,7 @@ fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
     }
 }
 
-fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
+pub(super) fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
     finite(field, v)?;
     if v >= 0.0 {
         Ok(())
@@ -121,7 +124,7 @@ pub(super) fn config(c: &Config, horizon: f64) -> Result<(), ConfigError> {
     trajectory(c, horizon)
 }
 
-fn scenario_name(name: &str) -> Result<(), ConfigError> {
+pub(super) fn scenario_name(name: &str) -> Result<(), ConfigError> {
     let bad = if name.is_empty() {
         Some("must not be empty")
     } else if name == "." || name == ".." {
@@ -191,15 +194,20 @@ fn arm(sec: &str, arm: &ArmSection) -> Result<(), ConfigError> {
 
 fn pole_placement(c: &Config) -> Result<(), ConfigError> {
     let pp = &c.pole_placement;
-    for i in 0..2 {
+    lambda_alpha(&pp.lambda, &pp.alpha)
+}
+
+/// λ_i ≠ 0 and α^i Hurwitz, channel after channel (`pole_placement.lambda[i]`, `.alpha[i][k]`).
+pub(super) fn lambda_alpha(lambda: &[f64], alpha: &[[f64; 2]]) -> Result<(), ConfigError> {
+    for (i, (&l, a)) in lambda.iter().zip(alpha).enumerate() {
         let f = format!("pole_placement.lambda[{i}]");
-        finite(&f, pp.lambda[i])?;
-        if pp.lambda[i] == 0.0 {
+        finite(&f, l)?;
+        if l == 0.0 {
             return Err(invalid(f, "must be nonzero (9)"));
         }
         // p² + α1 p + α0 is Hurwitz iff α0 > 0 and α1 > 0.
-        for k in 0..2 {
-            positive(&format!("pole_placement.alpha[{i}][{k}]"), pp.alpha[i][k])
+        for (k, &ak) in a.iter().enumerate() {
+            positive(&format!("pole_placement.alpha[{i}][{k}]"), ak)
                 .map_err(|e| because(e, "α^i(p) = p² + α1 p + α0 must be Hurwitz (α0, α1 > 0)"))?;
         }
     }
@@ -207,8 +215,13 @@ fn pole_placement(c: &Config) -> Result<(), ConfigError> {
 }
 
 fn sliding(c: &Config) -> Result<(), ConfigError> {
-    let s = &c.sliding;
-    for i in 0..2 {
+    sliding_gains(&c.sliding_gains(), &c.pole_placement.alpha)
+}
+
+/// The `[sliding]` rules channel after channel (`sliding.s0[i]` …), then Ts, then (discrete
+/// law) Ts against the fastest root of each α^i.
+pub(super) fn sliding_gains(s: &SlidingGains, alpha: &[[f64; 2]]) -> Result<(), ConfigError> {
+    for i in 0..s.s0.len() {
         positive(&format!("sliding.s0[{i}]"), s.s0[i])
             .map_err(|e| because(e, "s^i(p) = p + s0 must be Hurwitz (s0 > 0)"))?;
         non_negative(&format!("sliding.q[{i}]"), s.q[i])?;
@@ -239,8 +252,8 @@ fn sliding(c: &Config) -> Result<(), ConfigError> {
     }
     positive("sliding.sample_period", s.sample_period)?;
     if s.law == LawKind::Discrete {
-        for i in 0..2 {
-            let p = fastest_pole(c.pole_placement.alpha[i]);
+        for (i, &a) in alpha.iter().enumerate() {
+            let p = fastest_pole(a);
             if (p * s.sample_period).is_nan() || p * s.sample_period > MAX_POLE_TS {
                 return Err(invalid(
                     "sliding.sample_period",
@@ -273,62 +286,12 @@ fn fastest_pole(alpha: [f64; 2]) -> f64 {
 
 fn simulation(c: &Config) -> Result<(), ConfigError> {
     let sim = &c.simulation;
-    let ts = c.sliding.sample_period;
-    positive("simulation.duration", sim.duration)?;
-    positive("simulation.step", sim.step)?;
-    positive("simulation.control_period", sim.control_period)?;
-    if sim.control_period < sim.step * (1.0 - 1e-9) {
-        return Err(invalid(
-            "simulation.control_period",
-            format!(
-                "{} s is shorter than the integration step {} s (simulation.step)",
-                sim.control_period, sim.step
-            ),
-        ));
-    }
-    if !whole_multiple(sim.control_period, sim.step) {
-        return Err(invalid(
-            "simulation.control_period",
-            format!(
-                "{} s is not a whole multiple of the integration step {} s (simulation.step)",
-                sim.control_period, sim.step
-            ),
-        ));
-    }
-    if !whole_multiple(ts, sim.control_period) {
-        return Err(invalid(
-            "sliding.sample_period",
-            format!(
-                "{ts} s is not a whole multiple of the control period {} s \
-                 (simulation.control_period)",
-                sim.control_period
-            ),
-        ));
-    }
-    let ticks = sim.duration / sim.control_period;
-    if ticks.is_nan() || ticks > MAX_TICKS {
-        return Err(invalid(
-            "simulation.duration",
-            format!(
-                "{} s is {} control ticks of {} s, more than the limit {MAX_TICKS:e}",
-                sim.duration,
-                num(ticks),
-                sim.control_period
-            ),
-        ));
-    }
-    let steps = sim.duration / sim.step;
-    if steps.is_nan() || steps > MAX_STEPS {
-        return Err(invalid(
-            "simulation.duration",
-            format!(
-                "{} s is {} integration steps of {} s, more than the limit {MAX_STEPS:e}",
-                sim.duration,
-                num(steps),
-                sim.step
-            ),
-        ));
-    }
+    timing(
+        sim.duration,
+        sim.step,
+        sim.control_period,
+        c.sliding.sample_period,
+    )?;
     for k in 0..4 {
         finite(
             &format!("simulation.initial_offset[{k}]"),
@@ -362,32 +325,111 @@ fn simulation(c: &Config) -> Result<(), ConfigError> {
     Ok(())
 }
 
-fn disturbance(c: &Config) -> Result<(), ConfigError> {
-    for (n, d) in c.disturbance.iter().enumerate() {
-        for i in 0..2 {
-            finite(&format!("disturbance[{n}].amplitude[{i}]"), d.amplitude[i])?;
-        }
-        non_negative(&format!("disturbance[{n}].start"), d.start)?;
-        if d.end.is_nan() || d.end < d.start {
-            return Err(invalid(
-                format!("disturbance[{n}].end"),
-                format!("{} is before start {}", d.end, d.start),
-            ));
-        }
-        if d.kind == DisturbanceKind::Pulse && !d.end.is_finite() {
-            return Err(invalid(
-                format!("disturbance[{n}].end"),
-                "a pulse needs a finite end",
-            ));
-        }
-        finite(&format!("disturbance[{n}].phase"), d.phase)?;
-        if d.kind == DisturbanceKind::Sine {
-            positive(&format!("disturbance[{n}].frequency"), d.frequency)?;
-        } else {
-            non_negative(&format!("disturbance[{n}].frequency"), d.frequency)?;
-        }
+/// `[simulation]` duration, step and control period (> 0, Tc ≥ step and a whole multiple of
+/// it), Ts a whole multiple of Tc, and the size of the run.
+pub(super) fn timing(
+    duration: f64,
+    step: f64,
+    control_period: f64,
+    ts: f64,
+) -> Result<(), ConfigError> {
+    positive("simulation.duration", duration)?;
+    positive("simulation.step", step)?;
+    positive("simulation.control_period", control_period)?;
+    if control_period < step * (1.0 - 1e-9) {
+        return Err(invalid(
+            "simulation.control_period",
+            format!(
+                "{control_period} s is shorter than the integration step {step} s (simulation.step)"
+            ),
+        ));
+    }
+    if !whole_multiple(control_period, step) {
+        return Err(invalid(
+            "simulation.control_period",
+            format!(
+                "{control_period} s is not a whole multiple of the integration step {step} s \
+                 (simulation.step)"
+            ),
+        ));
+    }
+    if !whole_multiple(ts, control_period) {
+        return Err(invalid(
+            "sliding.sample_period",
+            format!(
+                "{ts} s is not a whole multiple of the control period {control_period} s \
+                 (simulation.control_period)"
+            ),
+        ));
+    }
+    let ticks = duration / control_period;
+    if ticks.is_nan() || ticks > MAX_TICKS {
+        return Err(invalid(
+            "simulation.duration",
+            format!(
+                "{} s is {} control ticks of {} s, more than the limit {MAX_TICKS:e}",
+                duration,
+                num(ticks),
+                control_period
+            ),
+        ));
+    }
+    let steps = duration / step;
+    if steps.is_nan() || steps > MAX_STEPS {
+        return Err(invalid(
+            "simulation.duration",
+            format!(
+                "{} s is {} integration steps of {} s, more than the limit {MAX_STEPS:e}",
+                duration,
+                num(steps),
+                step
+            ),
+        ));
     }
     Ok(())
+}
+
+fn disturbance(c: &Config) -> Result<(), ConfigError> {
+    for (n, d) in c.disturbance.iter().enumerate() {
+        disturbance_component(
+            n,
+            d.kind,
+            &d.amplitude,
+            [d.start, d.end, d.frequency, d.phase],
+        )?;
+    }
+    Ok(())
+}
+
+/// The rules of `[[disturbance]]` number `n`, given (start, end, frequency, phase).
+pub(super) fn disturbance_component(
+    n: usize,
+    kind: DisturbanceKind,
+    amplitude: &[f64],
+    [start, end, frequency, phase]: [f64; 4],
+) -> Result<(), ConfigError> {
+    for (i, &a) in amplitude.iter().enumerate() {
+        finite(&format!("disturbance[{n}].amplitude[{i}]"), a)?;
+    }
+    non_negative(&format!("disturbance[{n}].start"), start)?;
+    if end.is_nan() || end < start {
+        return Err(invalid(
+            format!("disturbance[{n}].end"),
+            format!("{end} is before start {start}"),
+        ));
+    }
+    if kind == DisturbanceKind::Pulse && !end.is_finite() {
+        return Err(invalid(
+            format!("disturbance[{n}].end"),
+            "a pulse needs a finite end",
+        ));
+    }
+    finite(&format!("disturbance[{n}].phase"), phase)?;
+    if kind == DisturbanceKind::Sine {
+        positive(&format!("disturbance[{n}].frequency"), frequency)
+    } else {
+        non_negative(&format!("disturbance[{n}].frequency"), frequency)
+    }
 }
 
 /// What is wrong with the reference at one time.

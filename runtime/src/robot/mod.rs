@@ -6,6 +6,13 @@
 //! Conventions (docs/conventions.md §4): x = (q_1 … q_n, q̇_1 … q̇_n) in chain order root → tip,
 //! u = joint torques (N·m) or forces (N), SI units.
 
+pub mod metrics;
+pub mod output;
+pub mod plot;
+pub mod record;
+pub mod run;
+pub mod simulator;
+
 use crate::config::DisturbanceKind;
 use tvsmc_core::chain::ChainParams;
 use tvsmc_core::jet::Jet;

@@ -1,0 +1,439 @@
+//! The commands on URDF robot configs (a `[robot]` table), through the built binary: `check`
+//! (identity (26) on Panda and UR5), `gains` (the CSV sized by n), `serve` (lines of 2n + 1
+//! numbers), `config --robot`, and every class of bad robot input: exit 2, a message naming the
+//! field and the reason, nothing on stdout, never a panic.
+
+#![allow(clippy::approx_constant)] // 4-decimal values the configs hold, not approximations of π
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// What one run of the binary gave.
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs `tvsmc args…` with `stdin`; asserts that nothing it printed is a panic report.
+fn tvsmc_in(args: &[&str], stdin: &str) -> Out {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tvsmc"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the tvsmc binary runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let out = Out {
+        code: out.status.code().expect("exited, not killed by a signal"),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    for text in [&out.stdout, &out.stderr] {
+        assert!(
+            !text.contains("panicked") && !text.contains("internal error"),
+            "tvsmc {args:?}:\n{text}"
+        );
+    }
+    out
+}
+
+fn tvsmc(args: &[&str]) -> Out {
+    tvsmc_in(args, "")
+}
+
+/// A file of the repository.
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// A fresh directory under the system temp dir, removed when dropped.
+struct Temp(PathBuf);
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn temp(name: &str) -> Temp {
+    let dir = std::env::temp_dir().join(format!("tvsmc-robot-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    Temp(dir)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Asserts a bad-input refusal: exit 2, an `error:` line containing each of `words`, nothing on
+/// stdout.
+fn refused(o: &Out, words: &[&str]) {
+    assert_eq!(o.code, 2, "exit code; stderr:\n{}", o.stderr);
+    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
+    for w in words {
+        assert!(o.stderr.contains(w), "stderr lacks `{w}`:\n{}", o.stderr);
+    }
+    assert!(o.stdout.is_empty(), "stdout:\n{}", o.stdout);
+}
+
+/// `check --config FILE` passes; returns the identity (26) residual it printed.
+fn check_passes(config: &Path) -> f64 {
+    let o = tvsmc(&["check", "--config", s(config)]);
+    assert_eq!(o.code, 0, "{}\n{}", o.stdout, o.stderr);
+    assert!(o.stdout.ends_with("ok\n"), "{}", o.stdout);
+    let line = o
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("identity (26)"))
+        .unwrap();
+    line["identity (26)".len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn check_passes_identity_26_on_panda_and_ur5() {
+    // The two robots in parallel: STEP 1 on Panda is the slow part (tens of ms per sample).
+    let runs: Vec<_> = [
+        "configs/panda-joint-sine.toml",
+        "configs/ur5-joint-sine.toml",
+    ]
+    .into_iter()
+    .map(|c| std::thread::spawn(move || (c, check_passes(&repo(c)))))
+    .collect();
+    for r in runs {
+        let (config, residual) = r.join().unwrap();
+        println!("{config}: identity (26) residual {residual:.3e}");
+        assert!(residual <= 1e-9, "{config}: {residual}");
+    }
+}
+
+#[test]
+fn gains_csv_is_sized_by_the_robot() {
+    let o = tvsmc(&[
+        "gains",
+        "--config",
+        s(&repo("configs/panda-joint-sine.toml")),
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--step",
+        "0.5",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let lines: Vec<&str> = o.stdout.lines().collect();
+    assert_eq!(lines.len(), 1 + 3, "{}", o.stdout);
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let (n, m) = (14, 7);
+    assert_eq!(
+        header.len(),
+        1 + n + m + n * n + n * m + n * n + m * n + m * m
+    );
+    assert_eq!(&header[..2], ["t", "xs_0"]);
+    assert_eq!(header[n], "xs_13");
+    assert_eq!(header[n + 1], "us_0");
+    assert!(header.contains(&"B_13_6") && header.contains(&"D_6_13"));
+    assert_eq!(*header.last().unwrap(), "L_6_6");
+    for (k, row) in lines[1..].iter().enumerate() {
+        let v: Vec<f64> = row.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(v.len(), header.len());
+        assert_eq!(v[0], 0.5 * k as f64);
+    }
+    // x*(0) = the sine's centre, Λ = diag λ = I (to rounding: Λ = λ M(q*) M⁻¹(q*)).
+    let row0: Vec<f64> = lines[1].split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(row0[4], -1.5708);
+    let l = |i: usize, j: usize| {
+        row0[header
+            .iter()
+            .position(|h| *h == format!("L_{i}_{j}"))
+            .unwrap()]
+    };
+    assert!((l(3, 3) - 1.0).abs() < 1e-12 && l(3, 4).abs() < 1e-12);
+}
+
+#[test]
+fn serve_answers_lines_of_the_robot() {
+    let config = repo("configs/ur5-joint-sine.toml");
+    // At t = 0 on the reference (x*(0) = centre, q̇* = 2π a / period).
+    let center = [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+    let rate: Vec<f64> = [0.5, 0.4, 0.4, 0.5, 0.5, 0.5]
+        .iter()
+        .zip([8.0, 7.2, 6.4, 5.6, 4.8, 4.0])
+        .map(|(a, p)| a * 2.0 * std::f64::consts::PI / p)
+        .collect();
+    let state: Vec<String> = center.iter().chain(&rate).map(|x| x.to_string()).collect();
+    let input = format!(
+        "0 {0}\n# comment\n0.001, {1}\n0.002 1 2 3\n",
+        state.join(" "),
+        state.join(", ")
+    );
+    let o = tvsmc_in(&["serve", "--config", s(&config)], &input);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let answers: Vec<Vec<f64>> = o
+        .stdout
+        .lines()
+        .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(answers.len(), 2, "{}", o.stdout);
+    assert!(answers.iter().all(|a| a.len() == 12));
+    // On the reference at t = 0: σ = 0, τ = u* (gravity holds the upper arm: |τ_2| > 10 N·m).
+    assert!(
+        answers[0][6..].iter().all(|s| s.abs() < 1e-9),
+        "{:?}",
+        answers[0]
+    );
+    assert!(answers[0][1].abs() > 10.0, "{:?}", answers[0]);
+    assert_eq!(o.stderr.lines().count(), 1, "{}", o.stderr);
+    assert!(
+        o.stderr
+            .contains("line 4: expected 13 numbers `t q_1 q_2 q_3 q_4 q_5 q_6 qd_1"),
+        "{}",
+        o.stderr
+    );
+}
+
+#[test]
+fn config_robot_prints_a_valid_config() {
+    let dir = temp("config");
+    for (urdf, tip) in [
+        ("robots/panda.urdf", "panda_link8"),
+        ("robots/ur5.urdf", "tool0"),
+        ("robots/paper-arm.urdf", "end"),
+    ] {
+        let o = tvsmc(&["config", "--robot", s(&repo(urdf)), "--tip", tip]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        assert!(
+            o.stdout.contains(&format!("tip = \"{tip}\"")),
+            "{}",
+            o.stdout
+        );
+        let file = dir.0.join("robot.toml");
+        std::fs::write(&file, &o.stdout).unwrap();
+        let g = tvsmc(&["gains", "--config", s(&file), "--to", "0"]);
+        assert_eq!(g.code, 0, "{urdf}: {}", g.stderr);
+        assert_eq!(g.stdout.lines().count(), 2);
+    }
+    // Without flags: the arm's config, unchanged.
+    let o = tvsmc(&["config"]);
+    assert_eq!(o.stdout, tvsmc_runtime::config::default_config_text());
+    // Bad flags.
+    let o = tvsmc(&[
+        "config",
+        "--robot",
+        s(&repo("robots/panda.urdf")),
+        "--tip",
+        "hand",
+    ]);
+    refused(&o, &["--tip hand", "tip link \"hand\" is not defined"]);
+    let o = tvsmc(&["config", "--robot", "/nonexistent.urdf", "--tip", "a"]);
+    refused(&o, &["--robot", "cannot read /nonexistent.urdf"]);
+    let o = tvsmc(&["config", "--robot", s(&repo("robots/panda.urdf"))]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--tip"), "{}", o.stderr);
+}
+
+/// A 2-link pendulum; `{joint2}`, `{mass2}` and `{axis2}` are replaced by each case.
+const PENDULUM: &str = r#"<robot name="pendulum">
+  <link name="base"/>
+  <link name="l1">
+    <inertial><origin xyz="0 0 -0.25"/><mass value="1"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <link name="l2">
+    <inertial><origin xyz="0 0 -0.25"/><mass value="MASS2"/>
+      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.001"/></inertial>
+  </link>
+  <link name="end"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="2"/>
+  </joint>
+  <joint name="j2" type="JOINT2">
+    <parent link="PARENT2"/><child link="l2"/><origin xyz="0 0 -0.5"/><axis xyz="AXIS2"/>
+    <limit lower="-1" upper="1" effort="10" velocity="2"/>
+  </joint>
+  <joint name="tip" type="fixed"><parent link="l2"/><child link="end"/><origin xyz="0 0 -0.5"/></joint>
+</robot>"#;
+
+/// PENDULUM with the given substitutions.
+fn pendulum(joint2: &str, parent2: &str, mass2: &str, axis2: &str) -> String {
+    PENDULUM
+        .replace("JOINT2", joint2)
+        .replace("PARENT2", parent2)
+        .replace("MASS2", mass2)
+        .replace("AXIS2", axis2)
+}
+
+/// Writes `urdf` and a config using it (with `extra` appended) into `dir`; the config's path.
+fn robot_files(dir: &Path, urdf: &str, extra: &str) -> PathBuf {
+    std::fs::write(dir.join("robot.urdf"), urdf).unwrap();
+    let config = dir.join("robot.toml");
+    std::fs::write(
+        &config,
+        format!("[robot]\nurdf = \"robot.urdf\"\ntip = \"end\"\n{extra}"),
+    )
+    .unwrap();
+    config
+}
+
+#[test]
+fn a_good_pendulum_runs_every_command() {
+    let dir = temp("good");
+    let config = robot_files(&dir.0, &pendulum("revolute", "l1", "1", "0 1 0"), "");
+    check_passes(&config);
+    let o = tvsmc_in(&["serve", "--config", s(&config)], "0 0 0 0.2 0.2\n");
+    assert_eq!(
+        (o.code, o.stdout.split(' ').count()),
+        (0, 4),
+        "{}",
+        o.stderr
+    );
+}
+
+#[test]
+fn bad_urdf_input_is_refused_naming_robot_urdf() {
+    let dir = temp("bad-urdf");
+    let good = pendulum("revolute", "l1", "1", "0 1 0");
+    for (urdf, tip, words) in [
+        (
+            good.replace("</robot>", ""),
+            "end",
+            &["robot.urdf", "malformed XML"][..],
+        ),
+        (
+            good.clone(),
+            "hand",
+            &["robot.tip", "tip link \"hand\" is not defined"],
+        ),
+        (
+            pendulum("revolute", "l9", "1", "0 1 0"),
+            "end",
+            &[
+                "robot.urdf",
+                "joint \"j2\"",
+                "parent link \"l9\" is not defined",
+            ],
+        ),
+        (
+            pendulum("floating", "l1", "1", "0 1 0"),
+            "end",
+            &["robot.urdf", "floating joints are not supported"],
+        ),
+        (
+            pendulum("revolute", "l1", "-1", "0 1 0"),
+            "end",
+            &["robot.urdf", "link \"l2\"", "mass"],
+        ),
+        (
+            pendulum("revolute", "l1", "1", "0 0 0"),
+            "end",
+            &["robot.urdf", "joint \"j2\"", "axis"],
+        ),
+    ] {
+        std::fs::write(dir.0.join("robot.urdf"), &urdf).unwrap();
+        let config = dir.0.join("robot.toml");
+        std::fs::write(
+            &config,
+            format!("[robot]\nurdf = \"robot.urdf\"\ntip = \"{tip}\"\n"),
+        )
+        .unwrap();
+        for cmd in ["check", "gains", "serve"] {
+            let o = tvsmc(&[cmd, "--config", s(&config)]);
+            refused(&o, words);
+            assert!(
+                o.stderr.contains(&format!("{}: ", config.display())),
+                "{}",
+                o.stderr
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_robot_config_is_refused_naming_the_field() {
+    let dir = temp("bad-config");
+    let urdf = pendulum("revolute", "l1", "1", "0 1 0");
+    for (extra, words) in [
+        (
+            "[sliding]\neta = [1.0, 1.0, 1.0]",
+            &["sliding.eta: 3 values, the robot has 2 joints"][..],
+        ),
+        (
+            "[pole_placement]\nalpha = [[100.0, 20.0]]",
+            &["pole_placement.alpha: 1 pair, the robot has 2 joints"],
+        ),
+        (
+            "[simulation]\ninitial_offset = [0.0, 0.0]",
+            &["simulation.initial_offset: 2 values, expected 4"],
+        ),
+        (
+            "[sliding]\netta = [1.0, 1.0]",
+            &["`sliding.etta`: unknown key `etta`; did you mean `eta`?"],
+        ),
+        // Position: j2 = 0.5 + 0.6 sin(2π t / 4) passes its upper limit 1 where sin = 5/6.
+        (
+            "[trajectory]\ncenter = [0.0, 0.5]\namplitude = [0.1, 0.6]\nperiod = [8.0, 4.0]",
+            &[
+                "trajectory: joint 2 `j2` at t = 0.627141 s",
+                "above the upper limit 1 rad by up to 0.1000",
+            ],
+        ),
+        // Velocity: 0.5 · 2π / 1 s = 3.14 rad/s against 2 rad/s, from t = 0.
+        (
+            "[trajectory]\namplitude = [0.5, 0.1]\nperiod = [1.0, 4.0]",
+            &[
+                "trajectory: joint 1 `j1` at t = 0.000000 s",
+                "speed exceeds the velocity limit 2 rad/s by up to 1.14159",
+            ],
+        ),
+        (
+            "[scenario]\npath = \"generated\"",
+            &["scenario.path", "not compiled in yet", "\"numeric\" works"],
+        ),
+    ] {
+        let config = robot_files(&dir.0, &urdf, extra);
+        for cmd in ["check", "gains", "serve"] {
+            refused(&tvsmc(&[cmd, "--config", s(&config)]), words);
+        }
+    }
+}
+
+#[test]
+fn path_generated_on_a_robot_config_is_refused() {
+    let config = repo("configs/ur5-joint-sine.toml");
+    for cmd in ["gains", "serve"] {
+        let o = tvsmc(&[cmd, "--config", s(&config), "--path", "generated"]);
+        refused(
+            &o,
+            &[
+                "--path generated",
+                "generated path for URDF robots is not compiled in yet",
+                "--path numeric works",
+            ],
+        );
+    }
+    let o = tvsmc(&[
+        "gains",
+        "--config",
+        s(&config),
+        "--path",
+        "numeric",
+        "--to",
+        "0",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+}
