@@ -224,7 +224,8 @@ pub struct DisturbanceComponent {
     pub phase: f64,
 }
 
-fn infinity() -> f64 {
+/// serde's default for an `end` that never comes.
+pub(super) fn infinity() -> f64 {
     f64::INFINITY
 }
 

@@ -298,16 +298,12 @@ pub struct JointDisturbanceComponent {
     pub amplitude: Vec<f64>,
     #[serde(default)]
     pub start: f64,
-    #[serde(default = "infinity")]
+    #[serde(default = "super::infinity")]
     pub end: f64,
     #[serde(default)]
     pub frequency: f64,
     #[serde(default)]
     pub phase: f64,
-}
-
-fn infinity() -> f64 {
-    f64::INFINITY
 }
 
 // ---------------------------------------------------------------------------------------------
