@@ -266,40 +266,60 @@ impl<T: Real, const N: usize> JetLu<T, N> {
 
 /// Solves M y = b for symmetric positive definite M by LDLᵀ, no pivoting needed.
 pub fn ldlt_solve<T: Real>(m: &Mat<T>, b: &[T]) -> Vec<T> {
-    let n = m.rows();
-    let mut l = Mat::<T>::identity(n);
-    let mut d = vec![T::zero(); n];
-    let mut dinv = vec![T::zero(); n];
-    for j in 0..n {
-        let mut dj = m.get(j, j);
-        for k in 0..j {
-            dj = dj - l.get(j, k) * l.get(j, k) * d[k];
-        }
-        d[j] = dj;
-        dinv[j] = dj.recip();
-        for i in j + 1..n {
-            let mut s = m.get(i, j);
+    Ldlt::new(m).solve(b)
+}
+
+/// M = L D Lᵀ of a symmetric positive definite M (no pivoting needed), factored once for
+/// several right-hand sides; [`ldlt_solve`] is one factorization and one solve.
+#[derive(Clone, Debug)]
+pub struct Ldlt<T> {
+    l: Mat<T>,
+    dinv: Vec<T>,
+}
+
+impl<T: Real> Ldlt<T> {
+    pub fn new(m: &Mat<T>) -> Self {
+        let n = m.rows();
+        let mut l = Mat::<T>::identity(n);
+        let mut d = vec![T::zero(); n];
+        let mut dinv = vec![T::zero(); n];
+        for j in 0..n {
+            let mut dj = m.get(j, j);
             for k in 0..j {
-                s = s - l.get(i, k) * l.get(j, k) * d[k];
+                dj = dj - l.get(j, k) * l.get(j, k) * d[k];
             }
-            l.set(i, j, s * dinv[j]);
+            d[j] = dj;
+            dinv[j] = dj.recip();
+            for i in j + 1..n {
+                let mut s = m.get(i, j);
+                for k in 0..j {
+                    s = s - l.get(i, k) * l.get(j, k) * d[k];
+                }
+                l.set(i, j, s * dinv[j]);
+            }
         }
+        Self { l, dinv }
     }
-    let mut y = b.to_vec();
-    for i in 0..n {
-        for k in 0..i {
-            y[i] = y[i] - l.get(i, k) * y[k];
+
+    /// y = M⁻¹ b.
+    pub fn solve(&self, b: &[T]) -> Vec<T> {
+        let (l, n) = (&self.l, self.dinv.len());
+        let mut y = b.to_vec();
+        for i in 0..n {
+            for k in 0..i {
+                y[i] = y[i] - l.get(i, k) * y[k];
+            }
         }
-    }
-    for i in 0..n {
-        y[i] = y[i] * dinv[i];
-    }
-    for i in (0..n).rev() {
-        for k in i + 1..n {
-            y[i] = y[i] - l.get(k, i) * y[k];
+        for i in 0..n {
+            y[i] = y[i] * self.dinv[i];
         }
+        for i in (0..n).rev() {
+            for k in i + 1..n {
+                y[i] = y[i] - l.get(k, i) * y[k];
+            }
+        }
+        y
     }
-    y
 }
 
 /// 2-norm condition number σ_max/σ_min of an f64 matrix, from its singular values (nalgebra's

@@ -13,7 +13,7 @@ use crate::placement::{
     self, elimination_order, r_inverse_rows, r_matrix, try_place_rows, Design, Placement,
 };
 use crate::plant::mass_rows;
-use crate::plant::{linearize, mechanical_reference, Mechanical};
+use crate::plant::{linearize, linearize_mechanical, mechanical_reference, Mechanical};
 use crate::reference::JointReference;
 
 /// A failure of the method at some time.
@@ -83,6 +83,22 @@ pub fn rows_of<S: crate::real::Scalar, P: Mechanical<S>, const N: usize>(
     match method {
         RowsMethod::Inverse => r_inverse_rows(a, b, mu, order).unwrap_or_default(),
         RowsMethod::MassMatrix => mass_rows(plant, q),
+    }
+}
+
+/// A(t), B(t) (55) as the rows method goes with: the closed form of a mechanical plant
+/// ([`linearize_mechanical`], 2·dof passes of inverse dynamics) where the mechanical rows
+/// apply, the dual numbers through f ([`linearize`], n + m passes) otherwise. Both are exact.
+pub fn linearization_of<S: crate::real::Scalar, P: Mechanical<S>, const N: usize>(
+    plant: &P,
+    method: RowsMethod,
+    q: &[Jet<S, N>],
+    xs: &[Jet<S, N>],
+    us: &[Jet<S, N>],
+) -> (Mat<Jet<S, N>>, Mat<Jet<S, N>>) {
+    match method {
+        RowsMethod::Inverse => linearize(plant, xs, us),
+        RowsMethod::MassMatrix => linearize_mechanical(plant, q),
     }
 }
 
@@ -220,15 +236,17 @@ fn probe_inverse<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     Some((order, structural))
 }
 
-/// Whether jets of length N determine every output with the mechanical rows.
+/// Whether jets of length N determine every output with the mechanical rows and the mechanical
+/// linearization.
 fn probe_mass<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     plant: &P,
     reference: &R,
     t: f64,
     mu: &[usize],
 ) -> bool {
-    let (xs, _, a, b) = linearization::<P, R, N>(plant, reference, t);
-    let rows = mass_rows(plant, &xs[..plant.dof()]);
+    let q = reference.joints(Jet::<f64, N>::variable(t));
+    let (a, b) = linearize_mechanical(plant, &q);
+    let rows = mass_rows(plant, &q);
     try_place_rows(&a, &b, mu, &probe_design(mu), &rows).is_some()
 }
 
@@ -298,7 +316,7 @@ pub fn gains_from_jets<P: Mechanical<f64>, const N: usize>(
     t: f64,
 ) -> GainsAt {
     let (xs, us) = mechanical_reference(plant, q);
-    let (a, b) = linearize(plant, &xs, &us);
+    let (a, b) = linearization_of(plant, s.rows, q, &xs, &us);
     let rows = rows_of(plant, s.rows, q, &a, &b, &s.mu, &s.order);
     let p: Placement<f64, N> =
         try_place_rows(&a, &b, &s.mu, design, &rows).expect("jet length chosen by analyze");

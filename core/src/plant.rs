@@ -4,12 +4,14 @@
 //! of `S`. [`linearize`] runs `f` on jets of dual numbers: seeding the ε part of input j makes the
 //! ε part of the output the column j of `[A(t) | B(t)]`, as a Taylor jet in t — exact
 //! derivatives in both x and t, no finite differences. A [`Mechanical`] plant with
-//! x = (q, q̇), u = generalized forces gives the reference input u*(t) by inverse dynamics.
+//! x = (q, q̇), u = generalized forces gives the reference input u*(t) by inverse dynamics, and
+//! its A(t), B(t) in closed form by [`linearize_mechanical`], from inverse dynamics alone.
 
 use crate::jet::Jet;
-use crate::linalg::Mat;
+use crate::linalg::{Ldlt, Mat};
 use crate::real::{Real, Scalar};
-use num_dual::Dual;
+use nalgebra::{Const, U1};
+use num_dual::{Dual, DualSVec};
 
 /// A [`Real`] that parameters of scalar type `S` can be embedded in.
 pub trait Lift<S>: Real {
@@ -37,6 +39,15 @@ impl<S: Scalar, const N: usize> Lift<S> for Jet<S, N> {
 impl<S: Scalar, const N: usize> Lift<S> for Jet<Dual<S>, N> {
     fn lift(s: S) -> Self {
         Jet::constant(Dual::from_re(s))
+    }
+}
+
+impl<S: Scalar, const K: usize, const N: usize> Lift<S> for Jet<DualSVec<S, K>, N>
+where
+    DualSVec<S, K>: Scalar,
+{
+    fn lift(s: S) -> Self {
+        Jet::constant(DualSVec::from_re(s))
     }
 }
 
@@ -119,6 +130,85 @@ pub fn linearize<S: Scalar, P: Plant<S>, const N: usize>(
     let a = Mat::from_columns(n, &cols[..n]);
     let b = Mat::from_columns(n, &cols[n..]);
     (a, b)
+}
+
+/// Directions one pass of [`linearize_mechanical`] carries (dual numbers with a vector part).
+pub const DIRECTIONS: usize = 7;
+
+/// A(t), B(t) (55) of a mechanical plant along the reference q*(t), in closed form: the
+/// linearization (54) of f = (q̇, M(q)⁻¹(u − h(q, q̇))) at x* = (q*, q̇*), u* = τ(q*, q̇*, q̈*)
+/// ([`mechanical_reference`]), τ the inverse dynamics, is
+///
+/// A = [[0, I], [−M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇]], B = [0; M⁻¹],
+///
+/// with M = M(q*) and ∂τ/∂q, ∂τ/∂q̇ the derivatives of q ↦ τ(q, q̇, q̈*), q̇ ↦ τ(q, q̇, q̈*)
+/// at (q*, q̇*). This is exact, not an approximation: writing f₂ = M⁻¹(u − h), the derivative
+/// of M⁻¹ in q_j gives −M⁻¹ (∂M/∂q_j) M⁻¹(u* − h) = −M⁻¹ (∂M/∂q_j) q̈*, because at u = u* the
+/// plant accelerates by exactly q̈*; so ∂f₂/∂q = −M⁻¹ (∂h/∂q + (∂M/∂q) q̈*) = −M⁻¹ ∂τ/∂q, and
+/// likewise in q̇ (M does not depend on q̇). The same A, B as [`linearize`], but the 2·dof
+/// directions (q, q̇) are carried by vector dual numbers over jets, [`DIRECTIONS`] per pass of
+/// inverse dynamics (two passes for 7 joints), instead of 3·dof passes of f (no mass matrix,
+/// no solve in the passes); M is factored once by LDLᵀ and applied to every column.
+///
+/// The derivatives of τ are valid to the order of q̈*, and a jet's coefficient k depends on the
+/// coefficients ≤ k of the inputs only, so the passes run on jets truncated to that order: the
+/// same coefficients, fewer of them. The lengths, and whether a dual number's vector part is
+/// present, are structural (never values): it traces.
+pub fn linearize_mechanical<S: Scalar, P: Mechanical<S>, const N: usize>(
+    plant: &P,
+    q: &[Jet<S, N>],
+) -> (Mat<Jet<S, N>>, Mat<Jet<S, N>>)
+where
+    DualSVec<S, DIRECTIONS>: Scalar,
+{
+    let k = q.len();
+    let qd: Vec<_> = q.iter().map(|j| j.deriv()).collect();
+    let qdd: Vec<_> = qd.iter().map(|j| j.deriv()).collect();
+    let len = qdd.iter().map(Jet::len).min().unwrap_or(N);
+    let lift = |js: &[Jet<S, N>]| -> Vec<Jet<DualSVec<S, DIRECTIONS>, N>> {
+        js.iter()
+            .map(|j| j.truncate(len).map(DualSVec::from_re))
+            .collect()
+    };
+    let (q0, qd0, qdd0) = (lift(q), lift(&qd), lift(&qdd));
+    let ldlt = Ldlt::new(&plant.mass_matrix(q));
+    // column j of [A | B]: the upper block is that of x ↦ q̇, the lower M⁻¹ times a column
+    let zero = || Jet::cst(0.0);
+    let unit = |i: usize, j: usize| Jet::cst(if i == j { 1.0 } else { 0.0 });
+    let mut a_cols = Vec::with_capacity(2 * k);
+    for first in (0..2 * k).step_by(DIRECTIONS) {
+        let width = DIRECTIONS.min(2 * k - first);
+        let (mut x, mut v) = (q0.clone(), qd0.clone());
+        for r in 0..width {
+            let seed = Jet::constant(DualSVec::from_re(S::zero()).derivative(r));
+            let j = first + r;
+            if j < k {
+                x[j] = x[j] + seed;
+            } else {
+                v[j - k] = v[j - k] + seed;
+            }
+        }
+        let tau = plant.inverse_dynamics(&x, &v, &qdd0);
+        for r in 0..width {
+            let j = first + r;
+            let dtau: Vec<Jet<S, N>> = tau
+                .iter()
+                .map(|t| -t.map(|d| d.eps.unwrap_generic(Const::<DIRECTIONS>, U1)[r]))
+                .collect();
+            let upper = (0..k).map(|i| if j < k { zero() } else { unit(i, j - k) });
+            a_cols.push(upper.chain(ldlt.solve(&dtau)).collect());
+        }
+    }
+    let b_cols: Vec<Vec<Jet<S, N>>> = (0..k)
+        .map(|j| {
+            let e: Vec<_> = (0..k).map(|i| unit(i, j)).collect();
+            (0..k).map(|_| zero()).chain(ldlt.solve(&e)).collect()
+        })
+        .collect();
+    (
+        Mat::from_columns(2 * k, &a_cols),
+        Mat::from_columns(2 * k, &b_cols),
+    )
 }
 
 #[cfg(test)]

@@ -1,16 +1,19 @@
 //! The spatial dynamics of a serial chain (`tvsmc_core::chain`): structure (M symmetric positive
 //! definite, CRBA = RNEA columns, rnea = M q̈ + h), energy conservation along a free motion under
 //! gravity, and Pinocchio's values for Panda and UR5 (`tests/data/pinocchio/*.json`, written by
-//! `tools/pinocchio_fixtures.py`): M, rnea, ∂τ/∂q and ∂τ/∂q̇ (dual numbers here), tip position.
+//! `tools/pinocchio_fixtures.py`): M, rnea, ∂τ/∂q and ∂τ/∂q̇ (dual numbers here), tip position;
+//! the closed-form linearization of a mechanical plant against dual numbers through f.
 
 use nalgebra::DMatrix;
 use num_dual::Dual64;
 use serde::Deserialize;
+use tvsmc_core::arm::ArmParams;
 use tvsmc_core::chain::{ChainParams, JointKind, Link, Placement, SerialChain};
-use tvsmc_core::numeric::{analyze, gains_at, RowsMethod};
-use tvsmc_core::placement::Design;
-use tvsmc_core::plant::{Mechanical, Plant};
-use tvsmc_core::reference::JointSine;
+use tvsmc_core::jet::Jet;
+use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, rows_of, RowsMethod};
+use tvsmc_core::placement::{rates, try_place_rows, values, Design};
+use tvsmc_core::plant::{linearize, linearize_mechanical, mechanical_reference, Mechanical, Plant};
+use tvsmc_core::reference::{Circle, JointReference, JointSine};
 use tvsmc_core::spatial::{dot, mat_vec, Axis};
 
 /// Uniform in [lo, hi) (xorshift).
@@ -472,4 +475,88 @@ fn prismatic_joint_moves_along_its_axis() {
     let expect: Vec<f64> = axis_root.iter().map(|a| a * 0.35).collect();
     assert!(rel_err(&shift, &expect) < 1e-14);
     assert_eq!(f1[2].rot, f2[2].rot, "a prismatic joint does not rotate");
+}
+
+// ------------------------------------------------------------------ mechanical linearization
+
+/// max |a − b| over max |b| of f64 matrices (0 when both vanish).
+fn mat_rel(a: &tvsmc_core::linalg::Mat<f64>, b: &tvsmc_core::linalg::Mat<f64>) -> f64 {
+    let (a, b) = (a.values(), b.values());
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let err = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    if scale == 0.0 {
+        err
+    } else {
+        err / scale
+    }
+}
+
+/// The closed form A, B of a mechanical plant (`plant::linearize_mechanical`, which the
+/// numeric gains use) equals dual numbers through f (`plant::linearize`) on Panda, UR5 and the
+/// paper's arm at many times, and so do the gains built on either.
+fn mechanical_equals_general<P: Mechanical<f64>, R: JointReference<f64>>(
+    what: &str,
+    plant: &P,
+    reference: &R,
+) {
+    let s = analyze(plant, reference, 0.0).unwrap_or_else(|e| panic!("{what}: {e}"));
+    assert_eq!(s.rows, RowsMethod::MassMatrix, "{what}");
+    assert_eq!(s.jet_len, 3, "{what}");
+    let design = Design::default_for(plant.dof());
+    let mut worst = 0.0f64;
+    for k in 0..40 {
+        let t = 0.173 * k as f64;
+        let q = reference.joints(Jet::<f64, 3>::variable(t));
+        let (xs, us) = mechanical_reference(plant, &q);
+        let (a0, b0) = linearize(plant, &xs, &us);
+        let (a1, b1) = linearize_mechanical(plant, &q);
+        let rows = rows_of(plant, s.rows, &q, &a0, &b0, &s.mu, &s.order);
+        let p = try_place_rows(&a0, &b0, &s.mu, &design, &rows).expect("general gains");
+        let new = gains_from_jets(plant, &q, &design, &s, t);
+        let pairs = [
+            (values(&a1), values(&a0)),
+            (values(&b1), values(&b0)),
+            (new.a.clone(), values(&a0)),
+            (new.b.clone(), values(&b0)),
+            (new.t_mat.clone(), values(&p.t)),
+            (new.t_dot.clone(), rates(&p.t)),
+            (new.d.clone(), values(&p.d)),
+            (new.lambda.clone(), values(&p.lambda)),
+        ];
+        for (i, (x, y)) in pairs.iter().enumerate() {
+            let e = mat_rel(x, y);
+            assert!(
+                e <= 1e-12,
+                "{what}: output {i} at t = {t}: relative {e:.2e}"
+            );
+            worst = worst.max(e);
+        }
+        let xs0: Vec<f64> = xs.iter().map(|j| j.re()).collect();
+        let us0: Vec<f64> = us.iter().map(|j| j.re()).collect();
+        assert_eq!((new.xs, new.us), (xs0, us0), "{what}: x*, u*");
+    }
+    eprintln!("{what}: closed form vs dual numbers through f, largest relative {worst:.2e}");
+}
+
+#[test]
+fn mechanical_linearization_equals_the_general_one() {
+    for (robot, center) in [
+        ("ur5", vec![0.0, -1.2, 1.4, -1.5, -1.6, 0.0]),
+        ("panda", vec![0.0, -0.3, 0.0, -2.0, 0.0, 1.6, 0.8]),
+    ] {
+        let plant = fixture(robot).chain().model::<f64>();
+        let n = plant.dof();
+        let reference = JointSine {
+            center,
+            amplitude: (0..n).map(|i| 0.3 + 0.05 * i as f64).collect(),
+            period: (0..n).map(|i| 3.0 + 0.5 * i as f64).collect(),
+            phase: (0..n).map(|i| 0.7 * i as f64).collect(),
+        };
+        mechanical_equals_general(robot, &plant, &reference);
+    }
+    let arm = ArmParams::paper().model::<f64>();
+    mechanical_equals_general("arm", &arm, &Circle::paper());
 }

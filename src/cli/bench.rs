@@ -6,7 +6,11 @@
 //! continuous sliding law with λ = (1, 1), α = p² + 20p + 100, s0 = 10, q = 0.5, k = 5,
 //! f(σ) = σ, no boundary layer, no friction feed-forward, τ = u* + Δu, including the reference
 //! trajectory's inverse kinematics and jets.
+//!
+//! The Panda figures (issue 11) use the shipped `configs/panda-joint-sine.toml` on the numeric
+//! path: ns per `gains_into` along its joint sine, and the real-time factor of a 2 s run.
 
+use super::setup::{load_run, robot_gain_source};
 use super::CliError;
 use crate::generated::{arm, GeneratedSource};
 use std::hint::black_box;
@@ -17,6 +21,7 @@ use tvsmc_core::layout::{self, ARM_JET_LEN};
 use tvsmc_core::numeric::{analyze, gains_from_jets};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
+use tvsmc_runtime::config::RunConfig;
 use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::law::ContinuousSmc;
 use tvsmc_runtime::law::Law;
@@ -27,6 +32,12 @@ pub const SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
 
 /// Runs of scenario 2 whose median wall time gives the simulator figures.
 const SIM_REPEATS: usize = 11;
+
+/// The Panda config the robot figures are measured on.
+const PANDA_CONFIG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/panda-joint-sine.toml");
+
+/// Simulated seconds of the Panda run whose wall time gives `sim_realtime_panda`.
+const PANDA_SIM_S: f64 = 2.0;
 
 /// One measured figure.
 #[derive(Clone, Debug)]
@@ -198,6 +209,8 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "×",
     });
 
+    figs.extend(panda()?);
+
     let dir = std::env::temp_dir().join(format!("tvsmc-bench-paper-{}", std::process::id()));
     let start = Instant::now();
     super::run::paper(&dir, None)?;
@@ -210,6 +223,49 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "s",
     });
     Ok(figs)
+}
+
+/// The Panda figures: numeric `gains_into` along the config's joint sine, and a 2 s run.
+fn panda() -> Result<Vec<Figure>, CliError> {
+    let RunConfig::Robot(config) = load_run(std::path::Path::new(PANDA_CONFIG))? else {
+        unreachable!("{PANDA_CONFIG} is a robot config");
+    };
+    let source = robot_gain_source(&config, None)?;
+    let (n, m) = source.dims();
+    let mut g = Gains::zeros(n, m);
+    let duration = config.run.duration;
+    let gains = ns_per_call(11, 100, |k| {
+        let t = (k % 1000) as f64 * duration / 1000.0;
+        source
+            .gains_into(black_box(t), &mut g)
+            .expect("numeric gains");
+        black_box(&g);
+    });
+    let mut run = config.run.clone();
+    run.duration = PANDA_SIM_S;
+    let name = &run.name;
+    let mut law = config
+        .law()
+        .map_err(|e| CliError::simulation(name, e.into()))?;
+    let start = Instant::now();
+    let result = tvsmc_runtime::robot::run::simulate(&run, &source, law.as_mut())
+        .map_err(|e| CliError::simulation(name, e))?;
+    let wall = start.elapsed().as_secs_f64();
+    black_box(&result);
+    Ok(vec![
+        Figure {
+            key: "gains_numeric_ns_panda",
+            what: "gains of the 7-joint Panda, numeric (gains_into)",
+            value: gains,
+            unit: "ns",
+        },
+        Figure {
+            key: "sim_realtime_panda",
+            what: "simulated seconds per wall second (Panda, 2 s, numeric)",
+            value: PANDA_SIM_S / wall,
+            unit: "×",
+        },
+    ])
 }
 
 pub fn run(kv: bool) -> Result<(), CliError> {
