@@ -97,6 +97,32 @@ impl ChainParams {
     pub fn dof(&self) -> usize {
         self.links.len()
     }
+
+    /// Adds a point mass `m` (kg) at the tip frame's origin to the last body (parallel-axis
+    /// theorem): a payload held by the end effector.
+    pub fn add_tip_payload(&mut self, m: f64) {
+        if m == 0.0 {
+            return;
+        }
+        let p = self.tip.translation;
+        let link = self.links.last_mut().expect("a chain has a joint");
+        let total = link.mass + m;
+        let com: [f64; 3] = std::array::from_fn(|k| (link.mass * link.com[k] + m * p[k]) / total);
+        // I about the new centre: each part's own inertia plus its mass times the shift tensor.
+        let shift = |mass: f64, at: [f64; 3]| -> [[f64; 3]; 3] {
+            let d: [f64; 3] = std::array::from_fn(|k| at[k] - com[k]);
+            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            std::array::from_fn(|a| {
+                std::array::from_fn(|b| mass * (if a == b { d2 } else { 0.0 } - d[a] * d[b]))
+            })
+        };
+        let (s1, s2) = (shift(link.mass, link.com), shift(m, p));
+        link.inertia = std::array::from_fn(|a| {
+            std::array::from_fn(|b| link.inertia[a][b] + s1[a][b] + s2[a][b])
+        });
+        link.mass = total;
+        link.com = com;
+    }
 }
 
 /// One joint and its body, lifted into the scalar `S`.

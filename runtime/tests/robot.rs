@@ -20,7 +20,6 @@
 //! simulator on its own: its q̈ against the chain's forward dynamics, energy, stick–slip.
 
 use std::sync::OnceLock;
-use tvsmc_core::chain::ChainParams;
 use tvsmc_core::placement::Design;
 use tvsmc_core::plant::Plant;
 use tvsmc_core::reference::JointSine;
@@ -220,34 +219,13 @@ fn panda_rejects_an_input_disturbance() {
     );
 }
 
-/// A point mass `m` (kg) at the tip frame's origin, added to the last body.
-fn with_payload(mut chain: ChainParams, m: f64) -> ChainParams {
-    let p = chain.tip.translation;
-    let link = chain.links.last_mut().unwrap();
-    let total = link.mass + m;
-    let com: [f64; 3] = std::array::from_fn(|k| (link.mass * link.com[k] + m * p[k]) / total);
-    let shift = |mass: f64, at: [f64; 3]| -> [[f64; 3]; 3] {
-        let d: [f64; 3] = std::array::from_fn(|k| at[k] - com[k]);
-        let d2 = d.iter().map(|x| x * x).sum::<f64>();
-        std::array::from_fn(|a| {
-            std::array::from_fn(|b| mass * (if a == b { d2 } else { 0.0 } - d[a] * d[b]))
-        })
-    };
-    let (s1, s2) = (shift(link.mass, link.com), shift(m, p));
-    link.inertia =
-        std::array::from_fn(|a| std::array::from_fn(|b| link.inertia[a][b] + s1[a][b] + s2[a][b]));
-    link.mass = total;
-    link.com = com;
-    chain
-}
-
 /// (c) 1 kg at the tip in the plant only (the design model does not know it): still tracks,
 /// to within 8 mm.
 #[test]
 fn panda_tracks_with_an_unmodelled_payload() {
     let mut r = run(3.0);
     r.name = "panda-payload".into();
-    r.plant.chain = with_payload(r.plant.chain, 1.0);
+    r.plant.chain.add_tip_payload(1.0);
     let (_, m) = closed_loop(&r);
     assert!(
         m.final_tip_err_mm < 8.0,

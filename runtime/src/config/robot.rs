@@ -55,7 +55,7 @@ use crate::numeric_source::NumericSource;
 use crate::robot::{JointDisturbance, JointTrajectory, PlantSpec, RobotRun};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
-use tvsmc_core::chain::{ChainParams, JointKind, Link, SerialChain};
+use tvsmc_core::chain::{JointKind, Link, SerialChain};
 use tvsmc_core::limits::{first_violation, Bound, JointLimits};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::JointSine;
@@ -871,37 +871,13 @@ fn resolve_plant(
         link.inertia = link.inertia.map(|row| row.map(|x| x * p.mass_scale));
         link.armature = a;
     }
-    add_payload(&mut chain, p.payload);
+    chain.add_tip_payload(p.payload);
     Ok(PlantSpec {
         chain,
         coulomb,
         viscous,
         stick_velocity: p.stick_velocity,
     })
-}
-
-/// Adds a point mass `m` (kg) at the tip frame's origin to the last body (parallel-axis theorem).
-fn add_payload(chain: &mut ChainParams, m: f64) {
-    if m == 0.0 {
-        return;
-    }
-    let p = chain.tip.translation;
-    let link: &mut Link = chain.links.last_mut().expect("a chain has a joint");
-    let total = link.mass + m;
-    let com: [f64; 3] = std::array::from_fn(|k| (link.mass * link.com[k] + m * p[k]) / total);
-    // I about the new centre: each part's own inertia plus its mass times the shift tensor.
-    let shift = |mass: f64, at: [f64; 3]| -> [[f64; 3]; 3] {
-        let d: [f64; 3] = std::array::from_fn(|k| at[k] - com[k]);
-        let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        std::array::from_fn(|a| {
-            std::array::from_fn(|b| mass * (if a == b { d2 } else { 0.0 } - d[a] * d[b]))
-        })
-    };
-    let (s1, s2) = (shift(link.mass, link.com), shift(m, p));
-    link.inertia =
-        std::array::from_fn(|a| std::array::from_fn(|b| link.inertia[a][b] + s1[a][b] + s2[a][b]));
-    link.mass = total;
-    link.com = com;
 }
 
 // ---------------------------------------------------------------------------------------------
