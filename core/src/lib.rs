@@ -12,6 +12,7 @@
 
 pub mod arm;
 pub mod chain;
+pub mod closed_form;
 pub mod controllability;
 pub mod jet;
 pub mod layout;

@@ -6,6 +6,7 @@
 //! same arithmetic the generator traces. The jet length follows from μ: a mechanical plant's
 //! B(t) depends on q* only and A(t) on q̈* at most, so q* to order 2·max μ suffices.
 
+use crate::closed_form::mechanical_gains;
 use crate::controllability::{step1, ControllabilityError, Indices};
 use crate::jet::Jet;
 use crate::linalg::Mat;
@@ -370,6 +371,52 @@ pub fn gains_at<P: Mechanical<f64>, R: JointReference<f64>>(
         });
     }
     let g = dispatch!(s.jet_len, gains_n(plant, reference, design, s, t))?;
+    if !g.is_finite() {
+        return Err(MethodError::NotFinite {
+            t,
+            what: "the gains".into(),
+        });
+    }
+    Ok(g)
+}
+
+/// The gains at time t by the closed form of a mechanical plant
+/// ([`crate::closed_form::mechanical_gains`]), from joint jets of length 3: the numbers of
+/// [`gains_at`] on the mechanical rows, to round-off, at a fraction of the cost. `s` must have
+/// the mechanical rows ([`RowsMethod::MassMatrix`], μ = (2, …, 2)); non-finite results are an
+/// error naming t.
+pub fn closed_form_at<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    design: &Design<f64>,
+    s: &Structure,
+    t: f64,
+) -> Result<GainsAt, MethodError> {
+    assert_eq!(
+        s.rows,
+        RowsMethod::MassMatrix,
+        "the closed form needs the mechanical rows"
+    );
+    if !t.is_finite() {
+        return Err(MethodError::NotFinite {
+            t,
+            what: "the time".into(),
+        });
+    }
+    let q = reference.joints(Jet::<f64, 3>::variable(t));
+    let g = mechanical_gains(plant, &q, design);
+    let g = GainsAt {
+        t,
+        xs: g.xs,
+        us: g.us,
+        a: g.a,
+        b: g.b,
+        t_mat: g.t,
+        t_dot: g.t_dot,
+        d: g.d,
+        lambda: g.lambda,
+        mu: s.mu.clone(),
+    };
     if !g.is_finite() {
         return Err(MethodError::NotFinite {
             t,

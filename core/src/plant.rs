@@ -42,6 +42,15 @@ impl<S: Scalar, const N: usize> Lift<S> for Jet<Dual<S>, N> {
     }
 }
 
+impl<S: Scalar, const K: usize> Lift<S> for DualSVec<S, K>
+where
+    DualSVec<S, K>: Scalar,
+{
+    fn lift(s: S) -> Self {
+        DualSVec::from_re(s)
+    }
+}
+
 impl<S: Scalar, const K: usize, const N: usize> Lift<S> for Jet<DualSVec<S, K>, N>
 where
     DualSVec<S, K>: Scalar,

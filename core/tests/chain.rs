@@ -9,6 +9,7 @@ use num_dual::Dual64;
 use serde::Deserialize;
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::chain::{ChainParams, JointKind, Link, Placement, SerialChain};
+use tvsmc_core::closed_form::mechanical_gains;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, rows_of, RowsMethod};
 use tvsmc_core::placement::{rates, try_place_rows, values, Design};
@@ -496,7 +497,8 @@ fn mat_rel(a: &tvsmc_core::linalg::Mat<f64>, b: &tvsmc_core::linalg::Mat<f64>) -
 
 /// The closed form A, B of a mechanical plant (`plant::linearize_mechanical`, which the
 /// numeric gains use) equals dual numbers through f (`plant::linearize`) on Panda, UR5 and the
-/// paper's arm at many times, and so do the gains built on either.
+/// paper's arm at many times, and so do the gains built on either; and the closed form of the
+/// whole STEP 2–5 (`closed_form::mechanical_gains`) equals the recursion (16) on the jets.
 fn mechanical_equals_general<P: Mechanical<f64>, R: JointReference<f64>>(
     what: &str,
     plant: &P,
@@ -516,7 +518,14 @@ fn mechanical_equals_general<P: Mechanical<f64>, R: JointReference<f64>>(
         let rows = rows_of(plant, s.rows, &q, &a0, &b0, &s.mu, &s.order);
         let p = try_place_rows(&a0, &b0, &s.mu, &design, &rows).expect("general gains");
         let new = gains_from_jets(plant, &q, &design, &s, t);
+        let cf = mechanical_gains(plant, &q, &design);
         let pairs = [
+            (cf.a.clone(), values(&a0)),
+            (cf.b.clone(), values(&b0)),
+            (cf.t.clone(), values(&p.t)),
+            (cf.t_dot.clone(), rates(&p.t)),
+            (cf.d.clone(), values(&p.d)),
+            (cf.lambda.clone(), values(&p.lambda)),
             (values(&a1), values(&a0)),
             (values(&b1), values(&b0)),
             (new.a.clone(), values(&a0)),
@@ -536,6 +545,12 @@ fn mechanical_equals_general<P: Mechanical<f64>, R: JointReference<f64>>(
         }
         let xs0: Vec<f64> = xs.iter().map(|j| j.re()).collect();
         let us0: Vec<f64> = us.iter().map(|j| j.re()).collect();
+        assert_eq!(cf.xs, xs0, "{what}: x* of the closed form");
+        let e = rel_err(&cf.us, &us0);
+        assert!(
+            e <= 1e-14,
+            "{what}: u* of the closed form, relative {e:.2e}"
+        );
         assert_eq!((new.xs, new.us), (xs0, us0), "{what}: x*, u*");
     }
     eprintln!("{what}: closed form vs dual numbers through f, largest relative {worst:.2e}");

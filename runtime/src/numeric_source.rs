@@ -8,7 +8,9 @@
 use crate::gains::{GainError, GainSource, Gains};
 use tvsmc_core::arm::{ArmModel, ArmParams};
 use tvsmc_core::linalg::Mat;
-use tvsmc_core::numeric::{analyze, check_design, gains_at, r_at, GainsAt, Structure};
+use tvsmc_core::numeric::{
+    analyze, check_design, closed_form_at, gains_at, r_at, GainsAt, RowsMethod, Structure,
+};
 use tvsmc_core::placement::Design;
 use tvsmc_core::plant::Mechanical;
 use tvsmc_core::reference::{Circle, JointReference};
@@ -21,6 +23,9 @@ pub struct NumericSource<P = ArmModel<f64>, R = Circle<f64>> {
     reference: R,
     design: Design<f64>,
     structure: Structure,
+    /// Gains by the closed form of a mechanical plant ([`closed_form_at`]) rather than the
+    /// recursion on jets ([`gains_at`]).
+    closed_form: bool,
 }
 
 impl NumericSource {
@@ -36,13 +41,16 @@ impl NumericSource {
             reference: *circle,
             design: design.clone(),
             structure: arm_structure(model, circle, design, "the runtime is built for")?,
+            closed_form: false,
         })
     }
 }
 
 impl<P: Mechanical<f64>, R: JointReference<f64>> NumericSource<P, R> {
     /// Any mechanical plant along any joint reference: STEP 1 at t = `t0`, which must give
-    /// μ = (2, …, 2) (what the laws are built for), and the design checked against μ.
+    /// μ = (2, …, 2) (what the laws are built for), and the design checked against μ. The gains
+    /// come from the closed form of a mechanical plant when its rows apply (the paper's arm
+    /// through [`NumericSource::new`] keeps the recursion on jets that its generated code traces).
     pub fn mechanical(
         plant: P,
         reference: R,
@@ -61,6 +69,7 @@ impl<P: Mechanical<f64>, R: JointReference<f64>> NumericSource<P, R> {
             model: plant,
             reference,
             design: design.clone(),
+            closed_form: s.rows == RowsMethod::MassMatrix,
             structure: s,
         })
     }
@@ -82,7 +91,12 @@ impl<P: Mechanical<f64>, R: JointReference<f64>> NumericSource<P, R> {
 
     /// The full result at t (with Ṫ; its identity residual is [`GainsAt::residual`]).
     pub fn detail(&self, t: f64) -> Result<GainsAt, GainError> {
-        Ok(gains_at(
+        let at = if self.closed_form {
+            closed_form_at
+        } else {
+            gains_at
+        };
+        Ok(at(
             &self.model,
             &self.reference,
             &self.design,

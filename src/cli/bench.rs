@@ -8,7 +8,8 @@
 //! trajectory's inverse kinematics and jets.
 //!
 //! The Panda figures (issue 11) use the shipped `configs/panda-joint-sine.toml` on the numeric
-//! path: ns per `gains_into` along its joint sine, and the real-time factor of a 2 s run.
+//! path: ns per `gains_into` along its joint sine, ns per RK4 step of the simulated robot, and
+//! the real-time factor of a 2 s run.
 
 use super::setup::{load_run, robot_gain_source};
 use super::CliError;
@@ -241,6 +242,22 @@ fn panda() -> Result<Vec<Figure>, CliError> {
             .expect("numeric gains");
         black_box(&g);
     });
+    // One RK4 step of the simulated robot from states along the reference, under u*.
+    let states: Vec<(Vec<f64>, Vec<f64>)> = (0..100)
+        .map(|k| {
+            let t = k as f64 * duration / 100.0;
+            source.gains_into(t, &mut g).expect("numeric gains");
+            (g.xs().to_vec(), g.us().to_vec())
+        })
+        .collect();
+    let mut robot = tvsmc_runtime::robot::simulator::Robot::new(&config.run.plant);
+    let h = config.run.step;
+    let rk4 = ns_per_call(11, 1000, |k| {
+        let (x0, u) = &states[k % states.len()];
+        let mut x = x0.clone();
+        robot.rk4_step(&mut x, black_box(0.0), h, |_, out| out.copy_from_slice(u));
+        black_box(&x);
+    });
     let mut run = config.run.clone();
     run.duration = PANDA_SIM_S;
     let name = &run.name;
@@ -257,6 +274,12 @@ fn panda() -> Result<Vec<Figure>, CliError> {
             key: "gains_numeric_ns_panda",
             what: "gains of the 7-joint Panda, numeric (gains_into)",
             value: gains,
+            unit: "ns",
+        },
+        Figure {
+            key: "rk4_step_ns_panda",
+            what: "one RK4 step of the simulated Panda (4 stages)",
+            value: rk4,
             unit: "ns",
         },
         Figure {

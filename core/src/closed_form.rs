@@ -1,0 +1,193 @@
+//! STEP 2–5 in closed form for a mechanical plant: the gains from M, Ṁ, M̈ along the reference
+//! and the partial derivatives of the inverse dynamics, with no matrix of jets and no
+//! recursion over A(t).
+//!
+//! For x = (q, q̇), u = τ, f = (q̇, M⁻¹(u − h)), μ = (2, …, 2) and the rows of R⁻¹ that (8)
+//! reads are [M_i, 0] ([`crate::plant::mass_rows`]). With A = [[0, I], [A₂₁, A₂₂]],
+//! M A₂₁ = −∂τ/∂q and M A₂₂ = −∂τ/∂q̇ ([`crate::plant::linearize_mechanical`]), the
+//! recursion (16) c̃^(k+1) = c̃^k A + d/dt c̃^k gives, row i, with λ_i of (9):
+//!
+//! - c̃_i⁰ = λ_i [M_i, 0],
+//! - c̃_i¹ = λ_i [Ṁ_i, M_i],
+//! - c̃_i² = λ_i [M̈_i − (∂τ/∂q)_i, 2 Ṁ_i − (∂τ/∂q̇)_i],
+//!
+//! so T has the rows c̃_i⁰, c̃_i¹ (25), Ṫ the rows λ_i [Ṁ_i, 0], λ_i [M̈_i, Ṁ_i],
+//! D_i = α_0^i c̃_i⁰ + α_1^i c̃_i¹ + c̃_i² (15), and Λ_ij = c̃_i¹ b_j = λ_i δ_ij (13), exactly:
+//! M⁻¹ appears only in the outputs A and B themselves. The same numbers as
+//! [`crate::placement::try_place_rows`] on the mechanical rows, to round-off (a test), for a
+//! fraction of the work: M to second order in t, and ∂τ/∂q, ∂τ/∂q̇ as values.
+//!
+//! Generic over the scalar and free of value-dependent branches, so it traces.
+
+use crate::jet::Jet;
+use crate::linalg::{Ldlt, Mat};
+use crate::placement::Design;
+use crate::plant::{Mechanical, DIRECTIONS};
+use crate::real::Scalar;
+use nalgebra::{Const, U1};
+use num_dual::DualSVec;
+
+/// Everything the gains are made of at one time (values, not jets).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MechanicalGains<T> {
+    /// x* = (q*, q̇*).
+    pub xs: Vec<T>,
+    /// u* = τ(q*, q̇*, q̈*).
+    pub us: Vec<T>,
+    /// A(t), B(t) of (55).
+    pub a: Mat<T>,
+    pub b: Mat<T>,
+    /// T(t) (25) and its time derivative.
+    pub t: Mat<T>,
+    pub t_dot: Mat<T>,
+    /// D(t) (15) and Λ(t) (14).
+    pub d: Mat<T>,
+    pub lambda: Mat<T>,
+}
+
+/// τ(q, q̇, q̈) and its partial derivatives ∂τ/∂q, ∂τ/∂q̇ (dof × dof, row i = ∂τ_i), by the
+/// inverse dynamics on vector dual numbers, [`DIRECTIONS`] directions a pass.
+pub fn inverse_dynamics_partials<S: Scalar, P: Mechanical<S>>(
+    plant: &P,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> (Vec<S>, Mat<S>, Mat<S>)
+where
+    DualSVec<S, DIRECTIONS>: Scalar,
+{
+    let k = q.len();
+    let lift = |v: &[S]| -> Vec<DualSVec<S, DIRECTIONS>> {
+        v.iter().map(|&x| DualSVec::from_re(x)).collect()
+    };
+    let (q0, qd0, qdd0) = (lift(q), lift(qd), lift(qdd));
+    let mut tau = vec![S::zero(); k];
+    let (mut dq, mut dqd) = (Mat::zeros(k, k), Mat::zeros(k, k));
+    for first in (0..2 * k).step_by(DIRECTIONS) {
+        let width = DIRECTIONS.min(2 * k - first);
+        let (mut x, mut v) = (q0.clone(), qd0.clone());
+        for r in 0..width {
+            let seed = DualSVec::from_re(S::zero()).derivative(r);
+            let j = first + r;
+            if j < k {
+                x[j] += seed;
+            } else {
+                v[j - k] += seed;
+            }
+        }
+        let out = plant.inverse_dynamics(&x, &v, &qdd0);
+        for (i, t) in out.iter().enumerate() {
+            tau[i] = t.re;
+            let eps = t.eps.unwrap_generic(Const::<DIRECTIONS>, U1);
+            for r in 0..width {
+                let j = first + r;
+                if j < k {
+                    dq.set(i, j, eps[r]);
+                } else {
+                    dqd.set(i, j - k, eps[r]);
+                }
+            }
+        }
+    }
+    (tau, dq, dqd)
+}
+
+/// The gains at one time from the joint jets q*(t) (valid to second order: q*, q̇*, q̈*).
+///
+/// # Panics
+/// When a jet of `q` is shorter than 3 (a caller's error).
+pub fn mechanical_gains<S: Scalar, P: Mechanical<S>>(
+    plant: &P,
+    q: &[Jet<S, 3>],
+    design: &Design<S>,
+) -> MechanicalGains<S>
+where
+    DualSVec<S, DIRECTIONS>: Scalar,
+{
+    let k = q.len();
+    assert!(
+        q.iter().all(|j| j.len() == 3),
+        "the closed form needs q*, q̇*, q̈*: joint jets of length 3"
+    );
+    let qv: Vec<S> = q.iter().map(|j| j.derivative(0)).collect();
+    let qdv: Vec<S> = q.iter().map(|j| j.derivative(1)).collect();
+    let qddv: Vec<S> = q.iter().map(|j| j.derivative(2)).collect();
+    // M, Ṁ, M̈ along the reference: the mass matrix on the jets.
+    let mj = plant.mass_matrix(q);
+    let m = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(0));
+    let md = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(1));
+    let mdd = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(2));
+    let (us, dq, dqd) = inverse_dynamics_partials(plant, &qv, &qdv, &qddv);
+    // A = [[0, I], [−M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇]], B = [0; M⁻¹] (55).
+    let ldlt = Ldlt::new(&m);
+    let minv_cols: Vec<Vec<S>> = (0..k)
+        .map(|j| ldlt.solve(&(0..k).map(|i| unit::<S>(i, j)).collect::<Vec<_>>()))
+        .collect();
+    let (n, zero) = (2 * k, S::zero());
+    let mut a = Mat::zeros(n, n);
+    let mut b = Mat::zeros(n, k);
+    for j in 0..k {
+        a.set(j, k + j, S::one());
+    }
+    for j in 0..n {
+        let col: Vec<S> = (0..k)
+            .map(|i| {
+                if j < k {
+                    -dq.get(i, j)
+                } else {
+                    -dqd.get(i, j - k)
+                }
+            })
+            .collect();
+        let sol = ldlt.solve(&col);
+        for i in 0..k {
+            a.set(k + i, j, sol[i]);
+        }
+    }
+    for (j, col) in minv_cols.iter().enumerate() {
+        for i in 0..k {
+            b.set(k + i, j, col[i]);
+        }
+    }
+    // T, Ṫ (25), D (15), Λ (13) row by row, from c̃_i⁰, c̃_i¹, c̃_i².
+    let (mut t, mut t_dot, mut d) = (Mat::zeros(n, n), Mat::zeros(n, n), Mat::zeros(k, n));
+    let mut lambda = Mat::zeros(k, k);
+    for i in 0..k {
+        let (l, a0, a1) = (design.lambda[i], design.alpha[i][0], design.alpha[i][1]);
+        lambda.set(i, i, l);
+        for j in 0..k {
+            let (mij, mdij, mddij) = (m.get(i, j), md.get(i, j), mdd.get(i, j));
+            // position block (column j) and velocity block (column k + j)
+            let c0 = [l * mij, zero];
+            let c1 = [l * mdij, l * mij];
+            let c2 = [l * (mddij - dq.get(i, j)), l * (mdij * 2.0 - dqd.get(i, j))];
+            for (block, col) in [j, k + j].into_iter().enumerate() {
+                t.set(2 * i, col, c0[block]);
+                t.set(2 * i + 1, col, c1[block]);
+                d.set(i, col, a0 * c0[block] + a1 * c1[block] + c2[block]);
+            }
+            t_dot.set(2 * i, j, l * mdij);
+            t_dot.set(2 * i + 1, j, l * mddij);
+            t_dot.set(2 * i + 1, k + j, l * mdij);
+        }
+    }
+    let xs = qv.iter().chain(&qdv).copied().collect();
+    MechanicalGains {
+        xs,
+        us,
+        a,
+        b,
+        t,
+        t_dot,
+        d,
+        lambda,
+    }
+}
+
+fn unit<S: Scalar>(i: usize, j: usize) -> S {
+    if i == j {
+        S::one()
+    } else {
+        S::zero()
+    }
+}
