@@ -13,3 +13,13 @@ pub mod arm {
 pub mod arm3 {
     include!("arm3.rs");
 }
+
+/// The Franka Panda (7 joints).
+pub mod panda {
+    include!("panda.rs");
+}
+
+/// The UR5 (6 joints).
+pub mod ur5 {
+    include!("ur5.rs");
+}

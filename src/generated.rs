@@ -2,11 +2,16 @@
 //! and the generated path as a [`GainSource`].
 
 use tvsmc_core::arm::ArmParams;
-use tvsmc_core::layout;
+use tvsmc_core::chain::ChainParams;
+use tvsmc_core::jet::Jet;
+use tvsmc_core::layout::{self, CHAIN_JET_LEN};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::Circle;
+use tvsmc_core::reference::JointReference;
+use tvsmc_runtime::config::RobotConfig;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains};
 use tvsmc_runtime::numeric_source::arm_structure;
+use tvsmc_runtime::robot::JointTrajectory;
 
 /// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
 /// platform's libm, faster than the pure-Rust `libm` crate). The checked-in copy under
@@ -60,8 +65,21 @@ pub mod arm3 {
     include!(concat!(env!("OUT_DIR"), "/arm3.rs"));
 }
 
+/// The Franka Panda (7 joints, `robots/panda.urdf` to `panda_link8`): `gains_from_jets(q,
+/// inertia, design)`, `control_from_jets`, `t_rate_from_jets`.
+pub mod panda {
+    use super::stdmath as libm;
+    include!(concat!(env!("OUT_DIR"), "/panda.rs"));
+}
+
+/// The UR5 (6 joints, `robots/ur5.urdf` to `tool0`): the same functions as [`panda`].
+pub mod ur5 {
+    use super::stdmath as libm;
+    include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
+}
+
 /// The emitted texts, by file name, as build.rs wrote them (for the freshness test).
-pub const SOURCES: [(&str, &str); 5] = [
+pub const SOURCES: [(&str, &str); 9] = [
     ("arm.rs", include_str!(concat!(env!("OUT_DIR"), "/arm.rs"))),
     ("arm.md", include_str!(concat!(env!("OUT_DIR"), "/arm.md"))),
     (
@@ -72,6 +90,16 @@ pub const SOURCES: [(&str, &str); 5] = [
         "arm3.md",
         include_str!(concat!(env!("OUT_DIR"), "/arm3.md")),
     ),
+    (
+        "panda.rs",
+        include_str!(concat!(env!("OUT_DIR"), "/panda.rs")),
+    ),
+    (
+        "panda.md",
+        include_str!(concat!(env!("OUT_DIR"), "/panda.md")),
+    ),
+    ("ur5.rs", include_str!(concat!(env!("OUT_DIR"), "/ur5.rs"))),
+    ("ur5.md", include_str!(concat!(env!("OUT_DIR"), "/ur5.md"))),
     (
         "REPORT.md",
         include_str!(concat!(env!("OUT_DIR"), "/REPORT.md")),
@@ -130,6 +158,179 @@ impl GainSource for GeneratedSource {
             });
         }
         out.copy_from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda);
+        Ok(())
+    }
+
+    fn name(&self) -> &'static str {
+        "generated"
+    }
+}
+
+/// Joints of the largest robot compiled in (the stack buffer of [`GeneratedRobotSource`]).
+const MAX_COMPILED_DOF: usize = 7;
+
+/// A serial chain whose controller build.rs compiled in: where its model comes from, and its
+/// generated `gains_from_jets` behind a slice signature.
+pub struct CompiledRobot {
+    /// Module and file stem (`generated/{name}.rs`).
+    pub name: &'static str,
+    /// The URDF it was generated from (`robots/…`, relative to the repository).
+    pub urdf_path: &'static str,
+    urdf: &'static str,
+    /// The tip link of the chain.
+    pub tip: &'static str,
+    /// `gains_from_jets(q, inertia, design)` into `out`.
+    gains: fn(&[f64], &[f64], &[f64], &mut Gains),
+}
+
+macro_rules! compiled_robot {
+    ($m:ident, $urdf:literal, $tip:literal) => {
+        CompiledRobot {
+            name: stringify!($m),
+            urdf_path: concat!("robots/", $urdf),
+            urdf: include_str!(concat!("../robots/", $urdf)),
+            tip: $tip,
+            gains: |q, inertia, design, out| {
+                let len = "input lengths are checked by GeneratedRobotSource::new";
+                let g = $m::gains_from_jets(
+                    q.try_into().expect(len),
+                    inertia.try_into().expect(len),
+                    design.try_into().expect(len),
+                );
+                out.copy_from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda);
+            },
+        }
+    };
+}
+
+/// The robots whose generated code is compiled into this binary.
+pub const COMPILED_ROBOTS: [CompiledRobot; 2] = [
+    compiled_robot!(panda, "panda.urdf", "panda_link8"),
+    compiled_robot!(ur5, "ur5.urdf", "tool0"),
+];
+
+impl CompiledRobot {
+    /// The chain it was generated for (default gravity: the kinematics are what count).
+    fn chain(&self) -> ChainParams {
+        tvsmc_urdf::parse(self.urdf, self.tip, &tvsmc_urdf::Options::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", self.urdf_path))
+            .chain
+    }
+}
+
+/// Why a robot config has no generated path in this binary.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("no generated controller for this robot is compiled in: {reason}. The compiled ones: {compiled}. The numeric path runs any robot (--path numeric); to compile in another, add its URDF to `codegen/src/targets.rs` (as Panda and UR5 are) and rebuild")]
+pub struct NotCompiled {
+    pub reason: String,
+    pub compiled: String,
+}
+
+/// The generated path for a URDF robot as a [`GainSource`]: the compiled-in `gains_from_jets`
+/// of a robot with the config's kinematics, fed with the config's reference jets, inertial
+/// parameters (payload and armature included) and design.
+#[derive(Clone)]
+pub struct GeneratedRobotSource {
+    robot: &'static str,
+    gains: fn(&[f64], &[f64], &[f64], &mut Gains),
+    reference: JointTrajectory,
+    inertia: Vec<f64>,
+    design: Vec<f64>,
+}
+
+impl std::fmt::Debug for CompiledRobot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({} to {})", self.name, self.urdf_path, self.tip)
+    }
+}
+
+impl GeneratedRobotSource {
+    /// The compiled robot whose kinematics (joint kinds, placements, axes, gravity) are the
+    /// config's design model's; the design is checked against μ on the numeric path, and the
+    /// generated gains at t = 0 must agree with it to 1e-9 relative.
+    pub fn new(config: &RobotConfig) -> Result<Self, GenerationError> {
+        let model = &config.run.design;
+        let mut reasons = Vec::new();
+        let robot = COMPILED_ROBOTS
+            .iter()
+            .find(|r| match r.chain().kinematic_difference(model) {
+                None => true,
+                Some(d) => {
+                    reasons.push(format!("{}: {d}", r.name));
+                    false
+                }
+            });
+        let Some(robot) = robot else {
+            return Err(GenerationError::NotCompiled(NotCompiled {
+                reason: format!("its kinematics differ from each ({})", reasons.join("; ")),
+                compiled: COMPILED_ROBOTS
+                    .iter()
+                    .map(|r| format!("{r:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }));
+        };
+        let numeric = config.gain_source()?;
+        let source = Self {
+            robot: robot.name,
+            gains: robot.gains,
+            reference: config.reference().clone(),
+            inertia: layout::chain_inertia(&config.model()),
+            design: layout::design(&config.design()),
+        };
+        let (n, m) = numeric.dims();
+        let (mut a, mut b) = (Gains::zeros(n, m), Gains::zeros(n, m));
+        numeric.gains_into(0.0, &mut a)?;
+        source.gains_into(0.0, &mut b)?;
+        let e = a.relative_difference(&b);
+        if e.is_nan() || e > 1e-9 {
+            return Err(GenerationError::Disagrees {
+                robot: robot.name,
+                relative: e,
+            });
+        }
+        Ok(source)
+    }
+}
+
+/// Why the generated path cannot serve a robot config.
+#[derive(Debug, thiserror::Error)]
+pub enum GenerationError {
+    #[error(transparent)]
+    NotCompiled(#[from] NotCompiled),
+    #[error(transparent)]
+    Gains(#[from] GainError),
+    #[error("the generated gains of `{robot}` differ from the numeric path at t = 0 by {relative:e} (relative; at most 1e-9): the build is stale, rebuild")]
+    Disagrees { robot: &'static str, relative: f64 },
+}
+
+impl GainSource for GeneratedRobotSource {
+    fn dims(&self) -> (usize, usize) {
+        let n = self.design.len() / 3;
+        (2 * n, n)
+    }
+
+    fn gains_into(&self, t: f64, out: &mut Gains) -> Result<(), GainError> {
+        if !t.is_finite() {
+            return Err(GainError::NonFinite(format!("t = {t}")));
+        }
+        let joints = self
+            .reference
+            .joints(Jet::<f64, CHAIN_JET_LEN>::variable(t));
+        let mut q = [0.0; CHAIN_JET_LEN * MAX_COMPILED_DOF];
+        for (i, j) in joints.iter().enumerate() {
+            for k in 0..CHAIN_JET_LEN {
+                q[CHAIN_JET_LEN * i + k] = j.derivative(k);
+            }
+        }
+        let q = &q[..CHAIN_JET_LEN * joints.len()];
+        (self.gains)(q, &self.inertia, &self.design, out);
+        if !out.is_finite() {
+            return Err(GainError::NotFinite {
+                t,
+                what: format!("the generated gains of `{}`", self.robot),
+            });
+        }
         Ok(())
     }
 

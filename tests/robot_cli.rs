@@ -400,10 +400,6 @@ fn bad_robot_config_is_refused_naming_the_field() {
                 "speed exceeds the velocity limit 2 rad/s by up to 1.14159",
             ],
         ),
-        (
-            "[scenario]\npath = \"generated\"",
-            &["scenario.path", "not compiled in yet", "\"numeric\" works"],
-        ),
     ] {
         let config = robot_files(&dir.0, &urdf, extra);
         for cmd in ["check", "gains", "serve"] {
@@ -412,28 +408,46 @@ fn bad_robot_config_is_refused_naming_the_field() {
     }
 }
 
+/// `--path generated` (or `[scenario] path = "generated"`) on a robot whose controller is not
+/// compiled in is bad input that says how to compile one in; on a shipped robot it runs and
+/// gives the numeric path's gains.
 #[test]
-fn path_generated_on_a_robot_config_is_refused() {
-    let config = repo("configs/ur5-joint-sine.toml");
-    for cmd in ["gains", "serve"] {
-        let o = tvsmc(&[cmd, "--config", s(&config), "--path", "generated"]);
-        refused(
-            &o,
-            &[
-                "--path generated",
-                "generated path for URDF robots is not compiled in yet",
-                "--path numeric works",
-            ],
-        );
+fn path_generated_runs_the_shipped_robots_and_refuses_others() {
+    let dir = temp("not-compiled");
+    let pendulum = pendulum("revolute", "l1", "1", "0 1 0");
+    let words = [
+        "--path generated",
+        "no generated controller for this robot is compiled in",
+        "panda (robots/panda.urdf to panda_link8)",
+        "--path numeric",
+        "codegen/src/targets.rs",
+    ];
+    let config = robot_files(&dir.0, &pendulum, "");
+    for cmd in ["gains", "serve", "simulate"] {
+        let out = dir.0.join("out");
+        let mut args = vec![cmd, "--config", s(&config), "--path", "generated"];
+        if cmd == "simulate" {
+            args.extend(["--out", s(&out)]);
+        }
+        refused(&tvsmc(&args), &words);
+        assert!(!out.exists(), "{cmd} wrote output");
     }
-    let o = tvsmc(&[
-        "gains",
-        "--config",
-        s(&config),
-        "--path",
-        "numeric",
-        "--to",
-        "0",
-    ]);
-    assert_eq!(o.code, 0, "{}", o.stderr);
+    let config = robot_files(&dir.0, &pendulum, "[scenario]\npath = \"generated\"");
+    refused(&tvsmc(&["gains", "--config", s(&config)]), &words);
+    // A shipped robot: the same table on both paths, to round-off.
+    let config = repo("configs/ur5-joint-sine.toml");
+    let table = |path: &str| {
+        let o = tvsmc(&["gains", "--config", s(&config), "--path", path, "--to", "1"]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        o.stdout
+    };
+    let (generated, numeric) = (table("generated"), table("numeric"));
+    let (g, n): (Vec<&str>, Vec<&str>) = (generated.lines().collect(), numeric.lines().collect());
+    assert_eq!((g.len(), g[0]), (n.len(), n[0]), "rows and header");
+    for (gl, nl) in g.iter().zip(&n).skip(1) {
+        for (a, b) in gl.split(',').zip(nl.split(',')) {
+            let (a, b): (f64, f64) = (a.parse().unwrap(), b.parse().unwrap());
+            assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{a} against {b}");
+        }
+    }
 }

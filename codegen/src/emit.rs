@@ -45,9 +45,12 @@ pub struct FnSpec {
 /// and splitting only adds work (the values carried between parts: 1–12 % more instructions
 /// per evaluation on the 5- and 6-link arms); beyond it the one body's compile time grows
 /// faster than its length (LLVM's SLP vectorizer is quadratic in the length of a basic block).
-/// Every body of the paper's arm and of the 3-link arm is shorter, so their code is never
-/// split.
-pub const DEFAULT_SPLIT_AT: usize = 4000;
+/// And a hard limit: each `let` opens a lexical scope nested in the one before, and with debug
+/// info (even line tables only, the dev profile) LLVM's `DwarfCompileUnit` walks that nesting
+/// recursively: Panda's 4000-statement parts crash rustc with a stack overflow (SIGSEGV), while
+/// 2000 compile. Every body of the paper's arm and of the 3-link arm is shorter, so their code
+/// is never split.
+pub const DEFAULT_SPLIT_AT: usize = 2000;
 
 /// How the emitter lays out a module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

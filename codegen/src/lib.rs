@@ -5,7 +5,9 @@
 //!   ([`graph::eval`]) and operation counts;
 //! - [`emit`]: turns traced outputs into a straight-line Rust module ([`emit_module`]);
 //! - [`targets`]: what build.rs emits, the paper's arm and the n-link arm traced through
-//!   `tvsmc-core`.
+//!   `tvsmc-core`;
+//! - [`robot`]: the controller of any serial chain (a URDF robot), the closed form of a
+//!   mechanical plant traced with the kinematics folded in.
 //!
 //! ```
 //! use num_dual::{Dual, DualNum};
@@ -29,6 +31,7 @@
 
 pub mod emit;
 pub mod graph;
+pub mod robot;
 pub mod sym;
 pub mod targets;
 

@@ -95,7 +95,7 @@ fn gains_outputs(t: &Traced) -> Vec<(String, Vec<Sym>)> {
     ]
 }
 
-fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
+pub(crate) fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
     let mut k = 0;
     let mut next = |v: f64| {
         let s = Sym::input(arg, k, v);
@@ -111,7 +111,7 @@ fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
     (Design { lambda, alpha }, k)
 }
 
-fn jets_input<const N: usize>(arg: usize, q: &[Jet<f64, N>]) -> Vec<Jet<Sym, N>> {
+pub(crate) fn jets_input<const N: usize>(arg: usize, q: &[Jet<f64, N>]) -> Vec<Jet<Sym, N>> {
     q.iter()
         .enumerate()
         .map(|(i, j)| {
@@ -399,9 +399,65 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
     )
 }
 
-/// Every module `build.rs` emits, by file stem: the paper's arm and the 3-link arm.
+/// A robot shipped in `robots/`: file stem, URDF text, tip link, source.
+struct Shipped {
+    name: &'static str,
+    urdf: &'static str,
+    tip: &'static str,
+    source: &'static str,
+}
+
+const PANDA: Shipped = Shipped {
+    name: "panda",
+    urdf: include_str!("../../robots/panda.urdf"),
+    tip: "panda_link8",
+    source: "Franka Emika Panda, robots/panda.urdf (example-robot-data)",
+};
+
+const UR5: Shipped = Shipped {
+    name: "ur5",
+    urdf: include_str!("../../robots/ur5.urdf"),
+    tip: "tool0",
+    source: "Universal Robots UR5, robots/ur5.urdf (example-robot-data)",
+};
+
+/// A shipped robot's controller: the chain to its tip, default gravity, no armature in the
+/// model (the armatures are inputs, with the inertials).
+fn shipped(robot: &Shipped) -> Emitted {
+    let parsed = tvsmc_urdf::parse(robot.urdf, robot.tip, &tvsmc_urdf::Options::default())
+        .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", robot.name));
+    crate::robot::robot(
+        &crate::robot::RobotTarget {
+            chain: &parsed.chain,
+            description: format!(
+                "{}, the chain from `{}` to `{}`; gravity (0, 0, −9.81) m/s² in the root frame.",
+                robot.source, parsed.root, parsed.tip
+            ),
+            inertials: crate::robot::Inertials::Input,
+        },
+        &build_rs(),
+    )
+}
+
+/// Panda's controller (`generated/panda.rs`).
+pub fn panda() -> Emitted {
+    shipped(&PANDA)
+}
+
+/// UR5's controller (`generated/ur5.rs`).
+pub fn ur5() -> Emitted {
+    shipped(&UR5)
+}
+
+/// Every module `build.rs` emits, by file stem: the paper's arm, the 3-link arm, and the
+/// shipped robots.
 pub fn all() -> Vec<(&'static str, Emitted)> {
-    vec![("arm", arm()), ("arm3", nlink(3))]
+    vec![
+        ("arm", arm()),
+        ("arm3", nlink(3)),
+        ("panda", panda()),
+        ("ur5", ur5()),
+    ]
 }
 
 /// The human-readable report of every emitted module (generated/REPORT.md).

@@ -98,6 +98,41 @@ impl ChainParams {
         self.links.len()
     }
 
+    /// The first difference in kinematics (joint kinds, placements, axes) or gravity between
+    /// two chains, or `None` when they have the same: code generated for one computes the other's
+    /// dynamics from its inertial parameters. The tip frame does not enter the dynamics.
+    pub fn kinematic_difference(&self, other: &ChainParams) -> Option<String> {
+        if self.dof() != other.dof() {
+            return Some(format!("{} joints against {}", self.dof(), other.dof()));
+        }
+        if self.gravity != other.gravity {
+            return Some(format!(
+                "gravity {:?} m/s² against {:?}",
+                self.gravity, other.gravity
+            ));
+        }
+        self.links
+            .iter()
+            .zip(&other.links)
+            .enumerate()
+            .find_map(|(i, (a, b))| {
+                let what = if a.kind != b.kind {
+                    "kind"
+                } else if a.placement != b.placement {
+                    "placement"
+                } else if a.axis != b.axis {
+                    "axis"
+                } else {
+                    return None;
+                };
+                Some(format!(
+                    "joint {} (`{}`): its {what} differs",
+                    i + 1,
+                    a.joint
+                ))
+            })
+    }
+
     /// Adds a point mass `m` (kg) at the tip frame's origin to the last body (parallel-axis
     /// theorem): a payload held by the end effector.
     pub fn add_tip_payload(&mut self, m: f64) {

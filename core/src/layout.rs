@@ -2,6 +2,7 @@
 //! these slots) and the callers (which fill them with f64). All SI units.
 
 use crate::arm::ArmParams;
+use crate::chain::SerialChain;
 use crate::jet::Jet;
 use crate::narm::NLinkArm;
 use crate::placement::Design;
@@ -15,6 +16,26 @@ pub const ARM_JET_LEN: usize = 3;
 pub fn joint_jets<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
     q.iter()
         .flat_map(|j| (0..N).map(move |k| j.derivative(k)))
+        .collect()
+}
+
+/// Jet length of a serial chain's generated code (`gains_from_jets` reads q*, q̇*, q̈*: the
+/// closed form of a mechanical plant, [`crate::closed_form`]).
+pub const CHAIN_JET_LEN: usize = 3;
+
+/// Inertial parameters per link in the `inertia` input of a serial chain's generated code.
+pub const CHAIN_LINK_PARAMETERS: usize = 10;
+
+/// A serial chain's `inertia` input: per link, root → tip, the ten parameters of
+/// [`crate::spatial::Inertia::parameters`] (`[m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz,
+/// I_yz, I_zz]` in the joint frame, I about its origin; kg, kg·m, kg·m²), then the n armatures
+/// (kg·m², kg for prismatic joints): 11 n values.
+pub fn chain_inertia(chain: &SerialChain<f64>) -> Vec<f64> {
+    chain
+        .joints
+        .iter()
+        .flat_map(|j| j.inertia.parameters())
+        .chain(chain.joints.iter().map(|j| j.armature))
         .collect()
 }
 

@@ -246,6 +246,25 @@ impl<T: Real> Inertia<T> {
         Self { mass, h, rot }
     }
 
+    /// The ten inertial parameters in Pinocchio's order (`Inertia::toDynamicParameters`):
+    /// `[m, h_x, h_y, h_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]`, h = m c, I about the origin.
+    pub fn parameters(&self) -> [T; 10] {
+        let (h, r) = (&self.h, &self.rot);
+        [
+            self.mass, h[0], h[1], h[2], r[0][0], r[0][1], r[1][1], r[0][2], r[1][2], r[2][2],
+        ]
+    }
+
+    /// The inverse of [`Inertia::parameters`] (I symmetric by construction).
+    pub fn from_parameters(p: &[T; 10]) -> Self {
+        let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = *p;
+        Self {
+            mass: m,
+            h: [hx, hy, hz],
+            rot: [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]],
+        }
+    }
+
     /// The entries mapped by `f`.
     pub fn map<U>(&self, f: impl Fn(T) -> U) -> Inertia<U> {
         Inertia {

@@ -109,6 +109,45 @@ impl Gains {
         fill(&mut self.lambda, lambda, "Λ");
     }
 
+    /// Every value, quantity by quantity (x*, u*, A, B, T, D, Λ).
+    fn parts(&self) -> [&[f64]; 7] {
+        [
+            &self.xs,
+            &self.us,
+            &self.a,
+            &self.b,
+            &self.t,
+            &self.d,
+            &self.lambda,
+        ]
+    }
+
+    /// True when every value is finite.
+    pub fn is_finite(&self) -> bool {
+        self.parts().iter().all(|p| p.iter().all(|x| x.is_finite()))
+    }
+
+    /// The largest difference to `other`, quantity by quantity relative to the largest entry
+    /// of that quantity in `other` (absolute where it is all zeros); NaN when a value is NaN.
+    ///
+    /// # Panics
+    /// When the dimensions differ.
+    pub fn relative_difference(&self, other: &Gains) -> f64 {
+        assert_eq!(self.dims(), other.dims(), "gains of different dimensions");
+        let mut worst = 0.0f64;
+        for (a, b) in self.parts().iter().zip(other.parts()) {
+            let scale = b.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+            for (x, y) in a.iter().zip(b) {
+                let e = (x - y).abs() / if scale > 0.0 { scale } else { 1.0 };
+                if e.is_nan() {
+                    return f64::NAN;
+                }
+                worst = worst.max(e);
+            }
+        }
+        worst
+    }
+
     /// State dimension n.
     pub fn n(&self) -> usize {
         self.n

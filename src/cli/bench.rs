@@ -7,13 +7,14 @@
 //! f(σ) = σ, no boundary layer, no friction feed-forward, τ = u* + Δu, including the reference
 //! trajectory's inverse kinematics and jets.
 //!
-//! The Panda figures (issue 11) use the shipped `configs/panda-joint-sine.toml` on the numeric
-//! path: ns per `gains_into` along its joint sine, ns per RK4 step of the simulated robot, and
-//! the real-time factor of a 2 s run.
+//! The robot figures (issues 11, 12) use the shipped `configs/panda-joint-sine.toml` and
+//! `configs/ur5-joint-sine.toml`: ns per `gains_into` along their joint sines on both paths,
+//! ns per call of Panda's generated controller map, ns per RK4 step of the simulated Panda, and
+//! the real-time factor of a 2 s Panda run on the numeric path.
 
 use super::setup::{load_run, robot_gain_source};
-use super::CliError;
-use crate::generated::{arm, GeneratedSource};
+use super::{CliError, PathKind};
+use crate::generated::{arm, panda, GeneratedSource};
 use std::hint::black_box;
 use std::time::Instant;
 use tvsmc_core::arm::ArmParams;
@@ -33,9 +34,6 @@ pub const SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
 
 /// Runs of scenario 2 whose median wall time gives the simulator figures.
 const SIM_REPEATS: usize = 11;
-
-/// The Panda config the robot figures are measured on.
-const PANDA_CONFIG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/panda-joint-sine.toml");
 
 /// Simulated seconds of the Panda run whose wall time gives `sim_realtime_panda`.
 const PANDA_SIM_S: f64 = 2.0;
@@ -210,7 +208,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "×",
     });
 
-    figs.extend(panda()?);
+    figs.extend(robots()?);
 
     let dir = std::env::temp_dir().join(format!("tvsmc-bench-paper-{}", std::process::id()));
     let start = Instant::now();
@@ -226,23 +224,45 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     Ok(figs)
 }
 
-/// The Panda figures: numeric `gains_into` along the config's joint sine, and a 2 s run.
-fn panda() -> Result<Vec<Figure>, CliError> {
-    let RunConfig::Robot(config) = load_run(std::path::Path::new(PANDA_CONFIG))? else {
-        unreachable!("{PANDA_CONFIG} is a robot config");
-    };
-    let source = robot_gain_source(&config, None)?;
+/// A robot config of `configs/`.
+fn robot_config(file: &str) -> Result<tvsmc_runtime::config::RobotConfig, CliError> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs")
+        .join(file);
+    match load_run(&path)? {
+        RunConfig::Robot(config) => Ok(*config),
+        RunConfig::Arm(_) => unreachable!("{file} is a robot config"),
+    }
+}
+
+/// ns per `gains_into` of `source` along the config's trajectory (1000 times over its duration).
+fn gains_ns(source: &dyn GainSource, duration: f64) -> f64 {
     let (n, m) = source.dims();
     let mut g = Gains::zeros(n, m);
-    let duration = config.run.duration;
-    let gains = ns_per_call(11, 100, |k| {
+    ns_per_call(11, 100, |k| {
         let t = (k % 1000) as f64 * duration / 1000.0;
         source
             .gains_into(black_box(t), &mut g)
-            .expect("numeric gains");
+            .expect("robot gains");
         black_box(&g);
-    });
-    // One RK4 step of the simulated robot from states along the reference, under u*.
+    })
+}
+
+/// The robot figures: gains on both paths for Panda and UR5 along their configs' joint sines;
+/// Panda's generated controller map, one RK4 step of the simulated Panda, and a 2 s run.
+fn robots() -> Result<Vec<Figure>, CliError> {
+    let config = robot_config("panda-joint-sine.toml")?;
+    let ur5 = robot_config("ur5-joint-sine.toml")?;
+    let duration = config.run.duration;
+    let source = robot_gain_source(&config, Some(PathKind::Numeric))?;
+    let generated = robot_gain_source(&config, Some(PathKind::Generated))?;
+    let ur5_generated = robot_gain_source(&ur5, Some(PathKind::Generated))?;
+    let gains = gains_ns(source.as_ref(), duration);
+    let gains_generated = gains_ns(generated.as_ref(), duration);
+    let gains_ur5 = gains_ns(ur5_generated.as_ref(), ur5.run.duration);
+    // States along the reference, with their u* (the RK4 step's input).
+    let (n, m) = source.dims();
+    let mut g = Gains::zeros(n, m);
     let states: Vec<(Vec<f64>, Vec<f64>)> = (0..100)
         .map(|k| {
             let t = k as f64 * duration / 100.0;
@@ -250,6 +270,34 @@ fn panda() -> Result<Vec<Figure>, CliError> {
             (g.xs().to_vec(), g.us().to_vec())
         })
         .collect();
+    // The generated controller map x → (τ, σ) from the joint jets, off the reference.
+    let inertia: [f64; 77] = layout::chain_inertia(&config.model())
+        .try_into()
+        .expect("Panda: 77 inertial inputs");
+    let design: [f64; 21] = layout::design(&config.design())
+        .try_into()
+        .expect("Panda: 21 design inputs");
+    let sliding: [f64; 21] = std::array::from_fn(|i| [10.0, 0.5, 5.0][i / 7]);
+    let jets: Vec<([f64; 21], [f64; 14])> = (0..100)
+        .map(|k| {
+            let t = k as f64 * duration / 100.0;
+            let q = config.reference().joints(Jet::<f64, 3>::variable(t));
+            let flat: [f64; 21] = layout::joint_jets(&q).try_into().expect("7 joints");
+            let x: [f64; 14] =
+                std::array::from_fn(|i| states[k].0[i] + 0.01 * (i as f64 - 6.5) / 6.5);
+            (flat, x)
+        })
+        .collect();
+    let control = ns_per_call(11, 100, |k| {
+        let (q, x) = &jets[k % jets.len()];
+        black_box(panda::control_from_jets(
+            black_box(q),
+            &inertia,
+            &design,
+            x,
+            &sliding,
+        ));
+    });
     let mut robot = tvsmc_runtime::robot::simulator::Robot::new(&config.run.plant);
     let h = config.run.step;
     let rk4 = ns_per_call(11, 1000, |k| {
@@ -265,7 +313,7 @@ fn panda() -> Result<Vec<Figure>, CliError> {
         .law()
         .map_err(|e| CliError::simulation(name, e.into()))?;
     let start = Instant::now();
-    let result = tvsmc_runtime::robot::run::simulate(&run, &source, law.as_mut())
+    let result = tvsmc_runtime::robot::run::simulate(&run, source.as_ref(), law.as_mut())
         .map_err(|e| CliError::simulation(name, e))?;
     let wall = start.elapsed().as_secs_f64();
     black_box(&result);
@@ -274,6 +322,24 @@ fn panda() -> Result<Vec<Figure>, CliError> {
             key: "gains_numeric_ns_panda",
             what: "gains of the 7-joint Panda, numeric (gains_into)",
             value: gains,
+            unit: "ns",
+        },
+        Figure {
+            key: "gains_generated_ns_panda",
+            what: "gains of the 7-joint Panda, generated (gains_into)",
+            value: gains_generated,
+            unit: "ns",
+        },
+        Figure {
+            key: "gains_generated_ns_ur5",
+            what: "gains of the 6-joint UR5, generated (gains_into)",
+            value: gains_ur5,
+            unit: "ns",
+        },
+        Figure {
+            key: "control_generated_ns_panda",
+            what: "Panda controller map x → (τ, σ), generated (control_from_jets)",
+            value: control,
             unit: "ns",
         },
         Figure {

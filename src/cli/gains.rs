@@ -83,7 +83,7 @@ pub fn run(
         RunConfig::Arm(c) => table(&c, path_of(&c, path), from, to, step)?,
         RunConfig::Robot(c) => {
             let grid = time_grid(from, to, step)?;
-            table_of(&robot_gain_source(&c, path)?, &grid)?
+            table_of(robot_gain_source(&c, path)?.as_ref(), &grid)?
         }
     };
     std::io::stdout()

@@ -116,7 +116,7 @@ fn simulate_robot_cmd(
         .law()
         .map_err(|e| CliError::simulation(name, RunError::from(e)))?;
     prepare_dir(out)?;
-    let result = simulate_robot(&config.run, &gains, law.as_mut())
+    let result = simulate_robot(&config.run, gains.as_ref(), law.as_mut())
         .map_err(|e| CliError::simulation(name, e))?;
     let metrics = write_outputs(out, &result)?;
     print!("{}", summary_text(&result, &metrics));

@@ -15,7 +15,7 @@ pub fn run(config: Option<&Path>, path: Option<PathKind>) -> Result<(), CliError
         }
         RunConfig::Robot(c) => {
             let gains = robot_gain_source(&c, path)?;
-            serve_robot(&c, &gains, stdin.lock(), stdout, stderr)
+            serve_robot(&c, gains.as_ref(), stdin.lock(), stdout, stderr)
         }
     }
     .map_err(CliError::from)

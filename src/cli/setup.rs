@@ -1,9 +1,9 @@
 //! Loading a config (or the embedded default) and choosing the gain source.
 
 use super::{CliError, PathKind};
-use crate::generated::GeneratedSource;
+use crate::generated::{GeneratedRobotSource, GeneratedSource, GenerationError};
 use std::path::Path;
-use tvsmc_runtime::config::robot::{robot_config_text, RobotSource};
+use tvsmc_runtime::config::robot::robot_config_text;
 use tvsmc_runtime::config::{Config, GainPath, LoadError, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
@@ -88,20 +88,30 @@ pub fn load_any(path: Option<&Path>) -> Result<RunConfig, CliError> {
     }
 }
 
-/// The gain source of a robot config: the numeric path, the only one for URDF robots so far
-/// (`--path generated` is bad input, exit 2).
+/// The gain source of a robot config: the numeric path by default (`--path`, else `[scenario]
+/// path`), or on the generated path the compiled-in controller of a robot with the same kinematics
+/// ([`crate::generated::GeneratedRobotSource`]; for any other robot that is bad input, exit 2,
+/// with a message that says how to compile one in).
 pub fn robot_gain_source(
     config: &RobotConfig,
     flag: Option<PathKind>,
-) -> Result<RobotSource, CliError> {
-    if flag == Some(PathKind::Generated) {
-        return Err(CliError::Usage(
-            "--path generated: the generated path for URDF robots is not compiled in yet; \
-             --path numeric works (the default for a robot config)"
-                .into(),
-        ));
-    }
-    config.gain_source().map_err(CliError::Design)
+) -> Result<Box<dyn GainSource>, CliError> {
+    let path = flag.unwrap_or(match config.path {
+        GainPath::Generated => PathKind::Generated,
+        GainPath::Numeric => PathKind::Numeric,
+    });
+    Ok(match path {
+        PathKind::Numeric => Box::new(config.gain_source().map_err(CliError::Design)?),
+        PathKind::Generated => {
+            Box::new(GeneratedRobotSource::new(config).map_err(|e| match e {
+                GenerationError::NotCompiled(e) => {
+                    CliError::Usage(format!("--path generated: {e}"))
+                }
+                GenerationError::Gains(e) => CliError::Design(e),
+                e @ GenerationError::Disagrees { .. } => CliError::Check(e.to_string()),
+            })?)
+        }
+    })
 }
 
 /// `tvsmc config --robot URDF --tip LINK`: the default config of that robot, commented.

@@ -45,9 +45,9 @@ impl Frame {
 /// URDF's roll-pitch-yaw: fixed axes, roll about x, then pitch about y, then yaw about z,
 /// R = Rz(yaw) · Ry(pitch) · Rx(roll).
 pub(crate) fn rpy_matrix([roll, pitch, yaw]: [f64; 3]) -> Matrix3<f64> {
-    let (sr, cr) = roll.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    let (sy, cy) = yaw.sin_cos();
+    let (sr, cr) = sin_cos(roll);
+    let (sp, cp) = sin_cos(pitch);
+    let (sy, cy) = sin_cos(yaw);
     Matrix3::new(
         cy * cp,
         cy * sp * sr - sy * cr,
@@ -61,6 +61,24 @@ pub(crate) fn rpy_matrix([roll, pitch, yaw]: [f64; 3]) -> Matrix3<f64> {
     )
 }
 
+/// sin and cos, exact (0 and ±1) at the angles that are a multiple of π/2 to double precision
+/// (`1.5707963267948966` in a URDF means a quarter turn): f64 `cos(π/2)` is 6e-17, which would
+/// leave terms in the generated code that are zero in the model.
+fn sin_cos(angle: f64) -> (f64, f64) {
+    use std::f64::consts::FRAC_PI_2;
+    let quarters = (angle / FRAC_PI_2).round();
+    if (angle - quarters * FRAC_PI_2).abs() <= 4.0 * f64::EPSILON * angle.abs().max(1.0) {
+        match quarters.rem_euclid(4.0) as u8 {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (0.0, -1.0),
+            _ => (-1.0, 0.0),
+        }
+    } else {
+        angle.sin_cos()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,6 +88,25 @@ mod tests {
         let mut a = Vector3::zeros();
         a[axis] = 1.0;
         *nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle).matrix()
+    }
+
+    #[test]
+    fn quarter_turns_are_exact() {
+        for (angle, expected) in [
+            (0.0, (0.0, 1.0)),
+            (FRAC_PI_2, (1.0, 0.0)),
+            (-FRAC_PI_2, (-1.0, 0.0)),
+            (2.0 * FRAC_PI_2, (0.0, -1.0)),
+            (3.0 * FRAC_PI_2, (-1.0, 0.0)),
+            // the value a URDF writes for π/2, as parsed
+            ("1.5707963267948966".parse().unwrap(), (1.0, 0.0)),
+        ] {
+            assert_eq!(sin_cos(angle), expected, "angle {angle}");
+        }
+        // Not a quarter turn to double precision: the ordinary values.
+        let near: f64 = "1.5707963".parse().unwrap();
+        assert_eq!(sin_cos(near), near.sin_cos());
+        assert!(sin_cos(near).1 > 2e-8);
     }
 
     #[test]

@@ -10,7 +10,8 @@
 //!   default 0): the design model the gains come from; `coulomb` (per joint, default the URDF
 //!   `<dynamics friction>`): its Coulomb friction, for the feed-forward only.
 //! - `[scenario]`: `name` (default: the URDF's robot name), `path` (`"numeric"`, the default;
-//!   the generated path for URDF robots is not compiled in yet, `"generated"` is refused).
+//!   `"generated"`: the controller the binary has compiled in for a robot with the same
+//!   kinematics; the binary refuses it for any other robot).
 //! - `[trajectory]`: `kind = "joint_sine"` with `center`, `amplitude`, `period`, `phase` (per
 //!   joint), or `kind = "waypoints"` with `times` (k values, s) and `positions` (k rows of n).
 //!   The joint sine's defaults ([`default_sine`]) stay inside the URDF limits: center mid-range,
@@ -327,6 +328,9 @@ pub struct RobotConfig {
     /// [α0, α1] per joint.
     pub alpha: Vec<[f64; 2]>,
     pub sliding: JointSliding,
+    /// `[scenario] path`: which path computes the gains (default numeric; the generated path
+    /// is the controller compiled into the binary for a robot of the same kinematics).
+    pub path: GainPath,
 }
 
 /// `[sliding]` resolved: one value per joint.
@@ -509,13 +513,6 @@ impl RobotFile {
         if let Some(name) = &scenario.name {
             scenario_name(name)?;
         }
-        if scenario.path == Some(GainPath::Generated) {
-            return Err(invalid(
-                "scenario.path",
-                "\"generated\": the generated path for URDF robots is not compiled in yet; \
-                 \"numeric\" works (the default for a robot config)",
-            ));
-        }
         let n = robot.joints.len();
         let armature = per_joint("robot.armature", r.armature, n, || vec![0.0; n])?;
         let coulomb = per_joint("robot.coulomb", r.coulomb, n, || {
@@ -683,6 +680,7 @@ impl RobotFile {
             lambda,
             alpha,
             sliding,
+            path: scenario.path.unwrap_or(GainPath::Numeric),
         })
     }
 }
@@ -1088,7 +1086,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                 (format!("name = {}", quoted(&run.name)), "scenario name (output directory name)".into()),
                 (
                     "path = \"numeric\"".into(),
-                    "gains by dual numbers at run time (the generated path for URDF robots is not compiled in yet)".into(),
+                    "gains by dual numbers at run time; \"generated\": the controller compiled into tvsmc for this robot (Panda and UR5 ship)".into(),
                 ),
             ],
         ),
@@ -1507,11 +1505,6 @@ mod tests {
                 "not a finite number",
             ),
             ("gravity = [0.0, 0.0, inf]".into(), "robot.gravity[2]", "finite"),
-            (
-                "[scenario]\npath = \"generated\"".into(),
-                "scenario.path",
-                "not compiled in yet",
-            ),
             ("[scenario]\nname = \"a/b\"".into(), "scenario.name", "must not contain"),
             (
                 "[trajectory]\ntimes = [0.0, 1.0]".into(),
