@@ -128,3 +128,24 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
         assert_eq!(short, long, "{name}: 0.2 s of simulation vs 1 s");
     }
 }
+
+/// The robots' generated functions allocate nothing (their outputs are arrays).
+#[test]
+fn generated_robot_functions_do_not_allocate() {
+    use tvsmc::generated::panda;
+    let q: [f64; 21] = std::array::from_fn(|i| 0.1 * i as f64 - 1.0);
+    let inertia: [f64; 77] = std::array::from_fn(|i| 0.2 + 0.01 * i as f64);
+    let design: [f64; 21] = std::array::from_fn(|i| if i < 7 { 1.0 } else { 20.0 });
+    let x: [f64; 14] = std::array::from_fn(|i| 0.05 * i as f64);
+    let sliding: [f64; 21] = [1.0; 21];
+    let n = allocations(|| {
+        for _ in 0..10 {
+            std::hint::black_box(panda::gains_from_jets(&q, &inertia, &design));
+            std::hint::black_box(panda::t_rate_from_jets(&q, &inertia, &design));
+            std::hint::black_box(panda::control_from_jets(
+                &q, &inertia, &design, &x, &sliding,
+            ));
+        }
+    });
+    assert_eq!(n, 0, "Panda's generated functions allocated");
+}
