@@ -74,7 +74,10 @@ fn shipped_robots_leave_the_structure_in_the_counts() {
                 flops(&e, name)
             );
         }
-        assert!(!baked.code.contains("inertia:"), "{file}: baked code reads no inertia input");
+        assert!(
+            !baked.code.contains("inertia:"),
+            "{file}: baked code reads no inertia input"
+        );
     }
 }
 
