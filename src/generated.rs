@@ -220,7 +220,7 @@ impl CompiledRobot {
 
 /// Why a robot config has no generated path in this binary.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("no generated controller for this robot is compiled in: {reason}. The compiled ones: {compiled}. The numeric path runs any robot (--path numeric); to compile in another, add its URDF to `codegen/src/targets.rs` (as Panda and UR5 are) and rebuild")]
+#[error("no generated controller for this robot is compiled in: {reason}. The compiled ones: {compiled}. The numeric path runs any robot (--path numeric); `tvsmc generate --config C --out DIR` writes this robot's generated controller as a crate of its own; to compile one into tvsmc, add its URDF to `codegen/src/targets.rs` and `src/generated.rs` (as Panda and UR5 are) and rebuild")]
 pub struct NotCompiled {
     pub reason: String,
     pub compiled: String,

@@ -90,6 +90,26 @@ enum Command {
         #[arg(long)]
         kv: bool,
     },
+    /// Write a robot config's generated controller as a standalone #![no_std] crate.
+    ///
+    /// DIR/Cargo.toml (libm only), src/lib.rs (the code, its input layouts), REPORT.md (operation
+    /// counts, the URDF's SHA-256) and tests/selfcheck.rs (the numeric path's values at 24
+    /// points: `cargo test` in DIR).
+    #[command(
+        after_help = "Example: tvsmc generate --config configs/panda-joint-sine.toml --out panda-controller"
+    )]
+    Generate {
+        /// TOML config of a URDF robot (a [robot] table).
+        #[arg(long)]
+        config: PathBuf,
+        /// Directory of the crate: missing, empty, or a crate an earlier `tvsmc generate` wrote
+        /// (replaced whole).
+        #[arg(long)]
+        out: PathBuf,
+        /// Where the inertial parameters live: an input array, or constants of the code.
+        #[arg(long, value_enum, default_value_t)]
+        inertials: cli::generate::InertialsArg,
+    },
     /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out
     /// (a robot config: `t q_1..q_n qd_1..qd_n` in, `tau_1..tau_n sigma_1..sigma_n` out).
     #[command(after_help = "Example: echo '0 -0.16 0.58 0.19 -0.11' | tvsmc serve")]
@@ -156,5 +176,10 @@ fn run(args: Cli) -> Result<(), CliError> {
         Command::Check { config } => cli::check::run(config.as_deref()),
         Command::Bench { kv } => cli::bench::run(kv),
         Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
+        Command::Generate {
+            config,
+            out,
+            inertials,
+        } => cli::generate::run(&config, &out, inertials),
     }
 }

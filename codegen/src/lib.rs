@@ -7,7 +7,9 @@
 //! - [`targets`]: what build.rs emits, the paper's arm and the n-link arm traced through
 //!   `tvsmc-core`;
 //! - [`robot`]: the controller of any serial chain (a URDF robot), the closed form of a
-//!   mechanical plant traced with the kinematics folded in.
+//!   mechanical plant traced with the kinematics folded in;
+//! - [`builder`]: [`Builder`], the build-script API: a URDF robot's controller written into
+//!   `OUT_DIR` by a user's `build.rs`.
 //!
 //! ```
 //! use num_dual::{Dual, DualNum};
@@ -29,12 +31,14 @@
 //! assert_eq!(e.fns[0].counts.calls["sincos"], 1);
 //! ```
 
+pub mod builder;
 pub mod emit;
 pub mod graph;
 pub mod robot;
 pub mod sym;
 pub mod targets;
 
+pub use builder::Builder;
 pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec};
 pub use graph::{count_ops, eval, OpCounts};
 pub use sym::Sym;

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod check;
 pub mod gains;
+pub mod generate;
 pub mod run;
 pub mod serve;
 pub mod setup;

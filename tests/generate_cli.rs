@@ -1,0 +1,309 @@
+//! `tvsmc generate` through the built binary: the standalone crate of a robot config (its four
+//! files, their contents, the same bytes on a second run, a previous crate replaced), the
+//! `--inertials baked` variant, and every refusal (a missing config, a bad URDF path, the paper's
+//! arm, a foreign or non-directory `--out`): exit 2, nothing written.
+//!
+//! Compiling the generated crate is left out (the Panda's code is about 1 MB): `cd DIR && cargo
+//! test --offline` runs its self-check by hand.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// What one run of the binary gave.
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn tvsmc(args: &[&str]) -> Out {
+    let out = Command::new(env!("CARGO_BIN_EXE_tvsmc"))
+        .args(args)
+        .output()
+        .expect("the tvsmc binary runs");
+    let out = Out {
+        code: out.status.code().expect("exited, not killed by a signal"),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    };
+    for text in [&out.stdout, &out.stderr] {
+        assert!(
+            !text.contains("panicked") && !text.contains("internal error"),
+            "tvsmc {args:?}:\n{text}"
+        );
+    }
+    out
+}
+
+/// A file of the repository.
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+/// A fresh directory under the system temp dir, removed when dropped.
+struct Temp(PathBuf);
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn temp(name: &str) -> Temp {
+    let dir =
+        std::env::temp_dir().join(format!("tvsmc-generate-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    Temp(dir)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+const FILES: [&str; 4] = [
+    "Cargo.toml",
+    "src/lib.rs",
+    "REPORT.md",
+    "tests/selfcheck.rs",
+];
+
+/// The four files of the crate in `dir`.
+fn read_crate(dir: &Path) -> Vec<String> {
+    FILES
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}")))
+        .collect()
+}
+
+/// Asserts a bad-input refusal: exit 2, an `error:` line containing each of `words`, nothing on
+/// stdout.
+fn refused(o: &Out, words: &[&str]) {
+    assert_eq!(o.code, 2, "exit code; stderr:\n{}", o.stderr);
+    assert!(o.stderr.starts_with("error: "), "{}", o.stderr);
+    for w in words {
+        assert!(o.stderr.contains(w), "stderr lacks `{w}`:\n{}", o.stderr);
+    }
+    assert!(o.stdout.is_empty(), "stdout:\n{}", o.stdout);
+}
+
+#[test]
+fn ur5_crate_has_four_files_and_the_same_bytes_on_a_second_run() {
+    let tmp = temp("ur5");
+    // A parent that does not exist yet is created.
+    let out = tmp.0.join("nested").join("ur5-controller");
+    let config = repo("configs/ur5-joint-sine.toml");
+    let args = ["generate", "--config", s(&config), "--out", s(&out)];
+    let o = tvsmc(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let expected: Vec<String> = FILES
+        .iter()
+        .map(|f| format!("wrote {}", out.join(f).display()))
+        .collect();
+    assert_eq!(o.stdout.lines().collect::<Vec<_>>(), expected);
+    assert_eq!(listing(&out), ["Cargo.toml", "REPORT.md", "src", "tests"]);
+    assert_eq!(listing(&out.join("src")), ["lib.rs"]);
+    assert_eq!(listing(&out.join("tests")), ["selfcheck.rs"]);
+    // Nothing left beside it.
+    assert_eq!(listing(&tmp.0.join("nested")), ["ur5-controller"]);
+
+    let [cargo, lib, report, selfcheck]: [String; 4] = read_crate(&out).try_into().unwrap();
+    // Cargo.toml: the package, libm only, its own workspace.
+    assert!(
+        cargo.contains("name = \"tvsmc-ur5-controller\"\n"),
+        "{cargo}"
+    );
+    assert!(cargo.contains("edition = \"2021\"\n"), "{cargo}");
+    let deps = cargo.split("[dependencies]\n").nth(1).unwrap();
+    let dep_lines: Vec<&str> = deps
+        .lines()
+        .take_while(|l| !l.starts_with('['))
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .collect();
+    assert_eq!(dep_lines, ["libm = \"0.2\""], "{cargo}");
+    assert!(cargo.lines().any(|l| l == "[workspace]"), "{cargo}");
+    // src/lib.rs: no_std, the three functions, the command.
+    for needle in [
+        "#![no_std]\n",
+        "#![forbid(unsafe_code)]\n",
+        "pub fn gains_from_jets(q: &[f64; 18], inertia: &[f64; 66], design: &[f64; 18]) -> Gains",
+        "pub fn control_from_jets(",
+        "pub fn t_rate_from_jets(",
+        "// @generated by tvsmc generate — do not edit.",
+        "//! tvsmc generate --config ",
+        "`shoulder_pan_joint`",
+    ] {
+        assert!(lib.contains(needle), "src/lib.rs lacks {needle:?}");
+    }
+    assert!(lib.starts_with("//! # `tvsmc-ur5-controller`\n"));
+    // REPORT.md: the marker, the model, both inertials modes.
+    for needle in [
+        "@generated by tvsmc generate — do not edit.",
+        "| robot | `ur5` |",
+        "| root link | `world` |",
+        "| tip link | `tool0` |",
+        "| gravity (root frame) | (0.0, 0.0, -9.81) m/s² |",
+        "| joints n | 6 |",
+        "| armature | (0.0, 0.0, 0.0, 0.0, 0.0, 0.0) kg·m²",
+        "μ = (2, …, 2)",
+        "[M_i, 0]",
+        "no elimination order is needed",
+        "## Operation counts, inertials `input` (this code)",
+        "## Operation counts, inertials `baked` (the other mode, for comparison)",
+        "| `gains_from_jets` |",
+        "ur5.urdf`",
+    ] {
+        assert!(
+            report.contains(needle),
+            "REPORT.md lacks {needle:?}:\n{report}"
+        );
+    }
+    let sha = report
+        .lines()
+        .find_map(|l| l.strip_prefix("| URDF SHA-256 | `"))
+        .and_then(|l| l.strip_suffix("` |"))
+        .unwrap();
+    assert!(
+        sha.len() == 64 && sha.chars().all(|c| c.is_ascii_hexdigit()),
+        "{sha}"
+    );
+    // The self-check: ≥ 20 points, every function, nothing but the crate.
+    let points = selfcheck.matches("\n        at: \"").count();
+    assert!(points >= 20, "{points} points");
+    assert!(selfcheck.contains(&format!("static POINTS: [Point; {points}]")));
+    assert!(selfcheck.contains("on the config's trajectory\""));
+    assert!(selfcheck.contains("\"random off-trajectory state 11\""));
+    for f in [
+        "gains_from_jets(",
+        "t_rate_from_jets(",
+        "control_from_jets(",
+    ] {
+        assert!(selfcheck.contains(f), "{f}");
+    }
+    let uses: Vec<&str> = selfcheck
+        .lines()
+        .filter(|l| l.starts_with("use ") || l.starts_with("extern crate"))
+        .collect();
+    assert_eq!(
+        uses,
+        ["use tvsmc_ur5_controller::{control_from_jets, gains_from_jets, t_rate_from_jets};"]
+    );
+    assert!(selfcheck.contains("<= 1e-10 * e.abs().max(1.0)"));
+
+    // Again: a previous crate is replaced, with the same bytes.
+    let before = read_crate(&out);
+    std::fs::write(out.join("REPORT.md.orig"), "a stray file").unwrap();
+    let o = tvsmc(&args);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(read_crate(&out) == before, "a second run changed the bytes");
+    assert!(
+        !out.join("REPORT.md.orig").exists(),
+        "the old crate is replaced whole"
+    );
+    assert_eq!(listing(&tmp.0.join("nested")), ["ur5-controller"]);
+}
+
+#[test]
+fn baked_inertials_take_no_inertia_input() {
+    let tmp = temp("baked");
+    let out = tmp.0.join("ur5");
+    let config = repo("configs/ur5-joint-sine.toml");
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&config),
+        "--out",
+        s(&out),
+        "--inertials",
+        "baked",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let [_, lib, report, selfcheck]: [String; 4] = read_crate(&out).try_into().unwrap();
+    assert!(lib.contains("pub fn gains_from_jets(q: &[f64; 18], design: &[f64; 18]) -> Gains"));
+    assert!(lib.contains("--inertials baked"));
+    assert!(report.contains("## Operation counts, inertials `baked` (this code)"));
+    assert!(report.contains("## Operation counts, inertials `input` (the other mode"));
+    assert!(!selfcheck.contains("inertia:"));
+    assert!(selfcheck.contains("gains_from_jets(&p.q, &p.design)"));
+}
+
+#[test]
+fn bad_configs_exit_2_and_write_nothing() {
+    let tmp = temp("bad");
+    let out = tmp.0.join("out");
+    // No such file.
+    let missing = tmp.0.join("missing.toml");
+    let o = tvsmc(&["generate", "--config", s(&missing), "--out", s(&out)]);
+    refused(&o, &["--config", "missing.toml", "cannot read"]);
+    // A URDF path that does not exist.
+    let text = std::fs::read_to_string(repo("configs/ur5-joint-sine.toml"))
+        .unwrap()
+        .replace("\"../robots/ur5.urdf\"", "\"no-such-robot.urdf\"");
+    assert!(text.contains("no-such-robot.urdf"));
+    let bad = tmp.0.join("bad-urdf.toml");
+    std::fs::write(&bad, text).unwrap();
+    let o = tvsmc(&["generate", "--config", s(&bad), "--out", s(&out)]);
+    refused(&o, &["robot.urdf", "no-such-robot.urdf"]);
+    // The paper's arm.
+    let arm = repo("configs/s1-pp-csmc.toml");
+    let o = tvsmc(&["generate", "--config", s(&arm), "--out", s(&out)]);
+    refused(&o, &["--config", "the paper's arm", "generated/arm.rs"]);
+    // A bad flag value.
+    let config = repo("configs/ur5-joint-sine.toml");
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&config),
+        "--out",
+        s(&out),
+        "--inertials",
+        "heavy",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--inertials"), "{}", o.stderr);
+    // Nothing was written, no temporary left.
+    assert_eq!(listing(&tmp.0), ["bad-urdf.toml"]);
+}
+
+#[test]
+fn a_foreign_out_directory_is_refused() {
+    let tmp = temp("foreign");
+    let config = repo("configs/ur5-joint-sine.toml");
+    // A non-empty directory that tvsmc generate did not write.
+    let foreign = tmp.0.join("mine");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "keep me").unwrap();
+    std::fs::write(foreign.join("REPORT.md"), "# my own report\n").unwrap();
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&foreign)]);
+    refused(
+        &o,
+        &["--out", "mine", "not a crate written by tvsmc generate"],
+    );
+    assert_eq!(listing(&foreign), ["REPORT.md", "notes.txt"]);
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("notes.txt")).unwrap(),
+        "keep me"
+    );
+    // A file.
+    let file = tmp.0.join("file");
+    std::fs::write(&file, "x").unwrap();
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&file)]);
+    refused(&o, &["--out", "not a directory"]);
+    assert_eq!(listing(&tmp.0), ["file", "mine"]);
+    // An empty directory is fine.
+    let empty = tmp.0.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&empty)]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert_eq!(listing(&empty), ["Cargo.toml", "REPORT.md", "src", "tests"]);
+}
