@@ -14,6 +14,7 @@ use tvsmc_core::layout::{self, CHAIN_JET_LEN};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::placement::{residual, Design};
 use tvsmc_core::reference::JointReference;
+use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
 use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::law::{ContinuousSmc, Law};
@@ -26,17 +27,6 @@ fn close(what: &str, at: &str, gen: &[f64], num: &[f64]) {
     for (k, (&g, &n)) in gen.iter().zip(num).enumerate() {
         let err = (g - n).abs() / n.abs().max(1.0);
         assert!(err <= 1e-10, "{what}[{k}] {at}: generated {g}, numeric {n}");
-    }
-}
-
-/// Deterministic pseudo-random numbers in [−1, 1) (xorshift).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 }
 
@@ -156,23 +146,9 @@ fn check_robot(file: &str, gen: &Generated) {
     }
     let mut rng = Rng(0x5eed ^ n as u64);
     for k in 0..24 {
-        let mut chain = c.run.design.clone();
-        chain.add_tip_payload(1.0 + rng.next());
-        for link in &mut chain.links {
-            let s = 1.0 + 0.3 * rng.next();
-            link.mass *= s;
-            link.inertia = link.inertia.map(|row| row.map(|x| x * s));
-            link.armature = 0.05 * (1.0 + rng.next());
-        }
-        let q: Vec<Jet<f64, L>> = (0..n)
-            .map(|_| Jet::from_derivatives(&[2.0 * rng.next(), 1.5 * rng.next(), 3.0 * rng.next()]))
-            .collect();
-        let design = Design {
-            lambda: (0..n).map(|_| 1.0 + 0.5 * rng.next()).collect(),
-            alpha: (0..n)
-                .map(|_| vec![100.0 + 50.0 * rng.next(), 20.0 + 5.0 * rng.next()])
-                .collect(),
-        };
+        let chain = perturbed_chain(&c.run.design, &mut rng);
+        let q = random_jets(n, &mut rng);
+        let design = random_design(n, &mut rng);
         compare(
             gen,
             &chain,

@@ -24,6 +24,7 @@ pub mod placement;
 pub mod plant;
 pub mod real;
 pub mod reference;
+pub mod sample;
 pub mod sliding;
 pub mod spatial;
 pub mod waypoints;

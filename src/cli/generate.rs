@@ -32,6 +32,7 @@ use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, CHAIN_JET_LEN};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::JointReference;
+use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
 use tvsmc_runtime::output::OutputError;
@@ -523,17 +524,6 @@ struct Recorded {
     outputs: Vec<(&'static str, Vec<f64>)>,
 }
 
-/// Deterministic pseudo-random numbers in [−1, 1) (xorshift).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
 /// The numeric path at one point.
 fn record_at(
     at: String,
@@ -614,25 +604,12 @@ fn record(config: &RobotConfig, info: &GenerationInfo) -> Result<Vec<Recorded>, 
         points.push(record_at(at, &info.chain, &design, &q, &mut rng)?);
     }
     for k in 0..RANDOM_POINTS {
-        let mut chain = info.chain.clone();
-        if info.inertials == Inertials::Input {
-            chain.add_tip_payload(1.0 + rng.next());
-            for link in &mut chain.links {
-                let s = 1.0 + 0.3 * rng.next();
-                link.mass *= s;
-                link.inertia = link.inertia.map(|row| row.map(|v| v * s));
-                link.armature = 0.05 * (1.0 + rng.next());
-            }
-        }
-        let q: Vec<Jet<f64, CHAIN_JET_LEN>> = (0..n)
-            .map(|_| Jet::from_derivatives(&[2.0 * rng.next(), 1.5 * rng.next(), 3.0 * rng.next()]))
-            .collect();
-        let design = Design {
-            lambda: (0..n).map(|_| 1.0 + 0.5 * rng.next()).collect(),
-            alpha: (0..n)
-                .map(|_| vec![100.0 + 50.0 * rng.next(), 20.0 + 5.0 * rng.next()])
-                .collect(),
+        let chain = match info.inertials {
+            Inertials::Input => perturbed_chain(&info.chain, &mut rng),
+            Inertials::Baked => info.chain.clone(),
         };
+        let q = random_jets(n, &mut rng);
+        let design = random_design(n, &mut rng);
         let at = format!("random off-trajectory state {k}");
         points.push(record_at(at, &chain, &design, &q, &mut rng)?);
     }

@@ -11,6 +11,7 @@ use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, CHAIN_JET_LEN};
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{JointReference, JointSine};
+use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
 
 const N: usize = 7;
@@ -23,17 +24,6 @@ fn close(what: &str, at: &str, got: &[f64], expected: &[f64]) {
             (g - e).abs() <= 1e-10 * e.abs().max(1.0),
             "{what}[{k}] {at}: generated {g:?}, numeric {e:?}"
         );
-    }
-}
-
-/// Deterministic pseudo-random numbers in [−1, 1) (xorshift).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
     }
 }
 
@@ -123,23 +113,9 @@ fn generated_equals_numeric_along_a_trajectory_and_off_it() {
     }
     // 12 random jets, a perturbed model (inputs of the code: no rebuild) and another design.
     for k in 0..12 {
-        let mut model = chain.clone();
-        model.add_tip_payload(1.0 + rng.next());
-        for link in &mut model.links {
-            let s = 1.0 + 0.3 * rng.next();
-            link.mass *= s;
-            link.inertia = link.inertia.map(|row| row.map(|v| v * s));
-            link.armature = 0.05 * (1.0 + rng.next());
-        }
-        let q: Vec<Jet<f64, CHAIN_JET_LEN>> = (0..N)
-            .map(|_| Jet::from_derivatives(&[2.0 * rng.next(), 1.5 * rng.next(), 3.0 * rng.next()]))
-            .collect();
-        let design = Design {
-            lambda: (0..N).map(|_| 1.0 + 0.5 * rng.next()).collect(),
-            alpha: (0..N)
-                .map(|_| vec![100.0 + 50.0 * rng.next(), 20.0 + 5.0 * rng.next()])
-                .collect(),
-        };
+        let model = perturbed_chain(&chain, &mut rng);
+        let q = random_jets(N, &mut rng);
+        let design = random_design(N, &mut rng);
         let x: Vec<f64> = (0..2 * N).map(|_| 2.0 * rng.next()).collect();
         compare(&model, &design, &q, &x, &format!("at random state {k}"));
     }
