@@ -227,8 +227,8 @@ pub struct NotCompiled {
 }
 
 /// The generated path for a URDF robot as a [`GainSource`]: the compiled-in `gains_from_jets`
-/// of a robot with the config's kinematics, fed with the config's reference jets, inertial
-/// parameters (payload and armature included) and design.
+/// of a robot with the config's kinematics, fed with the config's reference jets, the inertial
+/// parameters of its design model (`[robot] armature` included) and its design.
 #[derive(Clone)]
 pub struct GeneratedRobotSource {
     robot: &'static str,
