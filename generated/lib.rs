@@ -9,6 +9,11 @@ pub mod arm {
     include!("arm.rs");
 }
 
+/// The paper's 2-link arm in single precision.
+pub mod arm_f32 {
+    include!("arm_f32.rs");
+}
+
 /// A planar 3-link rigid arm.
 pub mod arm3 {
     include!("arm3.rs");

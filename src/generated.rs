@@ -52,6 +52,37 @@ pub mod stdmath {
     }
 }
 
+/// The single-precision functions the f32 code calls as `libm::…f`, backed by std like
+/// [`stdmath`].
+pub mod stdmath_f32 {
+    #[inline]
+    pub fn sincosf(x: f32) -> (f32, f32) {
+        x.sin_cos()
+    }
+    #[inline]
+    pub fn sqrtf(x: f32) -> f32 {
+        x.sqrt()
+    }
+    #[inline]
+    pub fn acosf(x: f32) -> f32 {
+        x.acos()
+    }
+    #[inline]
+    pub fn atan2f(y: f32, x: f32) -> f32 {
+        y.atan2(x)
+    }
+    #[inline]
+    pub fn copysignf(x: f32, y: f32) -> f32 {
+        x.copysign(y)
+    }
+}
+
+/// The paper's 2-link arm in single precision: the functions of [`arm`] on f32.
+pub mod arm_f32 {
+    use super::stdmath_f32 as libm;
+    include!(concat!(env!("OUT_DIR"), "/arm_f32.rs"));
+}
+
 /// The paper's 2-link arm: `gains(t, reference, model, design)`, `control`, `gains_from_jets`,
 /// `t_rate_from_jets`.
 pub mod arm {
@@ -79,9 +110,17 @@ pub mod ur5 {
 }
 
 /// The emitted texts, by file name, as build.rs wrote them (for the freshness test).
-pub const SOURCES: [(&str, &str); 9] = [
+pub const SOURCES: [(&str, &str); 11] = [
     ("arm.rs", include_str!(concat!(env!("OUT_DIR"), "/arm.rs"))),
     ("arm.md", include_str!(concat!(env!("OUT_DIR"), "/arm.md"))),
+    (
+        "arm_f32.rs",
+        include_str!(concat!(env!("OUT_DIR"), "/arm_f32.rs")),
+    ),
+    (
+        "arm_f32.md",
+        include_str!(concat!(env!("OUT_DIR"), "/arm_f32.md")),
+    ),
     (
         "arm3.rs",
         include_str!(concat!(env!("OUT_DIR"), "/arm3.rs")),

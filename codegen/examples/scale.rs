@@ -331,6 +331,7 @@ impl Variant {
         let opts = EmitOptions {
             generated_by: "codegen/examples/scale.rs",
             split_at,
+            ..EmitOptions::default()
         };
         let mut ms = Vec::new();
         let mut emitted = None;

@@ -64,6 +64,64 @@ pub struct EmitOptions {
     /// computes into the output struct; values a later part reads go through a local
     /// `carry: [f64; _]` array whose slots are reused once dead. `None`: never split.
     pub split_at: Option<usize>,
+    /// The floating-point type of every input, output, literal and local ([`Precision`]).
+    pub precision: Precision,
+}
+
+/// The floating-point type of the emitted code. The trace is the same; only the text differs:
+/// with [`Precision::F32`] the inputs, outputs and locals are `f32`, each constant is the
+/// nearest `f32` (shortest round-trip literal), and `libm` is called by its single-precision
+/// names (`sincosf`, `sqrtf`, …).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    #[default]
+    F64,
+    F32,
+}
+
+impl Precision {
+    /// `f64` or `f32`.
+    pub fn type_name(self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+
+    fn ty(self) -> Ident {
+        ident(self.type_name())
+    }
+
+    /// The `libm` function of this precision (`sincos` → `sincosf` for f32).
+    fn libm(self, f64_name: &str) -> Ident {
+        match self {
+            Precision::F64 => ident(f64_name),
+            Precision::F32 => ident(&format!("{f64_name}f")),
+        }
+    }
+
+    /// A literal of this precision for the constant `c` ([`literal`] for f64).
+    fn literal(self, c: f64, context: &str) -> TokenStream {
+        match self {
+            Precision::F64 => literal(c, context),
+            Precision::F32 => {
+                let single = c as f32;
+                assert!(
+                    c.is_finite() && single.is_finite(),
+                    "tvsmc-codegen: constant {c} in `{context}` is not a finite f32"
+                );
+                let single = if single == 0.0 { 0.0 } else { single };
+                let lit: TokenStream = format!("{:?}", single.abs())
+                    .parse()
+                    .expect("f32 Debug output is a valid literal");
+                if single < 0.0 {
+                    quote! { (-#lit) }
+                } else {
+                    lit
+                }
+            }
+        }
+    }
 }
 
 impl Default for EmitOptions {
@@ -71,6 +129,7 @@ impl Default for EmitOptions {
         EmitOptions {
             generated_by: "tvsmc-codegen",
             split_at: Some(DEFAULT_SPLIT_AT),
+            precision: Precision::F64,
         }
     }
 }
@@ -174,12 +233,13 @@ struct FnCtx<'a> {
     g: &'a Graph,
     names: BTreeMap<NodeId, Ident>,
     context: &'a str,
+    precision: Precision,
 }
 
 impl FnCtx<'_> {
     fn operand(&self, id: NodeId) -> TokenStream {
         match self.g.op(id) {
-            Op::Const(bits) => literal(f64::from_bits(bits), self.context),
+            Op::Const(bits) => self.precision.literal(f64::from_bits(bits), self.context),
             _ => {
                 let n = &self.names[&id];
                 quote! { #n }
@@ -226,7 +286,13 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
             names.insert(id as NodeId, ident(&format!("x{k}")));
         }
     }
-    let cx = FnCtx { g, names, context };
+    let cx = FnCtx {
+        g,
+        names,
+        context,
+        precision: opts.precision,
+    };
+    let sincos = opts.precision.libm("sincos");
     let named = |ids: &[NodeId]| -> Vec<NodeId> {
         ids.iter()
             .copied()
@@ -296,19 +362,19 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
                 stmts.push(Stmt {
                     defs: vec![id, pairs[&id]],
                     uses: named(&[a]),
-                    tokens: quote! { let (#lhs, #c) = libm::sincos(#arg); },
+                    tokens: quote! { let (#lhs, #c) = libm::#sincos(#arg); },
                     input: false,
                 });
                 continue;
             }
             Op::Un(Func::Cos, _) if paired_cos.contains(&id) => continue,
             Op::Un(f, a) => {
-                let f = ident(f.libm_name());
+                let f = opts.precision.libm(f.libm_name());
                 let a = cx.operand(a);
                 quote! { libm::#f(#a) }
             }
             Op::Bin(f, a, b) => {
-                let f = ident(f.libm_name());
+                let f = opts.precision.libm(f.libm_name());
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { libm::#f(#a, #b) }
             }
@@ -322,10 +388,11 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
     }
 
     let out = ident(&spec.out_struct);
+    let ty = opts.precision.ty();
     let args = spec.inputs.iter().map(|(a, n)| {
         let a = ident(a);
         let n = proc_macro2::Literal::usize_unsuffixed(*n);
-        quote! { #a: &[f64; #n] }
+        quote! { #a: &[#ty; #n] }
     });
     let args: Vec<TokenStream> = args.collect();
     let name = ident(&spec.name);
@@ -382,7 +449,7 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
         ));
         let f = ident(f);
         let n = proc_macro2::Literal::usize_unsuffixed(vals.len());
-        quote! { #d pub #f: [f64; #n] }
+        quote! { #d pub #f: [#ty; #n] }
     });
     let sdoc = doc_attrs(&format!("Outputs of [`{}`].", spec.name));
     let struct_tokens = quote! {
@@ -489,6 +556,11 @@ fn split_body(
     }
 
     let (carry, out_v, out_ty) = (ident(CARRY), ident(OUT), ident(&spec.out_struct));
+    let ty = cx.precision.ty();
+    let zero = match cx.precision {
+        Precision::F64 => quote! { 0.0f64 },
+        Precision::F32 => quote! { 0.0f32 },
+    };
     let n_slots = proc_macro2::Literal::usize_unsuffixed(slots);
     let lit = |s: usize| proc_macro2::Literal::usize_unsuffixed(s);
     let al = allows();
@@ -537,7 +609,7 @@ fn split_body(
             #al
             fn #pname(
                 #(#args,)*
-                #carry: &mut [f64; #n_slots],
+                #carry: &mut [#ty; #n_slots],
                 #out_v: &mut #out_ty,
             ) {
                 #(#body)*
@@ -549,7 +621,7 @@ fn split_body(
     // the output struct: constants and inputs in place, computed entries written by the parts
     let value = |v: &Sym| -> TokenStream {
         match cx.g.op(v.id()) {
-            Op::Const(bits) => literal(f64::from_bits(bits), &spec.name),
+            Op::Const(bits) => cx.precision.literal(f64::from_bits(bits), &spec.name),
             Op::Input { arg, index } => {
                 let (a, i) = (ident(&spec.inputs[arg as usize].0), lit(index as usize));
                 quote! { #a[#i] }
@@ -564,7 +636,7 @@ fn split_body(
     });
     let body = quote! {
         let mut #out_v = #out_ty { #(#field_inits),* };
-        let mut #carry = [0.0f64; #n_slots];
+        let mut #carry = [#zero; #n_slots];
         #(#calls)*
         #out_v
     };
@@ -752,6 +824,39 @@ mod tests {
             ..EmitOptions::default()
         };
         emit_module("Module doc.", &[spec], &opts)
+    }
+
+    /// The same trace in f32: every type, literal and libm call single precision, the same
+    /// operations.
+    #[test]
+    fn single_precision_changes_the_text_only() {
+        let emit = |precision| {
+            graph::reset();
+            let x = Sym::input(0, 0, 0.7);
+            let y = x.sin() * x.cos() + x * 0.1 - 1e-40;
+            let spec = FnSpec {
+                name: "demo".into(),
+                doc: String::new(),
+                inputs: vec![("q".into(), 1)],
+                out_struct: "Demo".into(),
+                outputs: vec![("y".into(), vec![y, (x * x).sqrt()])],
+            };
+            let opts = EmitOptions {
+                precision,
+                ..EmitOptions::default()
+            };
+            emit_module("Doc.", &[spec], &opts)
+        };
+        let (double, single) = (emit(Precision::F64), emit(Precision::F32));
+        let c = &single.code;
+        syn::parse_str::<syn::File>(c).expect("f32 code parses");
+        assert!(c.contains("pub fn demo(q: &[f32; 1]) -> Demo {"), "{c}");
+        assert!(c.contains("pub y: [f32; 2],"));
+        assert!(c.contains("libm::sincosf(x0)") && c.contains("libm::sqrtf("));
+        assert!(!c.contains("f64"), "{c}");
+        // 1e-40 is an f32 subnormal: its nearest f32, shortest literal
+        assert!(c.contains(&format!("{:?}", 1e-40f64 as f32)), "{c}");
+        assert_eq!(single.fns[0].counts, double.fns[0].counts);
     }
 
     #[test]

@@ -39,6 +39,6 @@ pub mod sym;
 pub mod targets;
 
 pub use builder::Builder;
-pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec};
+pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec, Precision};
 pub use graph::{count_ops, eval, OpCounts};
 pub use sym::Sym;

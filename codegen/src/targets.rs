@@ -14,7 +14,7 @@
 //! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
 //! given per plant below.
 
-use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec};
+use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec, Precision};
 use crate::graph;
 use crate::sym::Sym;
 use tvsmc_core::arm::{ArmModel, ArmParams};
@@ -281,6 +281,15 @@ fn build_rs() -> EmitOptions {
 
 /// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
 pub fn arm() -> Emitted {
+    arm_in(Precision::F64)
+}
+
+/// [`arm`] in single precision (`generated/arm_f32.rs`): the same trace, f32 text.
+pub fn arm_f32() -> Emitted {
+    arm_in(Precision::F32)
+}
+
+fn arm_in(precision: Precision) -> Emitted {
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
@@ -298,8 +307,14 @@ pub fn arm() -> Emitted {
          Specialized by STEP 1 to μ = {:?}, elimination order of Rᵀ {:?}, jets of length {ARM_JET_LEN}.\n\
          model = [J1 + m1 r1², J2 + m2 r2², m2 r2 l1, extra M11 term] (kg·m²);\n\
          reference = [cx, cy, radius, period, l1, l2] (m, m, m, s, m, m);\n\
-         design = [λ1, λ2, α¹0, α¹1, α²0, α²1].",
-        s.mu, s.order
+         design = [λ1, λ2, α¹0, α¹1, α²0, α²1].{}",
+        s.mu,
+        s.order,
+        match precision {
+            Precision::F64 => "",
+            Precision::F32 =>
+                "\nSingle precision: every input, output and constant is f32 (libm's f32 functions).",
+        }
     );
     emit_plant::<_, _, ARM_JET_LEN>(
         &doc,
@@ -323,7 +338,10 @@ pub fn arm() -> Emitted {
         &design,
         &arm_x_sample(&q_sample),
         &DEFAULT_SLIDING,
-        &build_rs(),
+        &EmitOptions {
+            precision,
+            ..build_rs()
+        },
     )
 }
 
@@ -449,11 +467,12 @@ pub fn ur5() -> Emitted {
     shipped(&UR5)
 }
 
-/// Every module `build.rs` emits, by file stem: the paper's arm, the 3-link arm, and the
-/// shipped robots.
+/// Every module `build.rs` emits, by file stem: the paper's arm (f64 and f32), the 3-link
+/// arm, and the shipped robots.
 pub fn all() -> Vec<(&'static str, Emitted)> {
     vec![
         ("arm", arm()),
+        ("arm_f32", arm_f32()),
         ("arm3", nlink(3)),
         ("panda", panda()),
         ("ur5", ur5()),

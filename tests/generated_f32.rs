@@ -1,0 +1,83 @@
+//! What single precision costs: the paper's arm's generated controller map in f32
+//! (`generated/arm_f32.rs`, the same trace as `arm.rs` emitted with `Precision::F32`) against
+//! the f64 one, along the paper's circle and at perturbed states. The error of a map is
+//! ‖τ₃₂ − τ₆₄‖∞ / ‖τ₆₄‖∞ per point (σ likewise), the largest over the points, both maps fed the
+//! same (f32-representable) inputs; `cargo test --test generated_f32 -- --nocapture` prints the
+//! figures. σ = S T (x − x*) loses digits to the cancellation in x − x* near the reference.
+
+use tvsmc::cli::bench::SLIDING;
+use tvsmc::generated::{arm, arm_f32};
+use tvsmc_core::arm::ArmParams;
+use tvsmc_core::layout;
+use tvsmc_core::placement::Design;
+use tvsmc_core::reference::Circle;
+use tvsmc_core::sample::Rng;
+
+fn f32s<const N: usize>(v: &[f64]) -> [f32; N] {
+    std::array::from_fn(|i| v[i] as f32)
+}
+
+/// `v` rounded to f32 and back: the f64 map then sees exactly the f32 map's inputs.
+fn rounded<const N: usize>(v: &[f64]) -> [f64; N] {
+    std::array::from_fn(|i| v[i] as f32 as f64)
+}
+
+fn rel(a: &[f32], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let err = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (&x, &y)| m.max((x as f64 - y).abs()));
+    err / scale
+}
+
+/// The largest relative errors of τ and σ at 400 times along the circle, the state off the
+/// reference by up to `offset` (rad, rad/s), and how many points were left out because a σ_i
+/// is within 1e-4 of 0 (there sgn σ_i may differ between the precisions: the law switches).
+fn worst(offset: f64) -> (f64, f64, usize) {
+    let (rv, mv) = (
+        rounded::<6>(&layout::circle(&Circle::paper())),
+        rounded::<4>(&layout::arm_model(&ArmParams::paper())),
+    );
+    let dv: [f64; 6] = rounded(&layout::design(&Design::default_for(2)));
+    let sliding: [f64; 6] = rounded(&SLIDING);
+    let mut rng = Rng(0xf32);
+    let (mut tau, mut sigma, mut skipped) = (0.0f64, 0.0f64, 0);
+    for k in 0..400 {
+        let t = (k as f64 * 0.025) as f32 as f64;
+        let xs = arm::gains(&[t], &rv, &mv, &dv).xs;
+        let x: [f64; 4] = rounded(&std::array::from_fn::<f64, 4, _>(|i| {
+            xs[i] + offset * rng.next()
+        }));
+        let c64 = arm::control(&[t], &rv, &mv, &dv, &x, &sliding);
+        if c64.sigma.iter().any(|s| s.abs() < 1e-4) {
+            skipped += 1;
+            continue;
+        }
+        let c32 = arm_f32::control(
+            &[t as f32],
+            &f32s(&rv),
+            &f32s(&mv),
+            &f32s(&dv),
+            &f32s(&x),
+            &f32s(&sliding),
+        );
+        tau = tau.max(rel(&c32.tau, &c64.tau));
+        sigma = sigma.max(rel(&c32.sigma, &c64.sigma));
+    }
+    (tau, sigma, skipped)
+}
+
+#[test]
+fn single_precision_errors_of_the_arm() {
+    for offset in [0.001, 0.01, 0.1] {
+        let (tau, sigma, skipped) = worst(offset);
+        eprintln!(
+            "offset {offset}: τ relative error {tau:.2e}, σ relative error {sigma:.2e} \
+             ({skipped} of 400 points with |σ_i| < 1e-4 left out)"
+        );
+        // Issue 13's goal for the paper's arm: τ to 1e-5 relative.
+        assert!(tau <= 1e-5, "offset {offset}: τ relative error {tau:e}");
+        assert!(sigma.is_finite() && skipped < 100);
+    }
+}
