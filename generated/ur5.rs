@@ -13134,7 +13134,7 @@ pub struct Control {
     pub sigma: [f64; 6],
 }
 
-/// The controller map x → (τ, σ) of the continuous sliding-mode law (33)–(41) on the gains of [`gains_from_jets`]: τ = u* + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*; no boundary layer, no friction feed-forward, sgn as f64::signum. `x` = (q, q̇); `sliding` = [s0_1 … s0_n, q_1 … q_n, k_1 … k_n].
+/// The controller map x → (τ, σ) of the continuous sliding-mode law (33)–(41) on the gains of [`gains_from_jets`]: τ = u* + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*; no boundary layer, no friction feed-forward, sgn as `signum` (sgn(±0) = ±1). `x` = (q, q̇); `sliding` = [s0_1 … s0_n, q_1 … q_n, k_1 … k_n].
 ///
 /// Operations: 4518 add, 5206 mul, 6 div, 11 transcendental (6 copysign, 5 sincos).
 ///

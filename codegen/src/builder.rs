@@ -46,7 +46,7 @@
 //! returns a [`GenerationInfo`]: what was generated from what (the URDF's SHA-256 included),
 //! for reports; `tvsmc generate` is built on it.
 
-use crate::emit::{EmitOptions, Emitted, EmittedFn};
+use crate::emit::{EmitOptions, Emitted, EmittedFn, Precision};
 use crate::robot::{robot, RobotTarget};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -215,6 +215,7 @@ pub struct Builder {
     armature: Option<Vec<f64>>,
     module: Option<String>,
     generated_by: &'static str,
+    precision: Precision,
 }
 
 impl Builder {
@@ -230,6 +231,7 @@ impl Builder {
             armature: None,
             module: None,
             generated_by: "tvsmc-codegen Builder",
+            precision: Precision::F64,
         }
     }
 
@@ -257,6 +259,14 @@ impl Builder {
     /// `-`). Default: the URDF file's stem, other characters replaced by `_`.
     pub fn module(mut self, module: impl Into<String>) -> Self {
         self.module = Some(module.into());
+        self
+    }
+
+    /// The floating-point type of the code ([`Precision`]; default f64): with
+    /// `Precision::F32` every input, output and constant is f32 and libm's f32 functions are
+    /// called, for targets without double-precision hardware.
+    pub fn precision(mut self, precision: Precision) -> Self {
+        self.precision = precision;
         self
     }
 
@@ -362,6 +372,7 @@ impl Builder {
         let armature: Vec<f64> = parsed.chain.links.iter().map(|l| l.armature).collect();
         let opts = EmitOptions {
             generated_by: self.generated_by,
+            precision: self.precision,
             ..EmitOptions::default()
         };
         let emit = |mode: Inertials| {
@@ -541,6 +552,25 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names.len(), 2, "{names:?}");
+    }
+
+    #[test]
+    fn single_precision_code_is_f32_throughout() {
+        let tmp = Temp::new("f32");
+        let urdf = tmp.0.join("pendulum.urdf");
+        std::fs::write(&urdf, PENDULUM).unwrap();
+        let single = Builder::new(&urdf, "end")
+            .precision(Precision::F32)
+            .emit()
+            .unwrap()
+            .0;
+        let double = Builder::new(&urdf, "end").emit().unwrap().0;
+        assert!(single.code.contains("pub fn gains_from_jets(q: &[f32; 3]"));
+        assert!(!single.code.contains("f64"));
+        assert!(single.code.contains("libm::sincosf("));
+        for (a, b) in single.fns.iter().zip(&double.fns) {
+            assert_eq!(a.counts, b.counts, "{}", a.name);
+        }
     }
 
     #[test]

@@ -92,8 +92,8 @@ each row-major, from joint jets: `q[3i + k]` is the k-th time derivative of join
 const CONTROL_DOC: &str = "The controller map x → (τ, σ) of the continuous sliding-mode law \
 (33)–(41) on the gains of [`gains_from_jets`]: τ = u* + Δu, Δu = Λ⁻¹(−D Δx + v), \
 v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*; no boundary layer, no \
-friction feed-forward, sgn as f64::signum. `x` = (q, q̇); `sliding` = [s0_1 … s0_n, q_1 … q_n, \
-k_1 … k_n].";
+friction feed-forward, sgn as `signum` (sgn(±0) = ±1). `x` = (q, q̇); `sliding` = [s0_1 … s0_n, \
+q_1 … q_n, k_1 … k_n].";
 const RATE_DOC: &str = "Ṫ(t), the time derivative of T(t) of (25), row-major, for checking \
 identity (26): Ṫ + T(A − BΛ⁻¹D) − A*T = 0. Inputs as for [`gains_from_jets`].";
 
