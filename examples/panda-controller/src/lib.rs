@@ -20,3 +20,9 @@
 pub mod panda {
     include!(concat!(env!("OUT_DIR"), "/panda.rs"));
 }
+
+/// The same controller in single precision (`Builder::precision(Precision::F32)`): f32 inputs,
+/// outputs and constants, libm's f32 functions.
+pub mod panda_f32 {
+    include!(concat!(env!("OUT_DIR"), "/panda_f32.rs"));
+}

@@ -120,3 +120,61 @@ fn generated_equals_numeric_along_a_trajectory_and_off_it() {
         compare(&model, &design, &q, &x, &format!("at random state {k}"));
     }
 }
+
+/// What single precision costs on Panda: `panda_f32::control_from_jets` against the f64 code on
+/// the same (f32-representable) inputs, along the joint sine with the state off the reference by
+/// up to 0.01 and 0.1 (rad, rad/s); the error is ‖τ₃₂ − τ₆₄‖∞ / ‖τ₆₄‖∞, the largest over 200
+/// points (`cargo test -p panda-controller -- --nocapture` prints it). Points with |σ_i| < 1e-4,
+/// where sgn σ_i may differ, are left out.
+#[test]
+fn single_precision_error_of_tau() {
+    use panda_controller::panda_f32;
+    let model = panda_chain().model::<f64>();
+    let round = |v: &[f64]| -> Vec<f64> { v.iter().map(|&x| x as f32 as f64).collect() };
+    let inertia: [f64; 11 * N] = round(&layout::chain_inertia(&model)).try_into().unwrap();
+    let d: [f64; 3 * N] = round(&layout::design(&Design::default_for(N)))
+        .try_into()
+        .unwrap();
+    let sliding: [f64; 3 * N] = [[10.0; N], [0.5; N], [5.0; N]].concat().try_into().unwrap();
+    let single = |v: &[f64]| -> Vec<f32> { v.iter().map(|&x| x as f32).collect() };
+    let sine = JointSine {
+        center: vec![0.0, 0.2, 0.0, -1.8, 0.0, 1.9, 0.8],
+        amplitude: vec![0.5, 0.3, 0.5, 0.4, 0.6, 0.4, 0.7],
+        period: vec![8.0, 7.2, 6.4, 5.6, 4.8, 4.0, 3.6],
+        phase: vec![0.0; N],
+    };
+    let mut rng = Rng(0xf32f);
+    for offset in [0.01, 0.1] {
+        let mut worst = 0.0f64;
+        for k in 0..200 {
+            let t = k as f64 * 0.05;
+            let q = sine.joints(Jet::<f64, CHAIN_JET_LEN>::variable(t));
+            let qf: [f64; 3 * N] = round(&layout::joint_jets(&q)).try_into().unwrap();
+            let xs = panda::gains_from_jets(&qf, &inertia, &d).xs;
+            let x: [f64; 2 * N] = round(&xs.map(|v| v + offset * rng.next()))
+                .try_into()
+                .unwrap();
+            let c64 = panda::control_from_jets(&qf, &inertia, &d, &x, &sliding);
+            if c64.sigma.iter().any(|s| s.abs() < 1e-4) {
+                continue;
+            }
+            let c32 = panda_f32::control_from_jets(
+                &single(&qf).try_into().unwrap(),
+                &single(&inertia).try_into().unwrap(),
+                &single(&d).try_into().unwrap(),
+                &single(&x).try_into().unwrap(),
+                &single(&sliding).try_into().unwrap(),
+            );
+            let scale = c64.tau.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let err = c32
+                .tau
+                .iter()
+                .zip(&c64.tau)
+                .fold(0.0f64, |m, (&a, &b)| m.max((a as f64 - b).abs()));
+            worst = worst.max(err / scale);
+        }
+        eprintln!("Panda f32, offset {offset}: τ relative error {worst:.2e}");
+        // The goal issue 13 sets for the paper's arm, 1e-5, holds here too.
+        assert!(worst <= 1e-5, "offset {offset}: {worst:e}");
+    }
+}
