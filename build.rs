@@ -8,11 +8,9 @@
 use std::path::Path;
 
 fn write(dir: &Path, name: &str, text: &str) {
-    let path = dir.join(name);
-    // Leave an identical file untouched so that rustc does not rebuild for nothing.
-    if std::fs::read_to_string(&path).ok().as_deref() != Some(text) {
-        std::fs::write(&path, text).unwrap_or_else(|e| panic!("writing {}: {e}", path.display()));
-    }
+    // An identical file stays untouched, so that rustc does not rebuild for nothing.
+    tvsmc_codegen::builder::write_if_changed(&dir.join(name), text)
+        .unwrap_or_else(|e| panic!("{e}"));
 }
 
 fn main() {

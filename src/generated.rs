@@ -1,8 +1,8 @@
 //! The code `build.rs` emitted into OUT_DIR (the same text is checked in under `generated/`),
 //! and the generated path as a [`GainSource`].
 
+use tvsmc_codegen::targets::{self, Shipped};
 use tvsmc_core::arm::ArmParams;
-use tvsmc_core::chain::ChainParams;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, CHAIN_JET_LEN};
 use tvsmc_core::placement::Design;
@@ -205,30 +205,19 @@ impl GainSource for GeneratedSource {
     }
 }
 
-/// Joints of the largest robot compiled in (the stack buffer of [`GeneratedRobotSource`]).
-const MAX_COMPILED_DOF: usize = 7;
-
-/// A serial chain whose controller build.rs compiled in: where its model comes from, and its
-/// generated `gains_from_jets` behind a slice signature.
+/// A serial chain whose controller build.rs compiled in: the robot it was generated for
+/// ([`tvsmc_codegen::targets::Shipped`]) and its generated `gains_from_jets` behind a slice
+/// signature.
 pub struct CompiledRobot {
-    /// Module and file stem (`generated/{name}.rs`).
-    pub name: &'static str,
-    /// The URDF it was generated from (`robots/…`, relative to the repository).
-    pub urdf_path: &'static str,
-    urdf: &'static str,
-    /// The tip link of the chain.
-    pub tip: &'static str,
+    pub robot: &'static Shipped,
     /// `gains_from_jets(q, inertia, design)` into `out`.
     gains: fn(&[f64], &[f64], &[f64], &mut Gains),
 }
 
 macro_rules! compiled_robot {
-    ($m:ident, $urdf:literal, $tip:literal) => {
+    ($m:ident, $shipped:expr) => {
         CompiledRobot {
-            name: stringify!($m),
-            urdf_path: concat!("robots/", $urdf),
-            urdf: include_str!(concat!("../robots/", $urdf)),
-            tip: $tip,
+            robot: &$shipped,
             gains: |q, inertia, design, out| {
                 let len = "input lengths are checked by GeneratedRobotSource::new";
                 let g = $m::gains_from_jets(
@@ -242,18 +231,17 @@ macro_rules! compiled_robot {
     };
 }
 
-/// The robots whose generated code is compiled into this binary.
-pub const COMPILED_ROBOTS: [CompiledRobot; 2] = [
-    compiled_robot!(panda, "panda.urdf", "panda_link8"),
-    compiled_robot!(ur5, "ur5.urdf", "tool0"),
+/// The robots whose generated code is compiled into this binary (the shipped robots of
+/// `tvsmc_codegen::targets`, which build.rs emits).
+pub static COMPILED_ROBOTS: [CompiledRobot; 2] = [
+    compiled_robot!(panda, targets::PANDA),
+    compiled_robot!(ur5, targets::UR5),
 ];
 
-impl CompiledRobot {
-    /// The chain it was generated for (default gravity: the kinematics are what count).
-    fn chain(&self) -> ChainParams {
-        tvsmc_urdf::parse(self.urdf, self.tip, &tvsmc_urdf::Options::default())
-            .unwrap_or_else(|e| panic!("{}: {e}", self.urdf_path))
-            .chain
+impl std::fmt::Debug for CompiledRobot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let r = self.robot;
+        write!(f, "{} (robots/{}.urdf to {})", r.name, r.name, r.tip)
     }
 }
 
@@ -270,17 +258,10 @@ pub struct NotCompiled {
 /// parameters of its design model (`[robot] armature` included) and its design.
 #[derive(Clone)]
 pub struct GeneratedRobotSource {
-    robot: &'static str,
-    gains: fn(&[f64], &[f64], &[f64], &mut Gains),
+    compiled: &'static CompiledRobot,
     reference: JointTrajectory,
     inertia: Vec<f64>,
     design: Vec<f64>,
-}
-
-impl std::fmt::Debug for CompiledRobot {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} ({} to {})", self.name, self.urdf_path, self.tip)
-    }
 }
 
 impl GeneratedRobotSource {
@@ -290,16 +271,17 @@ impl GeneratedRobotSource {
     pub fn new(config: &RobotConfig) -> Result<Self, GenerationError> {
         let model = &config.run.design;
         let mut reasons = Vec::new();
-        let robot = COMPILED_ROBOTS
-            .iter()
-            .find(|r| match r.chain().kinematic_difference(model) {
-                None => true,
-                Some(d) => {
-                    reasons.push(format!("{}: {d}", r.name));
-                    false
-                }
-            });
-        let Some(robot) = robot else {
+        let compiled =
+            COMPILED_ROBOTS
+                .iter()
+                .find(|c| match c.robot.chain().kinematic_difference(model) {
+                    None => true,
+                    Some(d) => {
+                        reasons.push(format!("{}: {d}", c.robot.name));
+                        false
+                    }
+                });
+        let Some(compiled) = compiled else {
             return Err(GenerationError::NotCompiled(NotCompiled {
                 reason: format!("its kinematics differ from each ({})", reasons.join("; ")),
                 compiled: COMPILED_ROBOTS
@@ -311,8 +293,7 @@ impl GeneratedRobotSource {
         };
         let numeric = config.gain_source()?;
         let source = Self {
-            robot: robot.name,
-            gains: robot.gains,
+            compiled,
             reference: config.reference().clone(),
             inertia: layout::chain_inertia(&config.model()),
             design: layout::design(&config.design()),
@@ -324,7 +305,7 @@ impl GeneratedRobotSource {
         let e = a.relative_difference(&b);
         if e.is_nan() || e > 1e-9 {
             return Err(GenerationError::Disagrees {
-                robot: robot.name,
+                robot: compiled.robot.name,
                 relative: e,
             });
         }
@@ -353,21 +334,16 @@ impl GainSource for GeneratedRobotSource {
         if !t.is_finite() {
             return Err(GainError::NonFinite(format!("t = {t}")));
         }
-        let joints = self
-            .reference
-            .joints(Jet::<f64, CHAIN_JET_LEN>::variable(t));
-        let mut q = [0.0; CHAIN_JET_LEN * MAX_COMPILED_DOF];
-        for (i, j) in joints.iter().enumerate() {
-            for k in 0..CHAIN_JET_LEN {
-                q[CHAIN_JET_LEN * i + k] = j.derivative(k);
-            }
-        }
-        let q = &q[..CHAIN_JET_LEN * joints.len()];
-        (self.gains)(q, &self.inertia, &self.design, out);
+        let q = layout::joint_jets(
+            &self
+                .reference
+                .joints(Jet::<f64, CHAIN_JET_LEN>::variable(t)),
+        );
+        (self.compiled.gains)(&q, &self.inertia, &self.design, out);
         if !out.is_finite() {
             return Err(GainError::NotFinite {
                 t,
-                what: format!("the generated gains of `{}`", self.robot),
+                what: format!("the generated gains of `{}`", self.compiled.robot.name),
             });
         }
         Ok(())

@@ -8,6 +8,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use tvsmc::cli::generate::FILES;
 
 /// What one run of the binary gave.
 struct Out {
@@ -70,13 +71,6 @@ fn listing(dir: &Path) -> Vec<String> {
     names.sort();
     names
 }
-
-const FILES: [&str; 4] = [
-    "Cargo.toml",
-    "src/lib.rs",
-    "REPORT.md",
-    "tests/selfcheck.rs",
-];
 
 /// The four files of the crate in `dir`.
 fn read_crate(dir: &Path) -> Vec<String> {

@@ -135,7 +135,7 @@ pub fn inertials_name(mode: Inertials) -> &'static str {
 }
 
 /// `(0.0, 0.0, -9.81)`: shortest round-trip values.
-fn tuple(v: &[f64]) -> String {
+pub fn tuple(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
     format!("({})", parts.join(", "))
 }
@@ -453,7 +453,7 @@ impl Builder {
 
 /// Writes `text` to `path` unless it already holds exactly that (then rustc sees no change): to a
 /// temporary sibling first, renamed into place, so a reader never sees half a file.
-fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
+pub fn write_if_changed(path: &Path, text: &str) -> Result<(), BuildError> {
     if std::fs::read(path).ok().as_deref() == Some(text.as_bytes()) {
         return Ok(());
     }

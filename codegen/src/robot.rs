@@ -20,14 +20,13 @@
 use crate::emit::{emit_module, EmitOptions, Emitted, FnSpec};
 use crate::graph;
 use crate::sym::Sym;
-use crate::targets::{design_inputs, jets_input};
+use crate::targets::{default_sliding, design_inputs, jets_input, sample_state, traced_law};
 use tvsmc_core::chain::{ChainParams, SerialChain};
 use tvsmc_core::closed_form::{mechanical_gains, MechanicalGains};
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{chain_inertia, CHAIN_JET_LEN, CHAIN_LINK_PARAMETERS};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::placement::Design;
-use tvsmc_core::sliding::{continuous, Channel};
 use tvsmc_core::spatial::Inertia;
 
 /// Where the inertial parameters (ten per link, and the armatures) live in the generated code.
@@ -176,27 +175,14 @@ fn control_outputs(
     q_sample: &[Jet<f64, CHAIN_JET_LEN>],
 ) -> Vec<(String, Vec<Sym>)> {
     let n = q_sample.len();
-    let x: Vec<Sym> = q_sample
-        .iter()
-        .map(|j| j.re() + 0.01)
-        .chain(q_sample.iter().map(|j| j.derivative(1) - 0.02))
-        .enumerate()
-        .map(|(i, v)| Sym::input(first_arg, i, v))
-        .collect();
-    let sliding: Vec<f64> = [[10.0].repeat(n), [0.5].repeat(n), [5.0].repeat(n)].concat();
-    let gains: Vec<Sym> = (0..3 * n)
-        .map(|i| Sym::input(first_arg + 1, i, sliding[i]))
-        .collect();
-    let channels: Vec<Channel<Sym>> = (0..n)
-        .map(|i| Channel {
-            s: vec![gains[i]],
-            q: gains[n + i],
-            k: gains[2 * n + i],
-        })
-        .collect();
-    let dx: Vec<Sym> = x.iter().zip(&g.xs).map(|(&a, &b)| a - b).collect();
-    let mu = vec![2; n];
-    let (du, sigma) = continuous(&g.t, &g.d, &g.lambda, &mu, &design.alpha, &channels, &dx);
-    let tau: Vec<Sym> = g.us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
+    let (tau, sigma) = traced_law(
+        (&g.t, &g.d, &g.lambda),
+        &vec![2; n],
+        &design.alpha,
+        (&g.xs, &g.us),
+        first_arg,
+        &sample_state(q_sample),
+        &default_sliding(n),
+    );
     vec![("tau".into(), tau), ("sigma".into(), sigma)]
 }

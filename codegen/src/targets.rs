@@ -148,29 +148,17 @@ fn control_spec(
     x_sample: &[f64],
     sliding: &[f64],
 ) -> FnSpec {
-    let n = x_sample.len();
-    let m = s.mu.len();
+    let (n, m) = (x_sample.len(), s.mu.len());
     let law = &tr.law;
-    let x: Vec<Sym> = (0..n).map(|i| Sym::input(4, i, x_sample[i])).collect();
-    let g: Vec<Sym> = (0..3 * m).map(|i| Sym::input(5, i, sliding[i])).collect();
-    let channels: Vec<Channel<Sym>> = (0..m)
-        .map(|i| Channel {
-            s: vec![g[i]; s.mu[i] - 1],
-            q: g[m + i],
-            k: g[2 * m + i],
-        })
-        .collect();
-    let dx: Vec<Sym> = x.iter().zip(&tr.xs).map(|(&a, &b)| a - b).collect();
-    let (du, sigma) = continuous(
-        &law.t,
-        &law.d,
-        &law.lambda,
+    let (tau, sigma) = traced_law(
+        (&law.t, &law.d, &law.lambda),
         &s.mu,
         &dsym.alpha,
-        &channels,
-        &dx,
+        (&tr.xs, &tr.us),
+        4,
+        x_sample,
+        sliding,
     );
-    let tau: Vec<Sym> = tr.us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
     FnSpec {
         name: "control".into(),
         doc: CONTROL_DOC.into(),
@@ -185,6 +173,39 @@ fn control_spec(
         out_struct: "Control".into(),
         outputs: vec![("tau".into(), tau), ("sigma".into(), sigma)],
     }
+}
+
+/// (τ, σ) of the continuous law (33)–(41) on traced gains (T, D, Λ) and reference (x*, u*):
+/// the state x is input argument `x_arg` (sampled at `x_sample`), the channel gains
+/// `[s0_1 … s0_m, q_1 … q_m, k_1 … k_m]` argument `x_arg + 1` (sampled at `sliding`);
+/// τ = u* + Δu.
+pub(crate) fn traced_law(
+    (t, d, lambda): (&Mat<Sym>, &Mat<Sym>, &Mat<Sym>),
+    mu: &[usize],
+    alpha: &[Vec<Sym>],
+    (xs, us): (&[Sym], &[Sym]),
+    x_arg: usize,
+    x_sample: &[f64],
+    sliding: &[f64],
+) -> (Vec<Sym>, Vec<Sym>) {
+    let m = mu.len();
+    let x: Vec<Sym> = (0..x_sample.len())
+        .map(|i| Sym::input(x_arg, i, x_sample[i]))
+        .collect();
+    let g: Vec<Sym> = (0..3 * m)
+        .map(|i| Sym::input(x_arg + 1, i, sliding[i]))
+        .collect();
+    let channels: Vec<Channel<Sym>> = (0..m)
+        .map(|i| Channel {
+            s: vec![g[i]; mu[i] - 1],
+            q: g[m + i],
+            k: g[2 * m + i],
+        })
+        .collect();
+    let dx: Vec<Sym> = x.iter().zip(xs).map(|(&a, &b)| a - b).collect();
+    let (du, sigma) = continuous(t, d, lambda, mu, alpha, &channels, &dx);
+    let tau: Vec<Sym> = us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
+    (tau, sigma)
 }
 
 /// Emits the three functions for one plant, given closures that build the traced inputs.
@@ -336,8 +357,8 @@ fn arm_in(precision: Precision) -> Emitted {
         t0,
         &q_sample,
         &design,
-        &arm_x_sample(&q_sample),
-        &DEFAULT_SLIDING,
+        &sample_state(&q_sample),
+        &default_sliding(2),
         &EmitOptions {
             precision,
             ..build_rs()
@@ -345,11 +366,14 @@ fn arm_in(precision: Precision) -> Emitted {
     )
 }
 
-/// Default continuous-law gains of the benchmark map: s0 = 10, q = 0.5, k = 5 per channel.
-const DEFAULT_SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
+/// Default continuous-law gains of the benchmark map, `[s0_1 … s0_m, q_1 … q_m, k_1 … k_m]`:
+/// s0 = 10, q = 0.5, k = 5 per channel (sample values of the traced `sliding` input).
+pub fn default_sliding(m: usize) -> Vec<f64> {
+    [vec![10.0; m], vec![0.5; m], vec![5.0; m]].concat()
+}
 
 /// A sample state near the reference (only the sample values of the trace depend on it).
-fn arm_x_sample<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
+pub(crate) fn sample_state<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
     q.iter()
         .map(|j| j.re() + 0.01)
         .chain(q.iter().map(|j| j.derivative(1) - 0.02))
@@ -411,28 +435,43 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
         t0,
         &q_sample,
         &design,
-        &arm_x_sample(&q_sample),
-        &[[10.0; 1].repeat(n), [0.5].repeat(n), [5.0].repeat(n)].concat(),
+        &sample_state(&q_sample),
+        &default_sliding(n),
         opts,
     )
 }
 
-/// A robot shipped in `robots/`: file stem, URDF text, tip link, source.
-struct Shipped {
-    name: &'static str,
-    urdf: &'static str,
-    tip: &'static str,
-    source: &'static str,
+/// A robot shipped in `robots/` whose controller build.rs emits (and the binary compiles in).
+pub struct Shipped {
+    /// File stem of its module (`generated/{name}.rs`) and of its URDF.
+    pub name: &'static str,
+    /// The URDF's text.
+    pub urdf: &'static str,
+    /// The chain's tip link.
+    pub tip: &'static str,
+    /// Where it comes from, for the module doc.
+    pub source: &'static str,
 }
 
-const PANDA: Shipped = Shipped {
+impl Shipped {
+    /// The chain its code was generated for (default gravity, no armature).
+    pub fn chain(&self) -> tvsmc_core::chain::ChainParams {
+        tvsmc_urdf::parse(self.urdf, self.tip, &tvsmc_urdf::Options::default())
+            .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", self.name))
+            .chain
+    }
+}
+
+/// The Franka Panda, to `panda_link8`.
+pub const PANDA: Shipped = Shipped {
     name: "panda",
     urdf: include_str!("../../robots/panda.urdf"),
     tip: "panda_link8",
     source: "Franka Emika Panda, robots/panda.urdf (example-robot-data)",
 };
 
-const UR5: Shipped = Shipped {
+/// The UR5, to `tool0`.
+pub const UR5: Shipped = Shipped {
     name: "ur5",
     urdf: include_str!("../../robots/ur5.urdf"),
     tip: "tool0",

@@ -364,18 +364,27 @@ pub fn gains_at<P: Mechanical<f64>, R: JointReference<f64>>(
     s: &Structure,
     t: f64,
 ) -> Result<GainsAt, MethodError> {
+    finite_at(t, || {
+        dispatch!(s.jet_len, gains_n(plant, reference, design, s, t))
+    })
+}
+
+/// `gains()` at a finite `t`, if every number it gives is finite; otherwise the error naming
+/// t and what was not finite.
+fn finite_at(
+    t: f64,
+    gains: impl FnOnce() -> Result<GainsAt, MethodError>,
+) -> Result<GainsAt, MethodError> {
+    let not_finite = |what: &str| MethodError::NotFinite {
+        t,
+        what: what.into(),
+    };
     if !t.is_finite() {
-        return Err(MethodError::NotFinite {
-            t,
-            what: "the time".into(),
-        });
+        return Err(not_finite("the time"));
     }
-    let g = dispatch!(s.jet_len, gains_n(plant, reference, design, s, t))?;
+    let g = gains()?;
     if !g.is_finite() {
-        return Err(MethodError::NotFinite {
-            t,
-            what: "the gains".into(),
-        });
+        return Err(not_finite("the gains"));
     }
     Ok(g)
 }
@@ -397,33 +406,22 @@ pub fn closed_form_at<P: Mechanical<f64>, R: JointReference<f64>>(
         RowsMethod::MassMatrix,
         "the closed form needs the mechanical rows"
     );
-    if !t.is_finite() {
-        return Err(MethodError::NotFinite {
+    finite_at(t, || {
+        let q = reference.joints(Jet::<f64, 3>::variable(t));
+        let g = mechanical_gains(plant, &q, design);
+        Ok(GainsAt {
             t,
-            what: "the time".into(),
-        });
-    }
-    let q = reference.joints(Jet::<f64, 3>::variable(t));
-    let g = mechanical_gains(plant, &q, design);
-    let g = GainsAt {
-        t,
-        xs: g.xs,
-        us: g.us,
-        a: g.a,
-        b: g.b,
-        t_mat: g.t,
-        t_dot: g.t_dot,
-        d: g.d,
-        lambda: g.lambda,
-        mu: s.mu.clone(),
-    };
-    if !g.is_finite() {
-        return Err(MethodError::NotFinite {
-            t,
-            what: "the gains".into(),
-        });
-    }
-    Ok(g)
+            xs: g.xs,
+            us: g.us,
+            a: g.a,
+            b: g.b,
+            t_mat: g.t,
+            t_dot: g.t_dot,
+            d: g.d,
+            lambda: g.lambda,
+            mu: s.mu.clone(),
+        })
+    })
 }
 
 /// Checks a design against μ: λ_i ≠ 0 and α^i of degree μ_i with all roots in the open left

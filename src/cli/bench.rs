@@ -277,7 +277,9 @@ fn robots() -> Result<Vec<Figure>, CliError> {
     let design: [f64; 21] = layout::design(&config.design())
         .try_into()
         .expect("Panda: 21 design inputs");
-    let sliding: [f64; 21] = std::array::from_fn(|i| [10.0, 0.5, 5.0][i / 7]);
+    let sliding: [f64; 21] = tvsmc_codegen::targets::default_sliding(7)
+        .try_into()
+        .expect("Panda: 21 sliding inputs");
     let jets: Vec<([f64; 21], [f64; 14])> = (0..100)
         .map(|k| {
             let t = k as f64 * duration / 100.0;

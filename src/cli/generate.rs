@@ -23,8 +23,9 @@ use super::setup::load_run;
 use super::CliError;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use tvsmc_codegen::builder::{inertials_name, BuildError, GenerationInfo};
+use tvsmc_codegen::builder::{inertials_name, tuple, BuildError, GenerationInfo};
 use tvsmc_codegen::robot::Inertials;
+use tvsmc_codegen::targets::default_sliding;
 use tvsmc_codegen::{Builder, Emitted};
 use tvsmc_core::chain::ChainParams;
 use tvsmc_core::closed_form::mechanical_gains;
@@ -296,12 +297,6 @@ fn literals(v: &[f64], indent: &str) -> String {
     s
 }
 
-/// `(0.0, 0.0, -9.81)`.
-fn tuple(v: &[f64]) -> String {
-    let parts: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
-    format!("({})", parts.join(", "))
-}
-
 /// `text` as comment lines `{prefix} …` wrapped at 100 columns (Markdown list items continued
 /// with two spaces; fenced code blocks kept as they are).
 fn doc_comment(prefix: &str, text: &str) -> String {
@@ -538,7 +533,7 @@ fn record_at(
     let x: Vec<f64> = (0..2 * n)
         .map(|i| g.xs[i] + if i < n { 0.02 } else { 0.05 } * rng.next())
         .collect();
-    let sliding: Vec<f64> = [vec![10.0; n], vec![0.5; n], vec![5.0; n]].concat();
+    let sliding = default_sliding(n);
     let channels: Vec<Channel<f64>> = (0..n)
         .map(|i| Channel {
             s: vec![sliding[i]],

@@ -11,7 +11,7 @@ pub mod setup;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use tvsmc_core::numeric::MethodError;
-use tvsmc_runtime::config::ConfigError;
+use tvsmc_runtime::config::{ConfigError, GainPath};
 use tvsmc_runtime::gains::GainError;
 use tvsmc_runtime::output::OutputError;
 use tvsmc_runtime::plot::PlotError;
@@ -26,6 +26,16 @@ pub enum PathKind {
     Generated,
     /// tvsmc-core on dual numbers at run time.
     Numeric,
+}
+
+impl From<GainPath> for PathKind {
+    /// A config's `[scenario] path`.
+    fn from(path: GainPath) -> Self {
+        match path {
+            GainPath::Generated => PathKind::Generated,
+            GainPath::Numeric => PathKind::Numeric,
+        }
+    }
 }
 
 /// A failed command: bad input (exit 2) or a failed run (exit 1), with its typed cause.

@@ -4,7 +4,7 @@ use super::{CliError, PathKind};
 use crate::generated::{GeneratedRobotSource, GeneratedSource, GenerationError};
 use std::path::Path;
 use tvsmc_runtime::config::robot::robot_config_text;
-use tvsmc_runtime::config::{Config, GainPath, LoadError, RobotConfig, RunConfig};
+use tvsmc_runtime::config::{Config, LoadError, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_urdf::UrdfError;
@@ -43,10 +43,7 @@ fn lap_checked(config: Config, path: Option<&Path>) -> Result<Config, CliError> 
 
 /// The path to use: the flag if given, else the config's `[scenario] path`.
 pub fn path_of(config: &Config, flag: Option<PathKind>) -> PathKind {
-    flag.unwrap_or(match config.scenario.path {
-        GainPath::Generated => PathKind::Generated,
-        GainPath::Numeric => PathKind::Numeric,
-    })
+    flag.unwrap_or(config.scenario.path.into())
 }
 
 /// The gain source for the controller side of `config`.
@@ -96,11 +93,7 @@ pub fn robot_gain_source(
     config: &RobotConfig,
     flag: Option<PathKind>,
 ) -> Result<Box<dyn GainSource>, CliError> {
-    let path = flag.unwrap_or(match config.path {
-        GainPath::Generated => PathKind::Generated,
-        GainPath::Numeric => PathKind::Numeric,
-    });
-    Ok(match path {
+    Ok(match flag.unwrap_or(config.path.into()) {
         PathKind::Numeric => Box::new(config.gain_source().map_err(CliError::Design)?),
         PathKind::Generated => {
             Box::new(GeneratedRobotSource::new(config).map_err(|e| match e {
