@@ -3,18 +3,22 @@
 
 use crate::config::{DisturbanceComponent, DisturbanceKind};
 
+/// The shape of a component `since` seconds after its start, the amplitude's factor: 1 for a
+/// step or a pulse, sin(2π f · since + φ) for a sine (the arm's and the robot's components).
+pub fn shape(kind: DisturbanceKind, frequency: f64, phase: f64, since: f64) -> f64 {
+    match kind {
+        DisturbanceKind::Step | DisturbanceKind::Pulse => 1.0,
+        DisturbanceKind::Sine => (2.0 * core::f64::consts::PI * frequency * since + phase).sin(),
+    }
+}
+
 /// The value of one component at t.
 pub fn component(c: &DisturbanceComponent, t: f64) -> [f64; 2] {
     if t < c.start || t >= c.end {
         return [0.0; 2];
     }
-    match c.kind {
-        DisturbanceKind::Step | DisturbanceKind::Pulse => c.amplitude,
-        DisturbanceKind::Sine => {
-            let s = (2.0 * core::f64::consts::PI * c.frequency * (t - c.start) + c.phase).sin();
-            [c.amplitude[0] * s, c.amplitude[1] * s]
-        }
-    }
+    let s = shape(c.kind, c.frequency, c.phase, t - c.start);
+    [c.amplitude[0] * s, c.amplitude[1] * s]
 }
 
 /// The sum of all components at t.

@@ -124,7 +124,7 @@ impl Gains {
 
     /// True when every value is finite.
     pub fn is_finite(&self) -> bool {
-        self.parts().iter().all(|p| p.iter().all(|x| x.is_finite()))
+        self.values().all(f64::is_finite)
     }
 
     /// The largest difference to `other`, quantity by quantity relative to the largest entry
@@ -216,17 +216,7 @@ impl Gains {
     /// Every value in the order x*, u*, A, B, T, D, Λ, each matrix row-major (the column order
     /// of `tvsmc gains`).
     pub fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        [
-            &self.xs,
-            &self.us,
-            &self.a,
-            &self.b,
-            &self.t,
-            &self.d,
-            &self.lambda,
-        ]
-        .into_iter()
-        .flat_map(|v| v.iter().copied())
+        self.parts().into_iter().flat_map(|v| v.iter().copied())
     }
 }
 

@@ -171,29 +171,7 @@ pub fn scenario_plots(
             SIZE_SINGLE,
         ),
     ];
-    // The figures are independent: draw them on scoped threads, collect in order (so the files
-    // listed, and the first error reported, do not depend on scheduling).
-    let results: Vec<Result<[PathBuf; 2], PlotError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = figures
-            .iter()
-            .map(|(name, fig, size)| {
-                let stem = dir.join(name);
-                scope.spawn(move || render(&stem, samples.is_empty(), fig, *size))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            })
-            .collect()
-    });
-    let mut written = Vec::with_capacity(2 * figures.len());
-    for r in results {
-        written.extend(r?);
-    }
-    Ok(written)
+    render_all(dir, samples.is_empty(), &figures)
 }
 
 /// Writes `path_stem.png` and `path_stem.svg`: the end-point error (mm) of each named run
@@ -389,6 +367,37 @@ fn disturbance_figure(title: &str, samples: &[Sample]) -> Figure {
             log_y: false,
         }],
     }
+}
+
+/// Draws each `(name, figure, size)` to `dir/name.{png,svg}` ([`render`]). The figures are
+/// independent: drawn on scoped threads, collected in order (so the files listed, and the first
+/// error reported, do not depend on scheduling).
+pub(crate) fn render_all(
+    dir: &Path,
+    empty: bool,
+    figures: &[(&str, Figure, (u32, u32))],
+) -> Result<Vec<PathBuf>, PlotError> {
+    let results: Vec<Result<[PathBuf; 2], PlotError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = figures
+            .iter()
+            .map(|(name, fig, size)| {
+                let stem = dir.join(name);
+                scope.spawn(move || render(&stem, empty, fig, *size))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .collect()
+    });
+    let mut written = Vec::with_capacity(2 * figures.len());
+    for r in results {
+        written.extend(r?);
+    }
+    Ok(written)
 }
 
 /// Draws `fig` to `stem.png` and `stem.svg`, atomically.

@@ -14,7 +14,8 @@ use super::record::{Recording, Tick};
 use super::run::RobotResult;
 use crate::output::OutputError;
 use crate::plot::{
-    decimate, render, time_span, Figure, Line, Panel, PlotError, PALETTE, SIZE_DOUBLE, SIZE_SINGLE,
+    decimate, render_all, time_span, Figure, Line, Panel, PlotError, PALETTE, SIZE_DOUBLE,
+    SIZE_SINGLE,
 };
 use tvsmc_core::chain::JointKind;
 
@@ -143,23 +144,5 @@ pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, Plo
             SIZE_DOUBLE,
         ),
     ];
-    // Independent figures: drawn on scoped threads, collected in order (as the arm's).
-    let results: Vec<Result<[PathBuf; 2], PlotError>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = figures
-            .iter()
-            .map(|(name, fig, size)| {
-                let stem = dir.join(name);
-                scope.spawn(move || render(&stem, rec.is_empty(), fig, *size))
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-            .collect()
-    });
-    let mut written = Vec::with_capacity(2 * figures.len());
-    for r in results {
-        written.extend(r?);
-    }
-    Ok(written)
+    render_all(dir, rec.is_empty(), &figures)
 }

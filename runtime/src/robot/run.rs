@@ -18,10 +18,11 @@
 //! returned then (no partial result).
 
 use super::record::{Recording, Row};
-use super::simulator::{sgn, Robot};
+use super::simulator::Robot;
 use super::{JointDisturbance, RobotRun};
-use crate::config::DisturbanceKind;
+use crate::disturbance::shape;
 use crate::gains::{GainSource, Gains};
+use crate::law::sgn;
 use crate::law::Law;
 use crate::scenario::{tick_time, RunError};
 use tvsmc_core::chain::JointKind;
@@ -48,12 +49,7 @@ pub struct RobotResult {
 pub fn disturbance_into(components: &[JointDisturbance], t: f64, out: &mut [f64]) {
     out.fill(0.0);
     for c in components.iter().filter(|c| c.start <= t && t < c.end) {
-        let s = match c.kind {
-            DisturbanceKind::Step | DisturbanceKind::Pulse => 1.0,
-            DisturbanceKind::Sine => {
-                (2.0 * std::f64::consts::PI * c.frequency * (t - c.start) + c.phase).sin()
-            }
-        };
+        let s = shape(c.kind, c.frequency, c.phase, t - c.start);
         for (o, a) in out.iter_mut().zip(&c.amplitude) {
             *o += a * s;
         }
@@ -133,13 +129,16 @@ pub fn simulate(
         let (xs, us) = (g.xs(), g.us());
         check_state(t, xs, "_ref")?;
         check_finite(t, us, "u", "_ref")?;
-        check_state(t, &x, "")?;
+        if k == 0 {
+            // later ticks start from the state the last substep already checked
+            check_state(t, &x, "")?;
+        }
         for i in 0..2 * n {
             dx[i] = x[i] - xs[i];
         }
         for i in 0..n {
-            let (pos, rate) = units(i);
             if dx[i].abs() > run.max_angle_error {
+                let (pos, _) = units(i);
                 return Err(RunError::Diverged {
                     t,
                     quantity: format!("q{} - q{}_ref ({pos})", i + 1, i + 1),
@@ -148,6 +147,7 @@ pub fn simulate(
                 });
             }
             if x[n + i].abs() > run.max_rate {
+                let (_, rate) = units(i);
                 return Err(RunError::Diverged {
                     t,
                     quantity: format!("qd{} ({rate})", i + 1),
@@ -216,6 +216,7 @@ pub fn simulate(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::DisturbanceKind;
 
     #[test]
     fn disturbance_shapes_sum_per_joint() {

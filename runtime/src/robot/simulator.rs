@@ -29,18 +29,10 @@
 //! about four evaluations of f.
 
 use super::PlantSpec;
+use crate::law::sgn;
 use tvsmc_core::chain::SerialChain;
 use tvsmc_core::linalg::{ldlt_solve, Mat};
 use tvsmc_core::plant::Plant;
-
-/// sgn with sgn(0) = sgn(NaN) = 0 (as the arm simulator's).
-pub fn sgn(x: f64) -> f64 {
-    if x == 0.0 || x.is_nan() {
-        0.0
-    } else {
-        x.signum()
-    }
-}
 
 /// The robot's dynamics and friction.
 #[derive(Clone, Debug)]
