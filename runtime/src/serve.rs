@@ -15,7 +15,8 @@ use std::io::{BufRead, Write};
 
 use crate::config::{Config, RobotConfig};
 use crate::gains::{GainSource, Gains};
-use crate::law::{sgn, Law};
+use crate::law::Law;
+use crate::robot::run::applied_input;
 use crate::scenario::RunError;
 
 /// Why serving stopped.
@@ -170,13 +171,15 @@ pub fn serve_with(
                 dx[i] = x[i] - xs[i];
             }
             c.law.control(t, &g, &dx, &mut out);
-            for i in 0..m {
-                let ff = c
-                    .feedforward
-                    .as_ref()
-                    .map_or(0.0, |f| f[i] * sgn(xs[m + i]));
-                let u = us[i] + out.du[i] + ff;
-                tau[i] = c.torque_limit.as_ref().map_or(u, |l| u.clamp(-l[i], l[i]));
+            for (i, tau) in tau.iter_mut().enumerate() {
+                *tau = applied_input(
+                    i,
+                    (us, &out.du),
+                    &xs[m..],
+                    c.feedforward.as_deref(),
+                    c.torque_limit.as_deref(),
+                )
+                .0;
             }
             if tau.iter().chain(&out.sigma).all(|v| v.is_finite()) {
                 let words: Vec<String> = tau.iter().chain(&out.sigma).map(f64::to_string).collect();

@@ -45,6 +45,22 @@ pub struct RobotResult {
     pub gains: &'static str,
 }
 
+/// The input applied to joint i, τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction
+/// feed-forward), clipped to ±limit_i when there is a limit; and whether it was clipped. The
+/// simulator's run loop and the controller process (`serve`) both apply this.
+pub fn applied_input(
+    i: usize,
+    (us, du): (&[f64], &[f64]),
+    qd_ref: &[f64],
+    feedforward: Option<&[f64]>,
+    limit: Option<&[f64]>,
+) -> (f64, bool) {
+    let ff = feedforward.map_or(0.0, |f| f[i] * sgn(qd_ref[i]));
+    let raw = us[i] + du[i] + ff;
+    let tau = limit.map_or(raw, |l| raw.clamp(-l[i], l[i]));
+    (tau, tau != raw)
+}
+
 /// d(t): the sum of the components at t, written into `out` (n values).
 pub fn disturbance_into(components: &[JointDisturbance], t: f64, out: &mut [f64]) {
     out.fill(0.0);
@@ -160,16 +176,15 @@ pub fn simulate(
         check_finite(t, &out.du, "du", "")?;
         check_finite(t, &out.sigma, "sigma", "")?;
         for i in 0..n {
-            let ff = run
-                .friction_feedforward
-                .as_ref()
-                .map_or(0.0, |f| f[i] * sgn(xs[n + i]));
-            let raw = us[i] + out.du[i] + ff;
-            tau[i] = match &run.torque_limit {
-                Some(l) => raw.clamp(-l[i], l[i]),
-                None => raw,
-            };
-            saturations[i] += usize::from(tau[i] != raw);
+            let clipped;
+            (tau[i], clipped) = applied_input(
+                i,
+                (us, &out.du),
+                &xs[n..],
+                run.friction_feedforward.as_deref(),
+                run.torque_limit.as_deref(),
+            );
+            saturations[i] += usize::from(clipped);
         }
         check_finite(t, &tau, "tau", "")?;
         disturbance_into(&run.disturbance, t, &mut dist);
