@@ -28,12 +28,6 @@ pub enum ServeError {
     Io(#[from] std::io::Error),
 }
 
-/// Parses `t th1 th2 thd1 thd2`.
-pub fn parse_line(line: &str) -> Result<[f64; 5], String> {
-    let v = parse_fields(line, &ARM_FIELDS)?;
-    Ok(std::array::from_fn(|i| v[i]))
-}
-
 /// The input fields of the arm's protocol.
 const ARM_FIELDS: [&str; 5] = ["t", "th1", "th2", "thd1", "thd2"];
 
