@@ -43,7 +43,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| arm::control(black_box(&[1.3]), &rv, &mv, &dv, black_box(&x), &SLIDING))
     });
     let source = NumericSource::new(&params, &circle, &design).unwrap();
-    let mut law = ContinuousSmc::new(
+    let mut law = ContinuousSmc::from_slices(
         &[[100.0, 20.0]; 2],
         &[10.0; 2],
         &[0.5; 2],

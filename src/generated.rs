@@ -10,6 +10,7 @@ use tvsmc_core::reference::Circle;
 use tvsmc_core::reference::JointReference;
 use tvsmc_runtime::config::RobotConfig;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains};
+use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::numeric_source::arm_structure;
 use tvsmc_runtime::robot::JointTrajectory;
 
@@ -145,13 +146,14 @@ pub const SOURCES: [(&str, &str); 11] = [
     ),
 ];
 
-/// The generated path for the arm as a [`GainSource`]: [`arm::gains`] with the config's
-/// reference, model and design in the input slots.
+/// The generated path for the arm as a [`GainSource`]: [`arm::gains`] (or, in single precision,
+/// [`arm_f32::gains`]) with the config's reference, model and design in the input slots.
 #[derive(Clone, Debug)]
 pub struct GeneratedSource {
     reference: [f64; 6],
     model: [f64; 4],
     design: [f64; 6],
+    precision: Precision,
 }
 
 impl GeneratedSource {
@@ -161,6 +163,18 @@ impl GeneratedSource {
         model: &ArmParams,
         circle: &Circle<f64>,
         design: &Design<f64>,
+    ) -> Result<Self, GainError> {
+        Self::new_in(model, circle, design, Precision::F64)
+    }
+
+    /// [`GeneratedSource::new`] on the code of `precision`: in f32 the inputs (t, reference,
+    /// model, design) are rounded to f32, [`arm_f32::gains`] runs, and its outputs are widened
+    /// (exactly) into the f64 [`Gains`].
+    pub fn new_in(
+        model: &ArmParams,
+        circle: &Circle<f64>,
+        design: &Design<f64>,
+        precision: Precision,
     ) -> Result<Self, GainError> {
         arm_structure(
             model,
@@ -174,8 +188,19 @@ impl GeneratedSource {
             reference: layout::circle(circle),
             model: layout::arm_model(model),
             design: d,
+            precision,
         })
     }
+}
+
+/// `v` rounded to f32.
+fn f32s<const N: usize>(v: &[f64; N]) -> [f32; N] {
+    v.map(|x| x as f32)
+}
+
+/// `v` widened to f64.
+fn f64s<const N: usize>(v: &[f32; N]) -> [f64; N] {
+    v.map(f64::from)
 }
 
 impl GainSource for GeneratedSource {
@@ -188,7 +213,26 @@ impl GainSource for GeneratedSource {
         if !t.is_finite() {
             return Err(GainError::NonFinite(format!("t = {t}")));
         }
-        let g = arm::gains(&[t], &self.reference, &self.model, &self.design);
+        let g = match self.precision {
+            Precision::F64 => arm::gains(&[t], &self.reference, &self.model, &self.design),
+            Precision::F32 => {
+                let g = arm_f32::gains(
+                    &[t as f32],
+                    &f32s(&self.reference),
+                    &f32s(&self.model),
+                    &f32s(&self.design),
+                );
+                arm::Gains {
+                    xs: f64s(&g.xs),
+                    us: f64s(&g.us),
+                    a: f64s(&g.a),
+                    b: f64s(&g.b),
+                    t: f64s(&g.t),
+                    d: f64s(&g.d),
+                    lambda: f64s(&g.lambda),
+                }
+            }
+        };
         let all = [&g.xs[..], &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda];
         if all.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
             return Err(GainError::NotFinite {
@@ -201,7 +245,10 @@ impl GainSource for GeneratedSource {
     }
 
     fn name(&self) -> &'static str {
-        "generated"
+        match self.precision {
+            Precision::F64 => "generated",
+            Precision::F32 => "generated-f32",
+        }
     }
 }
 

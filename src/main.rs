@@ -43,6 +43,10 @@ enum Command {
         /// Which implementation computes the gains (default: the config's `[scenario] path`).
         #[arg(long, value_enum)]
         path: Option<PathKind>,
+        /// Precision of the controller, gains and law (the simulated plant is always f64); f32
+        /// runs the paper's arm on `generated/arm_f32.rs` (generated path only).
+        #[arg(long, value_enum, default_value_t)]
+        precision: cli::PrecisionArg,
     },
     /// Print the full default config, commented with units (itself a valid config); with
     /// `--robot` and `--tip`, the default config of that URDF robot.
@@ -157,7 +161,12 @@ fn main() -> ExitCode {
 fn run(args: Cli) -> Result<(), CliError> {
     match args.command {
         Command::Paper { out, path } => cli::run::paper_cmd(&out, path),
-        Command::Simulate { config, out, path } => cli::run::simulate_cmd(&config, &out, path),
+        Command::Simulate {
+            config,
+            out,
+            path,
+            precision,
+        } => cli::run::simulate_cmd(&config, &out, path, precision.into()),
         Command::Config { robot, tip } => {
             let text = match (robot, tip) {
                 (Some(urdf), Some(tip)) => cli::setup::robot_config(&urdf, &tip)?,

@@ -588,3 +588,35 @@ fn gains_with_a_bad_config_prints_nothing_on_stdout() {
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert_eq!(o.stdout.lines().count(), 1 + 3);
 }
+
+#[test]
+fn single_precision_is_refused_where_it_is_not_compiled_in() {
+    let dir = temp("precision");
+    let out = dir.join("out");
+    let root = env!("CARGO_MANIFEST_DIR");
+    let arm = format!("{root}/configs/s2-pp-dsmc.toml");
+    let o = tvsmc(&[
+        "simulate",
+        "--config",
+        &arm,
+        "--out",
+        s(&out),
+        "--path",
+        "numeric",
+        "--precision",
+        "f32",
+    ]);
+    refused(&o, "--precision f32", &["numeric path runs in f64"]);
+    let panda = format!("{root}/configs/panda-joint-sine.toml");
+    let o = tvsmc(&[
+        "simulate",
+        "--config",
+        &panda,
+        "--out",
+        s(&out),
+        "--precision",
+        "f32",
+    ]);
+    refused(&o, "--precision f32", &["paper's arm only"]);
+    assert!(!out.exists(), "a refused run created --out");
+}

@@ -81,3 +81,31 @@ fn single_precision_errors_of_the_arm() {
         assert!(sigma.is_finite() && skipped < 100);
     }
 }
+
+/// Issue 13's closed-loop goal: the paper's s2 scenario (pole placement + discrete sliding mode)
+/// with the whole controller in f32 — `generated/arm_f32.rs` for the gains, the law of
+/// `tvsmc-controller` on f32 — tracks within 10 % of the f64 run's RMS error (the simulated arm
+/// stays f64). `tvsmc simulate --config configs/s2-pp-dsmc.toml --precision f32` is the same run.
+#[test]
+fn the_s2_scenario_in_single_precision_tracks_like_f64() {
+    use tvsmc::cli::run::simulate_in;
+    use tvsmc::cli::PathKind;
+    use tvsmc_runtime::law::Precision;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/s2-pp-dsmc.toml"
+    ))
+    .unwrap();
+    let config = tvsmc_runtime::config::Config::parse_and_validate(&text).unwrap();
+    let run = |p| simulate_in(&config, PathKind::Generated, p).unwrap();
+    let (r64, r32) = (run(Precision::F64), run(Precision::F32));
+    let (e64, e32) = (r64.metrics.rms_err_mm, r32.metrics.rms_err_mm);
+    eprintln!("s2 RMS error: f64 {e64:.4e} mm, f32 {e32:.4e} mm");
+    assert!(e64.is_finite() && e64 > 0.0);
+    assert!(
+        (e32 - e64).abs() <= 0.1 * e64,
+        "f32 RMS error {e32:e} mm against f64 {e64:e} mm"
+    );
+    // The f32 run is a different computation, not the f64 one relabelled.
+    assert_ne!(r32.samples, r64.samples);
+}

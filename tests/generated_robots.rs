@@ -212,7 +212,7 @@ fn panda_control_map_matches_numeric_gains_and_runtime_law() {
     let source = c.gain_source().unwrap();
     let (s0, q, k) = (vec![10.0; n], vec![0.5; n], vec![5.0; n]);
     let sliding: Vec<f64> = [s0.clone(), q.clone(), k.clone()].concat();
-    let mut law = ContinuousSmc::new(&c.alpha, &s0, &q, &k, &vec![0.0; n]);
+    let mut law = ContinuousSmc::from_slices(&c.alpha, &s0, &q, &k, &vec![0.0; n]);
     let mut out = law.output();
     let inertia = layout::chain_inertia(&c.model());
     let d = layout::design(&c.design());

@@ -220,7 +220,7 @@ fn control_map_matches_numeric_gains_and_runtime_law() {
     let source =
         tvsmc_runtime::numeric_source::NumericSource::new(&params, &circle, &design).unwrap();
     let sliding = tvsmc::cli::bench::SLIDING;
-    let mut law = tvsmc_runtime::law::ContinuousSmc::new(
+    let mut law = tvsmc_runtime::law::ContinuousSmc::from_slices(
         &[[100.0, 20.0]; 2],
         &[10.0; 2],
         &[0.5; 2],

@@ -88,11 +88,11 @@ fn three_channel_laws_do_not_allocate_per_tick() {
     );
     let alpha = [[100.0, 20.0]; 3];
     let laws: Vec<Box<dyn Law>> = vec![
-        Box::new(PolePlacement::new(m)),
-        Box::new(ContinuousSmc::new(
+        Box::new(PolePlacement::with_channels(m)),
+        Box::new(ContinuousSmc::from_slices(
             &alpha, &[10.0; 3], &[1.0; 3], &[5.0; 3], &[0.0; 3],
         )),
-        Box::new(DiscreteSmc::new(&alpha, &[-0.9; 3], &[1.0; 3], 0.01).unwrap()),
+        Box::new(DiscreteSmc::from_slices(&alpha, &[-0.9; 3], &[1.0; 3], 0.01).unwrap()),
     ];
     for mut law in laws {
         let mut out = law.output();

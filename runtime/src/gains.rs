@@ -213,6 +213,21 @@ impl Gains {
         &self.lambda
     }
 
+    /// T row-major (n² values).
+    pub fn t_values(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// D row-major (m·n values).
+    pub fn d_values(&self) -> &[f64] {
+        &self.d
+    }
+
+    /// T, D and Λ as the laws of `tvsmc-controller` read them.
+    pub fn view(&self) -> tvsmc_controller::GainsView<'_, f64> {
+        tvsmc_controller::GainsView::new(self.n, self.m, &self.t, &self.d, &self.lambda)
+    }
+
     /// Every value in the order x*, u*, A, B, T, D, Λ, each matrix row-major (the column order
     /// of `tvsmc gains`).
     pub fn values(&self) -> impl Iterator<Item = f64> + '_ {

@@ -15,7 +15,7 @@
 use crate::config::{Config, ConfigError};
 use crate::disturbance;
 use crate::gains::{GainError, GainSource, Gains};
-use crate::law::LawError;
+use crate::law::{Law, LawError};
 use crate::record::Sample;
 use crate::simulator::{coulomb, Arm};
 use tvsmc_core::arm::forward_kinematics;
@@ -126,10 +126,33 @@ fn pair(v: &[f64]) -> [f64; 2] {
 /// When `gains` is not sized for the arm (n = 4, m = 2): the simulator is the paper's arm.
 pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError> {
     config.validate()?;
+    run_validated(config, gains, config.law()?.as_mut())
+}
+
+/// [`simulate`] with the law given (the config's `[sliding]` is not read): e.g. the config's
+/// law in another precision ([`Config::law_in`]).
+///
+/// # Panics
+/// When `gains` is not sized for the arm (n = 4, m = 2) or `law` not for m = 2.
+pub fn simulate_with(
+    config: &Config,
+    gains: &dyn GainSource,
+    law: &mut dyn Law,
+) -> Result<Run, RunError> {
+    config.validate()?;
+    run_validated(config, gains, law)
+}
+
+/// The run loop of [`simulate`] and [`simulate_with`] on a validated config.
+fn run_validated(
+    config: &Config,
+    gains: &dyn GainSource,
+    law: &mut dyn Law,
+) -> Result<Run, RunError> {
     assert_eq!(gains.dims(), (4, 2), "the simulator is the 2-link arm");
+    assert_eq!(law.channels(), 2, "the simulator is the 2-link arm");
     let sim = &config.simulation;
     let arm = Arm::new(config.plant_params(), sim.stick_velocity);
-    let mut law = config.law()?;
     let tc = sim.control_period;
     let substeps = config.substeps();
     let h = tc / substeps as f64;

@@ -263,7 +263,7 @@ fn feedback_solves_with_lambda_on_every_branch() {
     // Pole placement alone is Δu = −Λ⁻¹DΔx: against the test's own inverse for m = 1, 2, 3
     // (m = 3 pivots: Λ_00 = 0).
     for sys in systems() {
-        let mut law = PolePlacement::new(sys.m());
+        let mut law = PolePlacement::with_channels(sys.m());
         let mut out = law.output();
         for k in 0..3 {
             let x = state(&sys, k);
@@ -327,19 +327,19 @@ fn discrete_law_gives_one_minus_eta_on_the_exact_discretization() {
         for xi0 in [-0.9, 0.0, 0.5] {
             let etas = [eta, 1.0, 2.0 - eta];
             let xi0s = [xi0, -xi0, 0.25];
-            let law = DiscreteSmc::new(&alpha, &xi0s, &etas, 0.01).unwrap();
+            let law = DiscreteSmc::from_slices(&alpha, &xi0s, &etas, 0.01).unwrap();
             let mut w = [[0.02, -0.3], [-0.004, 0.05], [0.01, 0.2]];
-            let mut sigma: [f64; 3] = std::array::from_fn(|i| law.sigma(i, w[i]));
+            let mut sigma: [f64; 3] = std::array::from_fn(|i| law.channel_list()[i].sigma(w[i]));
             for _ in 0..8 {
                 for i in 0..3 {
-                    let v = law.channel_law(i, w[i]);
-                    let (phi, gamma) = law.discretization(i);
+                    let v = law.channel_list()[i].law(w[i]);
+                    let (phi, gamma) = law.channel_list()[i].discretization();
                     let wi = w[i];
                     w[i] = [
                         phi[0][0] * wi[0] + phi[0][1] * wi[1] + gamma[0] * v,
                         phi[1][0] * wi[0] + phi[1][1] * wi[1] + gamma[1] * v,
                     ];
-                    let next = law.sigma(i, w[i]);
+                    let next = law.channel_list()[i].sigma(w[i]);
                     let want = (1.0 - etas[i]) * sigma[i];
                     assert!(
                         (next - want).abs() <= 1e-12 * (1.0 + sigma[i].abs()),
@@ -359,18 +359,18 @@ fn discrete_surface_has_its_pole_at_minus_xi0() {
     // On the surface (η = 1, from the second sample on) the companion coordinate ω̃1 evolves as
     // ω̃1(k+1) = −ξ0 ω̃1(k): check the ratio of successive sampled states along the sliding motion.
     let xi0 = -0.8;
-    let law = DiscreteSmc::new(&[[100.0, 20.0]; 2], &[xi0; 2], &[1.0; 2], 0.01).unwrap();
+    let law = DiscreteSmc::from_slices(&[[100.0, 20.0]; 2], &[xi0; 2], &[1.0; 2], 0.01).unwrap();
     let mut w = [0.02, -0.3];
-    let (phi, gamma) = law.discretization(0);
+    let (phi, gamma) = law.channel_list()[0].discretization();
     let step = |w: [f64; 2]| {
-        let v = law.channel_law(0, w);
+        let v = law.channel_list()[0].law(w);
         [
             phi[0][0] * w[0] + phi[0][1] * w[1] + gamma[0] * v,
             phi[1][0] * w[0] + phi[1][1] * w[1] + gamma[1] * v,
         ]
     };
     w = step(w);
-    assert!(law.sigma(0, w).abs() < 1e-15);
+    assert!(law.channel_list()[0].sigma(w).abs() < 1e-15);
     let mut prev = w;
     for _ in 0..5 {
         let next = step(prev);
@@ -392,7 +392,8 @@ fn discrete_law_in_the_loop_with_zoh_and_fast_pole_placement() {
     for sys in systems() {
         let m = sys.m();
         for eta in [1.0, 1.5] {
-            let mut law = DiscreteSmc::new(&sys.alpha, &vec![-0.9; m], &vec![eta; m], ts).unwrap();
+            let mut law =
+                DiscreteSmc::from_slices(&sys.alpha, &vec![-0.9; m], &vec![eta; m], ts).unwrap();
             let mut out = law.output();
             let mut x = state(&sys, 0);
             let mut prev: Option<Vec<f64>> = None;
@@ -412,7 +413,7 @@ fn discrete_law_in_the_loop_with_zoh_and_fast_pole_placement() {
                 prev = Some(out.sigma.clone());
                 // Between samples the law must keep v (a tick inside the period does not
                 // resample).
-                let held = law.held().to_vec();
+                let held: Vec<f64> = law.channel_list().iter().map(|c| c.held()).collect();
                 law.control(t + ts / 2.0, &sys.g, &vec![0.0; 2 * m], &mut out);
                 assert_eq!(out.v, held);
                 for _ in 0..1000 {
@@ -433,7 +434,7 @@ fn continuous_law_gives_the_reaching_law_off_the_surface() {
             &[5.0, 12.0, 3.0][..m],
         );
         for phi in [0.0, 1e-3] {
-            let mut law = ContinuousSmc::new(&sys.alpha, s0, q, k, &vec![phi; m]);
+            let mut law = ContinuousSmc::from_slices(&sys.alpha, s0, q, k, &vec![phi; m]);
             let mut out = law.output();
             for n in 0..3 {
                 let x = state(&sys, n);
@@ -463,7 +464,7 @@ fn continuous_law_gives_the_reaching_law_off_the_surface() {
 fn pole_placement_alone_decays_with_the_double_pole_of_each_channel() {
     // α(p) = (p + a)², a = α1/2: ω(t) = e^{−at}(ω(0) + (ω̇(0) + a ω(0)) t).
     for sys in systems() {
-        let mut law = PolePlacement::new(sys.m());
+        let mut law = PolePlacement::with_channels(sys.m());
         let mut out = law.output();
         let mut x = state(&sys, 0);
         let w0 = sys.omega(&x);

@@ -96,7 +96,7 @@ fn run(duration: f64) -> RobotRun {
 }
 
 fn law() -> DiscreteSmc {
-    DiscreteSmc::new(&[[100.0, 20.0]; N], &[-0.9; N], &[1.0; N], 0.01).unwrap()
+    DiscreteSmc::from_slices(&[[100.0, 20.0]; N], &[-0.9; N], &[1.0; N], 0.01).unwrap()
 }
 
 /// Simulates `r` (design = `r.design`) on the numeric path; the result, its metrics over

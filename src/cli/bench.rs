@@ -150,7 +150,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "ns",
     });
     let source = NumericSource::new(&params, &circle, &design)?;
-    let mut law = ContinuousSmc::new(
+    let mut law = ContinuousSmc::from_slices(
         &[[100.0, 20.0]; 2],
         &[10.0; 2],
         &[0.5; 2],

@@ -38,6 +38,25 @@ impl From<GainPath> for PathKind {
     }
 }
 
+/// `--precision`: the precision of the controller (gains and law); the simulator stays f64.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum PrecisionArg {
+    /// Double precision.
+    #[default]
+    F64,
+    /// Single precision: the f32 generated code and the laws in f32.
+    F32,
+}
+
+impl From<PrecisionArg> for tvsmc_runtime::law::Precision {
+    fn from(p: PrecisionArg) -> Self {
+        match p {
+            PrecisionArg::F64 => tvsmc_runtime::law::Precision::F64,
+            PrecisionArg::F32 => tvsmc_runtime::law::Precision::F32,
+        }
+    }
+}
+
 /// A failed command: bad input (exit 2) or a failed run (exit 1), with its typed cause.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {

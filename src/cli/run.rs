@@ -3,15 +3,18 @@
 
 use super::setup::{gain_source, load_run, path_of, robot_gain_source};
 use super::{CliError, PathKind};
+use crate::generated::GeneratedSource;
 use std::path::{Path, PathBuf};
 use tvsmc_runtime::claims::{self, Claim, Observed};
 use tvsmc_runtime::config::{Config, LawKind, RobotConfig, RunConfig};
+use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
 use tvsmc_runtime::output::write_atomic;
 use tvsmc_runtime::record::Sample;
 use tvsmc_runtime::robot::output::{summary_text, write_outputs};
 use tvsmc_runtime::robot::run::simulate as simulate_robot;
-use tvsmc_runtime::scenario::{simulate, write_csv, RunError};
+use tvsmc_runtime::scenario::{simulate_with, write_csv, RunError};
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::{plot, summary};
 
@@ -40,9 +43,44 @@ fn prepare_dir(dir: &Path) -> Result<(), CliError> {
 
 /// Simulates `config` (nothing is written).
 pub fn simulate_one(config: &Config, path: PathKind) -> Result<Outcome, CliError> {
-    let gains = gain_source(config, path)?;
-    let run = simulate(config, gains.as_ref())
-        .map_err(|e| CliError::simulation(&config.scenario.name, e))?;
+    simulate_in(config, path, Precision::F64)
+}
+
+/// `--precision f32` with `--path numeric`: refused.
+fn numeric_f32() -> CliError {
+    CliError::Usage(
+        "--precision f32: single precision is the generated code's (generated/arm_f32.rs); the \
+         numeric path runs in f64 only (drop --path numeric)"
+            .into(),
+    )
+}
+
+/// Simulates `config` with the controller (gains and law) in `precision` (nothing is written).
+/// Single precision runs on the generated path only.
+pub fn simulate_in(
+    config: &Config,
+    path: PathKind,
+    precision: Precision,
+) -> Result<Outcome, CliError> {
+    let gains: Box<dyn GainSource> = match (precision, path) {
+        (Precision::F64, _) => gain_source(config, path)?,
+        (Precision::F32, PathKind::Generated) => Box::new(
+            GeneratedSource::new_in(
+                &config.model_params(),
+                &config.circle(),
+                &config.design(),
+                Precision::F32,
+            )
+            .map_err(CliError::Design)?,
+        ),
+        (Precision::F32, PathKind::Numeric) => return Err(numeric_f32()),
+    };
+    let name = &config.scenario.name;
+    let mut law = config
+        .law_in(precision)
+        .map_err(|e| CliError::simulation(name, RunError::from(e)))?;
+    let run = simulate_with(config, gains.as_ref(), law.as_mut())
+        .map_err(|e| CliError::simulation(name, e))?;
     let metrics = metrics::compute(&run.samples, TRANSIENT_S);
     Ok(Outcome {
         name: config.scenario.name.clone(),
@@ -79,13 +117,29 @@ pub fn claims(runs: &[Outcome]) -> Vec<Claim> {
 }
 
 /// `tvsmc simulate --config FILE --out DIR`: the arm's config or a robot's (a `[robot]` table).
-pub fn simulate_cmd(config: &Path, out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
+pub fn simulate_cmd(
+    config: &Path,
+    out: &Path,
+    path: Option<PathKind>,
+    precision: Precision,
+) -> Result<(), CliError> {
     let config = match load_run(config)? {
         RunConfig::Arm(c) => *c,
+        RunConfig::Robot(_) if precision == Precision::F32 => {
+            return Err(CliError::Usage(
+                "--precision f32: single precision is compiled in for the paper's arm only \
+                 (generated/arm_f32.rs); run this robot in f64"
+                    .into(),
+            ))
+        }
         RunConfig::Robot(c) => return simulate_robot_cmd(&c, out, path),
     };
+    let path = path_of(&config, path);
+    if (precision, path) == (Precision::F32, PathKind::Numeric) {
+        return Err(numeric_f32());
+    }
     prepare_dir(out)?;
-    let o = simulate_one(&config, path_of(&config, path))?;
+    let o = simulate_in(&config, path, precision)?;
     write_one(&o, out)?;
     let rows = vec![(o.name.clone(), o.metrics)];
     write_atomic(

@@ -3,7 +3,10 @@
 //! robot's alike).
 
 use super::{Config, LawKind};
-use crate::law::{ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement};
+use crate::law::{
+    ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement, Precision, SinglePrecision,
+};
+use tvsmc_controller as controller;
 
 /// The `[sliding]` values of m channels (one entry per channel in each slice).
 pub(crate) struct SlidingGains<'a> {
@@ -20,21 +23,56 @@ pub(crate) struct SlidingGains<'a> {
 impl SlidingGains<'_> {
     /// The law these values ask for, with `alpha` (one pair per channel) for A*.
     pub(crate) fn law(&self, alpha: &[[f64; 2]]) -> Result<Box<dyn Law>, LawError> {
-        Ok(match self.law {
-            LawKind::None => Box::new(PolePlacement::new(alpha.len())),
-            LawKind::Continuous => Box::new(ContinuousSmc::new(
+        self.law_in(alpha, Precision::F64)
+    }
+
+    /// [`Self::law`] run in `precision` (f32: wrapped in [`SinglePrecision`]).
+    pub(crate) fn law_in(
+        &self,
+        alpha: &[[f64; 2]],
+        precision: Precision,
+    ) -> Result<Box<dyn Law>, LawError> {
+        Ok(match (precision, self.law) {
+            (Precision::F64, LawKind::None) => Box::new(PolePlacement::with_channels(alpha.len())),
+            (Precision::F64, LawKind::Continuous) => Box::new(ContinuousSmc::from_slices(
                 alpha,
                 self.s0,
                 self.q,
                 self.k,
                 self.boundary_layer,
             )),
-            LawKind::Discrete => Box::new(DiscreteSmc::new(
+            (Precision::F64, LawKind::Discrete) => Box::new(DiscreteSmc::from_slices(
                 alpha,
                 self.xi0,
                 self.eta,
                 self.sample_period,
             )?),
+            (Precision::F32, LawKind::None) => Box::new(SinglePrecision::new(
+                controller::PolePlacement::<Vec<f32>>::with_channels(alpha.len()),
+            )),
+            (Precision::F32, LawKind::Continuous) => {
+                Box::new(SinglePrecision::new(controller::ContinuousSmc::<
+                    Vec<_>,
+                    Vec<f32>,
+                >::from_slices(
+                    alpha,
+                    self.s0,
+                    self.q,
+                    self.k,
+                    self.boundary_layer,
+                )))
+            }
+            (Precision::F32, LawKind::Discrete) => {
+                Box::new(SinglePrecision::new(controller::DiscreteSmc::<
+                    Vec<_>,
+                    Vec<f32>,
+                >::from_slices(
+                    alpha,
+                    self.xi0,
+                    self.eta,
+                    self.sample_period,
+                )?))
+            }
         })
     }
 }
@@ -59,5 +97,11 @@ impl Config {
     /// one channel per entry of `alpha`.
     pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
         self.sliding_gains().law(&self.pole_placement.alpha)
+    }
+
+    /// [`Config::law`] run in `precision`.
+    pub fn law_in(&self, precision: Precision) -> Result<Box<dyn Law>, LawError> {
+        self.sliding_gains()
+            .law_in(&self.pole_placement.alpha, precision)
     }
 }
