@@ -17,4 +17,5 @@ pub mod scenario;
 pub mod scenarios;
 pub mod serve;
 pub mod simulator;
+pub mod study;
 pub mod summary;
