@@ -72,25 +72,25 @@ const REF_COLOR: RGBColor = RGBColor(40, 40, 40);
 const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
 const GRID_LIGHT: RGBColor = RGBColor(236, 236, 236);
 
-const FONT: &str = "sans-serif";
-const TITLE_PX: u32 = 24;
-const CAPTION_PX: u32 = 18;
+pub(crate) const FONT: &str = "sans-serif";
+pub(crate) const TITLE_PX: u32 = 24;
+pub(crate) const CAPTION_PX: u32 = 18;
 const AXIS_PX: u32 = 17;
 const TICK_PX: u32 = 14;
 const LEGEND_PX: u32 = 15;
 
-const MARGIN: u32 = 14;
-const X_LABEL_AREA: u32 = 52;
-const Y_LABEL_AREA: u32 = 80;
+pub(crate) const MARGIN: u32 = 14;
+pub(crate) const X_LABEL_AREA: u32 = 52;
+pub(crate) const Y_LABEL_AREA: u32 = 80;
 /// Tick labels per axis at most.
 const X_TICKS: usize = 11;
-const Y_TICKS: usize = 9;
+pub(crate) const Y_TICKS: usize = 9;
 /// Legend column of a time panel: row height, swatch length, px.
 const LEGEND_ROW: i32 = 24;
 const LEGEND_SWATCH: i32 = 24;
 
 /// Registers the embedded font once; plotters' ab_glyph text needs it.
-fn ensure_font() -> Result<(), String> {
+pub(crate) fn ensure_font() -> Result<(), String> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
@@ -443,14 +443,15 @@ pub(crate) fn render(
 }
 
 /// `stem` + `.ext`, keeping any dots already in the stem (`s5-pp-dsmc-eta1.5` stays whole).
-fn with_ext(stem: &Path, ext: &str) -> PathBuf {
+pub(crate) fn with_ext(stem: &Path, ext: &str) -> PathBuf {
     let mut s = stem.as_os_str().to_os_string();
     s.push(".");
     s.push(ext);
     PathBuf::from(s)
 }
 
-type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+pub(crate) type DrawResult<DB> =
+    Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> DrawResult<DB> {
     root.fill(&WHITE)?;
@@ -543,7 +544,7 @@ fn draw_panel<DB: DrawingBackend>(
 }
 
 /// The common look of every mesh: axis names, fonts, a light grid.
-fn style_mesh<'m, 'a, 'b, DB, X, Y>(
+pub(crate) fn style_mesh<'m, 'a, 'b, DB, X, Y>(
     mesh: &'m mut plotters::chart::MeshStyle<'a, 'b, X, Y, DB>,
     x_label: &str,
     y_label: &str,
@@ -722,13 +723,13 @@ fn padded_bounds(values: impl Iterator<Item = f64>, frac: f64) -> (f64, f64) {
     (lo - frac * span, hi + frac * span)
 }
 
-fn padded_range(values: impl Iterator<Item = f64>) -> Range<f64> {
+pub(crate) fn padded_range(values: impl Iterator<Item = f64>) -> Range<f64> {
     let (lo, hi) = padded_bounds(values, 0.05);
     lo..hi
 }
 
 /// A log-axis range covering the positive finite values, at most 6 decades deep.
-fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let Some((lo, hi)) = bounds(values.filter(|v| *v > 0.0)) else {
         return (1e-3, 1.0);
     };
@@ -783,7 +784,7 @@ pub(crate) fn decimate(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 /// Formats the ticks of an axis over [lo, hi] with at most `max_ticks` labels: a fixed number of
 /// decimals, enough for the tick step plotters will choose (1, 2 or 5 × 10^k), and no "-0".
-fn tick_formatter(lo: f64, hi: f64, max_ticks: usize) -> impl Fn(&f64) -> String {
+pub(crate) fn tick_formatter(lo: f64, hi: f64, max_ticks: usize) -> impl Fn(&f64) -> String {
     let span = hi - lo;
     let mag = lo.abs().max(hi.abs());
     let step = tick_step(span, max_ticks);
@@ -817,7 +818,7 @@ fn tick_step(span: f64, max_ticks: usize) -> f64 {
 }
 
 /// Short number for labels: up to 4 significant digits, no trailing zeros.
-fn fmt_num(v: f64) -> String {
+pub(crate) fn fmt_num(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
