@@ -15,7 +15,7 @@
 //! |---|---|
 //! | [`sample`] | "Monte Carlo over what goes wrong in practice, each with a documented default range"; "encoder quantization … and velocity from the quantized positions"; "one control tick of delay; initial offset"; "results identical for any thread count (seeded per run)" |
 //! | [`stats`] | "per law: median, p95, worst, divergence rate"; "a paired statistic (e.g. the fraction of runs in which law X beats law Y, with a confidence interval)" |
-//! | `report` | "`runs.csv` (one row per run and law …)", "`summary.md` / `summary.csv`", "the summary names the winner per metric and says by how much"; "same seed → same bytes" |
+//! | [`report`] | "`runs.csv` (one row per run and law …)", "`summary.md` / `summary.csv`", "the summary names the winner per metric and says by how much"; "same seed → same bytes" |
 //! | [`plot`] | "box plots (PNG + SVG) of error and chattering per law" |
 //!
 //! Not here (they need the laws and the simulator): the baselines, the per-run simulation and
@@ -23,5 +23,6 @@
 //! `tvsmc bench` figure.
 
 pub mod plot;
+pub mod report;
 pub mod sample;
 pub mod stats;
