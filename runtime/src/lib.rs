@@ -2,6 +2,7 @@
 //! metrics. Every law consumes a [`gains::GainSource`], implemented by the generated and the
 //! numeric path alike.
 
+pub mod baseline;
 pub mod claims;
 pub mod config;
 pub mod disturbance;

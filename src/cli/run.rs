@@ -138,6 +138,13 @@ pub fn simulate_cmd(
     if (precision, path) == (Precision::F32, PathKind::Numeric) {
         return Err(numeric_f32());
     }
+    if precision == Precision::F32 && config.sliding.law.baseline().is_some() {
+        return Err(CliError::Usage(
+            "--precision f32: the baselines ([sliding] law = computed_torque, slotine_li, pid) \
+             run in f64 only"
+                .into(),
+        ));
+    }
     prepare_dir(out)?;
     let o = simulate_in(&config, path, precision)?;
     write_one(&o, out)?;
@@ -231,6 +238,9 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
                     LawKind::None => "pole placement only",
                     LawKind::Continuous => "PP + continuous SMC",
                     LawKind::Discrete => "PP + discrete SMC",
+                    LawKind::ComputedTorque => "computed torque (baseline)",
+                    LawKind::SlotineLi => "Slotine-Li (baseline)",
+                    LawKind::Pid => "PID + gravity compensation (baseline)",
                 }
             ))
             .collect::<Vec<_>>()

@@ -3,6 +3,7 @@
 //! robot's alike).
 
 use super::{Config, LawKind};
+use crate::baseline::{Baseline, BaselineKind};
 use crate::law::{
     ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement, Precision, SinglePrecision,
 };
@@ -21,17 +22,18 @@ pub(crate) struct SlidingGains<'a> {
 }
 
 impl SlidingGains<'_> {
-    /// The law these values ask for, with `alpha` (one pair per channel) for A*.
-    pub(crate) fn law(&self, alpha: &[[f64; 2]]) -> Result<Box<dyn Law>, LawError> {
-        self.law_in(alpha, Precision::F64)
-    }
-
-    /// [`Self::law`] run in `precision` (f32: wrapped in [`SinglePrecision`]).
+    /// The law these values ask for, with `alpha` (one pair per channel) for A*; a baseline
+    /// is built by `baseline` (it needs the design model and the reference, which the caller
+    /// has) and always runs in f64.
     pub(crate) fn law_in(
         &self,
         alpha: &[[f64; 2]],
         precision: Precision,
+        baseline: impl FnOnce(BaselineKind) -> Box<dyn Law>,
     ) -> Result<Box<dyn Law>, LawError> {
+        if let Some(kind) = self.law.baseline() {
+            return Ok(baseline(kind));
+        }
         Ok(match (precision, self.law) {
             (Precision::F64, LawKind::None) => Box::new(PolePlacement::with_channels(alpha.len())),
             (Precision::F64, LawKind::Continuous) => Box::new(ContinuousSmc::from_slices(
@@ -73,6 +75,9 @@ impl SlidingGains<'_> {
                     self.sample_period,
                 )?))
             }
+            (_, LawKind::ComputedTorque | LawKind::SlotineLi | LawKind::Pid) => {
+                unreachable!("a baseline is built by the caller's closure, above")
+            }
         })
     }
 }
@@ -96,12 +101,15 @@ impl Config {
     /// The law this config asks for (`[sliding] law`, with `[pole_placement] alpha` for A*),
     /// one channel per entry of `alpha`.
     pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
-        self.sliding_gains().law(&self.pole_placement.alpha)
+        self.law_in(Precision::F64)
     }
 
-    /// [`Config::law`] run in `precision`.
+    /// [`Config::law`] run in `precision` (a baseline runs in f64 whatever `precision`).
     pub fn law_in(&self, precision: Precision) -> Result<Box<dyn Law>, LawError> {
-        self.sliding_gains()
-            .law_in(&self.pole_placement.alpha, precision)
+        let alpha = &self.pole_placement.alpha;
+        self.sliding_gains().law_in(alpha, precision, |kind| {
+            let model = self.model_params().model::<f64>();
+            Box::new(Baseline::new(kind, model, self.circle(), alpha))
+        })
     }
 }

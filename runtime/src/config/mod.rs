@@ -116,7 +116,7 @@ pub struct PolePlacementSection {
 
 /// Which law runs on top of the pole placement.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum LawKind {
     /// Pole placement only, v = 0 (18).
     None,
@@ -124,6 +124,25 @@ pub enum LawKind {
     Continuous,
     /// Discrete sliding mode (42)–(52).
     Discrete,
+    /// Baseline: computed torque with PD, K_p = α0, K_d = α1 ([`crate::baseline`]).
+    ComputedTorque,
+    /// Baseline: Slotine–Li's passivity-based sliding controller ([`crate::baseline`]).
+    SlotineLi,
+    /// Baseline: PID with gravity compensation, independent joints ([`crate::baseline`]).
+    Pid,
+}
+
+impl LawKind {
+    /// The baseline this is, if it is one (not a tvsmc law on the pole placement).
+    pub fn baseline(self) -> Option<crate::baseline::BaselineKind> {
+        use crate::baseline::BaselineKind;
+        match self {
+            LawKind::None | LawKind::Continuous | LawKind::Discrete => None,
+            LawKind::ComputedTorque => Some(BaselineKind::ComputedTorque),
+            LawKind::SlotineLi => Some(BaselineKind::SlotineLi),
+            LawKind::Pid => Some(BaselineKind::Pid),
+        }
+    }
 }
 
 /// `[sliding]`: the sliding-mode parameters (both laws' keys; the unused ones are ignored).
@@ -495,7 +514,7 @@ lambda = [1.0, 1.0]         # lambda_i, nonzero (dimensionless for this arm: Lam
 alpha = [[100.0, 20.0], [100.0, 20.0]]   # [[alpha0 (1/s^2), alpha1 (1/s)], ...]: double pole at -10 1/s
 
 [sliding]
-law = "discrete"            # "none" (pole placement only), "continuous" (33)-(41), "discrete" (42)-(52)
+law = "discrete"            # "none" (pole placement only), "continuous" (33)-(41), "discrete" (42)-(52); baselines: "computed_torque", "slotine_li", "pid" (README, Baselines)
 s0 = [10.0, 10.0]           # continuous surface s(p) = p + s0, 1/s
 q = [1.0, 1.0]              # continuous switching gain q of (35), N m (v has the units of torque)
 k = [10.0, 10.0]            # continuous proportional reaching gain k of (35), f(sigma) = sigma, 1/s

@@ -50,8 +50,9 @@ use super::validate::{
 };
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
 use super::{GainPath, LawKind, PolePlacementSection, SimulationSection, SlidingSection};
+use crate::baseline::Baseline;
 use crate::gains::GainError;
-use crate::law::{Law, LawError};
+use crate::law::{Law, LawError, Precision};
 use crate::numeric_source::NumericSource;
 use crate::robot::{JointDisturbance, JointTrajectory, PlantSpec, RobotRun};
 use serde::Deserialize;
@@ -386,7 +387,16 @@ impl RobotConfig {
 
     /// The law `[sliding] law` asks for, one channel per joint.
     pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
-        self.sliding.gains().law(&self.alpha)
+        self.sliding
+            .gains()
+            .law_in(&self.alpha, Precision::F64, |kind| {
+                Box::new(Baseline::new(
+                    kind,
+                    self.model(),
+                    self.reference().clone(),
+                    &self.alpha,
+                ))
+            })
     }
 
     /// The design model's dynamics.
