@@ -114,6 +114,27 @@ enum Command {
         #[arg(long, value_enum, default_value_t)]
         inertials: cli::generate::InertialsArg,
     },
+    /// Monte Carlo robustness study: every law and baseline on the same perturbed arms.
+    ///
+    /// DIR/runs.csv (one row per run and law), summary.csv, winners.csv, summary.md and box
+    /// plots of error and chattering (PNG + SVG). Ranges: the config's [study] table.
+    #[command(
+        after_help = "Example: tvsmc study --config configs/s3-pp-dsmc-dist.toml --runs 500 --out out/study"
+    )]
+    Study {
+        /// TOML config of the paper's arm (the base run; its [study] table gives the ranges).
+        #[arg(long)]
+        config: PathBuf,
+        /// Number of runs (each runs every law).
+        #[arg(long, default_value_t = cli::study::DEFAULT_RUNS)]
+        runs: usize,
+        /// Seed of the samples (run i draws from the seed and i).
+        #[arg(long, default_value_t = cli::study::DEFAULT_SEED)]
+        seed: u64,
+        /// Output directory: missing, empty, or an earlier study's (replaced whole).
+        #[arg(long, default_value = "out/study")]
+        out: PathBuf,
+    },
     /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out
     /// (a robot config: `t q_1..q_n qd_1..qd_n` in, `tau_1..tau_n sigma_1..sigma_n` out).
     #[command(after_help = "Example: echo '0 -0.16 0.58 0.19 -0.11' | tvsmc serve")]
@@ -184,6 +205,12 @@ fn run(args: Cli) -> Result<(), CliError> {
         } => cli::gains::run(config.as_deref(), path, from, to, step),
         Command::Check { config } => cli::check::run(config.as_deref()),
         Command::Bench { kv } => cli::bench::run(kv),
+        Command::Study {
+            config,
+            runs,
+            seed,
+            out,
+        } => cli::study::run(&config, runs, seed, &out),
         Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
         Command::Generate {
             config,

@@ -18,6 +18,7 @@ use crate::gains::{GainError, GainSource, Gains};
 use crate::law::{Law, LawError};
 use crate::record::Sample;
 use crate::simulator::{coulomb, Arm};
+use crate::study::sample::{quantize, VelocityEstimator};
 use tvsmc_core::arm::forward_kinematics;
 
 /// Why a run failed.
@@ -143,16 +144,54 @@ pub fn simulate_with(
     run_validated(config, gains, law)
 }
 
+/// What a robustness study adds to a run (`crate::study`): viscous friction in the plant, the
+/// state measured by an encoder, one control tick of delay.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Realism {
+    /// Viscous friction b_i θ̇_i of the plant, N·m·s/rad per joint.
+    pub viscous: [f64; 2],
+    /// Encoder counts per revolution: the law sees the quantized angles and the velocities
+    /// estimated from them ([`VelocityEstimator`]); 0 = exact angles and rates.
+    pub encoder_counts: u64,
+    /// Time constant of the velocity estimate's first-order filter, s (0: none).
+    pub velocity_filter: f64,
+    /// The torque computed at tick k is applied from tick k + 1 (at tick 0, at once).
+    pub delay: bool,
+}
+
+/// [`simulate_with`] with the plant and the measurement of `realism`. The divergence bounds
+/// and the recorded samples are of the true state.
+pub fn simulate_realistic(
+    config: &Config,
+    gains: &dyn GainSource,
+    law: &mut dyn Law,
+    realism: &Realism,
+) -> Result<Run, RunError> {
+    config.validate()?;
+    run_loop(config, gains, law, Some(realism))
+}
+
 /// The run loop of [`simulate`] and [`simulate_with`] on a validated config.
 fn run_validated(
     config: &Config,
     gains: &dyn GainSource,
     law: &mut dyn Law,
 ) -> Result<Run, RunError> {
+    run_loop(config, gains, law, None)
+}
+
+/// The run loop, with a study's [`Realism`] or without.
+fn run_loop(
+    config: &Config,
+    gains: &dyn GainSource,
+    law: &mut dyn Law,
+    realism: Option<&Realism>,
+) -> Result<Run, RunError> {
     assert_eq!(gains.dims(), (4, 2), "the simulator is the 2-link arm");
     assert_eq!(law.channels(), 2, "the simulator is the 2-link arm");
     let sim = &config.simulation;
-    let arm = Arm::new(config.plant_params(), sim.stick_velocity);
+    let arm = Arm::new(config.plant_params(), sim.stick_velocity)
+        .with_viscous(realism.map_or([0.0; 2], |r| r.viscous));
     let tc = sim.control_period;
     let substeps = config.substeps();
     let h = tc / substeps as f64;
@@ -175,6 +214,14 @@ fn run_validated(
     };
     let mut samples = Vec::with_capacity(ticks + 1);
     let mut saturations = [0usize; 2];
+    let encoder = realism.filter(|r| r.encoder_counts > 0).map(|r| {
+        let q = |i: usize| quantize(x[i], r.encoder_counts);
+        let est = |i| VelocityEstimator::new(tc, r.velocity_filter, q(i), x[2 + i]);
+        (r.encoder_counts, [est(0), est(1)])
+    });
+    let mut encoder = encoder;
+    let delay = realism.is_some_and(|r| r.delay);
+    let mut held: Option<[f64; 2]> = None;
     for k in 0..=ticks {
         let t = tick_time(k, tc);
         if k > 0 {
@@ -184,13 +231,13 @@ fn run_validated(
         check_finite(t, "x*", xs)?;
         check_finite(t, "u*", us)?;
         check_finite(t, "x", &x)?;
-        let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
+        let err: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
         for i in 0..2 {
-            if dx[i].abs() > sim.max_angle_error {
+            if err[i].abs() > sim.max_angle_error {
                 return Err(RunError::Diverged {
                     t,
                     quantity: format!("th{} - th{}_ref (rad)", i + 1, i + 1),
-                    value: dx[i].abs(),
+                    value: err[i].abs(),
                     bound: sim.max_angle_error,
                 });
             }
@@ -203,6 +250,14 @@ fn run_validated(
                 });
             }
         }
+        let dx = match &mut encoder {
+            None => err,
+            Some((counts, est)) => {
+                let q = [quantize(x[0], *counts), quantize(x[1], *counts)];
+                let v = [est[0].update(q[0]), est[1].update(q[1])];
+                [q[0] - xs[0], q[1] - xs[1], v[0] - xs[2], v[1] - xs[3]]
+            }
+        };
         law.control(t, &g, &dx, &mut out);
         let (du, sigma) = (pair(&out.du), pair(&out.sigma));
         check_finite(t, "du", &du)?;
@@ -210,6 +265,11 @@ fn run_validated(
         let ff = friction_feedforward(config, [xs[2], xs[3]]);
         let (tau, clipped) = limit_torque(config, [us[0] + du[0] + ff[0], us[1] + du[1] + ff[1]]);
         check_finite(t, "tau", &tau)?;
+        let tau = if delay {
+            held.replace(tau).unwrap_or(tau)
+        } else {
+            tau
+        };
         for i in 0..2 {
             saturations[i] += usize::from(clipped[i]);
         }

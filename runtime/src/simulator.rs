@@ -25,6 +25,8 @@ pub struct Arm {
     params: ArmParams,
     model: ArmModel<f64>,
     stick_velocity: f64,
+    /// Viscous friction b_i θ̇_i per joint, N·m·s/rad (0: none, the paper's arm).
+    viscous: Option<[f64; 2]>,
 }
 
 impl Arm {
@@ -34,7 +36,15 @@ impl Arm {
             params,
             model: params.model::<f64>(),
             stick_velocity,
+            viscous: None,
         }
+    }
+
+    /// The same arm with viscous friction b_i θ̇_i at joint i (N·m·s/rad) besides the Coulomb
+    /// friction: part of the net torque before Karnopp's stick–slip resolution.
+    pub fn with_viscous(mut self, b: [f64; 2]) -> Self {
+        self.viscous = (b != [0.0; 2]).then_some(b);
+        self
     }
 
     /// The parameters.
@@ -59,8 +69,11 @@ impl Arm {
         torque: [f64; 2],
     ) -> ([f64; 2], [f64; 2]) {
         let ((m11, m12, m22), c) = self.model.mass_and_coriolis_sc(s2, c2, [x[2], x[3]]);
-        // Net torque before friction.
-        let rhs = [torque[0] - c[0], torque[1] - c[1]];
+        // Net torque before Coulomb friction.
+        let mut rhs = [torque[0] - c[0], torque[1] - c[1]];
+        if let Some(b) = self.viscous {
+            rhs = [rhs[0] - b[0] * x[2], rhs[1] - b[1] * x[3]];
+        }
         // Friction of slipping joints: F sgn θ̇ (outside the band).
         let level = self.params.friction;
         let fric = coulomb(level, [x[2], x[3]]);

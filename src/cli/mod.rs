@@ -7,6 +7,7 @@ pub mod generate;
 pub mod run;
 pub mod serve;
 pub mod setup;
+pub mod study;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;

@@ -47,6 +47,8 @@ pub struct Config {
     pub simulation: SimulationSection,
     /// Input disturbance: the sum of these components, added to τ at the plant.
     pub disturbance: Vec<DisturbanceComponent>,
+    /// `[study]`: the perturbation ranges of `tvsmc study` (ignored by every other command).
+    pub study: crate::study::sample::Ranges,
 }
 
 /// `[scenario]`: naming and which gain path to use.
@@ -301,6 +303,7 @@ impl Default for Config {
             feedforward: FeedforwardSection::default(),
             simulation: SimulationSection::default(),
             disturbance: Vec::new(),
+            study: Default::default(),
         }
     }
 }
@@ -458,7 +461,8 @@ impl Config {
     /// Checks every range before anything runs, and the trajectory over [`horizon`](Self::horizon);
     /// the error names the field. The rules are listed in [`validate`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        validate::config(self, self.horizon())
+        validate::config(self, self.horizon())?;
+        self.study.validate()
     }
 
     /// The time span a simulation uses the reference over: [0, min(duration, period)] covers

@@ -24,5 +24,6 @@
 
 pub mod plot;
 pub mod report;
+pub mod run;
 pub mod sample;
 pub mod stats;

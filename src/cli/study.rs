@@ -1,0 +1,148 @@
+//! `tvsmc study --config C [--runs N] [--seed S] [--out DIR]`: the Monte Carlo robustness study
+//! of issue 14 on the paper's arm. Every run draws a [`Sample`] (seeded by `--seed` and the run
+//! index, so the results do not depend on the thread count) and simulates every law of
+//! [`ARM_LAWS`] on it ([`run_arm`]); the runs are spread over the cores (rayon), a progress bar
+//! shows on a terminal, and Ctrl-C stops starting new runs: the finished ones are written.
+//! DIR gets `runs.csv`, `summary.csv`, `winners.csv`, `summary.md` and the box plots
+//! (`tvsmc_runtime::study::report`), all at once or not at all.
+
+use super::setup::load_run;
+use super::CliError;
+use crate::generated::GeneratedSource;
+use rayon::prelude::*;
+use std::io::IsTerminal;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use tvsmc_runtime::config::{Config, GainPath, RunConfig};
+use tvsmc_runtime::gains::GainSource;
+use tvsmc_runtime::numeric_source::NumericSource;
+use tvsmc_runtime::study::report::{check_out, write_study, ReportError, RunResult, Study};
+use tvsmc_runtime::study::run::{run_arm, ARM_LAWS};
+use tvsmc_runtime::study::sample::Sample;
+
+/// Default `--runs`.
+pub const DEFAULT_RUNS: usize = 100;
+/// Default `--seed`.
+pub const DEFAULT_SEED: u64 = 1;
+
+impl From<ReportError> for CliError {
+    fn from(e: ReportError) -> Self {
+        match e {
+            ReportError::OutDir { .. } => CliError::Usage(format!("--out {e}")),
+            ReportError::Output(o) => CliError::Output(o),
+            ReportError::Plot(p) => CliError::Plot(p),
+            e @ ReportError::Invalid(_) => CliError::Check(e.to_string()),
+        }
+    }
+}
+
+/// The study's finished runs, in run order, and whether it was interrupted (`stop` set).
+/// `progress` is called once per finished run.
+pub fn study_runs(
+    config: &Config,
+    gains: &(dyn GainSource + Sync),
+    runs: usize,
+    seed: u64,
+    stop: &AtomicBool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<RunResult>, CliError> {
+    let results: Vec<Option<RunResult>> = (0..runs)
+        .into_par_iter()
+        .map(|i| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let sample = Sample::draw(seed, i, 2, &config.study);
+            let metrics = ARM_LAWS
+                .iter()
+                .map(|&(law, _)| run_arm(config, &sample, law, gains))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| CliError::simulation(&config.scenario.name, e))?;
+            progress();
+            Ok(Some(RunResult { sample, metrics }))
+        })
+        .collect::<Result<_, CliError>>()?;
+    Ok(results.into_iter().flatten().collect())
+}
+
+/// The study as a [`Study`] (N runs of every law), without writing anything.
+pub fn study(
+    config: &Config,
+    runs: usize,
+    seed: u64,
+    stop: &AtomicBool,
+) -> Result<Study, CliError> {
+    let gains = gains(config)?;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(runs as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let finished = study_runs(config, gains.as_ref(), runs, seed, stop, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let laws = ARM_LAWS.iter().map(|(_, name)| name.to_string()).collect();
+    Ok(Study::new(
+        seed,
+        runs,
+        config.study.clone(),
+        laws,
+        finished,
+    )?)
+}
+
+/// The config's gain path for the tvsmc laws (the design model's gains, the same every run).
+fn gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError> {
+    let (model, circle, design) = (config.model_params(), config.circle(), config.design());
+    Ok(match config.scenario.path {
+        GainPath::Generated => {
+            Box::new(GeneratedSource::new(&model, &circle, &design).map_err(CliError::Design)?)
+        }
+        GainPath::Numeric => {
+            Box::new(NumericSource::new(&model, &circle, &design).map_err(CliError::Design)?)
+        }
+    })
+}
+
+/// `tvsmc study`.
+pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(), CliError> {
+    if runs == 0 {
+        return Err(CliError::Usage("--runs: must be at least 1".into()));
+    }
+    let config = match load_run(config_path)? {
+        RunConfig::Arm(c) => *c,
+        RunConfig::Robot(_) => {
+            return Err(CliError::Usage(format!(
+                "--config {}: the study runs the paper's arm (a config without [robot]); URDF \
+                 robots are not supported by `tvsmc study` yet",
+                config_path.display()
+            )))
+        }
+    };
+    check_out(out)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        // A second handler cannot be installed (tests call this twice): then Ctrl-C just kills.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let start = std::time::Instant::now();
+    let study = study(&config, runs, seed, &stop)?;
+    let files = write_study(out, &study)?;
+    let done = study.runs().len();
+    if done < runs {
+        println!("interrupted: {done} of {runs} runs finished");
+    }
+    println!(
+        "{done} runs × {} laws in {:.1} s; wrote {} files to {}",
+        ARM_LAWS.len(),
+        start.elapsed().as_secs_f64(),
+        files.len(),
+        out.display()
+    );
+    print!(
+        "{}",
+        std::fs::read_to_string(out.join("summary.md")).unwrap_or_default()
+    );
+    Ok(())
+}
