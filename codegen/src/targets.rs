@@ -311,10 +311,28 @@ pub fn arm_f32() -> Emitted {
 }
 
 fn arm_in(precision: Precision) -> Emitted {
+    arm_with(&EmitOptions {
+        precision,
+        ..build_rs()
+    })
+}
+
+/// The structure the arm's code is specialized to: STEP 1 at t = 0 on the paper's arm and
+/// circle (μ, the rows method, the elimination order, the jet length). A config whose own
+/// STEP 1 gives another structure cannot use the arm's code.
+pub fn arm_structure() -> Structure {
+    analyze(&ArmParams::paper().model::<f64>(), &Circle::paper(), 0.0)
+        .expect("STEP 1 on the paper arm")
+}
+
+/// [`arm`] with explicit [`EmitOptions`] (`tvsmc generate` heads the file with its own name and
+/// chooses the precision): the same trace.
+pub fn arm_with(opts: &EmitOptions) -> Emitted {
+    let precision = opts.precision;
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
-    let s = analyze(&params.model::<f64>(), &circle, 0.0).expect("STEP 1 on the paper arm");
+    let s = arm_structure();
     assert_eq!(
         s.jet_len, ARM_JET_LEN,
         "the arm's jet length changed: update ARM_JET_LEN"
@@ -359,10 +377,7 @@ fn arm_in(precision: Precision) -> Emitted {
         &design,
         &sample_state(&q_sample),
         &default_sliding(2),
-        &EmitOptions {
-            precision,
-            ..build_rs()
-        },
+        opts,
     )
 }
 
