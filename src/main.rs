@@ -94,25 +94,33 @@ enum Command {
         #[arg(long)]
         kv: bool,
     },
-    /// Write a robot config's generated controller as a standalone #![no_std] crate.
+    /// Write a config's generated controller as a standalone #![no_std] crate.
     ///
-    /// DIR/Cargo.toml (libm only), src/lib.rs (the code, its input layouts), REPORT.md (operation
-    /// counts, the URDF's SHA-256) and tests/selfcheck.rs (the numeric path's values at 24
-    /// points: `cargo test` in DIR).
+    /// A URDF robot config (a [robot] table) or one of the paper's arm (configs/s*.toml).
+    /// DIR/Cargo.toml (libm only), src/lib.rs (the code in f64 or f32, its input layouts; the
+    /// arm: gains, control, gains_from_jets, t_rate_from_jets and the config's inputs as
+    /// constants), REPORT.md (operation counts, the structure, the model or the config's
+    /// parameters) and tests/selfcheck.rs (the numeric path's values at 24 points, to 1e-10
+    /// relative in f64, 1e-4 in f32: `cargo test` in DIR).
     #[command(
-        after_help = "Example: tvsmc generate --config configs/panda-joint-sine.toml --out panda-controller"
+        after_help = "Examples: tvsmc generate --config configs/panda-joint-sine.toml --out panda-controller\n          tvsmc generate --config configs/s2-pp-dsmc.toml --precision f32 --out arm-controller"
     )]
     Generate {
-        /// TOML config of a URDF robot (a [robot] table).
+        /// TOML config: a URDF robot's (a [robot] table) or the paper's arm.
         #[arg(long)]
         config: PathBuf,
         /// Directory of the crate: missing, empty, or a crate an earlier `tvsmc generate` wrote
         /// (replaced whole).
         #[arg(long)]
         out: PathBuf,
-        /// Where the inertial parameters live: an input array, or constants of the code.
+        /// The floating-point type of the code: every input, output and literal, and libm's
+        /// functions of that type.
         #[arg(long, value_enum, default_value_t)]
-        inertials: cli::generate::InertialsArg,
+        precision: cli::PrecisionArg,
+        /// Where a robot's inertial parameters live: an input array (default), or constants of
+        /// the code. The arm's model is always an input.
+        #[arg(long, value_enum)]
+        inertials: Option<cli::generate::InertialsArg>,
     },
     /// The controller as a process: lines `t th1 th2 thd1 thd2` in, `tau1 tau2 sigma1 sigma2` out
     /// (a robot config: `t q_1..q_n qd_1..qd_n` in, `tau_1..tau_n sigma_1..sigma_n` out).
@@ -188,7 +196,8 @@ fn run(args: Cli) -> Result<(), CliError> {
         Command::Generate {
             config,
             out,
+            precision,
             inertials,
-        } => cli::generate::run(&config, &out, inertials),
+        } => cli::generate::run(&config, &out, inertials, precision),
     }
 }

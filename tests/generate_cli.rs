@@ -1,10 +1,12 @@
 //! `tvsmc generate` through the built binary: the standalone crate of a robot config (its four
 //! files, their contents, the same bytes on a second run, a previous crate replaced), the
-//! `--inertials baked` variant, and every refusal (a missing config, a bad URDF path, the paper's
-//! arm, a foreign or non-directory `--out`): exit 2, nothing written.
+//! `--inertials baked` variant, the paper's arm in f32 and f64 and UR5 in f32 (each crate's
+//! `cargo test --offline` run: its self-check passes, and fails once a recorded value is
+//! tampered with), and every refusal (a missing config, a bad URDF path, a bad `--precision`,
+//! `--inertials baked` on the arm, a foreign or non-directory `--out`): exit 2, nothing written.
 //!
-//! Compiling the generated crate is left out (the Panda's code is about 1 MB): `cd DIR && cargo
-//! test --offline` runs its self-check by hand.
+//! The nested builds cost time (2 cores: the arm's crates a few seconds each, UR5's ~10 s);
+//! Panda's (about 1 MB of code) is left out: `cd DIR && cargo test --offline` runs it by hand.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -192,7 +194,11 @@ fn ur5_crate_has_four_files_and_the_same_bytes_on_a_second_run() {
         uses,
         ["use tvsmc_ur5_controller::{control_from_jets, gains_from_jets, t_rate_from_jets};"]
     );
-    assert!(selfcheck.contains("<= 1e-10 * e.abs().max(1.0)"));
+    assert!(selfcheck.contains("const TOLERANCE: f64 = 1e-10;\n"));
+    assert!(selfcheck.contains("const SIGMA_TOLERANCE: f64 = 1e-10;\n"));
+    assert!(selfcheck.contains("const FLOOR: f64 = 1e-2;\n"));
+    assert!(selfcheck.contains("q: [f64; 18],"));
+    assert!(lib.contains("--precision f64 --inertials input"));
 
     // Again: a previous crate is replaced, with the same bytes.
     let before = read_crate(&out);
@@ -248,10 +254,34 @@ fn bad_configs_exit_2_and_write_nothing() {
     std::fs::write(&bad, text).unwrap();
     let o = tvsmc(&["generate", "--config", s(&bad), "--out", s(&out)]);
     refused(&o, &["robot.urdf", "no-such-robot.urdf"]);
-    // The paper's arm.
+    // The paper's arm has no inertials to bake.
     let arm = repo("configs/s1-pp-csmc.toml");
-    let o = tvsmc(&["generate", "--config", s(&arm), "--out", s(&out)]);
-    refused(&o, &["--config", "the paper's arm", "generated/arm.rs"]);
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&arm),
+        "--out",
+        s(&out),
+        "--inertials",
+        "baked",
+    ]);
+    refused(
+        &o,
+        &["--inertials baked", "the paper's arm", "always an input"],
+    );
+    // A bad precision (clap).
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&arm),
+        "--out",
+        s(&out),
+        "--precision",
+        "f16",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--precision"), "{}", o.stderr);
+    assert!(o.stderr.contains("f32"), "{}", o.stderr);
     // A bad flag value.
     let config = repo("configs/ur5-joint-sine.toml");
     let o = tvsmc(&[
@@ -300,4 +330,193 @@ fn a_foreign_out_directory_is_refused() {
     let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&empty)]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert_eq!(listing(&empty), ["Cargo.toml", "REPORT.md", "src", "tests"]);
+}
+
+/// `cargo test --offline` in the crate `dir`, with its own target directory under this test
+/// binary's (kept between runs, so libm is built once); returns (passed, stdout + stderr).
+fn cargo_test(dir: &Path, name: &str) -> (bool, String) {
+    let exe = std::env::current_exe().unwrap();
+    let target = exe
+        .ancestors()
+        .nth(2)
+        .unwrap()
+        .join("generate-cli-crates")
+        .join(name);
+    let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+        .args(["test", "--offline", "--", "--nocapture"])
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", &target)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("cargo runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (out.status.success(), text)
+}
+
+/// The code lines of a lib.rs (comments left out).
+fn code_lines(lib: &str) -> Vec<&str> {
+    lib.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect()
+}
+
+/// Replaces the first recorded value of `field` in a selfcheck.rs by `value`.
+fn tamper(selfcheck: &str, field: &str, value: &str) -> String {
+    let start = selfcheck
+        .find(&format!("        {field}: [\n"))
+        .unwrap_or_else(|| panic!("no field {field}"))
+        + field.len()
+        + 12;
+    let line_end = start + selfcheck[start..].find(',').unwrap();
+    format!(
+        "{}            {value}{}",
+        &selfcheck[..start],
+        &selfcheck[line_end..]
+    )
+}
+
+#[test]
+fn paper_arm_crates_pass_their_self_checks_in_f32_and_f64_and_fail_a_tampered_one() {
+    let tmp = temp("arm");
+    let config = repo("configs/s2-pp-dsmc.toml");
+    for precision in ["f32", "f64"] {
+        let out = tmp.0.join(format!("arm-{precision}"));
+        let args = [
+            "generate",
+            "--config",
+            s(&config),
+            "--precision",
+            precision,
+            "--out",
+            s(&out),
+        ];
+        let o = tvsmc(&args);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        let [cargo, lib, report, selfcheck]: [String; 4] = read_crate(&out).try_into().unwrap();
+        assert!(cargo.contains("name = \"tvsmc-paper-arm-controller\"\n"));
+        let other = if precision == "f32" { "f64" } else { "f32" };
+        // The arm's four functions and the config's inputs, all of the precision asked for.
+        for needle in [
+            format!("pub fn gains(\n    t: &[{precision}; 1],\n    reference: &[{precision}; 6],"),
+            format!("pub fn control(\n    t: &[{precision}; 1],"),
+            format!(
+                "pub fn gains_from_jets(q: &[{precision}; 6], model: &[{precision}; 4], design: \
+                 &[{precision}; 6]) -> Gains"
+            ),
+            format!("pub fn t_rate_from_jets(q: &[{precision}; 6]"),
+            format!("pub const REFERENCE: [{precision}; 6] = ["),
+            format!("pub const MODEL: [{precision}; 4] = ["),
+            format!("pub const DESIGN: [{precision}; 6] = ["),
+            format!("pub xs: [{precision}; 4],"),
+            "#![no_std]\n".into(),
+            "// @generated by tvsmc generate — do not edit.".into(),
+            format!("//! tvsmc generate --config {} --out ", s(&config)),
+        ] {
+            assert!(lib.contains(&needle), "src/lib.rs lacks {needle:?}");
+        }
+        let code = code_lines(&lib);
+        assert!(
+            code.iter().all(|l| !l.contains(other)),
+            "{other} in the {precision} code: {:?}",
+            code.iter().find(|l| l.contains(other))
+        );
+        if precision == "f32" {
+            assert!(lib.contains("libm::sincosf("), "f32 libm calls");
+            assert!(!lib.contains("libm::sincos("), "f64 libm calls");
+        }
+        // The config's values are recorded (s2: the paper's arm and circle, the default design).
+        for needle in [
+            "| [trajectory] radius | 0.08 m |",
+            "| [sliding] law | discrete |",
+            "| [sliding] discrete: eta, xi0, sample_period | (1.0, 1.0), (-0.9, -0.9), 0.01 s |",
+            "DESIGN    = 1.0, 1.0, 100.0, 20.0, 100.0, 20.0",
+            "μ = [2, 2], rows of R⁻¹",
+            "| `control` |",
+            &format!("Precision: {precision}"),
+        ] {
+            assert!(
+                report.contains(needle),
+                "REPORT.md lacks {needle:?}:\n{report}"
+            );
+        }
+        // The self-check compares 24 points with the tolerance of the precision.
+        let (tol, sigma) = if precision == "f32" {
+            ("1e-4", "1e-3")
+        } else {
+            ("1e-10", "1e-10")
+        };
+        assert!(selfcheck.contains(&format!("const TOLERANCE: f64 = {tol};\n")));
+        assert!(selfcheck.contains(&format!("const SIGMA_TOLERANCE: f64 = {sigma};\n")));
+        assert!(selfcheck.contains("static POINTS: [Point; 24]"));
+        assert_eq!(selfcheck.matches("on the config's circle\",").count(), 12);
+        assert!(selfcheck.contains(&format!("    t: [{precision}; 1],\n")));
+        assert!(selfcheck.contains("    control_tau: [f64; 2],\n"));
+
+        let (ok, text) = cargo_test(&out, &format!("arm-{precision}"));
+        assert!(ok, "the {precision} crate's self-check failed:\n{text}");
+        for f in ["gains", "control", "gains_from_jets", "t_rate_from_jets"] {
+            assert!(
+                text.contains(&format!("test {f}_matches_the_numeric_path ... ok")),
+                "{f}:\n{text}"
+            );
+        }
+        assert!(text.contains("test the_config_values_are_those_recorded_on_the_circle ... ok"));
+
+        if precision == "f32" {
+            // A recorded τ moved by 1e-3 relative fails the check, naming it.
+            let first = selfcheck
+                .split("        control_tau: [\n            ")
+                .nth(1)
+                .unwrap();
+            let tau: f64 = first.split(',').next().unwrap().trim().parse().unwrap();
+            let bad = tamper(&selfcheck, "control_tau", &format!("{:?}", tau * 1.001));
+            assert_ne!(bad, selfcheck);
+            std::fs::write(out.join("tests/selfcheck.rs"), bad).unwrap();
+            let (ok, text) = cargo_test(&out, "arm-f32");
+            assert!(!ok, "a tampered τ passed:\n{text}");
+            assert!(
+                text.contains("control: tau[0] at t = 0.0 s on the config's circle"),
+                "{text}"
+            );
+            assert!(text.contains("test gains_matches_the_numeric_path ... ok"));
+        }
+    }
+}
+
+#[test]
+fn ur5_f32_crate_passes_its_self_check() {
+    let tmp = temp("ur5-f32");
+    let out = tmp.0.join("ur5");
+    let config = repo("configs/ur5-joint-sine.toml");
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&config),
+        "--out",
+        s(&out),
+        "--precision",
+        "f32",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let [_, lib, report, selfcheck]: [String; 4] = read_crate(&out).try_into().unwrap();
+    assert!(lib.contains(
+        "pub fn gains_from_jets(q: &[f32; 18], inertia: &[f32; 66], design: &[f32; 18]) -> Gains"
+    ));
+    assert!(lib.contains("- `q: &[f32; 18]`"));
+    assert!(code_lines(&lib).iter().all(|l| !l.contains("f64")));
+    assert!(report.contains("Precision: f32"));
+    assert!(selfcheck.contains("const TOLERANCE: f64 = 1e-4;\n"));
+    assert!(selfcheck.contains("    inertia: [f32; 66],\n"));
+    let (ok, text) = cargo_test(&out, "ur5-f32");
+    assert!(ok, "UR5's f32 self-check failed:\n{text}");
+    for f in ["gains_from_jets", "control_from_jets", "t_rate_from_jets"] {
+        assert!(
+            text.contains(&format!("test {f}_matches_the_numeric_path ... ok")),
+            "{f}:\n{text}"
+        );
+    }
 }

@@ -1,33 +1,55 @@
-//! `tvsmc generate --config C --out DIR [--inertials input|baked]`: a robot config's controller as
-//! a standalone `#![no_std]` crate in DIR, for a firmware or any other project to depend on.
+//! `tvsmc generate --config C --out DIR [--precision f64|f32] [--inertials input|baked]`: a
+//! config's controller as a standalone `#![no_std]` crate in DIR, for a firmware or any other
+//! project to depend on. C is a URDF robot config (a `[robot]` table) or one of the paper's arm.
 //!
 //! The crate:
-//! - `Cargo.toml`: package `tvsmc-<robot>-controller`, edition 2021, one dependency (`libm`), an
-//!   empty `[workspace]` table (it builds standalone even inside another workspace);
+//! - `Cargo.toml`: package `tvsmc-<robot>-controller` (`tvsmc-paper-arm-controller` for the
+//!   arm), edition 2021, one dependency (`libm`), an empty `[workspace]` table (it builds
+//!   standalone even inside another workspace);
 //! - `src/lib.rs`: a crate doc (what it is, the input layouts, the command that made it), then
-//!   the code [`tvsmc_codegen::Builder`] emits for the config's design model (its URDF, `[robot]`
-//!   tip, gravity and armature): `gains_from_jets`, `control_from_jets`, `t_rate_from_jets`;
-//! - `REPORT.md`: operation counts per function in both inertials modes, the structure (μ, the
-//!   rows of R⁻¹), the URDF's name, path and SHA-256, root, tip, gravity, n, the armatures;
+//!   the emitted code in the precision of `--precision` (every input, output, local and literal
+//!   f64 or f32, libm's functions of that type). A robot: what [`tvsmc_codegen::Builder`] emits
+//!   for the config's design model (its URDF, `[robot]` tip, gravity and armature):
+//!   `gains_from_jets`, `control_from_jets`, `t_rate_from_jets`. The arm ([`arm`]): the four
+//!   functions of `generated/arm.rs` (`arm_f32.rs` in f32), `gains`, `control`,
+//!   `gains_from_jets`, `t_rate_from_jets`, whose reference, model and design are inputs, and
+//!   the config's values of those inputs as `pub const` arrays;
+//! - `REPORT.md`: operation counts, the structure (μ, the rows of R⁻¹), the model (a robot: the
+//!   URDF's name, path and SHA-256, root, tip, gravity, n, the armatures, both inertials modes;
+//!   the arm: the config's parameters);
 //! - `tests/selfcheck.rs`: the numeric path's values (tvsmc-core on f64) recorded at
 //!   [`TRAJECTORY_POINTS`] times along the config's trajectory and [`RANDOM_POINTS`] random
-//!   off-trajectory states, compared by `cargo test` with the crate's functions to 1e-10
-//!   relative; it depends on nothing but the crate.
+//!   off-trajectory points, compared by `cargo test` with the crate's functions; it depends on
+//!   nothing but the crate.
+//!
+//! **Tolerance.** Every input of a recorded point is a value of the crate's precision (rounded
+//! to f32 first for `--precision f32`), and the expected values are the numeric path's f64
+//! results at exactly those inputs: the check measures the error of evaluating the emitted code
+//! in that precision, nothing else. An entry e_i of an output (xs, A, τ, …) with largest entry
+//! max_j |e_j| at that point passes when |got − e_i| ≤ tol · max(|e_i|, [`FLOOR`] · max_j |e_j|):
+//! relative, except that entries far below the largest one of their quantity (an entry of A
+//! that is a small difference of large terms, a joint's τ near 0) are held to an absolute floor
+//! relative to that largest entry, which is the size of the rounding errors they carry. tol is
+//! [`F64_TOLERANCE`], or [`F32_TOLERANCE`] ([`F32_SIGMA_TOLERANCE`] for σ, which x − x*
+//! amplifies); their docs give the measured errors. The states x
+//! of the control map keep every |σ_i| ≥ [`FLOOR`] · max_j |σ_j| (offsets redrawn otherwise),
+//! so sgn σ_i is the same in either precision.
 //!
 //! Everything is written into a temporary sibling of DIR and renamed into place at the end. DIR
 //! may be missing, empty, or a crate an earlier `tvsmc generate` wrote (its `REPORT.md` carries
 //! [`REPORT_MARK`]), which is replaced whole; anything else is refused (exit 2, naming `--out`).
-//! The paper's arm (a config without `[robot]`) is refused too: its code is `generated/arm.rs`.
+
+pub mod arm;
 
 use super::setup::load_run;
-use super::CliError;
+use super::{CliError, PrecisionArg};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tvsmc_codegen::builder::{inertials_name, tuple, BuildError, GenerationInfo};
 use tvsmc_codegen::robot::Inertials;
 use tvsmc_codegen::targets::default_sliding;
-use tvsmc_codegen::{Builder, Emitted};
-use tvsmc_core::chain::ChainParams;
+use tvsmc_codegen::{Builder, Emitted, Precision};
+use tvsmc_core::chain::{ChainParams, SerialChain};
 use tvsmc_core::closed_form::mechanical_gains;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, CHAIN_JET_LEN};
@@ -35,6 +57,7 @@ use tvsmc_core::placement::Design;
 use tvsmc_core::reference::JointReference;
 use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
+use tvsmc_core::spatial::Inertia;
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
 use tvsmc_runtime::output::OutputError;
 
@@ -58,18 +81,74 @@ impl From<InertialsArg> for Inertials {
     }
 }
 
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Precision {
+        match p {
+            PrecisionArg::F64 => Precision::F64,
+            PrecisionArg::F32 => Precision::F32,
+        }
+    }
+}
+
 /// The line of `REPORT.md` that marks a directory as a crate written by `tvsmc generate` (one
 /// that a later run may replace).
 pub const REPORT_MARK: &str = "@generated by tvsmc generate — do not edit.";
 
 /// Points recorded along the config's trajectory (evenly spaced over its duration, both ends
-/// included).
+/// included; the arm: over one lap at most, [`tvsmc_runtime::config::Config::horizon`]).
 pub const TRAJECTORY_POINTS: usize = 12;
 /// Random off-trajectory points (seeded: the same every run).
 pub const RANDOM_POINTS: usize = 12;
 
-/// The relative tolerance of the self-check.
-const TOLERANCE: &str = "1e-10";
+/// The self-check's tolerance in f64 (module doc, "Tolerance"): 1e-10, 10⁶ times the unit
+/// roundoff, with room for the emitted code's other order of operations.
+pub const F64_TOLERANCE: f64 = 1e-10;
+
+/// The self-check's tolerance in f32 (module doc, "Tolerance"), for every output but σ: 1e-4,
+/// about 1700 times f32's unit roundoff 6e-8. Measured on the recorded points, the worst
+/// |got − e| / max(|e|, FLOOR · max |e|) over all outputs but σ: Panda 3.6e-5 (A;
+/// `configs/panda-joint-sine.toml`, inertials input), UR5 1.5e-5 (A;
+/// `configs/ur5-joint-sine.toml`), the paper's arm 3.3e-5 (an exact zero of Λ off its diagonal,
+/// 4.8e-7 against 1.46; `configs/s2-pp-dsmc.toml`); τ alone 5.7e-6, 2.6e-6 and 4.3e-6. A margin
+/// of about 3 (6 on UR5), while a wrong constant or a lost term is off by far more.
+pub const F32_TOLERANCE: f64 = 1e-4;
+
+/// The self-check's tolerance of σ in f32: 1e-3. σ_i = c̃_i (x − x*) is formed from the
+/// difference of the measured state and the reference, so the rounding of x* (about 6e-8 |x*|)
+/// comes back amplified by |x*| / |x − x*|, here up to ~100 (offsets of 0.02 rad). Measured:
+/// the arm 1.24e-4 (σ_1 = −3.6e-3 at a point whose offsets nearly cancel in it), Panda 2.4e-6,
+/// UR5 3.3e-6.
+pub const F32_SIGMA_TOLERANCE: f64 = 1e-3;
+
+/// The absolute floor of the tolerance, relative to the largest entry of the same output at the
+/// same point (module doc, "Tolerance"): an entry below 1 % of it is held to TOLERANCE · 1 % of
+/// it, 16 units of f32 roundoff of the largest entry. (With 1e-3 the exact zeros of the arm's Λ
+/// reach 3.3e-4 and A's small entries on UR5 7.7e-5: their errors are the largest entry's.)
+pub const FLOOR: f64 = 1e-2;
+
+/// The tolerance of `precision` for the output `output` (`sigma` has its own in f32).
+pub fn tolerance_of(precision: Precision, output: &str) -> f64 {
+    match (precision, output) {
+        (Precision::F64, _) => F64_TOLERANCE,
+        (Precision::F32, "sigma") => F32_SIGMA_TOLERANCE,
+        (Precision::F32, _) => F32_TOLERANCE,
+    }
+}
+
+/// The tolerance of `precision` for every output but σ.
+pub fn tolerance(precision: Precision) -> f64 {
+    tolerance_of(precision, "")
+}
+
+/// `1e-4` (σ: `1e-3`) for doc text.
+fn tolerance_text(precision: Precision) -> String {
+    let (t, s) = (tolerance(precision), tolerance_of(precision, "sigma"));
+    if t == s {
+        format!("{t:e}")
+    } else {
+        format!("{t:e} (σ: {s:e})")
+    }
+}
 
 /// The files of the crate, relative to DIR, in the order they are printed.
 pub const FILES: [&str; 4] = [
@@ -80,39 +159,80 @@ pub const FILES: [&str; 4] = [
 ];
 
 /// `tvsmc generate`: writes the crate and prints one line per file.
-pub fn run(config: &Path, out: &Path, inertials: InertialsArg) -> Result<(), CliError> {
-    for path in generate(config, out, inertials)? {
+pub fn run(
+    config: &Path,
+    out: &Path,
+    inertials: Option<InertialsArg>,
+    precision: PrecisionArg,
+) -> Result<(), CliError> {
+    for path in generate(config, out, inertials, precision)? {
         println!("wrote {}", path.display());
     }
     Ok(())
 }
 
-/// Writes the crate of the robot config `config_path` into `out`; returns the paths written.
+/// Writes the crate of the config `config_path` into `out`; returns the paths written.
+/// `inertials` (default input) applies to a robot; the arm's model is always an input, and
+/// `--inertials baked` is refused for it.
 pub fn generate(
     config_path: &Path,
     out: &Path,
-    inertials: InertialsArg,
+    inertials: Option<InertialsArg>,
+    precision: PrecisionArg,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let config = match load_run(config_path)? {
-        RunConfig::Robot(c) => *c,
-        RunConfig::Arm(_) => {
-            return Err(CliError::Usage(format!(
-                "--config {}: the paper's arm: its code is generated/arm.rs (emitted by build.rs, \
-                 compiled as #![no_std] by the tvsmc-generated crate, generated/); `tvsmc \
-                 generate` writes the crate of a URDF robot config (one with a [robot] table)",
-                config_path.display()
-            )))
+    let texts = match load_run(config_path)? {
+        RunConfig::Robot(c) => {
+            check_out(out)?;
+            robot_crate(
+                config_path,
+                out,
+                &c,
+                inertials.unwrap_or_default(),
+                precision,
+            )?
+        }
+        RunConfig::Arm(c) => {
+            if inertials == Some(InertialsArg::Baked) {
+                return Err(CliError::Usage(format!(
+                    "--inertials baked: --config {} is the paper's arm, whose model (J1 + m1 r1², \
+                     J2 + m2 r2², m2 r2 l1, the extra M11 term) is always an input of its code; \
+                     --inertials applies to a URDF robot config",
+                    config_path.display()
+                )));
+            }
+            check_out(out)?;
+            arm::texts(config_path, out, &c, precision)?
         }
     };
-    check_out(out)?;
+    write_crate(
+        out,
+        &FILES
+            .map(|f| f.to_string())
+            .into_iter()
+            .zip(texts)
+            .collect::<Vec<_>>(),
+    )?;
+    Ok(FILES.iter().map(|f| out.join(f)).collect())
+}
+
+/// The four texts of a robot config's crate, in the order of [`FILES`].
+fn robot_crate(
+    config_path: &Path,
+    out: &Path,
+    config: &RobotConfig,
+    inertials: InertialsArg,
+    precision: PrecisionArg,
+) -> Result<[String; 4], CliError> {
     // STEP 1 at t = 0 on the design model: the code is specialized to μ = (2, …, 2).
     config.gain_source().map_err(CliError::Design)?;
     let mode = Inertials::from(inertials);
+    let prec = Precision::from(precision);
     let armature: Vec<f64> = config.run.design.links.iter().map(|l| l.armature).collect();
     let (emitted, info) = Builder::new(&config.urdf, &config.tip)
         .gravity(config.run.design.gravity)
         .armature(armature)
         .inertials(mode)
+        .precision(prec)
         .generated_by("tvsmc generate")
         .emit()
         .map_err(|e| match e {
@@ -129,26 +249,38 @@ pub fn generate(
             config.urdf.display()
         )));
     }
-    let command = command_line(config_path, out, inertials);
+    let command = command_line(config_path, out, Some(inertials), precision);
     let package = package_name(&info.robot_name);
-    let points = record(&config, &info)?;
-    let texts = [
-        cargo_toml(&package, &info),
-        lib_rs(&package, &config, &info, &emitted, &command),
-        report_md(&package, &config, &info, &emitted, &command),
-        selfcheck_rs(&package, &info, &points),
-    ];
-    write_crate(
-        out,
-        &FILES
-            .map(|f| f.to_string())
-            .into_iter()
-            .zip(texts)
-            .collect::<Vec<_>>(),
-    )?;
-    Ok(FILES.iter().map(|f| out.join(f)).collect())
+    let points = record(config, &info, prec)?;
+    let ty = prec.type_name();
+    Ok([
+        cargo_toml(
+            &package,
+            &format!(
+                "The trajectory-tracking controller of the robot `{}` (tvsmc generate, {ty}): \
+                 straight-line, no_std",
+                info.robot_name.replace(['"', '\\'], "")
+            ),
+        ),
+        lib_rs(&package, config, &info, &emitted, &command, prec),
+        report_md(&package, config, &info, &emitted, &command, prec),
+        selfcheck_rs(&SelfCheck {
+            package: &package,
+            precision: prec,
+            what: format!(
+                "{TRAJECTORY_POINTS} along the config's trajectory and {RANDOM_POINTS} random \
+                 off-trajectory states{}",
+                match info.inertials {
+                    Inertials::Input => " with perturbed inertial parameters",
+                    Inertials::Baked => "",
+                }
+            ),
+            checks: robot_checks(info.inertials),
+            points: &points,
+            extra_tests: "",
+        }),
+    ])
 }
-
 /// `tvsmc-<robot name, lowercased, non-alphanumerics → '-'>-controller` (runs of '-' merged).
 pub fn package_name(robot: &str) -> String {
     let mut s = String::from("tvsmc-");
@@ -269,22 +401,57 @@ fn shell_word(p: &Path) -> String {
 }
 
 /// The command that writes this crate (the same arguments give the same bytes).
-fn command_line(config: &Path, out: &Path, inertials: InertialsArg) -> String {
-    format!(
-        "tvsmc generate --config {} --out {} --inertials {}",
+fn command_line(
+    config: &Path,
+    out: &Path,
+    inertials: Option<InertialsArg>,
+    precision: PrecisionArg,
+) -> String {
+    let mut s = format!(
+        "tvsmc generate --config {} --out {} --precision {}",
         shell_word(config),
         shell_word(out),
-        inertials_name(inertials.into())
-    )
+        Precision::from(precision).type_name()
+    );
+    if let Some(i) = inertials {
+        let _ = write!(s, " --inertials {}", inertials_name(i.into()));
+    }
+    s
 }
 
-/// Shortest round-trip literals, `, `-separated, wrapped to lines of about 100 columns, each
-/// starting with `indent`.
+/// `x` rounded to the nearest value of `precision` (f32: the value the f32 code is given).
+pub fn round_to(precision: Precision, x: f64) -> f64 {
+    match precision {
+        Precision::F64 => x,
+        Precision::F32 => f64::from(x as f32),
+    }
+}
+
+/// `v`, each rounded to `precision`.
+fn rounded(precision: Precision, v: &[f64]) -> Vec<f64> {
+    v.iter().map(|&x| round_to(precision, x)).collect()
+}
+
+/// The shortest literal that reads back as `x` in `precision` (`x` a value of it).
+fn literal(precision: Precision, x: f64) -> String {
+    match precision {
+        Precision::F64 => format!("{x:?}"),
+        Precision::F32 => format!("{:?}", x as f32),
+    }
+}
+
+/// Shortest round-trip f64 literals, `, `-separated, wrapped to lines of about 100 columns,
+/// each starting with `indent`.
 fn literals(v: &[f64], indent: &str) -> String {
+    literals_in(Precision::F64, v, indent)
+}
+
+/// [`literals`] in `precision`.
+fn literals_in(precision: Precision, v: &[f64], indent: &str) -> String {
     let mut s = String::new();
     let mut line = String::new();
-    for x in v {
-        let lit = format!("{x:?}, ");
+    for &x in v {
+        let lit = format!("{}, ", literal(precision, x));
         if line.len() + lit.len() > 100 - indent.len() && !line.is_empty() {
             let _ = writeln!(s, "{indent}{}", line.trim_end());
             line.clear();
@@ -334,34 +501,33 @@ fn doc_comment(prefix: &str, text: &str) -> String {
     s
 }
 
-fn cargo_toml(package: &str, info: &GenerationInfo) -> String {
+fn cargo_toml(package: &str, description: &str) -> String {
     format!(
         "# {REPORT_MARK}\n\
          [package]\n\
          name = \"{package}\"\n\
          version = \"0.1.0\"\n\
          edition = \"2021\"\n\
-         description = \"The trajectory-tracking controller of the robot `{}` (tvsmc generate): straight-line, no_std\"\n\
+         description = \"{description}\"\n\
          publish = false\n\
          \n\
          [dependencies]\n\
          libm = \"0.2\"\n\
          \n\
          # Its own workspace: the crate builds standalone even inside another workspace's tree.\n\
-         [workspace]\n",
-        info.robot_name.replace(['"', '\\'], "")
+         [workspace]\n"
     )
 }
 
 /// The layouts of the inputs and outputs, as Markdown list items (for the crate doc).
-fn layouts(info: &GenerationInfo, joints: &[String]) -> String {
+fn layouts(info: &GenerationInfo, joints: &[String], ty: &str) -> String {
     let n = info.n;
     let inertia = match info.inertials {
         Inertials::Input => format!(
-            "- `inertia: &[f64; {}]`: per link, root → tip, `[m, m c_x, m c_y, m c_z, I_xx, I_xy, \
-             I_yy, I_xz, I_yz, I_zz]` in the joint frame with I about the joint origin (kg, kg·m, \
-             kg·m²), then the {n} armatures (kg·m², kg for a prismatic joint). REPORT.md lists \
-             the config's design-model values.\n",
+            "- `inertia: &[{ty}; {}]`: per link, root → tip, `[m, m c_x, m c_y, m c_z, I_xx, \
+             I_xy, I_yy, I_xz, I_yz, I_zz]` in the joint frame with I about the joint origin (kg, \
+             kg·m, kg·m²), then the {n} armatures (kg·m², kg for a prismatic joint). REPORT.md \
+             lists the config's design-model values.\n",
             11 * n
         ),
         Inertials::Baked => "- no `inertia` argument: the inertial parameters and armatures of \
@@ -369,16 +535,18 @@ fn layouts(info: &GenerationInfo, joints: &[String]) -> String {
             .into(),
     };
     format!(
-        "- `q: &[f64; {q}]`: the reference's joint jets, `q[3i + k]` = k-th time derivative of \
+        "- `q: &[{ty}; {q}]`: the reference's joint jets, `q[3i + k]` = k-th time derivative of \
          joint i (k = 0, 1, 2: q*, q̇*, q̈*; rad or m), joints root → tip: {names}.\n\
          {inertia}\
-         - `design: &[f64; {q}]`: λ_1 … λ_{n}, then α^i_0, α^i_1 per joint (each error channel's \
-         poles are the roots of s² + α^i_1 s + α^i_0).\n\
-         - `x: &[f64; {x}]`: the measured state (q_1 … q_{n}, q̇_1 … q̇_{n}).\n\
-         - `sliding: &[f64; {q}]`: s0_1 … s0_{n}, q_1 … q_{n}, k_1 … k_{n} of the continuous law.\n\
-         - Outputs, matrices row-major: `Gains {{ xs: [f64; {x}], us: [f64; {n}], a: [f64; {xx}], \
-         b: [f64; {xn}], t: [f64; {xx}], d: [f64; {xn}], lambda: [f64; {nn}] }}`, `Control {{ tau: \
-         [f64; {n}], sigma: [f64; {n}] }}`, `TRate {{ t_dot: [f64; {xx}] }}`.\n",
+         - `design: &[{ty}; {q}]`: λ_1 … λ_{n}, then α^i_0, α^i_1 per joint (each error \
+         channel's poles are the roots of s² + α^i_1 s + α^i_0).\n\
+         - `x: &[{ty}; {x}]`: the measured state (q_1 … q_{n}, q̇_1 … q̇_{n}).\n\
+         - `sliding: &[{ty}; {q}]`: s0_1 … s0_{n}, q_1 … q_{n}, k_1 … k_{n} of the continuous \
+         law.\n\
+         - Outputs, matrices row-major: `Gains {{ xs: [{ty}; {x}], us: [{ty}; {n}], a: [{ty}; \
+         {xx}], b: [{ty}; {xn}], t: [{ty}; {xx}], d: [{ty}; {xn}], lambda: [{ty}; {nn}] }}`, \
+         `Control {{ tau: [{ty}; {n}], sigma: [{ty}; {n}] }}`, `TRate {{ t_dot: [{ty}; {xx}] \
+         }}`.\n",
         q = 3 * n,
         x = 2 * n,
         xx = 4 * n * n,
@@ -392,18 +560,32 @@ fn layouts(info: &GenerationInfo, joints: &[String]) -> String {
     )
 }
 
+/// A sentence on the precision, for crate docs.
+fn precision_note(precision: Precision) -> &'static str {
+    match precision {
+        Precision::F64 => "Double precision (f64).",
+        Precision::F32 => {
+            "Single precision: every input, output, local and constant is f32 and libm's f32 \
+             functions are called (`sincosf`, `sqrtf`, …), for targets without double-precision \
+             hardware."
+        }
+    }
+}
+
 fn lib_rs(
     package: &str,
     config: &RobotConfig,
     info: &GenerationInfo,
     emitted: &Emitted,
     command: &str,
+    precision: Precision,
 ) -> String {
     let joints: Vec<String> = config.joints.iter().map(|j| j.name.clone()).collect();
     let args = match info.inertials {
         Inertials::Input => "q, inertia, design",
         Inertials::Baked => "q, design",
     };
+    let ty = precision.type_name();
     let doc = format!(
         "# `{package}`\n\
          \n\
@@ -411,7 +593,7 @@ fn lib_rs(
          `{root}` to `{tip}`, {n} joints, gravity {g} m/s² in the root frame), generated by \
          tvsmc: time-varying pole placement (Mutoh) with a continuous sliding-mode law, as \
          straight-line Rust. `#![no_std]`, no allocator, no `unsafe`, one dependency (`libm`); \
-         the only value-dependent operation is sgn σ (`libm::copysign`).\n\
+         the only value-dependent operation is sgn σ (`libm::copysign`). {note}\n\
          \n\
          - [`gains_from_jets`]`({args})` → [`Gains`]: x*, u*, A, B, T, D, Λ of the linearization \
          along the reference and the pole placement, from the reference's joint jets (any \
@@ -420,7 +602,7 @@ fn lib_rs(
          law at the state x, τ = u* + Δu (N·m, N);\n\
          - [`t_rate_from_jets`]`({args})` → [`TRate`]: Ṫ, for checking identity (26).\n\
          \n\
-         ## Input layouts (f64, SI units)\n\
+         ## Input layouts ({ty}, SI units)\n\
          \n\
          {layouts}\
          \n\
@@ -433,20 +615,22 @@ fn lib_rs(
          by tvsmc {version} from `{urdf}` (SHA-256 `{sha}`), inertials `{mode}`, armature {arm}. \
          REPORT.md has the operation counts (both inertials modes) and the model; \
          `tests/selfcheck.rs` holds the values of tvsmc's numeric path at {points} points, \
-         which `cargo test` compares with these functions to {TOLERANCE} relative.",
+         which `cargo test` compares with these functions to {tol} relative.",
         robot = info.robot_name,
         file = info.urdf_file_name(),
         root = info.root,
         tip = info.tip,
         n = info.n,
         g = tuple(&info.gravity),
-        layouts = layouts(info, &joints),
+        note = precision_note(precision),
+        layouts = layouts(info, &joints, ty),
         version = env!("CARGO_PKG_VERSION"),
         urdf = info.urdf.display(),
         sha = info.urdf_sha256,
         mode = inertials_name(info.inertials),
         arm = tuple(&info.armature),
         points = TRAJECTORY_POINTS + RANDOM_POINTS,
+        tol = tolerance_text(precision),
     );
     let mut s = doc_comment("//!", &doc);
     s.push_str("#![no_std]\n#![forbid(unsafe_code)]\n\n");
@@ -457,19 +641,37 @@ fn lib_rs(
     s
 }
 
+/// The "Self-check" section of a REPORT.md: `points` describes where the values come from.
+fn selfcheck_section(points: &str, precision: Precision) -> String {
+    format!(
+        "\n## Self-check (`tests/selfcheck.rs`)\n\n{points} Every input is a value of the \
+         crate's precision ({ty}), and the expected values are the numeric path's f64 results at \
+         exactly those inputs. `cargo test` compares every output of every function with them: \
+         entry i of an output passes when |got − e_i| ≤ tol · max(|e_i|, {FLOOR:e} · max_j \
+         |e_j|), the max over the entries of that output at that point (an absolute floor for \
+         entries far below the largest of their quantity, which carry rounding errors of its \
+         size), tol = {tol}. The states x keep every |σ_i| ≥ {FLOOR:e} · max_j |σ_j|, so sgn σ is the same in \
+         any precision. `cargo test -- --nocapture` prints the worst error of each output.\n",
+        ty = precision.type_name(),
+        tol = tolerance_text(precision),
+    )
+}
+
 fn report_md(
     package: &str,
     config: &RobotConfig,
     info: &GenerationInfo,
     emitted: &Emitted,
     command: &str,
+    precision: Precision,
 ) -> String {
     let model = info.chain.model::<f64>();
     let mut s = format!(
         "# `{package}`: the controller of `{}`\n\n{REPORT_MARK}\n\nWritten by tvsmc {} with\n\n\
-         ```text\n{command}\n```\n\n",
+         ```text\n{command}\n```\n\nPrecision: {}\n\n",
         info.robot_name,
         env!("CARGO_PKG_VERSION"),
+        precision.type_name(),
     );
     s.push_str(&info.markdown(emitted));
     let _ = write!(
@@ -485,106 +687,240 @@ fn report_md(
         literals(&layout::chain_inertia(&model), "")
     );
     let design = layout::design(&config.design());
-    let _ = write!(
-        s,
-        "\n## Self-check (`tests/selfcheck.rs`)\n\n\
-         The values of tvsmc's numeric path (`tvsmc_core::closed_form::mechanical_gains` on f64, \
-         and `tvsmc_core::sliding::continuous` + u* for the control map) at {TRAJECTORY_POINTS} \
-         times evenly spaced over the config's duration ({} s) on its trajectory, with the \
-         config's design ({}), and at {RANDOM_POINTS} seeded random off-trajectory joint jets \
-         with another design{}; sliding = ([10; n], [0.5; n], [5; n]), x = x* + a deterministic \
-         offset. `cargo test` compares every output of `gains_from_jets`, `t_rate_from_jets` \
-         and `control_from_jets` with them: |got − expected| ≤ {TOLERANCE} · max(|expected|, 1).\n",
-        config.horizon(),
-        tuple(&design),
-        match info.inertials {
-            Inertials::Input =>
-                " and perturbed inertial parameters (masses and inertias scaled by up to ±30 %, \
-                 a tip payload of up to 2 kg, armatures in [0, 0.1])",
-            Inertials::Baked => " (the inertial parameters are baked in: the design model's)",
-        }
-    );
+    s.push_str(&selfcheck_section(
+        &format!(
+            "The values of tvsmc's numeric path (`tvsmc_core::closed_form::mechanical_gains` on \
+             f64, and `tvsmc_core::sliding::continuous` + u* for the control map) at \
+             {TRAJECTORY_POINTS} times evenly spaced over the config's duration ({} s) on its \
+             trajectory, with the config's design ({}), and at {RANDOM_POINTS} seeded random \
+             off-trajectory joint jets with another design{}; sliding = ([10; n], [0.5; n], \
+             [5; n]), x = x* + a deterministic offset.",
+            config.horizon(),
+            tuple(&design),
+            match info.inertials {
+                Inertials::Input =>
+                    " and perturbed inertial parameters (masses and inertias scaled by up to \
+                     ±30 %, a tip payload of up to 2 kg, armatures in [0, 0.1])",
+                Inertials::Baked => " (the inertial parameters are baked in: the design model's)",
+            }
+        ),
+        precision,
+    ));
     s
 }
 
-/// One point of the self-check: inputs and the numeric path's outputs.
-struct Recorded {
-    at: String,
-    q: Vec<f64>,
-    inertia: Vec<f64>,
-    design: Vec<f64>,
-    x: Vec<f64>,
-    sliding: Vec<f64>,
-    /// (name, values): xs, us, a, b, t, d, lambda, t_dot, tau, sigma.
-    outputs: Vec<(&'static str, Vec<f64>)>,
+/// One point of the self-check: its inputs (values of the crate's precision, held as f64) and
+/// the numeric path's outputs there, named `{function}_{output}` as the [`Check`]s list them.
+pub(crate) struct Recorded {
+    pub at: String,
+    pub inputs: Vec<(&'static str, Vec<f64>)>,
+    pub outputs: Vec<(String, Vec<f64>)>,
 }
 
-/// The numeric path at one point.
+impl Recorded {
+    /// Refuses a point with a non-finite input or output.
+    fn finite(self) -> Result<Self, CliError> {
+        let all = self.inputs.iter().map(|(_, v)| v);
+        if all
+            .chain(self.outputs.iter().map(|(_, v)| v))
+            .flatten()
+            .any(|v| !v.is_finite())
+        {
+            return Err(CliError::Check(format!(
+                "the numeric path gave a non-finite value at {}: no self-check can be recorded",
+                self.at
+            )));
+        }
+        Ok(self)
+    }
+}
+
+/// One function the self-check calls: its arguments (input fields of a point) and the fields
+/// of its output struct, each compared with the point's `{function}_{field}`.
+pub(crate) struct Check {
+    pub function: &'static str,
+    pub args: Vec<&'static str>,
+    pub outputs: Vec<&'static str>,
+}
+
+/// The gains' outputs, as the emitted `Gains` struct names them.
+pub(crate) const GAINS_OUTPUTS: [&str; 7] = ["xs", "us", "a", "b", "t", "d", "lambda"];
+
+/// The robot crate's three functions.
+fn robot_checks(inertials: Inertials) -> Vec<Check> {
+    let args: Vec<&'static str> = match inertials {
+        Inertials::Input => vec!["q", "inertia", "design"],
+        Inertials::Baked => vec!["q", "design"],
+    };
+    vec![
+        Check {
+            function: "gains_from_jets",
+            args: args.clone(),
+            outputs: GAINS_OUTPUTS.to_vec(),
+        },
+        Check {
+            function: "t_rate_from_jets",
+            args: args.clone(),
+            outputs: vec!["t_dot"],
+        },
+        Check {
+            function: "control_from_jets",
+            args: [args, vec!["x", "sliding"]].concat(),
+            outputs: vec!["tau", "sigma"],
+        },
+    ]
+}
+
+/// A state x = x* + offset (rounded to `precision`) at which every |σ_i| ≥ [`FLOOR`] ·
+/// max_j |σ_j|: offsets drawn from `rng` (up to `scale` = (angle, rate)) until so, then
+/// `law(x)` = (τ, σ) there. None if 100 draws do not give one.
+pub(crate) fn state_off(
+    xs: &[f64],
+    scale: (f64, f64),
+    precision: Precision,
+    rng: &mut Rng,
+    law: impl Fn(&[f64]) -> (Vec<f64>, Vec<f64>),
+) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let n = xs.len() / 2;
+    for _ in 0..100 {
+        let x: Vec<f64> = (0..2 * n)
+            .map(|i| {
+                let s = if i < n { scale.0 } else { scale.1 };
+                round_to(precision, xs[i] + s * rng.next())
+            })
+            .collect();
+        let (tau, sigma) = law(&x);
+        let largest = sigma.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+        if sigma.iter().all(|s| s.abs() >= FLOOR * largest) && largest > 0.0 {
+            return Some((x, tau, sigma));
+        }
+    }
+    None
+}
+
+/// Continuous-law channels from `sliding` = [s0_1 … s0_m, q_1 … q_m, k_1 … k_m] (μ = 2 each).
+pub(crate) fn channels(sliding: &[f64]) -> Vec<Channel<f64>> {
+    let m = sliding.len() / 3;
+    (0..m)
+        .map(|i| Channel {
+            s: vec![sliding[i]],
+            q: sliding[m + i],
+            k: sliding[2 * m + i],
+        })
+        .collect()
+}
+
+/// Joint jets of length 3 from their layout `[q*, q̇*, q̈*]` per joint.
+fn jets_of(flat: &[f64]) -> Vec<Jet<f64, CHAIN_JET_LEN>> {
+    flat.chunks(CHAIN_JET_LEN)
+        .map(Jet::from_derivatives)
+        .collect()
+}
+
+/// A design from its layout `[λ_1 … λ_n, α^1_0, α^1_1, …]` (μ = 2 each).
+pub(crate) fn design_of(v: &[f64], n: usize) -> Design<f64> {
+    Design {
+        lambda: v[..n].to_vec(),
+        alpha: v[n..].chunks(2).map(|a| a.to_vec()).collect(),
+    }
+}
+
+/// `model` with the inertial parameters and armatures of the layout `inertia`
+/// ([`layout::chain_inertia`]).
+fn with_inertia(model: &SerialChain<f64>, inertia: &[f64]) -> SerialChain<f64> {
+    let n = model.dof();
+    let mut m = model.clone();
+    for (i, j) in m.joints.iter_mut().enumerate() {
+        let p: [f64; 10] = inertia[10 * i..10 * i + 10]
+            .try_into()
+            .expect("ten per link");
+        j.inertia = Inertia::from_parameters(&p);
+        j.armature = inertia[10 * n + i];
+    }
+    m
+}
+
+/// The numeric path at one point, its inputs first rounded to `precision`.
 fn record_at(
     at: String,
     chain: &ChainParams,
     design: &Design<f64>,
     q: &[Jet<f64, CHAIN_JET_LEN>],
+    precision: Precision,
+    inertials: Inertials,
     rng: &mut Rng,
 ) -> Result<Recorded, CliError> {
     let n = q.len();
-    let model = chain.model::<f64>();
-    let g = mechanical_gains(&model, q, design);
-    let x: Vec<f64> = (0..2 * n)
-        .map(|i| g.xs[i] + if i < n { 0.02 } else { 0.05 } * rng.next())
-        .collect();
-    let sliding = default_sliding(n);
-    let channels: Vec<Channel<f64>> = (0..n)
-        .map(|i| Channel {
-            s: vec![sliding[i]],
-            q: sliding[n + i],
-            k: sliding[2 * n + i],
-        })
-        .collect();
-    let dx: Vec<f64> = x.iter().zip(&g.xs).map(|(a, b)| a - b).collect();
-    let (du, sigma) = continuous(
-        &g.t,
-        &g.d,
-        &g.lambda,
-        &vec![2; n],
-        &design.alpha,
-        &channels,
-        &dx,
-    );
-    let tau: Vec<f64> = g.us.iter().zip(&du).map(|(u, d)| u + d).collect();
-    let r = Recorded {
-        q: layout::joint_jets(q),
-        inertia: layout::chain_inertia(&model),
-        design: layout::design(design),
-        x,
-        sliding,
-        outputs: vec![
-            ("xs", g.xs.clone()),
-            ("us", g.us.clone()),
-            ("a", g.a.values()),
-            ("b", g.b.values()),
-            ("t", g.t.values()),
-            ("d", g.d.values()),
-            ("lambda", g.lambda.values()),
-            ("t_dot", g.t_dot.values()),
-            ("tau", tau),
-            ("sigma", sigma),
-        ],
-        at,
+    let q_in = rounded(precision, &layout::joint_jets(q));
+    let q = jets_of(&q_in);
+    let exact = chain.model::<f64>();
+    let inertia = rounded(precision, &layout::chain_inertia(&exact));
+    // Baked inertials are constants of the code (rounded there as every constant is); an
+    // input is given the rounded values, and the numeric path uses exactly those.
+    let model = match (precision, inertials) {
+        (Precision::F32, Inertials::Input) => with_inertia(&exact, &inertia),
+        _ => exact,
     };
-    let inputs = [&r.q, &r.inertia, &r.design, &r.x];
-    let all = inputs.into_iter().chain(r.outputs.iter().map(|(_, v)| v));
-    if all.flatten().any(|v| !v.is_finite()) {
+    let design_in = rounded(precision, &layout::design(design));
+    let design = design_of(&design_in, n);
+    let g = mechanical_gains(&model, &q, &design);
+    let sliding = rounded(precision, &default_sliding(n));
+    let chans = channels(&sliding);
+    let law = |x: &[f64]| {
+        let dx: Vec<f64> = x.iter().zip(&g.xs).map(|(a, b)| a - b).collect();
+        let (du, sigma) = continuous(
+            &g.t,
+            &g.d,
+            &g.lambda,
+            &vec![2; n],
+            &design.alpha,
+            &chans,
+            &dx,
+        );
+        let tau: Vec<f64> = g.us.iter().zip(&du).map(|(u, d)| u + d).collect();
+        (tau, sigma)
+    };
+    let Some((x, tau, sigma)) = state_off(&g.xs, (0.02, 0.05), precision, rng, law) else {
         return Err(CliError::Check(format!(
-            "the numeric path gave a non-finite value {}: no self-check can be recorded",
-            r.at
+            "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
         )));
+    };
+    let mut inputs = vec![("q", q_in)];
+    if inertials == Inertials::Input {
+        inputs.push(("inertia", inertia));
     }
-    Ok(r)
+    inputs.extend([("design", design_in), ("x", x), ("sliding", sliding)]);
+    let gains = [
+        g.xs.clone(),
+        g.us.clone(),
+        g.a.values(),
+        g.b.values(),
+        g.t.values(),
+        g.d.values(),
+        g.lambda.values(),
+    ];
+    let mut outputs: Vec<(String, Vec<f64>)> = GAINS_OUTPUTS
+        .iter()
+        .zip(gains)
+        .map(|(o, v)| (format!("gains_from_jets_{o}"), v))
+        .collect();
+    outputs.push(("t_rate_from_jets_t_dot".into(), g.t_dot.values()));
+    outputs.push(("control_from_jets_tau".into(), tau));
+    outputs.push(("control_from_jets_sigma".into(), sigma));
+    Recorded {
+        at,
+        inputs,
+        outputs,
+    }
+    .finite()
 }
 
 /// The self-check's points (module doc).
-fn record(config: &RobotConfig, info: &GenerationInfo) -> Result<Vec<Recorded>, CliError> {
+fn record(
+    config: &RobotConfig,
+    info: &GenerationInfo,
+    precision: Precision,
+) -> Result<Vec<Recorded>, CliError> {
     let n = info.n;
     let mut rng = Rng(0x7e5e_ed00 ^ n as u64);
     let design = config.design();
@@ -596,7 +932,15 @@ fn record(config: &RobotConfig, info: &GenerationInfo) -> Result<Vec<Recorded>, 
             .reference()
             .joints(Jet::<f64, CHAIN_JET_LEN>::variable(t));
         let at = format!("t = {t:?} s on the config's trajectory");
-        points.push(record_at(at, &info.chain, &design, &q, &mut rng)?);
+        points.push(record_at(
+            at,
+            &info.chain,
+            &design,
+            &q,
+            precision,
+            info.inertials,
+            &mut rng,
+        )?);
     }
     for k in 0..RANDOM_POINTS {
         let chain = match info.inertials {
@@ -606,51 +950,81 @@ fn record(config: &RobotConfig, info: &GenerationInfo) -> Result<Vec<Recorded>, 
         let q = random_jets(n, &mut rng);
         let design = random_design(n, &mut rng);
         let at = format!("random off-trajectory state {k}");
-        points.push(record_at(at, &chain, &design, &q, &mut rng)?);
+        points.push(record_at(
+            at,
+            &chain,
+            &design,
+            &q,
+            precision,
+            info.inertials,
+            &mut rng,
+        )?);
     }
     Ok(points)
 }
 
-fn selfcheck_rs(package: &str, info: &GenerationInfo, points: &[Recorded]) -> String {
-    let krate = package.replace('-', "_");
-    let input = info.inertials == Inertials::Input;
+/// What a `tests/selfcheck.rs` holds.
+pub(crate) struct SelfCheck<'a> {
+    pub package: &'a str,
+    pub precision: Precision,
+    /// Where the points are, for the doc: "12 along … and 12 …".
+    pub what: String,
+    pub checks: Vec<Check>,
+    pub points: &'a [Recorded],
+    /// More test functions, appended as they are.
+    pub extra_tests: &'a str,
+}
+
+/// The text of `tests/selfcheck.rs`.
+pub(crate) fn selfcheck_rs(c: &SelfCheck) -> String {
+    let krate = c.package.replace('-', "_");
+    let ty = c.precision.type_name();
+    let (tol, sigma_tol) = (tolerance(c.precision), tolerance_of(c.precision, "sigma"));
+    let points = c.points;
     let first = &points[0];
     let doc = format!(
-        "The self-check of `{package}`: its three functions against the values of tvsmc's \
-         numeric path (tvsmc-core on f64), recorded by `tvsmc generate` at {} points: \
-         {TRAJECTORY_POINTS} along the config's trajectory and {RANDOM_POINTS} random \
-         off-trajectory states{} (REPORT.md, \"Self-check\"). Every output, \
-         |got − expected| ≤ {TOLERANCE} · max(|expected|, 1); a failure names the function, the \
-         output, the index and the point. No dependency but the crate itself.",
+        "The self-check of `{}`: its functions against the values of tvsmc's numeric path \
+         (tvsmc-core on f64), recorded by `tvsmc generate` at {} points: {} (REPORT.md, \
+         \"Self-check\"). The inputs are {ty} values, the expected values the numeric path's \
+         f64 results at exactly those inputs. Entry i of an output passes when |got − e_i| ≤ \
+         tol · max(|e_i|, FLOOR · max_j |e_j|) (max over that output at that point), tol = \
+         TOLERANCE (σ: SIGMA_TOLERANCE); a \
+         failure names the function, the output, the index and the point; `cargo test -- \
+         --nocapture` prints the worst error of each output. No dependency but the crate itself.",
+        c.package,
         points.len(),
-        if input {
-            " with perturbed inertial parameters"
-        } else {
-            ""
-        }
+        c.what,
     );
+    let functions: Vec<&str> = {
+        let mut f: Vec<&str> = c.checks.iter().map(|k| k.function).collect();
+        f.sort_unstable();
+        f
+    };
     let mut s = format!(
         "// {REPORT_MARK}\n{}\
          #![allow(clippy::approx_constant)] // recorded values, not approximations of π\n\
+         #![allow(clippy::excessive_precision, clippy::unreadable_literal)]\n\
          \n\
-         use {krate}::{{control_from_jets, gains_from_jets, t_rate_from_jets}};\n\
+         use {krate}::{{{}}};\n\
+         \n\
+         /// The relative tolerance of {ty} code (tvsmc generate's module doc says why).\n\
+         const TOLERANCE: f64 = {tol:e};\n\
+         /// The tolerance of σ, formed from x − x* (the rounding of x* comes back amplified).\n\
+         const SIGMA_TOLERANCE: f64 = {sigma_tol:e};\n\
+         /// The absolute floor, relative to the largest entry of the same output at the same \
+         point.\n\
+         const FLOOR: f64 = {FLOOR:e};\n\
          \n\
          /// One point: the inputs and what the numeric path gave there.\n\
          struct Point {{\n\
          \x20   at: &'static str,\n",
         doc_comment("//!", &doc),
+        functions.join(", "),
     );
-    let mut fields: Vec<(&str, &Vec<f64>)> = vec![("q", &first.q)];
-    if input {
-        fields.push(("inertia", &first.inertia));
+    for (name, v) in &first.inputs {
+        let _ = writeln!(s, "    {name}: [{ty}; {}],", v.len());
     }
-    fields.extend([
-        ("design", &first.design),
-        ("x", &first.x),
-        ("sliding", &first.sliding),
-    ]);
-    fields.extend(first.outputs.iter().map(|(name, v)| (*name, v)));
-    for (name, v) in &fields {
+    for (name, v) in &first.outputs {
         let _ = writeln!(s, "    {name}: [f64; {}],", v.len());
     }
     let _ = writeln!(
@@ -660,13 +1034,14 @@ fn selfcheck_rs(package: &str, info: &GenerationInfo, points: &[Recorded]) -> St
     );
     for p in points {
         let _ = writeln!(s, "    Point {{\n        at: {:?},", p.at);
-        let mut values: Vec<(&str, &Vec<f64>)> = vec![("q", &p.q)];
-        if input {
-            values.push(("inertia", &p.inertia));
+        for (name, v) in &p.inputs {
+            let _ = write!(
+                s,
+                "        {name}: [\n{}        ],\n",
+                literals_in(c.precision, v, "            ")
+            );
         }
-        values.extend([("design", &p.design), ("x", &p.x), ("sliding", &p.sliding)]);
-        values.extend(p.outputs.iter().map(|(name, v)| (*name, v)));
-        for (name, v) in values {
+        for (name, v) in &p.outputs {
             let _ = write!(
                 s,
                 "        {name}: [\n{}        ],\n",
@@ -676,39 +1051,55 @@ fn selfcheck_rs(package: &str, info: &GenerationInfo, points: &[Recorded]) -> St
         s.push_str("    },\n");
     }
     s.push_str("];\n");
-    let args = if input {
-        "&p.q, &p.inertia, &p.design"
-    } else {
-        "&p.q, &p.design"
-    };
     let _ = write!(
         s,
         r#"
-/// Appends a line per entry of `got` off `expected` by more than the tolerance (NaN included).
+/// Compares `got` with `expected` entry by entry: a line in `failures` per entry off by more
+/// than the output's tolerance (NaN included); `worst` keeps the largest |got − e_i| /
+/// max(|e_i|, FLOOR · max_j |e_j|).
 fn compare(
     function: &str,
     output: &str,
     at: &str,
-    got: &[f64],
+    got: &[{ty}],
     expected: &[f64],
+    worst: &mut f64,
     failures: &mut Vec<String>,
 ) {{
     assert_eq!(got.len(), expected.len(), "{{function}}: {{output}}");
+    let tolerance = if output == "sigma" {{ SIGMA_TOLERANCE }} else {{ TOLERANCE }};
+    let largest = expected.iter().fold(0.0f64, |m, e| m.max(e.abs()));
     for (i, (&g, &e)) in got.iter().zip(expected).enumerate() {{
-        let within = (g - e).abs() <= {TOLERANCE} * e.abs().max(1.0);
-        if !within {{
+        let g = f64::from(g);
+        let scale = e.abs().max(FLOOR * largest).max(f64::MIN_POSITIVE);
+        let err = (g - e).abs() / scale;
+        let err = if err.is_nan() {{ f64::INFINITY }} else {{ err }};
+        *worst = worst.max(err);
+        if err > tolerance {{
             failures.push(format!(
-                "{{function}}: {{output}}[{{i}}] at {{at}}: got {{g:?}}, expected {{e:?}}"
+                "{{function}}: {{output}}[{{i}}] at {{at}}: got {{g:?}}, expected {{e:?}} \
+                 (error {{err:.2e}} of the scale {{scale:.3e}}, tolerance {{tolerance:e}})"
             ));
         }}
     }}
 }}
 
-/// Fails with the first failures, if any.
-fn conclude(function: &str, failures: &[String]) {{
+/// Prints the worst error of each output; fails with the first failures, if any.
+fn conclude(function: &str, outputs: &[&str], worst: &[f64], failures: &[String]) {{
+    let worst: Vec<String> = outputs
+        .iter()
+        .zip(worst)
+        .map(|(o, w)| format!("{{o}} {{w:.2e}}"))
+        .collect();
+    println!(
+        "{{function}}: worst error per output (tolerance {{TOLERANCE:e}}, σ {{SIGMA_TOLERANCE:e}}): \
+         {{}}",
+        worst.join(", ")
+    );
     assert!(
         failures.is_empty(),
-        "{{function}}: {{}} entries off the numeric path by more than {TOLERANCE} (relative):\n{{}}",
+        "{{function}}: {{}} entries off the numeric path by more than their tolerance (relative, \
+         floor {{FLOOR:e}} of the largest entry):\n{{}}",
         failures.len(),
         failures.iter().take(20).cloned().collect::<Vec<_>>().join("\n")
     );
@@ -718,49 +1109,38 @@ fn conclude(function: &str, failures: &[String]) {{
 fn at_least_twenty_points() {{
     assert!(POINTS.len() >= 20);
 }}
-
-#[test]
-fn gains_from_jets_matches_the_numeric_path() {{
-    let mut failures = Vec::new();
-    for p in &POINTS {{
-        let g = gains_from_jets({args});
-        for (output, got, expected) in [
-            ("xs", &g.xs[..], &p.xs[..]),
-            ("us", &g.us[..], &p.us[..]),
-            ("a", &g.a[..], &p.a[..]),
-            ("b", &g.b[..], &p.b[..]),
-            ("t", &g.t[..], &p.t[..]),
-            ("d", &g.d[..], &p.d[..]),
-            ("lambda", &g.lambda[..], &p.lambda[..]),
-        ] {{
-            compare("gains_from_jets", output, p.at, got, expected, &mut failures);
-        }}
-    }}
-    conclude("gains_from_jets", &failures);
-}}
-
-#[test]
-fn t_rate_from_jets_matches_the_numeric_path() {{
-    let mut failures = Vec::new();
-    for p in &POINTS {{
-        let r = t_rate_from_jets({args});
-        compare("t_rate_from_jets", "t_dot", p.at, &r.t_dot, &p.t_dot, &mut failures);
-    }}
-    conclude("t_rate_from_jets", &failures);
-}}
-
-#[test]
-fn control_from_jets_matches_the_numeric_path() {{
-    let mut failures = Vec::new();
-    for p in &POINTS {{
-        let c = control_from_jets({args}, &p.x, &p.sliding);
-        compare("control_from_jets", "tau", p.at, &c.tau, &p.tau, &mut failures);
-        compare("control_from_jets", "sigma", p.at, &c.sigma, &p.sigma, &mut failures);
-    }}
-    conclude("control_from_jets", &failures);
-}}
 "#
     );
+    for check in &c.checks {
+        let f = check.function;
+        let args: Vec<String> = check.args.iter().map(|a| format!("&p.{a}")).collect();
+        let outputs: Vec<String> = check.outputs.iter().map(|o| format!("{o:?}")).collect();
+        let _ = write!(
+            s,
+            "\n#[test]\n\
+             fn {f}_matches_the_numeric_path() {{\n\
+             \x20   let outputs = [{}];\n\
+             \x20   let mut worst = [0.0; {}];\n\
+             \x20   let mut failures = Vec::new();\n\
+             \x20   for p in &POINTS {{\n\
+             \x20       let r = {f}({});\n",
+            outputs.join(", "),
+            check.outputs.len(),
+            args.join(", "),
+        );
+        for (k, o) in check.outputs.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "        compare({f:?}, {o:?}, p.at, &r.{o}, &p.{f}_{o}, &mut worst[{k}], &mut \
+                 failures);"
+            );
+        }
+        let _ = write!(
+            s,
+            "    }}\n    conclude({f:?}, &outputs, &worst, &failures);\n}}\n"
+        );
+    }
+    s.push_str(c.extra_tests);
     s
 }
 
@@ -799,11 +1179,23 @@ mod tests {
         let c = command_line(
             Path::new("configs/ur5.toml"),
             Path::new("my dir"),
-            InertialsArg::Baked,
+            Some(InertialsArg::Baked),
+            PrecisionArg::F32,
         );
         assert_eq!(
             c,
-            "tvsmc generate --config configs/ur5.toml --out 'my dir' --inertials baked"
+            "tvsmc generate --config configs/ur5.toml --out 'my dir' --precision f32 \
+             --inertials baked"
+        );
+        let c = command_line(
+            Path::new("configs/s2.toml"),
+            Path::new("arm"),
+            None,
+            PrecisionArg::F64,
+        );
+        assert_eq!(
+            c,
+            "tvsmc generate --config configs/s2.toml --out arm --precision f64"
         );
     }
 }

@@ -38,13 +38,14 @@ impl From<GainPath> for PathKind {
     }
 }
 
-/// `--precision`: the precision of the controller (gains and law); the simulator stays f64.
+/// `--precision`: the precision of the controller (gains and law; the simulator stays f64), or
+/// of the code `tvsmc generate` writes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum PrecisionArg {
     /// Double precision.
     #[default]
     F64,
-    /// Single precision: the f32 generated code and the laws in f32.
+    /// Single precision: f32 generated code (simulate: and the laws in f32).
     F32,
 }
 
