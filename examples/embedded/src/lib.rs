@@ -33,7 +33,8 @@
 //! code reaches it) for a bare-metal target, construct a [`Controller`] once at start-up, and call
 //! [`Controller::step`] from the control interrupt with the time since start (f64: the time is
 //! reduced modulo the circle's period in f64 before it is rounded to f32, so the reference keeps
-//! f32 resolution for any uptime) and the measured state.
+//! f32 resolution for any uptime) and the measured state. The crate's README reports the code size
+//! and the worst-case stack of a tick (`tools/embedded_report.py`).
 //!
 //! # Example
 //!
