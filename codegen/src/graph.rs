@@ -8,6 +8,11 @@
 //! structural sharing is common-subexpression elimination for free. Commutative operations
 //! have their operands ordered by node id.
 //!
+//! Beside the operations the arena records what the traced code says about them (the naming
+//! hook of `tvsmc_core::real::Real`): a name and an equation per node ([`Graph::name`]) and
+//! the section of the derivation each node was created in ([`Graph::section`]). They are for
+//! the emitter's `let`s and comments only: no fold, no lookup and no count reads them.
+//!
 //! Output is never produced by iterating a hash map: nodes are numbered in creation
 //! order and every walk over the graph ([`Graph::reachable`], [`eval`], [`count_ops`]) goes by
 //! increasing node id, which is a topological order (operands are always created before
@@ -194,6 +199,14 @@ pub struct Graph {
     input_samples: HashMap<NodeId, u64>,
     table: HashMap<Op, NodeId>,
     epoch: u32,
+    /// Name and equation ("" for none) of the named nodes (the first name given is kept).
+    names: HashMap<NodeId, (String, String)>,
+    /// Section of each node (index into `sections`, +1; 0 before any section).
+    section_of: Vec<u32>,
+    /// Section titles, in the order they were first entered.
+    sections: Vec<String>,
+    /// The section new nodes are created in (as in `section_of`).
+    current: u32,
 }
 
 impl Default for Graph {
@@ -234,6 +247,47 @@ impl Graph {
             input_samples: HashMap::new(),
             table: HashMap::new(),
             epoch: NEXT_EPOCH.fetch_add(1, Ordering::Relaxed),
+            names: HashMap::new(),
+            section_of: Vec::new(),
+            sections: Vec::new(),
+            current: 0,
+        }
+    }
+
+    /// Names node `id` `name`, tagged with equation `eq` ("" for none), unless it is a
+    /// constant (inlined as a literal) or already named.
+    pub fn set_name(&mut self, id: NodeId, name: &str, eq: &str) {
+        if name.is_empty() || matches!(self.op(id), Op::Const(_)) {
+            return;
+        }
+        self.names
+            .entry(id)
+            .or_insert_with(|| (name.to_string(), eq.to_string()));
+    }
+
+    /// The name and equation ("" for none) of node `id`, if it was named.
+    pub fn name(&self, id: NodeId) -> Option<(&str, &str)> {
+        self.names.get(&id).map(|(n, e)| (n.as_str(), e.as_str()))
+    }
+
+    /// Nodes created from now on belong to section `title` (entering a section again returns
+    /// to it).
+    pub fn enter_section(&mut self, title: &str) {
+        let k = match self.sections.iter().position(|s| s == title) {
+            Some(k) => k,
+            None => {
+                self.sections.push(title.to_string());
+                self.sections.len() - 1
+            }
+        };
+        self.current = u32::try_from(k + 1).expect("tvsmc-codegen: too many sections");
+    }
+
+    /// The title of the section node `id` was created in (`None` before any section).
+    pub fn section(&self, id: NodeId) -> Option<&str> {
+        match self.section_of[id as usize] {
+            0 => None,
+            k => Some(self.sections[k as usize - 1].as_str()),
         }
     }
 
@@ -268,6 +322,7 @@ impl Graph {
         }
         let id = NodeId::try_from(self.nodes.len()).expect("tvsmc-codegen: more than 2^32 nodes");
         self.nodes.push(op);
+        self.section_of.push(self.current);
         self.table.insert(op, id);
         id
     }

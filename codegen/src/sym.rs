@@ -411,6 +411,26 @@ impl FromPrimitive for Sym {
     }
 }
 
+// ---------------------------------------------------------------- names
+
+/// The naming hook of the generic code (`tvsmc_core::real::Real::named_eq`, `section`): the
+/// name and equation go to the node in the arena ([`Graph::set_name`]; a constant is never
+/// named, the first name of a node is kept), the section becomes the one of the nodes created
+/// from now on ([`Graph::enter_section`]). Neither creates or changes a node.
+impl tvsmc_core::real::Named for Sym {
+    const RECORDS: bool = true;
+    fn record_name(self, name: &str, eq: &str) -> Sym {
+        graph::with(|g| {
+            let id = graph::check(g, self);
+            g.set_name(id, name, eq);
+        });
+        self
+    }
+    fn enter_section(title: &str) {
+        graph::with(|g| g.enter_section(title));
+    }
+}
+
 // ---------------------------------------------------------------- num-dual
 
 impl DualStruct for Sym {

@@ -376,4 +376,50 @@ impl<T: Real, const N: usize> Real for Jet<T, N> {
         let w = (x * y.deriv() - y * x.deriv()) / (x * x + y * y);
         Self::integrate(y.c[0].atan2(x.c[0]), &w).truncate(y.len.min(x.len))
     }
+    const NAMES: bool = T::NAMES;
+    /// Names coefficient k of the jet of f = `name` by what it is: f, ḟ (`_dot`), then
+    /// f⁽ᵏ⁾/k! (`_ddot_half`, `_dddot_over6`, …); a name that already ends in `_dot` or
+    /// `_ddot` counts its dots (the jet of θ̇ names its coefficient 1 `th_ddot`).
+    fn named_eq(mut self, name: &str, eq: &str) -> Self {
+        if !T::NAMES || self.zero {
+            return self;
+        }
+        let (stem, dots) = split_dots(name);
+        for k in 0..self.len {
+            self.c[k] = self.c[k].named_eq(&coefficient_name(stem, dots, k), eq);
+        }
+        self
+    }
+    fn section(title: &str) {
+        T::section(title)
+    }
+}
+
+/// `name` without its derivative suffix, and the order that suffix stands for.
+fn split_dots(name: &str) -> (&str, usize) {
+    for (suffix, dots) in [("_dddot", 3), ("_ddot", 2), ("_dot", 1)] {
+        if let Some(stem) = name.strip_suffix(suffix) {
+            return (stem, dots);
+        }
+    }
+    (name, 0)
+}
+
+/// The name of Taylor coefficient k of the jet of the `dots`-th derivative of `stem`:
+/// f⁽ᵈ⁾ for k ≤ 1 (`th`, `th_dot`, `th_ddot`, `th_dddot`, `th_d4`, …), f⁽ᵈ⁾/k! beyond.
+fn coefficient_name(stem: &str, dots: usize, k: usize) -> String {
+    let d = dots + k;
+    let suffix = match d {
+        0 => String::new(),
+        1 => "_dot".into(),
+        2 => "_ddot".into(),
+        3 => "_dddot".into(),
+        _ => format!("_d{d}"),
+    };
+    let scale = match k {
+        0 | 1 => String::new(),
+        2 => "_half".into(),
+        _ => format!("_over{}", (1..=k).product::<usize>()),
+    };
+    format!("{stem}{suffix}{scale}")
 }

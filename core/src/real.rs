@@ -4,6 +4,14 @@
 //! elementary functions, by value (`Copy`). It is implemented for every num-dual scalar (f64,
 //! `Dual<f64>`, the tracing scalar of the generator, ...) and for [`crate::Jet`] over any of them.
 //! [`Scalar`] is the num-dual side: the types dual numbers can be built over.
+//!
+//! **Names.** [`Real::named`], [`Real::named_eq`] and [`Real::section`] are the generator's
+//! naming hook: the generic code names the quantities of the model and the paper where it
+//! forms them (`m11`, `th2_ref_dot`, the entries of T, D, Λ, σ, …) and marks the phases of the
+//! derivation. On f64 and dual numbers over f64 they are the identity and a no-op
+//! ([`Named::RECORDS`] is false, so not even a name string is formatted); on the generator's
+//! symbolic scalar they record the name on the node and the section it was created in, which
+//! the emitter uses for its `let`s and comments. They never change a value or an operation.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 use num_dual::DualNum;
@@ -45,11 +53,110 @@ pub trait Real:
     fn one() -> Self {
         Self::cst(1.0)
     }
+    /// Whether [`Real::named`] records anything (only when the scalar is the generator's
+    /// symbol): guard the formatting of a computed name with it, or use [`Real::named_with`].
+    const NAMES: bool = false;
+    /// `self`, unchanged; when traced, its node is named `name` and tagged with the equation
+    /// `eq` ("" for none) of the paper where it is formed. A jet names its coefficients
+    /// (`name`, `name_dot`, `name_ddot_half` = f̈/2, …), a dual number its parts (`name_eps`).
+    /// The first name given to a node is kept.
+    #[inline(always)]
+    fn named_eq(self, name: &str, eq: &str) -> Self {
+        let _ = (name, eq);
+        self
+    }
+    /// [`Real::named_eq`] without an equation.
+    #[inline(always)]
+    fn named(self, name: &str) -> Self {
+        self.named_eq(name, "")
+    }
+    /// [`Real::named_eq`] with a name computed only when it is recorded (no formatting, no
+    /// allocation on the numeric path).
+    #[inline(always)]
+    fn named_with(self, eq: &str, name: impl FnOnce() -> String) -> Self {
+        if Self::NAMES {
+            self.named_eq(&name(), eq)
+        } else {
+            self
+        }
+    }
+    /// Marks the start of a phase of the derivation (`"mass matrix M(θ*) (57)"`): when traced,
+    /// the nodes created from now on belong to it, and the emitter heads them with a comment.
+    #[inline(always)]
+    fn section(title: &str) {
+        let _ = title;
+    }
+}
+
+/// The naming hook on the num-dual side ([`Real::named_eq`], [`Real::section`] for every
+/// [`Scalar`]): identity for f64 and dual numbers over f64, recorded by the generator's symbol.
+pub trait Named: Sized {
+    /// Whether names are recorded (false: every method is a no-op).
+    const RECORDS: bool = false;
+    /// `self`, its node(s) named `name`, tagged with equation `eq` ("" for none).
+    #[inline(always)]
+    fn record_name(self, name: &str, eq: &str) -> Self {
+        let _ = (name, eq);
+        self
+    }
+    /// Enters the section `title` (see [`Real::section`]).
+    #[inline(always)]
+    fn enter_section(title: &str) {
+        let _ = title;
+    }
+}
+
+impl Named for f64 {}
+
+/// The real part keeps the name, the derivative part gets `name_eps`.
+impl<T: DualNum<Primitive = f64> + Named + Copy> Named for num_dual::Dual<T> {
+    const RECORDS: bool = T::RECORDS;
+    #[inline(always)]
+    fn record_name(self, name: &str, eq: &str) -> Self {
+        if !Self::RECORDS {
+            return self;
+        }
+        let eps = self.eps.record_name(&format!("{name}_eps"), eq);
+        num_dual::Dual::new(self.re.record_name(name, eq), eps)
+    }
+    #[inline(always)]
+    fn enter_section(title: &str) {
+        T::enter_section(title)
+    }
+}
+
+/// The real part keeps the name, derivative direction r gets `name_eps{r}`.
+impl<T: DualNum<Primitive = f64> + Named + Copy, const K: usize> Named
+    for num_dual::DualSVec<T, K>
+{
+    const RECORDS: bool = T::RECORDS;
+    #[inline(always)]
+    fn record_name(self, name: &str, eq: &str) -> Self {
+        if !Self::RECORDS {
+            return self;
+        }
+        let eps = self.eps.0.map(|v| {
+            let mut v = v;
+            for (r, e) in v.iter_mut().enumerate() {
+                *e = e.record_name(&format!("{name}_eps{r}"), eq);
+            }
+            v
+        });
+        num_dual::DualSVec::new(
+            self.re.record_name(name, eq),
+            num_dual::Derivative::new(eps),
+        )
+    }
+    #[inline(always)]
+    fn enter_section(title: &str) {
+        T::enter_section(title)
+    }
 }
 
 /// A num-dual scalar with f64 as primitive: f64, `Dual<f64>`, the generator's `Sym`, ...
-pub trait Scalar: DualNum<Primitive = f64> + Copy {}
-impl<S: DualNum<Primitive = f64> + Copy> Scalar for S {}
+/// (with the naming hook [`Named`]).
+pub trait Scalar: DualNum<Primitive = f64> + Copy + Named {}
+impl<S: DualNum<Primitive = f64> + Copy + Named> Scalar for S {}
 
 impl<S: Scalar> Real for S {
     fn cst(c: f64) -> Self {
@@ -81,6 +188,15 @@ impl<S: Scalar> Real for S {
     }
     fn signum(self) -> Self {
         signed::signum(self)
+    }
+    const NAMES: bool = S::RECORDS;
+    #[inline(always)]
+    fn named_eq(self, name: &str, eq: &str) -> Self {
+        self.record_name(name, eq)
+    }
+    #[inline(always)]
+    fn section(title: &str) {
+        S::enter_section(title)
     }
 }
 
