@@ -7,6 +7,16 @@
 //! allocation-free, panic-free and `#![no_std]`-clean. Variables are renumbered per
 //! function, so the text depends only on the traced computation: same trace, same bytes.
 //!
+//! **Names** ([`EmitOptions::names`], on by default). A node the traced code named
+//! (`Real::named_eq` of tvsmc-core: `m11`, `th2_ref_dot`, `t31`, `sigma1`, …) gets that name
+//! for its `let`, made a Rust identifier and unique in its function (`m11`, `m11_2`, … in
+//! creation order; input argument names, keywords and the `xN` of unnamed temporaries are
+//! avoided), with its equation as a trailing comment (`// (57)`); the other nodes stay `xN`
+//! (N their index among the function's live nodes, as with names off). Where the section of
+//! the derivation a node was created in changes (`Real::section`), a comment line
+//! `// --- title ---` heads the statement. Names and comments change the text only: with
+//! names off the same statements come in the same order, with `xN` throughout (a test).
+//!
 //! A body longer than [`EmitOptions::split_at`] statements is split into `#[inline(never)]`
 //! parts run in sequence, which write their outputs straight into the output struct and pass
 //! the values a later part reads through one local array: LLVM's SLP vectorizer, which
@@ -66,6 +76,9 @@ pub struct EmitOptions {
     pub split_at: Option<usize>,
     /// The floating-point type of every input, output, literal and local ([`Precision`]).
     pub precision: Precision,
+    /// Name the `let`s of named nodes and comment equations and sections (see the module
+    /// doc); `false`: every local is `xN` and the body has no comment. Default `true`.
+    pub names: bool,
 }
 
 /// The floating-point type of the emitted code. The trace is the same; only the text differs:
@@ -130,6 +143,7 @@ impl Default for EmitOptions {
             generated_by: "tvsmc-codegen",
             split_at: Some(DEFAULT_SPLIT_AT),
             precision: Precision::F64,
+            names: true,
         }
     }
 }
@@ -236,6 +250,91 @@ struct FnCtx<'a> {
     precision: Precision,
 }
 
+/// A comment of a function body. `quote` cannot carry comments, so the body holds a marker
+/// statement `__tvsmc_note!(k);` for note k, which [`apply_notes`] replaces in the formatted
+/// text.
+#[derive(Clone, Debug)]
+enum Note {
+    /// A comment line of its own, where the marker is.
+    Line(String),
+    /// A comment at the end of the line before the marker.
+    Trailing(String),
+}
+
+const NOTE_MARKER: &str = "__tvsmc_note!(";
+
+fn note_marker(notes: &mut Vec<Note>, note: Note) -> TokenStream {
+    let k = proc_macro2::Literal::usize_unsuffixed(notes.len());
+    notes.push(note);
+    quote! { __tvsmc_note!(#k); }
+}
+
+/// The formatted text with every note marker replaced by its comment.
+///
+/// # Panics
+/// On a marker with no note (an emitter bug).
+fn apply_notes(text: &str, notes: &[Note]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    for line in text.lines() {
+        let t = line.trim_start();
+        let marker = t
+            .strip_prefix(NOTE_MARKER)
+            .and_then(|r| r.strip_suffix(");"))
+            .map(|k| k.parse::<usize>().expect("a note marker holds its index"));
+        match marker.map(|k| &notes[k]) {
+            None => out.push(line.to_string()),
+            Some(Note::Line(c)) => {
+                let indent = &line[..line.len() - t.len()];
+                out.push(format!("{indent}{c}"));
+            }
+            Some(Note::Trailing(c)) => {
+                let last = out.last_mut().expect("a trailing note follows a line");
+                last.push(' ');
+                last.push_str(c);
+            }
+        }
+    }
+    let mut s = out.join("\n");
+    if text.ends_with('\n') {
+        s.push('\n');
+    }
+    s
+}
+
+/// Rust keywords and the names the emitted code uses itself: no local may take them.
+const RESERVED: &[&str] = &[
+    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for",
+    "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return",
+    "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where",
+    "while", "async", "await", "dyn", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "union", "gen", "libm",
+    "f64", "f32", "usize", CARRY, OUT,
+];
+
+/// `name` as a Rust identifier: characters other than ASCII letters, digits and `_` become
+/// `_`, a leading digit gets a `v` before it, and a name of the form `xN` (an unnamed
+/// temporary's) or a reserved word gets a `_` after it.
+fn sanitize(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, 'v');
+    }
+    let temp = s.len() > 1 && s.starts_with('x') && s[1..].chars().all(|c| c.is_ascii_digit());
+    if temp || s == "_" || RESERVED.contains(&s.as_str()) {
+        s.push('_');
+    }
+    s
+}
+
 impl FnCtx<'_> {
     fn operand(&self, id: NodeId) -> TokenStream {
         match self.g.op(id) {
@@ -255,6 +354,8 @@ struct Generated {
     counts: OpCounts,
     /// `let` statements in `fn_tokens`.
     lets: usize,
+    /// The comments the markers in `fn_tokens` stand for ([`apply_notes`]).
+    notes: Vec<Note>,
 }
 
 /// One `let` of a function body: the nodes it defines and the non-constant nodes it reads.
@@ -264,6 +365,10 @@ struct Stmt {
     tokens: TokenStream,
     /// A read of an input argument (re-emitted in each part that needs it, never counted).
     input: bool,
+    /// What comes before the statement in one body: the marker of its section's comment line
+    /// if a section starts with it. A split body puts it before the statement itself, after the
+    /// values the part loads for it, and drops it for input reads.
+    head: TokenStream,
 }
 
 fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
@@ -278,12 +383,28 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
     let paired_cos: std::collections::BTreeSet<NodeId> = pairs.values().copied().collect();
     let counts = g.count_ops(&roots);
 
-    // renumber live non-constant nodes in creation order
+    // renumber live non-constant nodes in creation order; named ones take their names
     let mut names = BTreeMap::new();
+    let mut taken: std::collections::BTreeSet<String> =
+        spec.inputs.iter().map(|(a, _)| a.clone()).collect();
     for (id, op) in g.ops().iter().enumerate() {
         if live[id] && !matches!(op, Op::Const(_)) {
             let k = names.len();
-            names.insert(id as NodeId, ident(&format!("x{k}")));
+            let name = match g.name(id as NodeId).filter(|_| opts.names) {
+                Some((n, _)) => {
+                    let base = sanitize(n);
+                    let mut name = base.clone();
+                    let mut i = 2;
+                    while taken.contains(&name) {
+                        name = format!("{base}_{i}");
+                        i += 1;
+                    }
+                    taken.insert(name.clone());
+                    name
+                }
+                None => format!("x{k}"),
+            };
+            names.insert(id as NodeId, ident(&name));
         }
     }
     let cx = FnCtx {
@@ -333,6 +454,7 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
                     uses: vec![],
                     tokens: quote! { let #lhs = #a[#i]; },
                     input: true,
+                    head: TokenStream::new(),
                 });
                 continue;
             }
@@ -364,6 +486,7 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
                     uses: named(&[a]),
                     tokens: quote! { let (#lhs, #c) = libm::#sincos(#arg); },
                     input: false,
+                    head: TokenStream::new(),
                 });
                 continue;
             }
@@ -384,7 +507,13 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
             uses: named(&op.operands().collect::<Vec<_>>()),
             tokens: quote! { let #lhs = #rhs; },
             input: false,
+            head: TokenStream::new(),
         });
+    }
+
+    let mut notes = Vec::new();
+    if opts.names {
+        annotate(g, &mut stmts, &mut notes);
     }
 
     let out = ident(&spec.out_struct);
@@ -427,7 +556,10 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
                 let vals = vals.iter().map(|&s| cx.operand(s.id()));
                 quote! { #f: [#(#vals),*] }
             });
-            let tokens = stmts.iter().map(|s| &s.tokens);
+            let tokens = stmts.iter().map(|s| {
+                let (head, tokens) = (&s.head, &s.tokens);
+                quote! { #head #tokens }
+            });
             let doc = doc_attrs(&doc);
             let main = quote! {
                 #doc
@@ -463,6 +595,40 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
         fn_tokens,
         counts,
         lets,
+        notes,
+    }
+}
+
+/// Adds the comments to the statements: a section line before the first statement of each run
+/// of statements created in one section (`(continued)` when the section was left and entered
+/// again; a computed statement starts a run, an input read only in one body), the equations
+/// of the nodes a statement defines after it.
+fn annotate(g: &Graph, stmts: &mut [Stmt], notes: &mut Vec<Note>) {
+    let mut last: Option<&str> = None;
+    let mut seen = std::collections::BTreeSet::new();
+    for st in stmts.iter_mut() {
+        let section = g.section(st.defs[0]);
+        if let Some(title) = section.filter(|_| section != last) {
+            let again = if seen.insert(title) {
+                ""
+            } else {
+                " (continued)"
+            };
+            st.head = note_marker(notes, Note::Line(format!("// --- {title}{again} ---")));
+        }
+        last = section;
+        let mut eqs: Vec<&str> = Vec::new();
+        for &d in &st.defs {
+            if let Some((_, eq)) = g.name(d) {
+                if !eq.is_empty() && !eqs.contains(&eq) {
+                    eqs.push(eq);
+                }
+            }
+        }
+        if !eqs.is_empty() {
+            let note = Note::Trailing(format!("// {}", eqs.join(", ")));
+            st.tokens.extend(note_marker(notes, note));
+        }
     }
 }
 
@@ -494,6 +660,21 @@ fn split_body(
         );
     }
     let work: Vec<&Stmt> = stmts.iter().filter(|s| !s.input).collect();
+    // section comments: an input read's goes to the next computed statement
+    let mut heads = Vec::with_capacity(work.len());
+    let mut pending = TokenStream::new();
+    for s in stmts {
+        if s.input {
+            if !s.head.is_empty() {
+                pending = s.head.clone();
+            }
+        } else if s.head.is_empty() {
+            heads.push(std::mem::take(&mut pending));
+        } else {
+            pending = TokenStream::new();
+            heads.push(s.head.clone());
+        }
+    }
     let parts = work.len().div_ceil(max);
     let per = work.len().div_ceil(parts);
     let len = cx.g.len();
@@ -571,7 +752,7 @@ fn split_body(
     for (p, chunk) in work.chunks(per).enumerate() {
         let mut loaded = std::collections::BTreeSet::new();
         let mut body = Vec::new();
-        for st in chunk {
+        for (k, st) in chunk.iter().enumerate() {
             for u in &st.uses {
                 if !loaded.insert(*u) {
                     continue;
@@ -586,6 +767,7 @@ fn split_body(
                 }
                 lets += 1;
             }
+            body.push(heads[p * per + k].clone());
             body.push(st.tokens.clone());
             lets += 1;
             for d in &st.defs {
@@ -703,7 +885,7 @@ fn assemble(
     // struct name → (fields, name of the first fn using it)
     type Seen<'a> = BTreeMap<&'a str, (Vec<(String, usize)>, &'a str)>;
     let mut seen: Seen = BTreeMap::new();
-    let mut items = Vec::new();
+    let mut items: Vec<(TokenStream, &[Note])> = Vec::new();
     for (spec, gen) in fns.iter().zip(&generated) {
         let sh = shape(spec);
         match seen.get(spec.out_struct.as_str()) {
@@ -715,17 +897,17 @@ fn assemble(
             ),
             None => {
                 seen.insert(&spec.out_struct, (sh, &spec.name));
-                items.push(gen.struct_tokens.clone());
+                items.push((gen.struct_tokens.clone(), &[]));
             }
         }
-        items.extend(gen.fn_tokens.iter().cloned());
+        items.extend(gen.fn_tokens.iter().map(|t| (t.clone(), &gen.notes[..])));
     }
     let body = items
         .iter()
-        .map(|item| {
+        .map(|(item, notes)| {
             let file: syn::File = syn::parse2(item.clone())
                 .unwrap_or_else(|e| panic!("tvsmc-codegen: emitted tokens do not parse: {e}"));
-            prettyplease::unparse(&file)
+            apply_notes(&prettyplease::unparse(&file), notes)
         })
         .collect::<Vec<_>>()
         .join("\n");
@@ -884,6 +1066,57 @@ mod tests {
         assert!(e
             .report
             .contains("| `demo` | q[3], extra[4] | y[2], r[4] |"));
+    }
+
+    /// Names become unique identifiers, sections and equations comments; off, nothing of it.
+    #[test]
+    fn names_sections_and_equations() {
+        use tvsmc_core::real::Real;
+        let emit = |names: bool| {
+            reset();
+            let q = Sym::input(0, 0, 0.3).named("q"); // the argument's name: `q_2`
+            let p = Sym::input(0, 1, 0.4).named("x1"); // an `xN`: `x1_`
+            Sym::section("first (1)");
+            let a = (q * p).named_eq("m11", "(57)");
+            let b = (q + p).named("m11"); // taken: `m11_2`
+            let c = (a * 2.0).named("θ̇ 1").named("ignored: named before");
+            let k = Sym::constant(2.0).named("never"); // constants are not named
+            Sym::section("second");
+            let d = (c - b * k).named("fn"); // a keyword: `fn_`
+            Sym::section("first (1)");
+            let e = d.sin() * a;
+            let spec = FnSpec {
+                name: "demo".into(),
+                doc: String::new(),
+                inputs: vec![("q".into(), 2)],
+                out_struct: "Demo".into(),
+                outputs: vec![("y".into(), vec![e, d])],
+            };
+            let opts = EmitOptions {
+                names,
+                ..EmitOptions::default()
+            };
+            emit_module("", &[spec], &opts)
+        };
+        let (on, off) = (emit(true), emit(false));
+        let c = &on.code;
+        syn::parse_str::<syn::File>(c).expect("named code parses");
+        for want in [
+            "    let q_2 = q[0];\n",
+            "    let x1_ = q[1];\n",
+            "    // --- first (1) ---\n    let m11 = q_2 * x1_; // (57)\n",
+            "    let m11_2 = q_2 + x1_;\n",
+            "    let ___1 = m11 * 2.0;\n",
+            "    // --- second ---\n",
+            "    let fn_ = ___1 - x5;\n",
+            "    // --- first (1) (continued) ---\n",
+        ] {
+            assert!(c.contains(want), "no {want:?} in\n{c}");
+        }
+        assert!(!c.contains("never") && !c.contains("ignored") && !c.contains("__tvsmc"));
+        assert!(!off.code.contains("//  ") && !off.code.contains("// ---"));
+        assert!(off.code.contains("let x2 = x0 * x1;"), "{}", off.code);
+        assert_eq!(on.fns, off.fns);
     }
 
     #[test]
