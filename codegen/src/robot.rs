@@ -180,7 +180,7 @@ fn control_outputs(
         &vec![2; n],
         &design.alpha,
         (&g.xs, &g.us),
-        first_arg,
+        (first_arg, "q"),
         &sample_state(q_sample),
         &default_sliding(n),
     );

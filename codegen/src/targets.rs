@@ -10,6 +10,10 @@
 //! - `gains_from_jets(q, model, design)`: the same from given joint jets q*(t) (any trajectory);
 //! - `t_rate_from_jets(q, model, design)`: Ṫ, for checking identity (26) on the generated path.
 //!
+//! The inputs are named as the model names them (`j1`, `h`, `radius`, `lambda1`, `alpha1_0`,
+//! `th1`, `s0_1`, …), the quantities by the core's code that forms them (see
+//! [`crate::emit`], *Names*).
+//!
 //! Input layouts (all f64, SI): `q[i·L + k]` = k-th time derivative of joint i (L = jet length);
 //! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
 //! given per plant below.
@@ -25,6 +29,7 @@ use tvsmc_core::narm::NLinkArm;
 use tvsmc_core::numeric::{analyze, rows_of, Structure};
 use tvsmc_core::placement::{try_place_rows, Design};
 use tvsmc_core::plant::{linearize, mechanical_reference, Mechanical};
+use tvsmc_core::real::Real;
 use tvsmc_core::reference::{Circle, JointReference, JointSine};
 use tvsmc_core::sliding::{continuous, Channel};
 
@@ -97,16 +102,20 @@ fn gains_outputs(t: &Traced) -> Vec<(String, Vec<Sym>)> {
 
 pub(crate) fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
     let mut k = 0;
-    let mut next = |v: f64| {
-        let s = Sym::input(arg, k, v);
+    let mut next = |v: f64, name: String| {
+        let s = Sym::input(arg, k, v).named(&name);
         k += 1;
         s
     };
-    let lambda = design.lambda.iter().map(|&v| next(v)).collect();
-    let alpha = design
-        .alpha
-        .iter()
-        .map(|a| a.iter().map(|&v| next(v)).collect())
+    let lambda = (design.lambda.iter().enumerate())
+        .map(|(i, &v)| next(v, format!("lambda{}", i + 1)))
+        .collect();
+    let alpha = (design.alpha.iter().enumerate())
+        .map(|(i, a)| {
+            (a.iter().enumerate())
+                .map(|(j, &v)| next(v, format!("alpha{}_{j}", i + 1)))
+                .collect()
+        })
         .collect();
     (Design { lambda, alpha }, k)
 }
@@ -147,6 +156,7 @@ fn control_spec(
     dlen: usize,
     x_sample: &[f64],
     sliding: &[f64],
+    coordinate: &str,
 ) -> FnSpec {
     let (n, m) = (x_sample.len(), s.mu.len());
     let law = &tr.law;
@@ -155,7 +165,7 @@ fn control_spec(
         &s.mu,
         &dsym.alpha,
         (&tr.xs, &tr.us),
-        4,
+        (4, coordinate),
         x_sample,
         sliding,
     );
@@ -176,24 +186,33 @@ fn control_spec(
 }
 
 /// (τ, σ) of the continuous law (33)–(41) on traced gains (T, D, Λ) and reference (x*, u*):
-/// the state x is input argument `x_arg` (sampled at `x_sample`), the channel gains
-/// `[s0_1 … s0_m, q_1 … q_m, k_1 … k_m]` argument `x_arg + 1` (sampled at `sliding`);
-/// τ = u* + Δu.
+/// the state x is input argument `x_arg` (sampled at `x_sample`; its entries named after
+/// `coordinate`: `q1`, …, `q1_dot`, …), the channel gains `[s0_1 … s0_m, q_1 … q_m, k_1 …
+/// k_m]` argument `x_arg + 1` (sampled at `sliding`); τ = u* + Δu.
 pub(crate) fn traced_law(
     (t, d, lambda): (&Mat<Sym>, &Mat<Sym>, &Mat<Sym>),
     mu: &[usize],
     alpha: &[Vec<Sym>],
     (xs, us): (&[Sym], &[Sym]),
-    x_arg: usize,
+    (x_arg, coordinate): (usize, &str),
     x_sample: &[f64],
     sliding: &[f64],
 ) -> (Vec<Sym>, Vec<Sym>) {
     let m = mu.len();
+    Sym::section("continuous sliding-mode law (33)–(41)");
+    let dof = x_sample.len() / 2;
     let x: Vec<Sym> = (0..x_sample.len())
-        .map(|i| Sym::input(x_arg, i, x_sample[i]))
+        .map(|i| {
+            let (j, dot) = (i % dof + 1, if i < dof { "" } else { "_dot" });
+            Sym::input(x_arg, i, x_sample[i]).named(&format!("{coordinate}{j}{dot}"))
+        })
         .collect();
+    let gain = ["s0", "q", "k"];
     let g: Vec<Sym> = (0..3 * m)
-        .map(|i| Sym::input(x_arg + 1, i, sliding[i]))
+        .map(|i| {
+            let name = format!("{}_{}", gain[i / m], i % m + 1);
+            Sym::input(x_arg + 1, i, sliding[i]).named(&name)
+        })
         .collect();
     let channels: Vec<Channel<Sym>> = (0..m)
         .map(|i| Channel {
@@ -202,9 +221,13 @@ pub(crate) fn traced_law(
             k: g[2 * m + i],
         })
         .collect();
-    let dx: Vec<Sym> = x.iter().zip(xs).map(|(&a, &b)| a - b).collect();
+    let dx: Vec<Sym> = (x.iter().zip(xs).enumerate())
+        .map(|(i, (&a, &b))| (a - b).named(&format!("dx{}", i + 1)))
+        .collect();
     let (du, sigma) = continuous(t, d, lambda, mu, alpha, &channels, &dx);
-    let tau: Vec<Sym> = us.iter().zip(&du).map(|(&u, &d)| u + d).collect();
+    let tau: Vec<Sym> = (us.iter().zip(&du).enumerate())
+        .map(|(i, (&u, &d))| (u + d).named(&format!("tau{}", i + 1)))
+        .collect();
     (tau, sigma)
 }
 
@@ -227,7 +250,7 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     let dof = q_sample.len();
     // gains(t, reference, model, design), in its own arena
     graph::reset();
-    let t = Jet::<Sym, N>::variable(Sym::input(0, 0, t_sample));
+    let t = Jet::<Sym, N>::variable(Sym::input(0, 0, t_sample).named("time"));
     let reference = build_reference(1);
     let plant = build_plant(2);
     let (dsym, dlen) = design_inputs(3, design);
@@ -242,6 +265,7 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
         dlen,
         x_sample,
         sliding,
+        plant.coordinate(),
     );
     let timed = vec![
         FnSpec {
@@ -302,15 +326,20 @@ fn build_rs() -> EmitOptions {
 
 /// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
 pub fn arm() -> Emitted {
-    arm_in(Precision::F64)
+    arm_with(&build_rs())
 }
 
 /// [`arm`] in single precision (`generated/arm_f32.rs`): the same trace, f32 text.
 pub fn arm_f32() -> Emitted {
-    arm_in(Precision::F32)
+    arm_with(&EmitOptions {
+        precision: Precision::F32,
+        ..build_rs()
+    })
 }
 
-fn arm_in(precision: Precision) -> Emitted {
+/// [`arm`] with explicit [`EmitOptions`] (a test compares the code with and without names).
+pub fn arm_with(opts: &EmitOptions) -> Emitted {
+    let precision = opts.precision;
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
@@ -343,26 +372,29 @@ fn arm_in(precision: Precision) -> Emitted {
         4,
         6,
         |arg| ArmModel {
-            j1: Sym::input(arg, 0, mv[0]),
-            j2: Sym::input(arg, 1, mv[1]),
-            h: Sym::input(arg, 2, mv[2]),
-            m11_extra: Sym::input(arg, 3, mv[3]),
+            j1: Sym::input(arg, 0, mv[0]).named("j1"),
+            j2: Sym::input(arg, 1, mv[1]).named("j2"),
+            h: Sym::input(arg, 2, mv[2]).named("h"),
+            m11_extra: Sym::input(arg, 3, mv[3]).named("m11_extra"),
         },
         |arg| Circle {
-            center: [Sym::input(arg, 0, cv[0]), Sym::input(arg, 1, cv[1])],
-            radius: Sym::input(arg, 2, cv[2]),
-            period: Sym::input(arg, 3, cv[3]),
-            links: [Sym::input(arg, 4, cv[4]), Sym::input(arg, 5, cv[5])],
+            center: [
+                Sym::input(arg, 0, cv[0]).named("cx"),
+                Sym::input(arg, 1, cv[1]).named("cy"),
+            ],
+            radius: Sym::input(arg, 2, cv[2]).named("radius"),
+            period: Sym::input(arg, 3, cv[3]).named("period"),
+            links: [
+                Sym::input(arg, 4, cv[4]).named("l1"),
+                Sym::input(arg, 5, cv[5]).named("l2"),
+            ],
         },
         t0,
         &q_sample,
         &design,
         &sample_state(&q_sample),
         &default_sliding(2),
-        &EmitOptions {
-            precision,
-            ..build_rs()
-        },
+        opts,
     )
 }
 
@@ -409,9 +441,9 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
          design = [λ_1..{n}, then α^i_0, α^i_1 per joint].",
         s.mu, s.order
     );
-    let input = |arg: usize, base: usize, count: usize, vals: &[f64]| -> Vec<Sym> {
+    let input = |arg: usize, base: usize, count: usize, vals: &[f64], name: &str| -> Vec<Sym> {
         (0..count)
-            .map(|k| Sym::input(arg, base + k, vals[base + k]))
+            .map(|k| Sym::input(arg, base + k, vals[base + k]).named(&format!("{name}{}", k + 1)))
             .collect()
     };
     emit_plant::<_, _, L>(
@@ -420,17 +452,17 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
         4 * n,
         3 * n + 1,
         |arg| NLinkArm {
-            m: input(arg, 0, n, &mv),
-            l: input(arg, n, n, &mv),
-            r: input(arg, 2 * n, n, &mv),
-            j: input(arg, 3 * n, n, &mv),
+            m: input(arg, 0, n, &mv, "mass"),
+            l: input(arg, n, n, &mv, "l"),
+            r: input(arg, 2 * n, n, &mv, "r"),
+            j: input(arg, 3 * n, n, &mv, "j"),
         },
         |arg| JointSine {
-            center: input(arg, 0, n, &rv),
-            amplitude: input(arg, n, n, &rv),
-            phase: input(arg, 2 * n, n, &rv),
+            center: input(arg, 0, n, &rv, "center"),
+            amplitude: input(arg, n, n, &rv, "amplitude"),
+            phase: input(arg, 2 * n, n, &rv, "phase"),
             // One period input shared by every joint (the same node: 2π/period is formed once).
-            period: vec![Sym::input(arg, 3 * n, rv[3 * n]); n],
+            period: vec![Sym::input(arg, 3 * n, rv[3 * n]).named("period"); n],
         },
         t0,
         &q_sample,

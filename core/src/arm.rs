@@ -84,20 +84,17 @@ pub struct ArmModel<S> {
 impl<S: Scalar> ArmModel<S> {
     /// M(θ) of (57), entries (M11, M12, M22).
     pub fn mass<U: Lift<S>>(&self, th2: U) -> (U, U, U) {
-        let hc = U::lift(self.h) * th2.cos();
-        let j2 = U::lift(self.j2);
-        (
-            U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0,
-            j2 + hc,
-            j2,
-        )
+        self.mass_c(th2.cos().named("cos_th2"))
     }
 
     /// C(θ, θ̇) θ̇ given sin θ2.
     fn coriolis_sc<U: Lift<S>>(&self, s2: U, thd: [U; 2]) -> [U; 2] {
         let hs = U::lift(self.h) * s2;
         let [w1, w2] = thd;
-        [-(hs * w2 * w1 * 2.0) - hs * w2 * w2, hs * w1 * w1]
+        [
+            (-(hs * w2 * w1 * 2.0) - hs * w2 * w2).named_eq("coriolis1", "(57)"),
+            (hs * w1 * w1).named_eq("coriolis2", "(57)"),
+        ]
     }
 
     /// M(θ) entries (M11, M12, M22) given cos θ2.
@@ -105,9 +102,9 @@ impl<S: Scalar> ArmModel<S> {
         let hc = U::lift(self.h) * c2;
         let j2 = U::lift(self.j2);
         (
-            U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0,
-            j2 + hc,
-            j2,
+            (U::lift(self.j1 + self.m11_extra) + j2 + hc * 2.0).named_eq("m11", "(57)"),
+            (j2 + hc).named_eq("m12", "(57)"),
+            j2.named_eq("m22", "(57)"),
         )
     }
 
@@ -121,7 +118,7 @@ impl<S: Scalar> ArmModel<S> {
     /// M(θ) and C(θ, θ̇) θ̇ with one sin/cos of θ2 (what the simulator calls at every stage).
     pub fn mass_and_coriolis<U: Lift<S>>(&self, th2: U, thd: [U; 2]) -> ((U, U, U), [U; 2]) {
         let (s2, c2) = th2.sin_cos();
-        self.mass_and_coriolis_sc(s2, c2, thd)
+        self.mass_and_coriolis_sc(s2.named("sin_th2"), c2.named("cos_th2"), thd)
     }
 
     /// M(θ) and C(θ, θ̇) θ̇ given (sin θ2, cos θ2).
@@ -146,7 +143,9 @@ impl<S: Scalar> Plant<S> for ArmModel<S> {
     fn f<U: Lift<S>>(&self, x: &[U], u: &[U]) -> Vec<U> {
         let ((m11, m12, m22), c) = self.mass_and_coriolis(x[1], [x[2], x[3]]);
         let (r1, r2) = (u[0] - c[0], u[1] - c[1]);
-        let inv_det = (m11 * m22 - m12 * m12).recip();
+        let inv_det = (m11 * m22 - m12 * m12)
+            .recip()
+            .named_eq("inv_det_m", "(58)");
         vec![
             x[2],
             x[3],
@@ -168,6 +167,9 @@ impl<S: Scalar> Mechanical<S> for ArmModel<S> {
         let (m11, m12, m22) = self.mass(q[1]);
         crate::linalg::Mat::from_rows(2, &[vec![m11, m12], vec![m12, m22]])
     }
+    fn coordinate(&self) -> &'static str {
+        "th"
+    }
 }
 
 /// Forward kinematics: X = l1 cos θ1 + l2 cos(θ1+θ2), Y = l1 sin θ1 + l2 sin(θ1+θ2).
@@ -184,9 +186,9 @@ pub fn forward_kinematics<T: Real>(l: [T; 2], th: [T; 2]) -> [T; 2] {
 pub fn inverse_kinematics<T: Real>(l: [T; 2], p: [T; 2]) -> [T; 2] {
     let [x, y] = p;
     let c2 = (x * x + y * y - l[0] * l[0] - l[1] * l[1]) / (l[0] * l[1] * 2.0);
-    let th2 = c2.acos();
+    let th2 = c2.named("cos_th2").acos();
     let (s2, c2) = th2.sin_cos();
-    let th1 = y.atan2(x) - (l[1] * s2).atan2(l[0] + l[1] * c2);
+    let th1 = y.atan2(x) - (l[1] * s2.named("sin_th2")).atan2(l[0] + l[1] * c2);
     [th1, th2]
 }
 

@@ -421,7 +421,7 @@ impl<S: Scalar> SerialChain<S> {
                 m.set(k, i, mik);
             }
         }
-        m
+        m.named("m", "")
     }
 }
 

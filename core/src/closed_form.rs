@@ -17,13 +17,16 @@
 //! [`crate::placement::try_place_rows`] on the mechanical rows, to round-off (a test), for a
 //! fraction of the work: M to second order in t, and ∂τ/∂q, ∂τ/∂q̇ as values.
 //!
-//! Generic over the scalar and free of value-dependent branches, so it traces.
+//! Generic over the scalar and free of value-dependent branches, so it traces. Traced, its
+//! phases are sections of the generated code and its quantities carry names
+//! ([`crate::real::Real::named_eq`]): `m12`, `m12_dot`, `m12_ddot`, `u1_ref`, `dtau_dq12`,
+//! `a8_1`, `t1_1`, `c1_2_3` (c̃_1², column 3), `d1_1`.
 
 use crate::jet::Jet;
 use crate::linalg::{Ldlt, Mat};
 use crate::placement::Design;
 use crate::plant::{Mechanical, DIRECTIONS};
-use crate::real::Scalar;
+use crate::real::{Real, Scalar};
 use nalgebra::{Const, U1};
 use num_dual::DualSVec;
 
@@ -109,16 +112,31 @@ where
         q.iter().all(|j| j.len() == 3),
         "the closed form needs q*, q̇*, q̈*: joint jets of length 3"
     );
+    let c = plant.coordinate();
+    let q: Vec<Jet<S, 3>> = (q.iter().enumerate())
+        .map(|(i, j)| j.named_with("", || format!("{c}{}_ref", i + 1)))
+        .collect();
     let qv: Vec<S> = q.iter().map(|j| j.derivative(0)).collect();
     let qdv: Vec<S> = q.iter().map(|j| j.derivative(1)).collect();
-    let qddv: Vec<S> = q.iter().map(|j| j.derivative(2)).collect();
+    let qddv: Vec<S> = (q.iter().enumerate())
+        .map(|(i, j)| (j.derivative(2)).named_with("", || format!("{c}{}_ref_ddot", i + 1)))
+        .collect();
     // M, Ṁ, M̈ along the reference: the mass matrix on the jets.
-    let mj = plant.mass_matrix(q);
+    Jet::<S, 3>::section("mass matrix M(q*), Ṁ, M̈ along the reference (CRBA on jets)");
+    let mj = plant.mass_matrix(&q);
     let m = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(0));
     let md = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(1));
-    let mdd = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(2));
+    let mdd = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(2)).named_dot("m", "_ddot");
+    S::section("reference input u* = τ(q*, q̇*, q̈*) and ∂τ/∂q, ∂τ/∂q̇ (RNEA on dual numbers)");
     let (us, dq, dqd) = inverse_dynamics_partials(plant, &qv, &qdv, &qddv);
+    let us: Vec<S> = (us.into_iter().enumerate())
+        .map(|(i, u)| u.named_with("", || format!("u{}_ref", i + 1)))
+        .collect();
+    let (dq, dqd) = (dq.named("dtau_dq", ""), dqd.named("dtau_dqd", ""));
     // A = [[0, I], [−M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇]], B = [0; M⁻¹] (55).
+    S::section(
+        "A(t), B(t) (55): A = [[0, I], [−M⁻¹ ∂τ/∂q, −M⁻¹ ∂τ/∂q̇]], B = [0; M⁻¹] by LDLᵀ of M",
+    );
     let ldlt = Ldlt::new(&m);
     let minv_cols: Vec<Vec<S>> = (0..k)
         .map(|j| ldlt.solve(&(0..k).map(|i| unit::<S>(i, j)).collect::<Vec<_>>()))
@@ -149,28 +167,44 @@ where
             b.set(k + i, j, col[i]);
         }
     }
-    // T, Ṫ (25), D (15), Λ (13) row by row, from c̃_i⁰, c̃_i¹, c̃_i².
+    let (a, b) = (a.named("a", "(55)"), b.named("b", "(55)"));
+    // T, Ṫ (25) row by row from c̃_i⁰, c̃_i¹, then D (15) from c̃_i², Λ (13).
+    S::section("rows of T: c̃_i⁰ = λ_i [M_i, 0], c̃_i¹ = λ_i [Ṁ_i, M_i] (16), T (25) and Ṫ");
     let (mut t, mut t_dot, mut d) = (Mat::zeros(n, n), Mat::zeros(n, n), Mat::zeros(k, n));
     let mut lambda = Mat::zeros(k, k);
     for i in 0..k {
-        let (l, a0, a1) = (design.lambda[i], design.alpha[i][0], design.alpha[i][1]);
-        lambda.set(i, i, l);
+        let l = design.lambda[i];
         for j in 0..k {
             let (mij, mdij, mddij) = (m.get(i, j), md.get(i, j), mdd.get(i, j));
             // position block (column j) and velocity block (column k + j)
             let c0 = [l * mij, zero];
             let c1 = [l * mdij, l * mij];
-            let c2 = [l * (mddij - dq.get(i, j)), l * (mdij * 2.0 - dqd.get(i, j))];
             for (block, col) in [j, k + j].into_iter().enumerate() {
                 t.set(2 * i, col, c0[block]);
                 t.set(2 * i + 1, col, c1[block]);
-                d.set(i, col, a0 * c0[block] + a1 * c1[block] + c2[block]);
             }
             t_dot.set(2 * i, j, l * mdij);
             t_dot.set(2 * i + 1, j, l * mddij);
             t_dot.set(2 * i + 1, k + j, l * mdij);
         }
     }
+    let t = t.named("t", "(25)");
+    let t_dot = t_dot.named_dot("t", "_dot");
+    S::section("D_i = α_0^i c̃_i⁰ + α_1^i c̃_i¹ + c̃_i² (15), c̃_i² = λ_i [M̈_i − (∂τ/∂q)_i, 2Ṁ_i − (∂τ/∂q̇)_i] (16); Λ = diag λ (13)");
+    for i in 0..k {
+        let (l, a0, a1) = (design.lambda[i], design.alpha[i][0], design.alpha[i][1]);
+        lambda.set(i, i, l);
+        for j in 0..k {
+            let (mdij, mddij) = (md.get(i, j), mdd.get(i, j));
+            let c2 = [l * (mddij - dq.get(i, j)), l * (mdij * 2.0 - dqd.get(i, j))];
+            for (block, col) in [j, k + j].into_iter().enumerate() {
+                let c2 = c2[block].named_with("(16)", || format!("c{}_2_{}", i + 1, col + 1));
+                let (c0, c1) = (t.get(2 * i, col), t.get(2 * i + 1, col));
+                d.set(i, col, a0 * c0 + a1 * c1 + c2);
+            }
+        }
+    }
+    let d = d.named("d", "(15)");
     let xs = qv.iter().chain(&qdv).copied().collect();
     MechanicalGains {
         xs,

@@ -10,6 +10,16 @@
 
 use crate::real::Real;
 
+/// The name of entry (i, j) (from 0) of matrix `prefix`, counted from 1 as in the paper:
+/// `m12`, or `m10_3` when a dimension is above 9 (`wide`).
+pub fn entry_name(prefix: &str, i: usize, j: usize, wide: bool) -> String {
+    if wide {
+        format!("{prefix}{}_{}", i + 1, j + 1)
+    } else {
+        format!("{prefix}{}{}", i + 1, j + 1)
+    }
+}
+
 /// A dense row-major matrix.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mat<T> {
@@ -77,6 +87,37 @@ impl<T: Real> Mat<T> {
 
     pub fn transpose(&self) -> Self {
         Self::from_fn(self.cols, self.rows, |i, j| self.get(j, i))
+    }
+
+    /// The matrix with entry (i, j) named by [`entry_name`]`(prefix, i, j)` (see
+    /// [`Real::named_eq`]; the identity on the numeric path).
+    pub fn named(mut self, prefix: &str, eq: &str) -> Self {
+        if T::NAMES {
+            let wide = self.rows.max(self.cols) > 9;
+            for i in 0..self.rows {
+                for j in 0..self.cols {
+                    let k = i * self.cols + j;
+                    self.data[k] = self.data[k].named_eq(&entry_name(prefix, i, j, wide), eq);
+                }
+            }
+        }
+        self
+    }
+
+    /// [`Mat::named`] with `suffix` after each entry's name (`named_dot("t", "_dot")`: Ṫ's
+    /// entries `t11_dot`, …), without an equation.
+    pub fn named_dot(mut self, prefix: &str, suffix: &str) -> Self {
+        if T::NAMES {
+            let wide = self.rows.max(self.cols) > 9;
+            for i in 0..self.rows {
+                for j in 0..self.cols {
+                    let k = i * self.cols + j;
+                    let name = format!("{}{suffix}", entry_name(prefix, i, j, wide));
+                    self.data[k] = self.data[k].named(&name);
+                }
+            }
+        }
+        self
     }
 
     pub fn map<U: Real>(&self, f: impl Fn(T) -> U) -> Mat<U> {

@@ -106,7 +106,7 @@ impl<S: Scalar> NLinkArm<S> {
                 self.rnea(q, &zero, &e)
             })
             .collect();
-        Mat::from_columns(n, &cols)
+        Mat::from_columns(n, &cols).named("m", "")
     }
 }
 
@@ -134,6 +134,9 @@ impl<S: Scalar> Mechanical<S> for NLinkArm<S> {
     }
     fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U> {
         self.mass(q)
+    }
+    fn coordinate(&self) -> &'static str {
+        "th"
     }
 }
 

@@ -7,6 +7,11 @@
 //! c̃_i^j A + d/dt c̃_i^j from j = 0 (16); T = rows c̃_i^0 … c̃_i^(μi−1) (25);
 //! D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15); Λ_ij = c̃_i^(μi−1) b_j (13), (17).
 //! The feedback is u = −Λ⁻¹ D x (18); the closed loop satisfies Ṫ + T(A − BΛ⁻¹D) = A* T (26).
+//!
+//! [`try_place_rows`] forms the c̃_i^k of every channel first, then D, then Λ (the same
+//! operations as channel by channel, in the order of the derivation), and names them for the
+//! generator ([`crate::real::Real::named_eq`]): the rows of T as its entries `t{row}{col}`,
+//! c̃_i^(μi) as `c{i}_{μi}_{col}`, then `d{i}{col}`, `lambda{i}{j}` (from 1).
 
 use crate::controllability::input_chains;
 use crate::jet::Jet;
@@ -133,32 +138,64 @@ pub fn try_place_rows<T: Real, const N: usize>(
     let n = a.rows();
     let m = b.cols();
     let zero = Jet::<T, N>::cst(0.0);
-    let mut t_rows = Vec::with_capacity(n);
-    let mut d_rows = Vec::with_capacity(m);
-    let mut l_rows = Vec::with_capacity(m);
+    let wide = n > 9;
+    // c̃_i^k, k = 0 … μi, entry j named as the row of T it is (`t31`), c̃_i^μi as `c1_2_3`
+    let name = |c: Vec<Jet<T, N>>, i: usize, k: usize, eq: &str| -> Vec<Jet<T, N>> {
+        let row: usize = mu[..i].iter().sum::<usize>() + k;
+        let c = c.into_iter().enumerate();
+        c.map(|(j, x)| {
+            x.named_with(eq, || match k < mu[i] {
+                true => crate::linalg::entry_name("t", row, j, wide),
+                false => format!("c{}_{k}_{}", i + 1, j + 1),
+            })
+        })
+        .collect()
+    };
+    Jet::<T, N>::section(
+        "rows of T: c̃_i = λ_i (row μ1+…+μi of R⁻¹) (8)–(9), c̃_i^(k+1) = c̃_i^k A + d/dt c̃_i^k (16), T (25)",
+    );
+    let mut chains: Vec<Vec<Vec<Jet<T, N>>>> = Vec::with_capacity(m);
     for i in 0..m {
         // (8)–(9): c̃_i = λ_i (row μ1+…+μi of R⁻¹).
         let lambda = Jet::constant(design.lambda[i]);
-        let mut c: Vec<Jet<T, N>> = rows[i].iter().map(|&x| lambda * x).collect();
-        // (16), (15): c̃_i^0 … c̃_i^μi and D_i.
+        let c: Vec<Jet<T, N>> = rows[i].iter().map(|&x| lambda * x).collect();
+        // (16): c̃_i^0 … c̃_i^μi.
+        let mut chain = vec![name(c, i, 0, "(8)–(9)")];
+        for k in 0..mu[i] {
+            let c = &chain[k];
+            let ca = a.vec_mul(c);
+            let next = ca.iter().zip(c).map(|(&x, y)| x + y.deriv()).collect();
+            chain.push(name(next, i, k + 1, "(16)"));
+        }
+        chains.push(chain);
+    }
+    let t_rows: Vec<Vec<Jet<T, N>>> = (0..m)
+        .flat_map(|i| chains[i][..mu[i]].iter().cloned())
+        .collect();
+    // (15): D_i = Σ_k α_k^i c̃_i^k + c̃_i^μi.
+    Jet::<T, N>::section("D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15)");
+    let mut d_rows = Vec::with_capacity(m);
+    for i in 0..m {
         let mut d_i: Vec<Jet<T, N>> = vec![zero; n];
-        for k in 0..=mu[i] {
-            if k == mu[i] {
-                d_i = d_i.iter().zip(&c).map(|(&x, &y)| x + y).collect();
-                break;
-            }
-            let alpha = Jet::constant(design.alpha[i][k]);
-            d_i = d_i.iter().zip(&c).map(|(&x, &y)| x + alpha * y).collect();
-            t_rows.push(c.clone());
-            if k + 1 == mu[i] {
-                // (13), (17): Λ_ij = c̃_i^(μi−1) b_j.
-                l_rows.push((0..m).map(|j| dot(&c, &b.col(j))).collect::<Vec<_>>());
-            }
-            let ca = a.vec_mul(&c);
-            c = ca.iter().zip(&c).map(|(&x, y)| x + y.deriv()).collect();
+        for (k, c) in chains[i].iter().enumerate() {
+            d_i = match k == mu[i] {
+                true => d_i.iter().zip(c).map(|(&x, &y)| x + y).collect(),
+                false => {
+                    let alpha = Jet::constant(design.alpha[i][k]);
+                    d_i.iter().zip(c).map(|(&x, &y)| x + alpha * y).collect()
+                }
+            };
         }
         d_rows.push(d_i);
     }
+    // (13), (17): Λ_ij = c̃_i^(μi−1) b_j.
+    Jet::<T, N>::section("Λ_ij = c̃_i^(μi−1) b_j (13), (17)");
+    let l_rows: Vec<Vec<Jet<T, N>>> = (0..m)
+        .map(|i| {
+            let c = &chains[i][mu[i] - 1];
+            (0..m).map(|j| dot(c, &b.col(j))).collect()
+        })
+        .collect();
     let short =
         |rows: &Vec<Vec<Jet<T, N>>>, need: usize| rows.iter().flatten().any(|j| j.len() < need);
     if short(&t_rows, 2) || short(&d_rows, 1) || short(&l_rows, 1) {
@@ -167,8 +204,8 @@ pub fn try_place_rows<T: Real, const N: usize>(
     Some(Placement {
         mu: mu.to_vec(),
         t: Mat::from_rows(n, &t_rows),
-        d: Mat::from_rows(n, &d_rows),
-        lambda: Mat::from_rows(m, &l_rows),
+        d: Mat::from_rows(n, &d_rows).named("d", "(15)"),
+        lambda: Mat::from_rows(m, &l_rows).named("lambda", "(13)"),
     })
 }
 

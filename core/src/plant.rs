@@ -80,6 +80,10 @@ pub trait Mechanical<S: Scalar>: Plant<S> {
     fn inverse_dynamics<U: Lift<S>>(&self, q: &[U], qd: &[U], qdd: &[U]) -> Vec<U>;
     /// The mass matrix M(q), with f = (q̇, M⁻¹(u − C q̇)).
     fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U>;
+    /// The letter of the generalized coordinates in names (`q1_ref`, `th1_ref_dot`, …).
+    fn coordinate(&self) -> &'static str {
+        "q"
+    }
 }
 
 /// The rows μ1+…+μi of R⁻¹ (8) of a mechanical plant, from its structure: with
@@ -108,11 +112,21 @@ pub fn mechanical_reference<S: Scalar, P: Mechanical<S>, const N: usize>(
     plant: &P,
     q: &[Jet<S, N>],
 ) -> (Vec<Jet<S, N>>, Vec<Jet<S, N>>) {
-    let qd: Vec<_> = q.iter().map(|j| j.deriv()).collect();
-    let qdd: Vec<_> = qd.iter().map(|j| j.deriv()).collect();
-    let us = plant.inverse_dynamics(q, &qd, &qdd);
+    let c = plant.coordinate();
+    let name = |js: &[Jet<S, N>], dots: &str| -> Vec<Jet<S, N>> {
+        let js = js.iter().enumerate();
+        js.map(|(i, j)| j.named_with("", || format!("{c}{}_ref{dots}", i + 1)))
+            .collect()
+    };
+    let q = name(q, "");
+    let qd: Vec<_> = name(&q.iter().map(|j| j.deriv()).collect::<Vec<_>>(), "_dot");
+    let qdd: Vec<_> = name(&qd.iter().map(|j| j.deriv()).collect::<Vec<_>>(), "_ddot");
+    Jet::<S, N>::section("mass matrix M(q*) and reference input u* = M(q*) q̈* + C(q*, q̇*) q̇*");
+    let us = plant.inverse_dynamics(&q, &qd, &qdd);
+    let us = us.iter().enumerate();
+    let us = us.map(|(i, u)| u.named_with("", || format!("u{}_ref", i + 1)));
     let xs = q.iter().chain(qd.iter()).copied().collect();
-    (xs, us)
+    (xs, us.collect())
 }
 
 /// A(t) = ∂f/∂x and B(t) = ∂f/∂u along (x*(t), u*(t)), as matrices of jets (55).
@@ -122,6 +136,7 @@ pub fn linearize<S: Scalar, P: Plant<S>, const N: usize>(
     us: &[Jet<S, N>],
 ) -> (Mat<Jet<S, N>>, Mat<Jet<S, N>>) {
     let (n, m) = (plant.n(), plant.m());
+    Jet::<S, N>::section("linearization A(t), B(t) (54)–(55): f on dual numbers over jets");
     let lift = |j: &Jet<S, N>| j.map(Dual::from_re);
     let mut cols: Vec<Vec<Jet<S, N>>> = Vec::with_capacity(n + m);
     for seed in 0..n + m {
@@ -136,8 +151,8 @@ pub fn linearize<S: Scalar, P: Plant<S>, const N: usize>(
         let fx = plant.f(&x, &u);
         cols.push(fx.iter().map(|j| j.map(|d| d.eps)).collect());
     }
-    let a = Mat::from_columns(n, &cols[..n]);
-    let b = Mat::from_columns(n, &cols[n..]);
+    let a = Mat::from_columns(n, &cols[..n]).named("a", "(55)");
+    let b = Mat::from_columns(n, &cols[n..]).named("b", "(55)");
     (a, b)
 }
 
@@ -171,6 +186,7 @@ where
     DualSVec<S, DIRECTIONS>: Scalar,
 {
     let k = q.len();
+    Jet::<S, N>::section("linearization A(t), B(t) (54)–(55): ∂τ/∂q, ∂τ/∂q̇ and M⁻¹");
     let qd: Vec<_> = q.iter().map(|j| j.deriv()).collect();
     let qdd: Vec<_> = qd.iter().map(|j| j.deriv()).collect();
     let len = qdd.iter().map(Jet::len).min().unwrap_or(N);
@@ -215,8 +231,8 @@ where
         })
         .collect();
     (
-        Mat::from_columns(2 * k, &a_cols),
-        Mat::from_columns(2 * k, &b_cols),
+        Mat::from_columns(2 * k, &a_cols).named("a", "(55)"),
+        Mat::from_columns(2 * k, &b_cols).named("b", "(55)"),
     )
 }
 

@@ -82,8 +82,8 @@ impl<S: Scalar> Circle<S> {
         let (s, c) = (w * t).sin_cos();
         let r = Jet::constant(self.radius);
         [
-            Jet::constant(self.center[0]) + r * c,
-            Jet::constant(self.center[1]) + r * s,
+            (Jet::constant(self.center[0]) + r * c).named_eq("x_ref", "(60)–(61)"),
+            (Jet::constant(self.center[1]) + r * s).named_eq("y_ref", "(60)–(61)"),
         ]
     }
 }
@@ -93,8 +93,12 @@ impl<S: Scalar> JointReference<S> for Circle<S> {
         2
     }
     fn joints<const N: usize>(&self, t: Jet<S, N>) -> Vec<Jet<S, N>> {
+        Jet::<S, N>::section(
+            "reference θ*(t): the circle (60)–(61) through the inverse kinematics, on jets",
+        );
         let l = [Jet::constant(self.links[0]), Jet::constant(self.links[1])];
-        inverse_kinematics(l, self.end_point(t)).to_vec()
+        let [th1, th2] = inverse_kinematics(l, self.end_point(t));
+        vec![th1.named("th1_ref"), th2.named("th2_ref")]
     }
 }
 
@@ -112,6 +116,7 @@ impl<S: Scalar> JointReference<S> for JointSine<S> {
         self.center.len()
     }
     fn joints<const N: usize>(&self, t: Jet<S, N>) -> Vec<Jet<S, N>> {
+        Jet::<S, N>::section("reference q*(t): joint sines, on jets");
         (0..self.dof())
             .map(|i| {
                 let w = Jet::constant(S::cst(2.0 * core::f64::consts::PI) / self.period[i]);

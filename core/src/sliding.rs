@@ -31,7 +31,11 @@ pub fn continuous<T: Real>(
     channels: &[Channel<T>],
     dx: &[T],
 ) -> (Vec<T>, Vec<T>) {
-    let omega = t.mul_vec(dx);
+    T::section("continuous sliding-mode law (33)–(41)");
+    let omega = t.mul_vec(dx).into_iter().enumerate();
+    let omega: Vec<T> = omega
+        .map(|(r, w)| w.named_with("(41)", || format!("omega{}", r + 1)))
+        .collect();
     let mut sigma = Vec::with_capacity(mu.len());
     let mut v = Vec::with_capacity(mu.len());
     let mut off = 0;
@@ -48,7 +52,10 @@ pub fn continuous<T: Real>(
         for j in 1..mi {
             sa = sa - alpha[i][j] * w[j];
         }
-        v.push(-(sa + ch.q * s_i.signum() + ch.k * s_i));
+        let s_i = s_i.named_with("(40)", || format!("sigma{}", i + 1));
+        let sa = sa.named_with("", || format!("s_a_omega{}", i + 1));
+        let v_i = -(sa + ch.q * s_i.signum() + ch.k * s_i);
+        v.push(v_i.named_with("(39)", || format!("v{}", i + 1)));
         sigma.push(s_i);
         off += mi;
     }
@@ -60,6 +67,7 @@ pub fn continuous<T: Real>(
         .collect();
     // Λ is upper triangular with λ_i ≠ 0 on its diagonal (14): the natural order needs no pivot.
     let order: Vec<usize> = (0..mu.len()).collect();
-    let du = Lu::new(lambda, &order).solve(&rhs);
-    (du, sigma)
+    let du = Lu::new(lambda, &order).solve(&rhs).into_iter().enumerate();
+    let du = du.map(|(i, u)| u.named_with("(38)", || format!("du{}", i + 1)));
+    (du.collect(), sigma)
 }
