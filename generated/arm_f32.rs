@@ -54,25 +54,26 @@ pub fn gains(
     model: &[f32; 4],
     design: &[f32; 6],
 ) -> Gains {
-    let x0 = t[0];
-    let x1 = reference[0];
-    let x2 = reference[1];
-    let x3 = reference[2];
-    let x4 = reference[3];
-    let x5 = reference[4];
-    let x6 = reference[5];
-    let x7 = model[0];
-    let x8 = model[1];
-    let x9 = model[2];
-    let x10 = model[3];
-    let x11 = design[0];
-    let x12 = design[1];
-    let x13 = design[2];
-    let x14 = design[3];
-    let x15 = design[4];
-    let x16 = design[5];
-    let x17 = 6.2831855 / x4;
-    let x18 = x0 * x17;
+    let time = t[0];
+    let cx = reference[0];
+    let cy = reference[1];
+    let radius = reference[2];
+    let period = reference[3];
+    let l1 = reference[4];
+    let l2 = reference[5];
+    let j1 = model[0];
+    let j2 = model[1];
+    let h = model[2];
+    let m11_extra = model[3];
+    let lambda1 = design[0];
+    let lambda2 = design[1];
+    let alpha1_0 = design[2];
+    let alpha1_1 = design[3];
+    let alpha2_0 = design[4];
+    let alpha2_1 = design[5];
+    // --- reference θ*(t): the circle (60)–(61) through the inverse kinematics, on jets ---
+    let x17 = 6.2831855 / period;
+    let x18 = time * x17;
     let (x19, x20) = libm::sincosf(x18);
     let x21 = x17 * x20;
     let x22 = x17 * x19;
@@ -81,81 +82,81 @@ pub fn gains(
     let x25 = x17 * x21;
     let x26 = x24 * 0.5;
     let x27 = x25 * (-0.5);
-    let x28 = x3 * x20;
-    let x29 = x3 * x23;
-    let x30 = x3 * x27;
-    let x31 = x1 + x28;
-    let x32 = x3 * x19;
-    let x33 = x3 * x21;
-    let x34 = x3 * x26;
-    let x35 = x2 + x32;
-    let x36 = x31 * x31;
-    let x37 = x29 * x31;
+    let x28 = radius * x20;
+    let x_ref_dot = radius * x23; // (60)–(61)
+    let x_ref_ddot_half = radius * x27; // (60)–(61)
+    let x_ref = cx + x28; // (60)–(61)
+    let x32 = radius * x19;
+    let y_ref_dot = radius * x21; // (60)–(61)
+    let y_ref_ddot_half = radius * x26; // (60)–(61)
+    let y_ref = cy + x32; // (60)–(61)
+    let x36 = x_ref * x_ref;
+    let x37 = x_ref_dot * x_ref;
     let x38 = x37 + x37;
-    let x39 = x30 * x31;
-    let x40 = x29 * x29;
+    let x39 = x_ref_ddot_half * x_ref;
+    let x40 = x_ref_dot * x_ref_dot;
     let x41 = x39 + x40;
     let x42 = x39 + x41;
-    let x43 = x35 * x35;
-    let x44 = x33 * x35;
+    let x43 = y_ref * y_ref;
+    let x44 = y_ref_dot * y_ref;
     let x45 = x44 + x44;
-    let x46 = x34 * x35;
-    let x47 = x33 * x33;
+    let x46 = y_ref_ddot_half * y_ref;
+    let x47 = y_ref_dot * y_ref_dot;
     let x48 = x46 + x47;
     let x49 = x46 + x48;
     let x50 = x36 + x43;
     let x51 = x38 + x45;
     let x52 = x42 + x49;
-    let x53 = x5 * x5;
+    let x53 = l1 * l1;
     let x54 = x50 - x53;
-    let x55 = x6 * x6;
+    let x55 = l2 * l2;
     let x56 = x54 - x55;
-    let x57 = x5 * x6;
+    let x57 = l1 * l2;
     let x58 = 2.0 * x57;
     let x59 = 1.0 / x58;
-    let x60 = x56 * x59;
-    let x61 = x51 * x59;
-    let x62 = x52 * x59;
-    let x63 = 2.0 * x62;
-    let x64 = -x61;
+    let cos_th2 = x56 * x59;
+    let cos_th2_dot = x51 * x59;
+    let cos_th2_ddot_half = x52 * x59;
+    let x63 = 2.0 * cos_th2_ddot_half;
+    let x64 = -cos_th2_dot;
     let x65 = -x63;
-    let x66 = x60 * x60;
-    let x67 = x60 * x61;
+    let x66 = cos_th2 * cos_th2;
+    let x67 = cos_th2 * cos_th2_dot;
     let x68 = x67 + x67;
     let x69 = 1.0 - x66;
     let x70 = -x68;
-    let x71 = libm::sqrtf(x69);
-    let x72 = 2.0 * x71;
+    let sin_th2 = libm::sqrtf(x69);
+    let x72 = 2.0 * sin_th2;
     let x73 = 1.0 / x72;
     let x74 = x70 * x73;
-    let x75 = 1.0 / x71;
-    let x76 = x64 * x75;
-    let x77 = x74 * x76;
+    let x75 = 1.0 / sin_th2;
+    let th2_ref_dot = x64 * x75;
+    let x77 = x74 * th2_ref_dot;
     let x78 = x65 - x77;
-    let x79 = x75 * x78;
-    let x80 = libm::acosf(x60);
-    let x81 = 0.5 * x79;
-    let x82 = x60 * x76;
-    let x83 = x71 * x76;
-    let x84 = -x83;
-    let x85 = x76 * x84;
-    let x86 = x76 * x82;
-    let x87 = x60 * x81;
+    let th2_ref_ddot = x75 * x78;
+    let th2_ref = libm::acosf(cos_th2);
+    let th2_ref_ddot_half = 0.5 * th2_ref_ddot;
+    let sin_th2_dot = cos_th2 * th2_ref_dot;
+    let x83 = sin_th2 * th2_ref_dot;
+    let cos_th2_dot_2 = -x83;
+    let x85 = th2_ref_dot * cos_th2_dot_2;
+    let x86 = th2_ref_dot * sin_th2_dot;
+    let x87 = cos_th2 * th2_ref_ddot_half;
     let x88 = 2.0 * x87;
     let x89 = x85 + x88;
-    let x90 = x71 * x81;
+    let x90 = sin_th2 * th2_ref_ddot_half;
     let x91 = 2.0 * x90;
     let x92 = x86 + x91;
-    let x93 = 0.5 * x89;
-    let x94 = (-0.5) * x92;
-    let x95 = 2.0 * x34;
-    let x96 = x31 * x33;
-    let x97 = x31 * x95;
-    let x98 = x29 * x33;
+    let sin_th2_ddot_half = 0.5 * x89;
+    let cos_th2_ddot_half_2 = (-0.5) * x92;
+    let x95 = 2.0 * y_ref_ddot_half;
+    let x96 = x_ref * y_ref_dot;
+    let x97 = x_ref * x95;
+    let x98 = x_ref_dot * y_ref_dot;
     let x99 = x97 + x98;
-    let x100 = 2.0 * x30;
-    let x101 = x29 * x35;
-    let x102 = x35 * x100;
+    let x100 = 2.0 * x_ref_ddot_half;
+    let x101 = x_ref_dot * y_ref;
+    let x102 = y_ref * x100;
     let x103 = x98 + x102;
     let x104 = x96 - x101;
     let x105 = x99 - x103;
@@ -164,15 +165,15 @@ pub fn gains(
     let x108 = x51 * x107;
     let x109 = x105 - x108;
     let x110 = x106 * x109;
-    let x111 = libm::atan2f(x35, x31);
+    let x111 = libm::atan2f(y_ref, x_ref);
     let x112 = 0.5 * x110;
-    let x113 = x6 * x71;
-    let x114 = x6 * x82;
-    let x115 = x6 * x93;
-    let x116 = x6 * x60;
-    let x117 = x6 * x84;
-    let x118 = x6 * x94;
-    let x119 = x5 + x116;
+    let x113 = l2 * sin_th2;
+    let x114 = l2 * sin_th2_dot;
+    let x115 = l2 * sin_th2_ddot_half;
+    let x116 = l2 * cos_th2;
+    let x117 = l2 * cos_th2_dot_2;
+    let x118 = l2 * cos_th2_ddot_half_2;
+    let x119 = l1 + x116;
     let x120 = 2.0 * x115;
     let x121 = x114 * x119;
     let x122 = x119 * x120;
@@ -199,183 +200,188 @@ pub fn gains(
     let x143 = x139 * x142;
     let x144 = libm::atan2f(x113, x119);
     let x145 = 0.5 * x143;
-    let x146 = x111 - x144;
-    let x147 = x107 - x140;
-    let x148 = x112 - x145;
-    let x149 = 2.0 * x148;
-    let x150 = x9 * x60;
-    let x151 = x9 * x84;
-    let x152 = x9 * x94;
-    let x153 = x7 + x10;
-    let x154 = x8 + x153;
+    let th1_ref = x111 - x144;
+    let th1_ref_dot = x107 - x140;
+    let th1_ref_ddot_half = x112 - x145;
+    let th1_ref_ddot = 2.0 * th1_ref_ddot_half;
+    // --- mass matrix M(q*) and reference input u* = M(q*) q̈* + C(q*, q̇*) q̇* ---
+    let x150 = h * cos_th2;
+    let m12_dot = h * cos_th2_dot_2; // (57)
+    let m12_ddot_half = h * cos_th2_ddot_half_2; // (57)
+    let x153 = j1 + m11_extra;
+    let x154 = j2 + x153;
     let x155 = 2.0 * x150;
-    let x156 = 2.0 * x151;
-    let x157 = 2.0 * x152;
-    let x158 = x154 + x155;
-    let x159 = x8 + x150;
-    let x160 = x9 * x71;
-    let x161 = x76 * x160;
-    let x162 = x147 * x161;
+    let m11_dot = 2.0 * m12_dot; // (57)
+    let m11_ddot_half = 2.0 * m12_ddot_half; // (57)
+    let m11 = x154 + x155; // (57)
+    let m12 = j2 + x150; // (57)
+    let x160 = h * sin_th2;
+    let x161 = th2_ref_dot * x160;
+    let x162 = th1_ref_dot * x161;
     let x163 = 2.0 * x162;
     let x164 = -x163;
-    let x165 = x76 * x161;
-    let x166 = x164 - x165;
-    let x167 = x147 * x160;
-    let x168 = x147 * x167;
-    let x169 = x149 * x158;
-    let x170 = x79 * x159;
+    let x165 = th2_ref_dot * x161;
+    let coriolis1 = x164 - x165; // (57)
+    let x167 = th1_ref_dot * x160;
+    let coriolis2 = th1_ref_dot * x167; // (57)
+    let x169 = th1_ref_ddot * m11;
+    let x170 = th2_ref_ddot * m12;
     let x171 = x169 + x170;
-    let x172 = x166 + x171;
-    let x173 = x149 * x159;
-    let x174 = x8 * x79;
+    let u1_ref = coriolis1 + x171;
+    let x173 = th1_ref_ddot * m12;
+    let x174 = j2 * th2_ref_ddot;
     let x175 = x173 + x174;
-    let x176 = x168 + x175;
-    let x177 = -x71;
-    let x178 = x172 - x166;
-    let x179 = x176 - x168;
-    let x180 = x8 * x158;
-    let x181 = x159 * x159;
+    let u2_ref = coriolis2 + x175;
+    // --- linearization A(t), B(t) (54)–(55): f on dual numbers over jets ---
+    let cos_th2_eps = -sin_th2;
+    let x178 = u1_ref - coriolis1;
+    let x179 = u2_ref - coriolis2;
+    let x180 = j2 * m11;
+    let x181 = m12 * m12;
     let x182 = x180 - x181;
-    let x183 = 1.0 / x182;
-    let x184 = -x183;
-    let x185 = x183 * x184;
-    let x186 = x8 * x178;
-    let x187 = x159 * x179;
+    let inv_det_m = 1.0 / x182; // (58)
+    let x184 = -inv_det_m;
+    let x185 = inv_det_m * x184;
+    let x186 = j2 * x178;
+    let x187 = m12 * x179;
     let x188 = x186 - x187;
-    let x189 = x158 * x179;
-    let x190 = x159 * x178;
+    let x189 = m11 * x179;
+    let x190 = m12 * x178;
     let x191 = x189 - x190;
-    let x192 = x9 * x177;
-    let x193 = 2.0 * x192;
-    let x194 = x76 * x150;
-    let x195 = x147 * x194;
+    let m12_eps = h * cos_th2_eps; // (57)
+    let m11_eps = 2.0 * m12_eps; // (57)
+    let x194 = th2_ref_dot * x150;
+    let x195 = th1_ref_dot * x194;
     let x196 = 2.0 * x195;
-    let x197 = x76 * x194;
-    let x198 = x147 * x150;
-    let x199 = x147 * x198;
+    let x197 = th2_ref_dot * x194;
+    let x198 = th1_ref_dot * x150;
+    let coriolis2_eps = th1_ref_dot * x198; // (57)
     let x200 = x196 + x197;
-    let x201 = -x199;
-    let x202 = x8 * x193;
-    let x203 = x159 * x192;
+    let x201 = -coriolis2_eps;
+    let x202 = j2 * m11_eps;
+    let x203 = m12 * m12_eps;
     let x204 = x203 + x203;
     let x205 = x202 - x204;
-    let x206 = x185 * x205;
-    let x207 = x8 * x200;
-    let x208 = x179 * x192;
-    let x209 = x159 * x201;
+    let inv_det_m_eps = x185 * x205; // (58)
+    let x207 = j2 * x200;
+    let x208 = x179 * m12_eps;
+    let x209 = m12 * x201;
     let x210 = x208 + x209;
     let x211 = x207 - x210;
-    let x212 = x183 * x211;
-    let x213 = x188 * x206;
-    let x214 = x212 + x213;
-    let x215 = x179 * x193;
-    let x216 = x158 * x201;
+    let x212 = inv_det_m * x211;
+    let x213 = x188 * inv_det_m_eps;
+    let a32 = x212 + x213; // (55)
+    let x215 = x179 * m11_eps;
+    let x216 = m11 * x201;
     let x217 = x215 + x216;
-    let x218 = x178 * x192;
-    let x219 = x159 * x200;
+    let x218 = x178 * m12_eps;
+    let x219 = m12 * x200;
     let x220 = x218 + x219;
     let x221 = x217 - x220;
-    let x222 = x183 * x221;
-    let x223 = x191 * x206;
-    let x224 = x222 + x223;
+    let x222 = inv_det_m * x221;
+    let x223 = x191 * inv_det_m_eps;
+    let a42 = x222 + x223; // (55)
     let x225 = 2.0 * x161;
-    let x226 = x167 + x167;
-    let x227 = -x226;
-    let x228 = x8 * x225;
-    let x229 = x159 * x227;
+    let coriolis2_eps_2 = x167 + x167; // (57)
+    let x227 = -coriolis2_eps_2;
+    let x228 = j2 * x225;
+    let x229 = m12 * x227;
     let x230 = x228 - x229;
-    let x231 = x183 * x230;
-    let x232 = x158 * x227;
-    let x233 = x159 * x225;
+    let a33 = inv_det_m * x230; // (55)
+    let x232 = m11 * x227;
+    let x233 = m12 * x225;
     let x234 = x232 - x233;
-    let x235 = x183 * x234;
+    let a43 = inv_det_m * x234; // (55)
     let x236 = 2.0 * x167;
     let x237 = x161 + x161;
     let x238 = x236 + x237;
-    let x239 = x8 * x238;
-    let x240 = x183 * x239;
-    let x241 = x159 * x238;
+    let x239 = j2 * x238;
+    let a34 = inv_det_m * x239; // (55)
+    let x241 = m12 * x238;
     let x242 = -x241;
-    let x243 = x183 * x242;
-    let x244 = x8 * x183;
-    let x245 = -x159;
-    let x246 = x183 * x245;
-    let x247 = x158 * x183;
-    let x248 = x11 * x158;
-    let x249 = x11 * x156;
-    let x250 = x11 * x157;
-    let x251 = x11 * x159;
-    let x252 = x11 * x151;
-    let x253 = x11 * x152;
-    let x254 = x13 * x248;
-    let x255 = x13 * x251;
-    let x256 = 2.0 * x250;
-    let x257 = 2.0 * x253;
-    let x258 = x14 * x249;
-    let x259 = x254 + x258;
-    let x260 = x14 * x252;
-    let x261 = x255 + x260;
-    let x262 = x14 * x248;
-    let x263 = x14 * x251;
-    let x264 = x244 * x248;
-    let x265 = x246 * x251;
+    let a44 = inv_det_m * x242; // (55)
+    let b31 = j2 * inv_det_m; // (55)
+    let x245 = -m12;
+    let b32 = inv_det_m * x245; // (55)
+    let b42 = m11 * inv_det_m; // (55)
+    // --- rows of T: c̃_i = λ_i (row μ1+…+μi of R⁻¹) (8)–(9), c̃_i^(k+1) = c̃_i^k A + d/dt c̃_i^k (16), T (25) ---
+    let t11 = lambda1 * m11; // (8)–(9)
+    let t11_dot = lambda1 * m11_dot; // (8)–(9)
+    let t11_ddot_half = lambda1 * m11_ddot_half; // (8)–(9)
+    let t12 = lambda1 * m12; // (8)–(9)
+    let t12_dot = lambda1 * m12_dot; // (8)–(9)
+    let t12_ddot_half = lambda1 * m12_ddot_half; // (8)–(9)
+    let t21_dot = 2.0 * t11_ddot_half; // (16)
+    let t22_dot = 2.0 * t12_ddot_half; // (16)
+    let x256 = a32 * t11;
+    let x257 = a42 * t12;
+    let x258 = x256 + x257;
+    let x259 = a33 * t11;
+    let x260 = t11_dot + x259;
+    let x261 = a43 * t12;
+    let x262 = x260 + x261;
+    let x263 = a34 * t11;
+    let x264 = t12_dot + x263;
+    let x265 = a44 * t12;
     let x266 = x264 + x265;
-    let x267 = x246 * x248;
-    let x268 = x247 * x251;
-    let x269 = x267 + x268;
-    let x270 = x214 * x248;
-    let x271 = x224 * x251;
-    let x272 = x270 + x271;
-    let x273 = x231 * x248;
-    let x274 = x249 + x273;
-    let x275 = x235 * x251;
-    let x276 = x274 + x275;
-    let x277 = x240 * x248;
-    let x278 = x252 + x277;
-    let x279 = x243 * x251;
-    let x280 = x278 + x279;
-    let x281 = x257 + x272;
-    let x282 = x249 + x276;
-    let x283 = x252 + x280;
-    let x284 = x256 + x259;
-    let x285 = x261 + x281;
-    let x286 = x262 + x282;
-    let x287 = x263 + x283;
-    let x288 = x12 * x159;
-    let x289 = x12 * x151;
-    let x290 = x12 * x152;
-    let x291 = x8 * x12;
-    let x292 = x15 * x288;
-    let x293 = x15 * x291;
-    let x294 = 2.0 * x290;
-    let x295 = x16 * x289;
-    let x296 = x292 + x295;
-    let x297 = x16 * x288;
-    let x298 = x16 * x291;
-    let x299 = x244 * x288;
-    let x300 = x246 * x291;
-    let x301 = x299 + x300;
-    let x302 = x246 * x288;
-    let x303 = x247 * x291;
-    let x304 = x302 + x303;
-    let x305 = x214 * x288;
-    let x306 = x224 * x291;
-    let x307 = x305 + x306;
-    let x308 = x231 * x288;
-    let x309 = x289 + x308;
-    let x310 = x235 * x291;
-    let x311 = x309 + x310;
-    let x312 = x240 * x288;
-    let x313 = x243 * x291;
-    let x314 = x312 + x313;
-    let x315 = x289 + x311;
-    let x316 = x294 + x296;
-    let x317 = x293 + x307;
-    let x318 = x297 + x315;
-    let x319 = x298 + x314;
+    let c1_2_2 = t22_dot + x258; // (16)
+    let c1_2_3 = t11_dot + x262; // (16)
+    let c1_2_4 = t12_dot + x266; // (16)
+    let t31 = lambda2 * m12; // (8)–(9)
+    let t31_dot = lambda2 * m12_dot; // (8)–(9)
+    let t31_ddot_half = lambda2 * m12_ddot_half; // (8)–(9)
+    let t32 = j2 * lambda2; // (8)–(9)
+    let t41_dot = 2.0 * t31_ddot_half; // (16)
+    let x275 = a32 * t31;
+    let x276 = a42 * t32;
+    let c2_2_2 = x275 + x276; // (16)
+    let x278 = a33 * t31;
+    let x279 = t31_dot + x278;
+    let x280 = a43 * t32;
+    let x281 = x279 + x280;
+    let x282 = a34 * t31;
+    let x283 = a44 * t32;
+    let c2_2_4 = x282 + x283; // (16)
+    let c2_2_3 = t31_dot + x281; // (16)
+    // --- D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15) ---
+    let x286 = alpha1_0 * t11;
+    let x287 = alpha1_0 * t12;
+    let x288 = alpha1_1 * t11_dot;
+    let x289 = x286 + x288;
+    let x290 = alpha1_1 * t12_dot;
+    let x291 = x287 + x290;
+    let x292 = alpha1_1 * t11;
+    let x293 = alpha1_1 * t12;
+    let d11 = t21_dot + x289; // (15)
+    let d12 = c1_2_2 + x291; // (15)
+    let d13 = c1_2_3 + x292; // (15)
+    let d14 = c1_2_4 + x293; // (15)
+    let x298 = alpha2_0 * t31;
+    let x299 = alpha2_0 * t32;
+    let x300 = alpha2_1 * t31_dot;
+    let x301 = x298 + x300;
+    let x302 = alpha2_1 * t31;
+    let x303 = alpha2_1 * t32;
+    let d21 = t41_dot + x301; // (15)
+    let d22 = c2_2_2 + x299; // (15)
+    let d23 = c2_2_3 + x302; // (15)
+    let d24 = c2_2_4 + x303; // (15)
+    // --- Λ_ij = c̃_i^(μi−1) b_j (13), (17) ---
+    let x308 = b31 * t11;
+    let x309 = b32 * t12;
+    let lambda11 = x308 + x309; // (13)
+    let x311 = b32 * t11;
+    let x312 = b42 * t12;
+    let lambda12 = x311 + x312; // (13)
+    let x314 = b31 * t31;
+    let x315 = b32 * t32;
+    let lambda21 = x314 + x315; // (13)
+    let x317 = b32 * t31;
+    let x318 = b42 * t32;
+    let lambda22 = x317 + x318; // (13)
     Gains {
-        xs: [x146, x80, x147, x76],
-        us: [x172, x176],
+        xs: [th1_ref, th2_ref, th1_ref_dot, th2_ref_dot],
+        us: [u1_ref, u2_ref],
         a: [
             0.0,
             0.0,
@@ -386,35 +392,35 @@ pub fn gains(
             0.0,
             1.0,
             0.0,
-            x214,
-            x231,
-            x240,
+            a32,
+            a33,
+            a34,
             0.0,
-            x224,
-            x235,
-            x243,
+            a42,
+            a43,
+            a44,
         ],
-        b: [0.0, 0.0, 0.0, 0.0, x244, x246, x246, x247],
+        b: [0.0, 0.0, 0.0, 0.0, b31, b32, b32, b42],
         t: [
-            x248,
-            x251,
+            t11,
+            t12,
             0.0,
             0.0,
-            x249,
-            x252,
-            x248,
-            x251,
-            x288,
-            x291,
+            t11_dot,
+            t12_dot,
+            t11,
+            t12,
+            t31,
+            t32,
             0.0,
             0.0,
-            x289,
+            t31_dot,
             0.0,
-            x288,
-            x291,
+            t31,
+            t32,
         ],
-        d: [x284, x285, x286, x287, x316, x317, x318, x319],
-        lambda: [x266, x269, x301, x304],
+        d: [d11, d12, d13, d14, d21, d22, d23, d24],
+        lambda: [lambda11, lambda12, lambda21, lambda22],
     }
 }
 
@@ -456,25 +462,26 @@ pub fn control(
     x: &[f32; 4],
     sliding: &[f32; 6],
 ) -> Control {
-    let x0 = t[0];
-    let x1 = reference[0];
-    let x2 = reference[1];
-    let x3 = reference[2];
-    let x4 = reference[3];
-    let x5 = reference[4];
-    let x6 = reference[5];
-    let x7 = model[0];
-    let x8 = model[1];
-    let x9 = model[2];
-    let x10 = model[3];
-    let x11 = design[0];
-    let x12 = design[1];
-    let x13 = design[2];
-    let x14 = design[3];
-    let x15 = design[4];
-    let x16 = design[5];
-    let x17 = 6.2831855 / x4;
-    let x18 = x0 * x17;
+    let time = t[0];
+    let cx = reference[0];
+    let cy = reference[1];
+    let radius = reference[2];
+    let period = reference[3];
+    let l1 = reference[4];
+    let l2 = reference[5];
+    let j1 = model[0];
+    let j2 = model[1];
+    let h = model[2];
+    let m11_extra = model[3];
+    let lambda1 = design[0];
+    let lambda2 = design[1];
+    let alpha1_0 = design[2];
+    let alpha1_1 = design[3];
+    let alpha2_0 = design[4];
+    let alpha2_1 = design[5];
+    // --- reference θ*(t): the circle (60)–(61) through the inverse kinematics, on jets ---
+    let x17 = 6.2831855 / period;
+    let x18 = time * x17;
     let (x19, x20) = libm::sincosf(x18);
     let x21 = x17 * x20;
     let x22 = x17 * x19;
@@ -483,81 +490,81 @@ pub fn control(
     let x25 = x17 * x21;
     let x26 = x24 * 0.5;
     let x27 = x25 * (-0.5);
-    let x28 = x3 * x20;
-    let x29 = x3 * x23;
-    let x30 = x3 * x27;
-    let x31 = x1 + x28;
-    let x32 = x3 * x19;
-    let x33 = x3 * x21;
-    let x34 = x3 * x26;
-    let x35 = x2 + x32;
-    let x36 = x31 * x31;
-    let x37 = x29 * x31;
+    let x28 = radius * x20;
+    let x_ref_dot = radius * x23; // (60)–(61)
+    let x_ref_ddot_half = radius * x27; // (60)–(61)
+    let x_ref = cx + x28; // (60)–(61)
+    let x32 = radius * x19;
+    let y_ref_dot = radius * x21; // (60)–(61)
+    let y_ref_ddot_half = radius * x26; // (60)–(61)
+    let y_ref = cy + x32; // (60)–(61)
+    let x36 = x_ref * x_ref;
+    let x37 = x_ref_dot * x_ref;
     let x38 = x37 + x37;
-    let x39 = x30 * x31;
-    let x40 = x29 * x29;
+    let x39 = x_ref_ddot_half * x_ref;
+    let x40 = x_ref_dot * x_ref_dot;
     let x41 = x39 + x40;
     let x42 = x39 + x41;
-    let x43 = x35 * x35;
-    let x44 = x33 * x35;
+    let x43 = y_ref * y_ref;
+    let x44 = y_ref_dot * y_ref;
     let x45 = x44 + x44;
-    let x46 = x34 * x35;
-    let x47 = x33 * x33;
+    let x46 = y_ref_ddot_half * y_ref;
+    let x47 = y_ref_dot * y_ref_dot;
     let x48 = x46 + x47;
     let x49 = x46 + x48;
     let x50 = x36 + x43;
     let x51 = x38 + x45;
     let x52 = x42 + x49;
-    let x53 = x5 * x5;
+    let x53 = l1 * l1;
     let x54 = x50 - x53;
-    let x55 = x6 * x6;
+    let x55 = l2 * l2;
     let x56 = x54 - x55;
-    let x57 = x5 * x6;
+    let x57 = l1 * l2;
     let x58 = 2.0 * x57;
     let x59 = 1.0 / x58;
-    let x60 = x56 * x59;
-    let x61 = x51 * x59;
-    let x62 = x52 * x59;
-    let x63 = 2.0 * x62;
-    let x64 = -x61;
+    let cos_th2 = x56 * x59;
+    let cos_th2_dot = x51 * x59;
+    let cos_th2_ddot_half = x52 * x59;
+    let x63 = 2.0 * cos_th2_ddot_half;
+    let x64 = -cos_th2_dot;
     let x65 = -x63;
-    let x66 = x60 * x60;
-    let x67 = x60 * x61;
+    let x66 = cos_th2 * cos_th2;
+    let x67 = cos_th2 * cos_th2_dot;
     let x68 = x67 + x67;
     let x69 = 1.0 - x66;
     let x70 = -x68;
-    let x71 = libm::sqrtf(x69);
-    let x72 = 2.0 * x71;
+    let sin_th2 = libm::sqrtf(x69);
+    let x72 = 2.0 * sin_th2;
     let x73 = 1.0 / x72;
     let x74 = x70 * x73;
-    let x75 = 1.0 / x71;
-    let x76 = x64 * x75;
-    let x77 = x74 * x76;
+    let x75 = 1.0 / sin_th2;
+    let th2_ref_dot = x64 * x75;
+    let x77 = x74 * th2_ref_dot;
     let x78 = x65 - x77;
-    let x79 = x75 * x78;
-    let x80 = libm::acosf(x60);
-    let x81 = 0.5 * x79;
-    let x82 = x60 * x76;
-    let x83 = x71 * x76;
-    let x84 = -x83;
-    let x85 = x76 * x84;
-    let x86 = x76 * x82;
-    let x87 = x60 * x81;
+    let th2_ref_ddot = x75 * x78;
+    let th2_ref = libm::acosf(cos_th2);
+    let th2_ref_ddot_half = 0.5 * th2_ref_ddot;
+    let sin_th2_dot = cos_th2 * th2_ref_dot;
+    let x83 = sin_th2 * th2_ref_dot;
+    let cos_th2_dot_2 = -x83;
+    let x85 = th2_ref_dot * cos_th2_dot_2;
+    let x86 = th2_ref_dot * sin_th2_dot;
+    let x87 = cos_th2 * th2_ref_ddot_half;
     let x88 = 2.0 * x87;
     let x89 = x85 + x88;
-    let x90 = x71 * x81;
+    let x90 = sin_th2 * th2_ref_ddot_half;
     let x91 = 2.0 * x90;
     let x92 = x86 + x91;
-    let x93 = 0.5 * x89;
-    let x94 = (-0.5) * x92;
-    let x95 = 2.0 * x34;
-    let x96 = x31 * x33;
-    let x97 = x31 * x95;
-    let x98 = x29 * x33;
+    let sin_th2_ddot_half = 0.5 * x89;
+    let cos_th2_ddot_half_2 = (-0.5) * x92;
+    let x95 = 2.0 * y_ref_ddot_half;
+    let x96 = x_ref * y_ref_dot;
+    let x97 = x_ref * x95;
+    let x98 = x_ref_dot * y_ref_dot;
     let x99 = x97 + x98;
-    let x100 = 2.0 * x30;
-    let x101 = x29 * x35;
-    let x102 = x35 * x100;
+    let x100 = 2.0 * x_ref_ddot_half;
+    let x101 = x_ref_dot * y_ref;
+    let x102 = y_ref * x100;
     let x103 = x98 + x102;
     let x104 = x96 - x101;
     let x105 = x99 - x103;
@@ -566,15 +573,15 @@ pub fn control(
     let x108 = x51 * x107;
     let x109 = x105 - x108;
     let x110 = x106 * x109;
-    let x111 = libm::atan2f(x35, x31);
+    let x111 = libm::atan2f(y_ref, x_ref);
     let x112 = 0.5 * x110;
-    let x113 = x6 * x71;
-    let x114 = x6 * x82;
-    let x115 = x6 * x93;
-    let x116 = x6 * x60;
-    let x117 = x6 * x84;
-    let x118 = x6 * x94;
-    let x119 = x5 + x116;
+    let x113 = l2 * sin_th2;
+    let x114 = l2 * sin_th2_dot;
+    let x115 = l2 * sin_th2_ddot_half;
+    let x116 = l2 * cos_th2;
+    let x117 = l2 * cos_th2_dot_2;
+    let x118 = l2 * cos_th2_ddot_half_2;
+    let x119 = l1 + x116;
     let x120 = 2.0 * x115;
     let x121 = x114 * x119;
     let x122 = x119 * x120;
@@ -601,270 +608,276 @@ pub fn control(
     let x143 = x139 * x142;
     let x144 = libm::atan2f(x113, x119);
     let x145 = 0.5 * x143;
-    let x146 = x111 - x144;
-    let x147 = x107 - x140;
-    let x148 = x112 - x145;
-    let x149 = 2.0 * x148;
-    let x150 = x9 * x60;
-    let x151 = x9 * x84;
-    let x152 = x9 * x94;
-    let x153 = x7 + x10;
-    let x154 = x8 + x153;
+    let th1_ref = x111 - x144;
+    let th1_ref_dot = x107 - x140;
+    let th1_ref_ddot_half = x112 - x145;
+    let th1_ref_ddot = 2.0 * th1_ref_ddot_half;
+    // --- mass matrix M(q*) and reference input u* = M(q*) q̈* + C(q*, q̇*) q̇* ---
+    let x150 = h * cos_th2;
+    let m12_dot = h * cos_th2_dot_2; // (57)
+    let m12_ddot_half = h * cos_th2_ddot_half_2; // (57)
+    let x153 = j1 + m11_extra;
+    let x154 = j2 + x153;
     let x155 = 2.0 * x150;
-    let x156 = 2.0 * x151;
-    let x157 = 2.0 * x152;
-    let x158 = x154 + x155;
-    let x159 = x8 + x150;
-    let x160 = x9 * x71;
-    let x161 = x76 * x160;
-    let x162 = x147 * x161;
+    let m11_dot = 2.0 * m12_dot; // (57)
+    let m11_ddot_half = 2.0 * m12_ddot_half; // (57)
+    let m11 = x154 + x155; // (57)
+    let m12 = j2 + x150; // (57)
+    let x160 = h * sin_th2;
+    let x161 = th2_ref_dot * x160;
+    let x162 = th1_ref_dot * x161;
     let x163 = 2.0 * x162;
     let x164 = -x163;
-    let x165 = x76 * x161;
-    let x166 = x164 - x165;
-    let x167 = x147 * x160;
-    let x168 = x147 * x167;
-    let x169 = x149 * x158;
-    let x170 = x79 * x159;
+    let x165 = th2_ref_dot * x161;
+    let coriolis1 = x164 - x165; // (57)
+    let x167 = th1_ref_dot * x160;
+    let coriolis2 = th1_ref_dot * x167; // (57)
+    let x169 = th1_ref_ddot * m11;
+    let x170 = th2_ref_ddot * m12;
     let x171 = x169 + x170;
-    let x172 = x166 + x171;
-    let x173 = x149 * x159;
-    let x174 = x8 * x79;
+    let u1_ref = coriolis1 + x171;
+    let x173 = th1_ref_ddot * m12;
+    let x174 = j2 * th2_ref_ddot;
     let x175 = x173 + x174;
-    let x176 = x168 + x175;
-    let x177 = -x71;
-    let x178 = x172 - x166;
-    let x179 = x176 - x168;
-    let x180 = x8 * x158;
-    let x181 = x159 * x159;
+    let u2_ref = coriolis2 + x175;
+    // --- linearization A(t), B(t) (54)–(55): f on dual numbers over jets ---
+    let cos_th2_eps = -sin_th2;
+    let x178 = u1_ref - coriolis1;
+    let x179 = u2_ref - coriolis2;
+    let x180 = j2 * m11;
+    let x181 = m12 * m12;
     let x182 = x180 - x181;
-    let x183 = 1.0 / x182;
-    let x184 = -x183;
-    let x185 = x183 * x184;
-    let x186 = x8 * x178;
-    let x187 = x159 * x179;
+    let inv_det_m = 1.0 / x182; // (58)
+    let x184 = -inv_det_m;
+    let x185 = inv_det_m * x184;
+    let x186 = j2 * x178;
+    let x187 = m12 * x179;
     let x188 = x186 - x187;
-    let x189 = x158 * x179;
-    let x190 = x159 * x178;
+    let x189 = m11 * x179;
+    let x190 = m12 * x178;
     let x191 = x189 - x190;
-    let x192 = x9 * x177;
-    let x193 = 2.0 * x192;
-    let x194 = x76 * x150;
-    let x195 = x147 * x194;
+    let m12_eps = h * cos_th2_eps; // (57)
+    let m11_eps = 2.0 * m12_eps; // (57)
+    let x194 = th2_ref_dot * x150;
+    let x195 = th1_ref_dot * x194;
     let x196 = 2.0 * x195;
-    let x197 = x76 * x194;
-    let x198 = x147 * x150;
-    let x199 = x147 * x198;
+    let x197 = th2_ref_dot * x194;
+    let x198 = th1_ref_dot * x150;
+    let coriolis2_eps = th1_ref_dot * x198; // (57)
     let x200 = x196 + x197;
-    let x201 = -x199;
-    let x202 = x8 * x193;
-    let x203 = x159 * x192;
+    let x201 = -coriolis2_eps;
+    let x202 = j2 * m11_eps;
+    let x203 = m12 * m12_eps;
     let x204 = x203 + x203;
     let x205 = x202 - x204;
-    let x206 = x185 * x205;
-    let x207 = x8 * x200;
-    let x208 = x179 * x192;
-    let x209 = x159 * x201;
+    let inv_det_m_eps = x185 * x205; // (58)
+    let x207 = j2 * x200;
+    let x208 = x179 * m12_eps;
+    let x209 = m12 * x201;
     let x210 = x208 + x209;
     let x211 = x207 - x210;
-    let x212 = x183 * x211;
-    let x213 = x188 * x206;
-    let x214 = x212 + x213;
-    let x215 = x179 * x193;
-    let x216 = x158 * x201;
+    let x212 = inv_det_m * x211;
+    let x213 = x188 * inv_det_m_eps;
+    let a32 = x212 + x213; // (55)
+    let x215 = x179 * m11_eps;
+    let x216 = m11 * x201;
     let x217 = x215 + x216;
-    let x218 = x178 * x192;
-    let x219 = x159 * x200;
+    let x218 = x178 * m12_eps;
+    let x219 = m12 * x200;
     let x220 = x218 + x219;
     let x221 = x217 - x220;
-    let x222 = x183 * x221;
-    let x223 = x191 * x206;
-    let x224 = x222 + x223;
+    let x222 = inv_det_m * x221;
+    let x223 = x191 * inv_det_m_eps;
+    let a42 = x222 + x223; // (55)
     let x225 = 2.0 * x161;
-    let x226 = x167 + x167;
-    let x227 = -x226;
-    let x228 = x8 * x225;
-    let x229 = x159 * x227;
+    let coriolis2_eps_2 = x167 + x167; // (57)
+    let x227 = -coriolis2_eps_2;
+    let x228 = j2 * x225;
+    let x229 = m12 * x227;
     let x230 = x228 - x229;
-    let x231 = x183 * x230;
-    let x232 = x158 * x227;
-    let x233 = x159 * x225;
+    let a33 = inv_det_m * x230; // (55)
+    let x232 = m11 * x227;
+    let x233 = m12 * x225;
     let x234 = x232 - x233;
-    let x235 = x183 * x234;
+    let a43 = inv_det_m * x234; // (55)
     let x236 = 2.0 * x167;
     let x237 = x161 + x161;
     let x238 = x236 + x237;
-    let x239 = x8 * x238;
-    let x240 = x183 * x239;
-    let x241 = x159 * x238;
+    let x239 = j2 * x238;
+    let a34 = inv_det_m * x239; // (55)
+    let x241 = m12 * x238;
     let x242 = -x241;
-    let x243 = x183 * x242;
-    let x244 = x8 * x183;
-    let x245 = -x159;
-    let x246 = x183 * x245;
-    let x247 = x158 * x183;
-    let x248 = x11 * x158;
-    let x249 = x11 * x156;
-    let x250 = x11 * x157;
-    let x251 = x11 * x159;
-    let x252 = x11 * x151;
-    let x253 = x11 * x152;
-    let x254 = x13 * x248;
-    let x255 = x13 * x251;
-    let x256 = 2.0 * x250;
-    let x257 = 2.0 * x253;
-    let x258 = x14 * x249;
-    let x259 = x254 + x258;
-    let x260 = x14 * x252;
-    let x261 = x255 + x260;
-    let x262 = x14 * x248;
-    let x263 = x14 * x251;
-    let x264 = x244 * x248;
-    let x265 = x246 * x251;
+    let a44 = inv_det_m * x242; // (55)
+    let b31 = j2 * inv_det_m; // (55)
+    let x245 = -m12;
+    let b32 = inv_det_m * x245; // (55)
+    let b42 = m11 * inv_det_m; // (55)
+    // --- rows of T: c̃_i = λ_i (row μ1+…+μi of R⁻¹) (8)–(9), c̃_i^(k+1) = c̃_i^k A + d/dt c̃_i^k (16), T (25) ---
+    let t11 = lambda1 * m11; // (8)–(9)
+    let t11_dot = lambda1 * m11_dot; // (8)–(9)
+    let t11_ddot_half = lambda1 * m11_ddot_half; // (8)–(9)
+    let t12 = lambda1 * m12; // (8)–(9)
+    let t12_dot = lambda1 * m12_dot; // (8)–(9)
+    let t12_ddot_half = lambda1 * m12_ddot_half; // (8)–(9)
+    let t21_dot = 2.0 * t11_ddot_half; // (16)
+    let t22_dot = 2.0 * t12_ddot_half; // (16)
+    let x256 = a32 * t11;
+    let x257 = a42 * t12;
+    let x258 = x256 + x257;
+    let x259 = a33 * t11;
+    let x260 = t11_dot + x259;
+    let x261 = a43 * t12;
+    let x262 = x260 + x261;
+    let x263 = a34 * t11;
+    let x264 = t12_dot + x263;
+    let x265 = a44 * t12;
     let x266 = x264 + x265;
-    let x267 = x246 * x248;
-    let x268 = x247 * x251;
-    let x269 = x267 + x268;
-    let x270 = x214 * x248;
-    let x271 = x224 * x251;
-    let x272 = x270 + x271;
-    let x273 = x231 * x248;
-    let x274 = x249 + x273;
-    let x275 = x235 * x251;
-    let x276 = x274 + x275;
-    let x277 = x240 * x248;
-    let x278 = x252 + x277;
-    let x279 = x243 * x251;
-    let x280 = x278 + x279;
-    let x281 = x257 + x272;
-    let x282 = x249 + x276;
-    let x283 = x252 + x280;
-    let x284 = x256 + x259;
-    let x285 = x261 + x281;
-    let x286 = x262 + x282;
-    let x287 = x263 + x283;
-    let x288 = x12 * x159;
-    let x289 = x12 * x151;
-    let x290 = x12 * x152;
-    let x291 = x8 * x12;
-    let x292 = x15 * x288;
-    let x293 = x15 * x291;
-    let x294 = 2.0 * x290;
-    let x295 = x16 * x289;
-    let x296 = x292 + x295;
-    let x297 = x16 * x288;
-    let x298 = x16 * x291;
-    let x299 = x244 * x288;
-    let x300 = x246 * x291;
-    let x301 = x299 + x300;
-    let x302 = x246 * x288;
-    let x303 = x247 * x291;
-    let x304 = x302 + x303;
-    let x305 = x214 * x288;
-    let x306 = x224 * x291;
-    let x307 = x305 + x306;
-    let x308 = x231 * x288;
-    let x309 = x289 + x308;
-    let x310 = x235 * x291;
-    let x311 = x309 + x310;
-    let x312 = x240 * x288;
-    let x313 = x243 * x291;
-    let x314 = x312 + x313;
-    let x315 = x289 + x311;
-    let x316 = x294 + x296;
-    let x317 = x293 + x307;
-    let x318 = x297 + x315;
-    let x319 = x298 + x314;
-    let x320 = x[0];
-    let x321 = x[1];
-    let x322 = x[2];
-    let x323 = x[3];
-    let x324 = sliding[0];
-    let x325 = sliding[1];
-    let x326 = sliding[2];
-    let x327 = sliding[3];
-    let x328 = sliding[4];
-    let x329 = sliding[5];
-    let x330 = x320 - x146;
-    let x331 = x321 - x80;
-    let x332 = x322 - x147;
-    let x333 = x323 - x76;
-    let x334 = x248 * x330;
-    let x335 = x251 * x331;
-    let x336 = x334 + x335;
-    let x337 = x249 * x330;
-    let x338 = x252 * x331;
+    let c1_2_2 = t22_dot + x258; // (16)
+    let c1_2_3 = t11_dot + x262; // (16)
+    let c1_2_4 = t12_dot + x266; // (16)
+    let t31 = lambda2 * m12; // (8)–(9)
+    let t31_dot = lambda2 * m12_dot; // (8)–(9)
+    let t31_ddot_half = lambda2 * m12_ddot_half; // (8)–(9)
+    let t32 = j2 * lambda2; // (8)–(9)
+    let t41_dot = 2.0 * t31_ddot_half; // (16)
+    let x275 = a32 * t31;
+    let x276 = a42 * t32;
+    let c2_2_2 = x275 + x276; // (16)
+    let x278 = a33 * t31;
+    let x279 = t31_dot + x278;
+    let x280 = a43 * t32;
+    let x281 = x279 + x280;
+    let x282 = a34 * t31;
+    let x283 = a44 * t32;
+    let c2_2_4 = x282 + x283; // (16)
+    let c2_2_3 = t31_dot + x281; // (16)
+    // --- D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15) ---
+    let x286 = alpha1_0 * t11;
+    let x287 = alpha1_0 * t12;
+    let x288 = alpha1_1 * t11_dot;
+    let x289 = x286 + x288;
+    let x290 = alpha1_1 * t12_dot;
+    let x291 = x287 + x290;
+    let x292 = alpha1_1 * t11;
+    let x293 = alpha1_1 * t12;
+    let d11 = t21_dot + x289; // (15)
+    let d12 = c1_2_2 + x291; // (15)
+    let d13 = c1_2_3 + x292; // (15)
+    let d14 = c1_2_4 + x293; // (15)
+    let x298 = alpha2_0 * t31;
+    let x299 = alpha2_0 * t32;
+    let x300 = alpha2_1 * t31_dot;
+    let x301 = x298 + x300;
+    let x302 = alpha2_1 * t31;
+    let x303 = alpha2_1 * t32;
+    let d21 = t41_dot + x301; // (15)
+    let d22 = c2_2_2 + x299; // (15)
+    let d23 = c2_2_3 + x302; // (15)
+    let d24 = c2_2_4 + x303; // (15)
+    // --- Λ_ij = c̃_i^(μi−1) b_j (13), (17) ---
+    let x308 = b31 * t11;
+    let x309 = b32 * t12;
+    let lambda11 = x308 + x309; // (13)
+    let x311 = b32 * t11;
+    let x312 = b42 * t12;
+    let lambda12 = x311 + x312; // (13)
+    let x314 = b31 * t31;
+    let x315 = b32 * t32;
+    let lambda21 = x314 + x315; // (13)
+    let x317 = b32 * t31;
+    let x318 = b42 * t32;
+    let lambda22 = x317 + x318; // (13)
+    // --- continuous sliding-mode law (33)–(41) ---
+    let th1 = x[0];
+    let th2 = x[1];
+    let th1_dot = x[2];
+    let th2_dot = x[3];
+    let s0_1 = sliding[0];
+    let s0_2 = sliding[1];
+    let q_1 = sliding[2];
+    let q_2 = sliding[3];
+    let k_1 = sliding[4];
+    let k_2 = sliding[5];
+    let dx1 = th1 - th1_ref;
+    let dx2 = th2 - th2_ref;
+    let dx3 = th1_dot - th1_ref_dot;
+    let dx4 = th2_dot - th2_ref_dot;
+    let x334 = t11 * dx1;
+    let x335 = t12 * dx2;
+    let omega1 = x334 + x335; // (41)
+    let x337 = t11_dot * dx1;
+    let x338 = t12_dot * dx2;
     let x339 = x337 + x338;
-    let x340 = x248 * x332;
+    let x340 = t11 * dx3;
     let x341 = x339 + x340;
-    let x342 = x251 * x333;
-    let x343 = x341 + x342;
-    let x344 = x288 * x330;
-    let x345 = x291 * x331;
-    let x346 = x344 + x345;
-    let x347 = x289 * x330;
-    let x348 = x288 * x332;
+    let x342 = t12 * dx4;
+    let omega2 = x341 + x342; // (41)
+    let x344 = t31 * dx1;
+    let x345 = t32 * dx2;
+    let omega3 = x344 + x345; // (41)
+    let x347 = t31_dot * dx1;
+    let x348 = t31 * dx3;
     let x349 = x347 + x348;
-    let x350 = x291 * x333;
-    let x351 = x349 + x350;
-    let x352 = x13 * x336;
-    let x353 = x324 * x336;
-    let x354 = x343 + x353;
-    let x355 = x324 * x343;
+    let x350 = t32 * dx4;
+    let omega4 = x349 + x350; // (41)
+    let x352 = alpha1_0 * omega1;
+    let x353 = s0_1 * omega1;
+    let sigma1 = omega2 + x353; // (40)
+    let x355 = s0_1 * omega2;
     let x356 = x355 - x352;
-    let x357 = x14 * x343;
-    let x358 = x356 - x357;
-    let x359 = libm::copysignf(1.0, x354);
-    let x360 = x326 * x359;
-    let x361 = x358 + x360;
-    let x362 = x328 * x354;
+    let x357 = alpha1_1 * omega2;
+    let s_a_omega1 = x356 - x357;
+    let x359 = libm::copysignf(1.0, sigma1);
+    let x360 = q_1 * x359;
+    let x361 = s_a_omega1 + x360;
+    let x362 = k_1 * sigma1;
     let x363 = x361 + x362;
-    let x364 = -x363;
-    let x365 = x15 * x346;
-    let x366 = x325 * x346;
-    let x367 = x351 + x366;
-    let x368 = x325 * x351;
+    let v1 = -x363; // (39)
+    let x365 = alpha2_0 * omega3;
+    let x366 = s0_2 * omega3;
+    let sigma2 = omega4 + x366; // (40)
+    let x368 = s0_2 * omega4;
     let x369 = x368 - x365;
-    let x370 = x16 * x351;
-    let x371 = x369 - x370;
-    let x372 = libm::copysignf(1.0, x367);
-    let x373 = x327 * x372;
-    let x374 = x371 + x373;
-    let x375 = x329 * x367;
+    let x370 = alpha2_1 * omega4;
+    let s_a_omega2 = x369 - x370;
+    let x372 = libm::copysignf(1.0, sigma2);
+    let x373 = q_2 * x372;
+    let x374 = s_a_omega2 + x373;
+    let x375 = k_2 * sigma2;
     let x376 = x374 + x375;
-    let x377 = -x376;
-    let x378 = x284 * x330;
-    let x379 = x285 * x331;
+    let v2 = -x376; // (39)
+    let x378 = d11 * dx1;
+    let x379 = d12 * dx2;
     let x380 = x378 + x379;
-    let x381 = x286 * x332;
+    let x381 = d13 * dx3;
     let x382 = x380 + x381;
-    let x383 = x287 * x333;
+    let x383 = d14 * dx4;
     let x384 = x382 + x383;
-    let x385 = x316 * x330;
-    let x386 = x317 * x331;
+    let x385 = d21 * dx1;
+    let x386 = d22 * dx2;
     let x387 = x385 + x386;
-    let x388 = x318 * x332;
+    let x388 = d23 * dx3;
     let x389 = x387 + x388;
-    let x390 = x319 * x333;
+    let x390 = d24 * dx4;
     let x391 = x389 + x390;
-    let x392 = x364 - x384;
-    let x393 = x377 - x391;
-    let x394 = 1.0 / x266;
-    let x395 = x301 * x394;
-    let x396 = x269 * x395;
-    let x397 = x304 - x396;
+    let x392 = v1 - x384;
+    let x393 = v2 - x391;
+    let x394 = 1.0 / lambda11;
+    let x395 = lambda21 * x394;
+    let x396 = lambda12 * x395;
+    let x397 = lambda22 - x396;
     let x398 = 1.0 / x397;
     let x399 = x392 * x395;
     let x400 = x393 - x399;
-    let x401 = x398 * x400;
-    let x402 = x269 * x401;
+    let du2 = x398 * x400; // (38)
+    let x402 = lambda12 * du2;
     let x403 = x392 - x402;
-    let x404 = x394 * x403;
-    let x405 = x172 + x404;
-    let x406 = x176 + x401;
+    let du1 = x394 * x403; // (38)
+    let tau1 = u1_ref + du1;
+    let tau2 = u2_ref + du2;
     Control {
-        tau: [x405, x406],
-        sigma: [x354, x367],
+        tau: [tau1, tau2],
+        sigma: [sigma1, sigma2],
     }
 }
 
@@ -883,205 +896,210 @@ pub fn control(
 )]
 #[rustfmt::skip]
 pub fn gains_from_jets(q: &[f32; 6], model: &[f32; 4], design: &[f32; 6]) -> Gains {
-    let x0 = q[0];
-    let x1 = q[1];
-    let x2 = q[2];
-    let x3 = q[3];
-    let x4 = q[4];
-    let x5 = q[5];
-    let x6 = 0.5 * x5;
-    let x7 = model[0];
-    let x8 = model[1];
-    let x9 = model[2];
-    let x10 = model[3];
-    let x11 = design[0];
-    let x12 = design[1];
-    let x13 = design[2];
-    let x14 = design[3];
-    let x15 = design[4];
-    let x16 = design[5];
-    let (x17, x18) = libm::sincosf(x3);
-    let x19 = x4 * x18;
-    let x20 = x4 * x17;
-    let x21 = -x20;
-    let x22 = x4 * x19;
-    let x23 = x6 * x17;
+    let th1_ref = q[0];
+    let th1_ref_dot = q[1];
+    let th1_ref_ddot = q[2];
+    let th2_ref = q[3];
+    let th2_ref_dot = q[4];
+    let th2_ref_ddot = q[5];
+    let th2_ref_ddot_half = 0.5 * th2_ref_ddot;
+    let j1 = model[0];
+    let j2 = model[1];
+    let h = model[2];
+    let m11_extra = model[3];
+    let lambda1 = design[0];
+    let lambda2 = design[1];
+    let alpha1_0 = design[2];
+    let alpha1_1 = design[3];
+    let alpha2_0 = design[4];
+    let alpha2_1 = design[5];
+    // --- mass matrix M(q*) and reference input u* = M(q*) q̈* + C(q*, q̇*) q̇* ---
+    let (sin_th2, cos_th2) = libm::sincosf(th2_ref);
+    let sin_th2_dot = th2_ref_dot * cos_th2;
+    let x20 = th2_ref_dot * sin_th2;
+    let cos_th2_dot = -x20;
+    let x22 = th2_ref_dot * sin_th2_dot;
+    let x23 = th2_ref_ddot_half * sin_th2;
     let x24 = 2.0 * x23;
     let x25 = x22 + x24;
-    let x26 = x25 * (-0.5);
-    let x27 = x9 * x18;
-    let x28 = x9 * x21;
-    let x29 = x9 * x26;
-    let x30 = x7 + x10;
-    let x31 = x8 + x30;
+    let cos_th2_ddot_half = x25 * (-0.5);
+    let x27 = h * cos_th2;
+    let m12_dot = h * cos_th2_dot; // (57)
+    let m12_ddot_half = h * cos_th2_ddot_half; // (57)
+    let x30 = j1 + m11_extra;
+    let x31 = j2 + x30;
     let x32 = 2.0 * x27;
-    let x33 = 2.0 * x28;
-    let x34 = 2.0 * x29;
-    let x35 = x31 + x32;
-    let x36 = x8 + x27;
-    let x37 = x9 * x17;
-    let x38 = x4 * x37;
-    let x39 = x1 * x38;
+    let m11_dot = 2.0 * m12_dot; // (57)
+    let m11_ddot_half = 2.0 * m12_ddot_half; // (57)
+    let m11 = x31 + x32; // (57)
+    let m12 = j2 + x27; // (57)
+    let x37 = h * sin_th2;
+    let x38 = th2_ref_dot * x37;
+    let x39 = th1_ref_dot * x38;
     let x40 = 2.0 * x39;
     let x41 = -x40;
-    let x42 = x4 * x38;
-    let x43 = x41 - x42;
-    let x44 = x1 * x37;
-    let x45 = x1 * x44;
-    let x46 = x2 * x35;
-    let x47 = x5 * x36;
+    let x42 = th2_ref_dot * x38;
+    let coriolis1 = x41 - x42; // (57)
+    let x44 = th1_ref_dot * x37;
+    let coriolis2 = th1_ref_dot * x44; // (57)
+    let x46 = th1_ref_ddot * m11;
+    let x47 = th2_ref_ddot * m12;
     let x48 = x46 + x47;
-    let x49 = x43 + x48;
-    let x50 = x2 * x36;
-    let x51 = x5 * x8;
+    let u1_ref = coriolis1 + x48;
+    let x50 = th1_ref_ddot * m12;
+    let x51 = th2_ref_ddot * j2;
     let x52 = x50 + x51;
-    let x53 = x45 + x52;
-    let x54 = -x17;
-    let x55 = x49 - x43;
-    let x56 = x53 - x45;
-    let x57 = x8 * x35;
-    let x58 = x36 * x36;
+    let u2_ref = coriolis2 + x52;
+    // --- linearization A(t), B(t) (54)–(55): f on dual numbers over jets ---
+    let cos_th2_eps = -sin_th2;
+    let x55 = u1_ref - coriolis1;
+    let x56 = u2_ref - coriolis2;
+    let x57 = j2 * m11;
+    let x58 = m12 * m12;
     let x59 = x57 - x58;
-    let x60 = 1.0 / x59;
-    let x61 = -x60;
-    let x62 = x60 * x61;
-    let x63 = x8 * x55;
-    let x64 = x36 * x56;
+    let inv_det_m = 1.0 / x59; // (58)
+    let x61 = -inv_det_m;
+    let x62 = inv_det_m * x61;
+    let x63 = j2 * x55;
+    let x64 = m12 * x56;
     let x65 = x63 - x64;
-    let x66 = x35 * x56;
-    let x67 = x36 * x55;
+    let x66 = m11 * x56;
+    let x67 = m12 * x55;
     let x68 = x66 - x67;
-    let x69 = x9 * x54;
-    let x70 = 2.0 * x69;
-    let x71 = x4 * x27;
-    let x72 = x1 * x71;
+    let m12_eps = h * cos_th2_eps; // (57)
+    let m11_eps = 2.0 * m12_eps; // (57)
+    let x71 = th2_ref_dot * x27;
+    let x72 = th1_ref_dot * x71;
     let x73 = 2.0 * x72;
-    let x74 = x4 * x71;
-    let x75 = x1 * x27;
-    let x76 = x1 * x75;
+    let x74 = th2_ref_dot * x71;
+    let x75 = th1_ref_dot * x27;
+    let coriolis2_eps = th1_ref_dot * x75; // (57)
     let x77 = x73 + x74;
-    let x78 = -x76;
-    let x79 = x8 * x70;
-    let x80 = x36 * x69;
+    let x78 = -coriolis2_eps;
+    let x79 = j2 * m11_eps;
+    let x80 = m12 * m12_eps;
     let x81 = x80 + x80;
     let x82 = x79 - x81;
-    let x83 = x62 * x82;
-    let x84 = x8 * x77;
-    let x85 = x56 * x69;
-    let x86 = x36 * x78;
+    let inv_det_m_eps = x62 * x82; // (58)
+    let x84 = j2 * x77;
+    let x85 = x56 * m12_eps;
+    let x86 = m12 * x78;
     let x87 = x85 + x86;
     let x88 = x84 - x87;
-    let x89 = x60 * x88;
-    let x90 = x65 * x83;
-    let x91 = x89 + x90;
-    let x92 = x56 * x70;
-    let x93 = x35 * x78;
+    let x89 = inv_det_m * x88;
+    let x90 = x65 * inv_det_m_eps;
+    let a32 = x89 + x90; // (55)
+    let x92 = x56 * m11_eps;
+    let x93 = m11 * x78;
     let x94 = x92 + x93;
-    let x95 = x55 * x69;
-    let x96 = x36 * x77;
+    let x95 = x55 * m12_eps;
+    let x96 = m12 * x77;
     let x97 = x95 + x96;
     let x98 = x94 - x97;
-    let x99 = x60 * x98;
-    let x100 = x68 * x83;
-    let x101 = x99 + x100;
+    let x99 = inv_det_m * x98;
+    let x100 = x68 * inv_det_m_eps;
+    let a42 = x99 + x100; // (55)
     let x102 = 2.0 * x38;
-    let x103 = x44 + x44;
-    let x104 = -x103;
-    let x105 = x8 * x102;
-    let x106 = x36 * x104;
+    let coriolis2_eps_2 = x44 + x44; // (57)
+    let x104 = -coriolis2_eps_2;
+    let x105 = j2 * x102;
+    let x106 = m12 * x104;
     let x107 = x105 - x106;
-    let x108 = x60 * x107;
-    let x109 = x35 * x104;
-    let x110 = x36 * x102;
+    let a33 = inv_det_m * x107; // (55)
+    let x109 = m11 * x104;
+    let x110 = m12 * x102;
     let x111 = x109 - x110;
-    let x112 = x60 * x111;
+    let a43 = inv_det_m * x111; // (55)
     let x113 = 2.0 * x44;
     let x114 = x38 + x38;
     let x115 = x113 + x114;
-    let x116 = x8 * x115;
-    let x117 = x60 * x116;
-    let x118 = x36 * x115;
+    let x116 = j2 * x115;
+    let a34 = inv_det_m * x116; // (55)
+    let x118 = m12 * x115;
     let x119 = -x118;
-    let x120 = x60 * x119;
-    let x121 = x8 * x60;
-    let x122 = -x36;
-    let x123 = x60 * x122;
-    let x124 = x35 * x60;
-    let x125 = x11 * x35;
-    let x126 = x11 * x33;
-    let x127 = x11 * x34;
-    let x128 = x11 * x36;
-    let x129 = x11 * x28;
-    let x130 = x11 * x29;
-    let x131 = x13 * x125;
-    let x132 = x13 * x128;
-    let x133 = 2.0 * x127;
-    let x134 = 2.0 * x130;
-    let x135 = x14 * x126;
-    let x136 = x131 + x135;
-    let x137 = x14 * x129;
-    let x138 = x132 + x137;
-    let x139 = x14 * x125;
-    let x140 = x14 * x128;
-    let x141 = x121 * x125;
-    let x142 = x123 * x128;
+    let a44 = inv_det_m * x119; // (55)
+    let b31 = j2 * inv_det_m; // (55)
+    let x122 = -m12;
+    let b32 = inv_det_m * x122; // (55)
+    let b42 = m11 * inv_det_m; // (55)
+    // --- rows of T: c̃_i = λ_i (row μ1+…+μi of R⁻¹) (8)–(9), c̃_i^(k+1) = c̃_i^k A + d/dt c̃_i^k (16), T (25) ---
+    let t11 = lambda1 * m11; // (8)–(9)
+    let t11_dot = lambda1 * m11_dot; // (8)–(9)
+    let t11_ddot_half = lambda1 * m11_ddot_half; // (8)–(9)
+    let t12 = lambda1 * m12; // (8)–(9)
+    let t12_dot = lambda1 * m12_dot; // (8)–(9)
+    let t12_ddot_half = lambda1 * m12_ddot_half; // (8)–(9)
+    let t21_dot = 2.0 * t11_ddot_half; // (16)
+    let t22_dot = 2.0 * t12_ddot_half; // (16)
+    let x133 = a32 * t11;
+    let x134 = a42 * t12;
+    let x135 = x133 + x134;
+    let x136 = a33 * t11;
+    let x137 = t11_dot + x136;
+    let x138 = a43 * t12;
+    let x139 = x137 + x138;
+    let x140 = a34 * t11;
+    let x141 = t12_dot + x140;
+    let x142 = a44 * t12;
     let x143 = x141 + x142;
-    let x144 = x123 * x125;
-    let x145 = x124 * x128;
-    let x146 = x144 + x145;
-    let x147 = x91 * x125;
-    let x148 = x101 * x128;
-    let x149 = x147 + x148;
-    let x150 = x108 * x125;
-    let x151 = x126 + x150;
-    let x152 = x112 * x128;
-    let x153 = x151 + x152;
-    let x154 = x117 * x125;
-    let x155 = x129 + x154;
-    let x156 = x120 * x128;
-    let x157 = x155 + x156;
-    let x158 = x134 + x149;
-    let x159 = x126 + x153;
-    let x160 = x129 + x157;
-    let x161 = x133 + x136;
-    let x162 = x138 + x158;
-    let x163 = x139 + x159;
-    let x164 = x140 + x160;
-    let x165 = x12 * x36;
-    let x166 = x12 * x28;
-    let x167 = x12 * x29;
-    let x168 = x8 * x12;
-    let x169 = x15 * x165;
-    let x170 = x15 * x168;
-    let x171 = 2.0 * x167;
-    let x172 = x16 * x166;
-    let x173 = x169 + x172;
-    let x174 = x16 * x165;
-    let x175 = x16 * x168;
-    let x176 = x121 * x165;
-    let x177 = x123 * x168;
-    let x178 = x176 + x177;
-    let x179 = x123 * x165;
-    let x180 = x124 * x168;
-    let x181 = x179 + x180;
-    let x182 = x91 * x165;
-    let x183 = x101 * x168;
-    let x184 = x182 + x183;
-    let x185 = x108 * x165;
-    let x186 = x166 + x185;
-    let x187 = x112 * x168;
-    let x188 = x186 + x187;
-    let x189 = x117 * x165;
-    let x190 = x120 * x168;
-    let x191 = x189 + x190;
-    let x192 = x166 + x188;
-    let x193 = x171 + x173;
-    let x194 = x170 + x184;
-    let x195 = x174 + x192;
-    let x196 = x175 + x191;
+    let c1_2_2 = t22_dot + x135; // (16)
+    let c1_2_3 = t11_dot + x139; // (16)
+    let c1_2_4 = t12_dot + x143; // (16)
+    let t31 = lambda2 * m12; // (8)–(9)
+    let t31_dot = lambda2 * m12_dot; // (8)–(9)
+    let t31_ddot_half = lambda2 * m12_ddot_half; // (8)–(9)
+    let t32 = j2 * lambda2; // (8)–(9)
+    let t41_dot = 2.0 * t31_ddot_half; // (16)
+    let x152 = a32 * t31;
+    let x153 = a42 * t32;
+    let c2_2_2 = x152 + x153; // (16)
+    let x155 = a33 * t31;
+    let x156 = t31_dot + x155;
+    let x157 = a43 * t32;
+    let x158 = x156 + x157;
+    let x159 = a34 * t31;
+    let x160 = a44 * t32;
+    let c2_2_4 = x159 + x160; // (16)
+    let c2_2_3 = t31_dot + x158; // (16)
+    // --- D_i = Σ_k α_k^i c̃_i^k + c̃_i^(μi) (15) ---
+    let x163 = alpha1_0 * t11;
+    let x164 = alpha1_0 * t12;
+    let x165 = alpha1_1 * t11_dot;
+    let x166 = x163 + x165;
+    let x167 = alpha1_1 * t12_dot;
+    let x168 = x164 + x167;
+    let x169 = alpha1_1 * t11;
+    let x170 = alpha1_1 * t12;
+    let d11 = t21_dot + x166; // (15)
+    let d12 = c1_2_2 + x168; // (15)
+    let d13 = c1_2_3 + x169; // (15)
+    let d14 = c1_2_4 + x170; // (15)
+    let x175 = alpha2_0 * t31;
+    let x176 = alpha2_0 * t32;
+    let x177 = alpha2_1 * t31_dot;
+    let x178 = x175 + x177;
+    let x179 = alpha2_1 * t31;
+    let x180 = alpha2_1 * t32;
+    let d21 = t41_dot + x178; // (15)
+    let d22 = c2_2_2 + x176; // (15)
+    let d23 = c2_2_3 + x179; // (15)
+    let d24 = c2_2_4 + x180; // (15)
+    // --- Λ_ij = c̃_i^(μi−1) b_j (13), (17) ---
+    let x185 = b31 * t11;
+    let x186 = b32 * t12;
+    let lambda11 = x185 + x186; // (13)
+    let x188 = b32 * t11;
+    let x189 = b42 * t12;
+    let lambda12 = x188 + x189; // (13)
+    let x191 = b31 * t31;
+    let x192 = b32 * t32;
+    let lambda21 = x191 + x192; // (13)
+    let x194 = b32 * t31;
+    let x195 = b42 * t32;
+    let lambda22 = x194 + x195; // (13)
     Gains {
-        xs: [x0, x3, x1, x4],
-        us: [x49, x53],
+        xs: [th1_ref, th2_ref, th1_ref_dot, th2_ref_dot],
+        us: [u1_ref, u2_ref],
         a: [
             0.0,
             0.0,
@@ -1092,35 +1110,35 @@ pub fn gains_from_jets(q: &[f32; 6], model: &[f32; 4], design: &[f32; 6]) -> Gai
             0.0,
             1.0,
             0.0,
-            x91,
-            x108,
-            x117,
+            a32,
+            a33,
+            a34,
             0.0,
-            x101,
-            x112,
-            x120,
+            a42,
+            a43,
+            a44,
         ],
-        b: [0.0, 0.0, 0.0, 0.0, x121, x123, x123, x124],
+        b: [0.0, 0.0, 0.0, 0.0, b31, b32, b32, b42],
         t: [
-            x125,
-            x128,
+            t11,
+            t12,
             0.0,
             0.0,
-            x126,
-            x129,
-            x125,
-            x128,
-            x165,
-            x168,
+            t11_dot,
+            t12_dot,
+            t11,
+            t12,
+            t31,
+            t32,
             0.0,
             0.0,
-            x166,
+            t31_dot,
             0.0,
-            x165,
-            x168,
+            t31,
+            t32,
         ],
-        d: [x161, x162, x163, x164, x193, x194, x195, x196],
-        lambda: [x143, x146, x178, x181],
+        d: [d11, d12, d13, d14, d21, d22, d23, d24],
+        lambda: [lambda11, lambda12, lambda21, lambda22],
     }
 }
 
@@ -1155,52 +1173,54 @@ pub struct TRate {
 )]
 #[rustfmt::skip]
 pub fn t_rate_from_jets(q: &[f32; 6], model: &[f32; 4], design: &[f32; 6]) -> TRate {
-    let x0 = q[3];
-    let x1 = q[4];
-    let x2 = q[5];
-    let x3 = 0.5 * x2;
-    let x4 = model[2];
-    let x5 = design[0];
-    let x6 = design[1];
-    let (x7, x8) = libm::sincosf(x0);
-    let x9 = x1 * x8;
-    let x10 = x1 * x7;
-    let x11 = -x10;
-    let x12 = x1 * x9;
-    let x13 = x3 * x7;
+    let th2_ref = q[3];
+    let th2_ref_dot = q[4];
+    let th2_ref_ddot = q[5];
+    let th2_ref_ddot_half = 0.5 * th2_ref_ddot;
+    let h = model[2];
+    let lambda1 = design[0];
+    let lambda2 = design[1];
+    // --- mass matrix M(q*) and reference input u* = M(q*) q̈* + C(q*, q̇*) q̇* ---
+    let (sin_th2, cos_th2) = libm::sincosf(th2_ref);
+    let sin_th2_dot = th2_ref_dot * cos_th2;
+    let x10 = th2_ref_dot * sin_th2;
+    let cos_th2_dot = -x10;
+    let x12 = th2_ref_dot * sin_th2_dot;
+    let x13 = th2_ref_ddot_half * sin_th2;
     let x14 = 2.0 * x13;
     let x15 = x12 + x14;
-    let x16 = x15 * (-0.5);
-    let x17 = x4 * x11;
-    let x18 = x4 * x16;
-    let x19 = 2.0 * x17;
-    let x20 = 2.0 * x18;
-    let x21 = x5 * x19;
-    let x22 = x5 * x20;
-    let x23 = x5 * x17;
-    let x24 = x5 * x18;
-    let x25 = 2.0 * x22;
-    let x26 = 2.0 * x24;
-    let x27 = x6 * x17;
-    let x28 = x6 * x18;
-    let x29 = 2.0 * x28;
+    let cos_th2_ddot_half = x15 * (-0.5);
+    let m12_dot = h * cos_th2_dot; // (57)
+    let m12_ddot_half = h * cos_th2_ddot_half; // (57)
+    let m11_dot = 2.0 * m12_dot; // (57)
+    let m11_ddot_half = 2.0 * m12_ddot_half; // (57)
+    // --- rows of T: c̃_i = λ_i (row μ1+…+μi of R⁻¹) (8)–(9), c̃_i^(k+1) = c̃_i^k A + d/dt c̃_i^k (16), T (25) ---
+    let t11_dot = lambda1 * m11_dot; // (8)–(9)
+    let t11_ddot_half = lambda1 * m11_ddot_half; // (8)–(9)
+    let t12_dot = lambda1 * m12_dot; // (8)–(9)
+    let t12_ddot_half = lambda1 * m12_ddot_half; // (8)–(9)
+    let t21_dot = 2.0 * t11_ddot_half; // (16)
+    let t22_dot = 2.0 * t12_ddot_half; // (16)
+    let t31_dot = lambda2 * m12_dot; // (8)–(9)
+    let t31_ddot_half = lambda2 * m12_ddot_half; // (8)–(9)
+    let t41_dot = 2.0 * t31_ddot_half; // (16)
     TRate {
         t_dot: [
-            x21,
-            x23,
+            t11_dot,
+            t12_dot,
             0.0,
             0.0,
-            x25,
-            x26,
-            x21,
-            x23,
-            x27,
+            t21_dot,
+            t22_dot,
+            t11_dot,
+            t12_dot,
+            t31_dot,
             0.0,
             0.0,
             0.0,
-            x29,
+            t41_dot,
             0.0,
-            x27,
+            t31_dot,
             0.0,
         ],
     }
