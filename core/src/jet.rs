@@ -423,3 +423,28 @@ fn coefficient_name(stem: &str, dots: usize, k: usize) -> String {
     };
     format!("{stem}{suffix}{scale}")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{coefficient_name, split_dots};
+
+    /// Coefficient k of the jet of f⁽ᵈ⁾ is f⁽ᵈ⁺ᵏ⁾/k!: named for what it is.
+    #[test]
+    fn coefficient_names_say_what_the_coefficient_is() {
+        let names: Vec<String> = (0..4).map(|k| coefficient_name("th1_ref", 0, k)).collect();
+        assert_eq!(
+            names,
+            [
+                "th1_ref",
+                "th1_ref_dot",
+                "th1_ref_ddot_half",
+                "th1_ref_dddot_over6"
+            ]
+        );
+        let (stem, dots) = split_dots("th1_ref_dot");
+        assert_eq!((stem, dots), ("th1_ref", 1));
+        assert_eq!(coefficient_name(stem, dots, 1), "th1_ref_ddot");
+        assert_eq!(coefficient_name(stem, dots, 4), "th1_ref_d5_over24");
+        assert_eq!(split_dots("m11"), ("m11", 0));
+    }
+}
