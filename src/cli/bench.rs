@@ -35,6 +35,9 @@ pub const SLIDING: [f64; 6] = [10.0, 10.0, 0.5, 0.5, 5.0, 5.0];
 /// Runs of scenario 2 whose median wall time gives the simulator figures.
 const SIM_REPEATS: usize = 11;
 
+/// Runs of the study whose wall time gives `study_runs_per_min`.
+const STUDY_RUNS: usize = 24;
+
 /// Simulated seconds of the Panda run whose wall time gives `sim_realtime_panda`.
 const PANDA_SIM_S: f64 = 2.0;
 
@@ -209,6 +212,22 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     });
 
     figs.extend(robots()?);
+
+    // The robustness study on the paper's arm (s3: friction, disturbance, torque limit): runs
+    // of 20 s, every law, on all cores.
+    let s3 = configs
+        .iter()
+        .find(|c| c.scenario.name.starts_with("s3-"))
+        .expect("s3 ships");
+    let start = Instant::now();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let done = super::study::study_runs(s3, &gsrc, STUDY_RUNS, 1, &stop, &|| {})?.len();
+    figs.push(Figure {
+        key: "study_runs_per_min",
+        what: "`tvsmc study` runs per minute (paper arm, s3, 20 s, 6 laws, all cores)",
+        value: done as f64 * 60.0 / start.elapsed().as_secs_f64(),
+        unit: "runs/min",
+    });
 
     let dir = std::env::temp_dir().join(format!("tvsmc-bench-paper-{}", std::process::id()));
     let start = Instant::now();
