@@ -28,3 +28,13 @@ pub mod panda {
 pub mod ur5 {
     include!("ur5.rs");
 }
+
+/// The Franka Panda in single precision.
+pub mod panda_f32 {
+    include!("panda_f32.rs");
+}
+
+/// The UR5 in single precision.
+pub mod ur5_f32 {
+    include!("ur5_f32.rs");
+}

@@ -111,7 +111,7 @@ pub mod ur5 {
 }
 
 /// The emitted texts, by file name, as build.rs wrote them (for the freshness test).
-pub const SOURCES: [(&str, &str); 11] = [
+pub const SOURCES: [(&str, &str); 15] = [
     ("arm.rs", include_str!(concat!(env!("OUT_DIR"), "/arm.rs"))),
     ("arm.md", include_str!(concat!(env!("OUT_DIR"), "/arm.md"))),
     (
@@ -138,8 +138,24 @@ pub const SOURCES: [(&str, &str); 11] = [
         "panda.md",
         include_str!(concat!(env!("OUT_DIR"), "/panda.md")),
     ),
+    (
+        "panda_f32.rs",
+        include_str!(concat!(env!("OUT_DIR"), "/panda_f32.rs")),
+    ),
+    (
+        "panda_f32.md",
+        include_str!(concat!(env!("OUT_DIR"), "/panda_f32.md")),
+    ),
     ("ur5.rs", include_str!(concat!(env!("OUT_DIR"), "/ur5.rs"))),
     ("ur5.md", include_str!(concat!(env!("OUT_DIR"), "/ur5.md"))),
+    (
+        "ur5_f32.rs",
+        include_str!(concat!(env!("OUT_DIR"), "/ur5_f32.rs")),
+    ),
+    (
+        "ur5_f32.md",
+        include_str!(concat!(env!("OUT_DIR"), "/ur5_f32.md")),
+    ),
     (
         "REPORT.md",
         include_str!(concat!(env!("OUT_DIR"), "/REPORT.md")),

@@ -521,41 +521,53 @@ pub const UR5: Shipped = Shipped {
 
 /// A shipped robot's controller: the chain to its tip, default gravity, no armature in the
 /// model (the armatures are inputs, with the inertials).
-fn shipped(robot: &Shipped) -> Emitted {
+fn shipped(robot: &Shipped, precision: Precision) -> Emitted {
     let parsed = tvsmc_urdf::parse(robot.urdf, robot.tip, &tvsmc_urdf::Options::default())
         .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", robot.name));
     crate::robot::robot(
         &crate::robot::RobotTarget {
             chain: &parsed.chain,
             description: format!(
-                "{}, the chain from `{}` to `{}`; gravity (0, 0, −9.81) m/s² in the root frame.",
-                robot.source, parsed.root, parsed.tip
+                "{}, the chain from `{}` to `{}`; gravity (0, 0, −9.81) m/s² in the root frame.{}",
+                robot.source,
+                parsed.root,
+                parsed.tip,
+                match precision {
+                    Precision::F64 => "",
+                    Precision::F32 =>
+                        "\nSingle precision: every input, output and constant is f32 (libm's f32 functions).",
+                }
             ),
             inertials: crate::robot::Inertials::Input,
         },
-        &build_rs(),
+        &EmitOptions {
+            precision,
+            ..build_rs()
+        },
     )
 }
 
 /// Panda's controller (`generated/panda.rs`).
 pub fn panda() -> Emitted {
-    shipped(&PANDA)
+    shipped(&PANDA, Precision::F64)
 }
 
 /// UR5's controller (`generated/ur5.rs`).
 pub fn ur5() -> Emitted {
-    shipped(&UR5)
+    shipped(&UR5, Precision::F64)
 }
 
 /// Every module `build.rs` emits, by file stem: the paper's arm (f64 and f32), the 3-link
-/// arm, and the shipped robots.
+/// arm, and the shipped robots (f64 and f32).
 pub fn all() -> Vec<(&'static str, Emitted)> {
     vec![
         ("arm", arm()),
         ("arm_f32", arm_f32()),
         ("arm3", nlink(3)),
         ("panda", panda()),
+        ("panda_f32", shipped(&PANDA, Precision::F32)),
         ("ur5", ur5()),
+        ("ur5_f32", shipped(&UR5, Precision::F32)),
     ]
 }
 
