@@ -559,6 +559,17 @@ max_rate = 50.0             # stop the run when |thd_i| exceeds this, rad/s
 # amplitude = [2.0, 0.0]
 # start = 8.0
 # end = 8.5
+
+# [study]                   # `tvsmc study` only: what is sampled per run (README, Robustness)
+# mass_scale = [0.7, 1.3]           # each link's mass and inertia x U(lo, hi)
+# payload_fraction = [0.0, 0.2]     # tip payload, x the arm's total mass
+# coulomb_scale = [0.0, 2.0]        # the plant's Coulomb levels x U(lo, hi)
+# viscous = [0.0, 0.5]              # viscous friction at every joint, N m s/rad
+# disturbance_scale = [0.0, 2.0]    # every disturbance amplitude x U(lo, hi)
+# encoder_counts = [4096, 16384, 65536]   # counts per revolution, one drawn per run (0: ideal)
+# delay_probability = 0.5           # probability of one control tick of delay
+# initial_offset = 0.1              # x(0) - x*(0) angles U(-d, d) per joint, rad
+# velocity_filter = 0.002           # time constant of the rate estimate's filter, s (0: none)
 "#;
 
 #[cfg(test)]
