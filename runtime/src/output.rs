@@ -61,6 +61,55 @@ pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
     })
 }
 
+/// Fills a fresh temporary sibling directory of `out` with `fill`, then puts it in the place
+/// of `out` (a directory already there is removed only once the new one is in place; on any
+/// error the temporary directory is removed and `out` is left as it was). `tag` names the
+/// temporary (`.{out name}.{tag}.{pid}.tmp`). The caller decides whether `out` may be replaced.
+pub fn replace_dir<T, E: From<OutputError>>(
+    out: &Path,
+    tag: &str,
+    fill: impl FnOnce(&Path) -> Result<T, E>,
+) -> Result<T, E> {
+    let fail = |path: &Path, source: std::io::Error| {
+        E::from(OutputError {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    std::fs::create_dir_all(&parent).map_err(|e| fail(&parent, e))?;
+    let tag = format!(".{name}.{tag}.{}", std::process::id());
+    let tmp = parent.join(format!("{tag}.tmp"));
+    let old = parent.join(format!("{tag}.old"));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let result = (|| {
+        std::fs::create_dir(&tmp).map_err(|e| fail(&tmp, e))?;
+        let value = fill(&tmp)?;
+        if out.exists() {
+            std::fs::rename(out, &old).map_err(|e| fail(out, e))?;
+            if let Err(e) = std::fs::rename(&tmp, out) {
+                let _ = std::fs::rename(&old, out);
+                return Err(fail(out, e));
+            }
+            let _ = std::fs::remove_dir_all(&old);
+        } else {
+            std::fs::rename(&tmp, out).map_err(|e| fail(out, e))?;
+        }
+        Ok(value)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

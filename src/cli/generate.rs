@@ -59,7 +59,7 @@ use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
 use tvsmc_core::spatial::Inertia;
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
-use tvsmc_runtime::output::OutputError;
+use tvsmc_runtime::output::{replace_dir, OutputError};
 
 /// `--inertials`: where the inertial parameters live in the generated code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -342,49 +342,22 @@ fn check_out(out: &Path) -> Result<(), CliError> {
 /// Writes `files` (paths relative to `out`) into a temporary sibling of `out`, then puts it in
 /// the place of `out` (a previous crate there is removed only once the new one is in place).
 fn write_crate(out: &Path, files: &[(String, String)]) -> Result<(), CliError> {
-    let fail = |path: &Path, source: std::io::Error| {
-        CliError::Output(OutputError {
-            path: path.to_path_buf(),
-            source,
-        })
-    };
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    std::fs::create_dir_all(&parent).map_err(|e| fail(&parent, e))?;
-    let tag = format!(".{name}.tvsmc-generate.{}", std::process::id());
-    let tmp = parent.join(format!("{tag}.tmp"));
-    let old = parent.join(format!("{tag}.old"));
-    let _ = std::fs::remove_dir_all(&tmp);
-    let result = (|| {
+    replace_dir(out, "tvsmc-generate", |tmp: &Path| {
         for (rel, text) in files {
             let path = tmp.join(rel);
+            let fail = |path: &Path, source: std::io::Error| {
+                CliError::Output(OutputError {
+                    path: path.to_path_buf(),
+                    source,
+                })
+            };
             if let Some(dir) = path.parent() {
                 std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
             }
             std::fs::write(&path, text).map_err(|e| fail(&path, e))?;
         }
-        if out.exists() {
-            std::fs::rename(out, &old).map_err(|e| fail(out, e))?;
-            if let Err(e) = std::fs::rename(&tmp, out) {
-                let _ = std::fs::rename(&old, out);
-                return Err(fail(out, e));
-            }
-            let _ = std::fs::remove_dir_all(&old);
-            Ok(())
-        } else {
-            std::fs::rename(&tmp, out).map_err(|e| fail(out, e))
-        }
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+        Ok(())
+    })
 }
 
 /// A path as a shell word: quoted when it holds anything but `[A-Za-z0-9_./-]`.

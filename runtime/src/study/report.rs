@@ -51,7 +51,7 @@ use std::path::{Path, PathBuf};
 use super::plot::box_plot;
 use super::sample::{Ranges, Sample};
 use super::stats::{paired, summarize, Paired, Summary};
-use crate::output::OutputError;
+use crate::output::{replace_dir, OutputError};
 use crate::plot::PlotError;
 use crate::summary::{csv_field, fmt_sig};
 
@@ -633,21 +633,7 @@ pub fn write_study(out: &Path, study: &Study) -> Result<Vec<PathBuf>, ReportErro
             source,
         })
     };
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    std::fs::create_dir_all(&parent).map_err(|e| fail(&parent, e))?;
-    let tag = format!(".{name}.tvsmc-study.{}", std::process::id());
-    let tmp = parent.join(format!("{tag}.tmp"));
-    let old = parent.join(format!("{tag}.old"));
-    let _ = std::fs::remove_dir_all(&tmp);
-    let result = (|| {
-        std::fs::create_dir(&tmp).map_err(|e| fail(&tmp, e))?;
+    replace_dir(out, "tvsmc-study", |tmp: &Path| {
         let mut written = Vec::new();
         let tables = [
             ("runs.csv", runs_csv(study)),
@@ -683,22 +669,8 @@ pub fn write_study(out: &Path, study: &Study) -> Result<Vec<PathBuf>, ReportErro
                 }
             }
         }
-        if out.exists() {
-            std::fs::rename(out, &old).map_err(|e| fail(out, e))?;
-            if let Err(e) = std::fs::rename(&tmp, out) {
-                let _ = std::fs::rename(&old, out);
-                return Err(fail(out, e));
-            }
-            let _ = std::fs::remove_dir_all(&old);
-        } else {
-            std::fs::rename(&tmp, out).map_err(|e| fail(out, e))?;
-        }
         Ok(written)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+    })
 }
 
 /// No value a log-scale box plot could draw (finite and > 0).
