@@ -3,7 +3,10 @@
 //! the f64 one, along the paper's circle and at perturbed states. The error of a map is
 //! ‖τ₃₂ − τ₆₄‖∞ / ‖τ₆₄‖∞ per point (σ likewise), the largest over the points, both maps fed the
 //! same (f32-representable) inputs; `cargo test --test generated_f32 -- --nocapture` prints the
-//! figures. σ = S T (x − x*) loses digits to the cancellation in x − x* near the reference.
+//! figures. σ = S T (x − x*) loses digits near the reference, and all of them to x*: computed in
+//! f32 (the inverse kinematics of the circle), x* is off by ~1e-7 rad, which x − x* cannot
+//! recover. Run with the f32 map's x*, the f64 map gives σ within 5.2e-7 of the f32 one: the
+//! trace itself loses nothing to cancellation (a test).
 
 use tvsmc::cli::bench::SLIDING;
 use tvsmc::generated::{arm, arm_f32};
@@ -34,7 +37,16 @@ fn rel(a: &[f32], b: &[f64]) -> f64 {
 /// The largest relative errors of τ and σ at 400 times along the circle, the state off the
 /// reference by up to `offset` (rad, rad/s), and how many points were left out because a σ_i
 /// is within 1e-4 of 0 (there sgn σ_i may differ between the precisions: the law switches).
-fn worst(offset: f64) -> (f64, f64, usize) {
+struct Worst {
+    tau: f64,
+    sigma: f64,
+    /// σ of the f32 map against the f64 map run with the f32 map's x* (x shifted by
+    /// x*₃₂ − x*₆₄): what is left when the reference's rounding is taken out.
+    sigma_same_reference: f64,
+    skipped: usize,
+}
+
+fn worst(offset: f64) -> Worst {
     let (rv, mv) = (
         rounded::<6>(&layout::circle(&Circle::paper())),
         rounded::<4>(&layout::arm_model(&ArmParams::paper())),
@@ -43,6 +55,7 @@ fn worst(offset: f64) -> (f64, f64, usize) {
     let sliding: [f64; 6] = rounded(&SLIDING);
     let mut rng = Rng(0xf32);
     let (mut tau, mut sigma, mut skipped) = (0.0f64, 0.0f64, 0);
+    let mut sigma_same_reference = 0.0f64;
     for k in 0..400 {
         let t = (k as f64 * 0.025) as f32 as f64;
         let xs = arm::gains(&[t], &rv, &mv, &dv).xs;
@@ -64,21 +77,42 @@ fn worst(offset: f64) -> (f64, f64, usize) {
         );
         tau = tau.max(rel(&c32.tau, &c64.tau));
         sigma = sigma.max(rel(&c32.sigma, &c64.sigma));
+        let xs32 = arm_f32::gains(&[t as f32], &f32s(&rv), &f32s(&mv), &f32s(&dv)).xs;
+        let shifted: [f64; 4] = std::array::from_fn(|i| x[i] - (f64::from(xs32[i]) - xs[i]));
+        let c64r = arm::control(&[t], &rv, &mv, &dv, &shifted, &sliding);
+        sigma_same_reference = sigma_same_reference.max(rel(&c32.sigma, &c64r.sigma));
     }
-    (tau, sigma, skipped)
+    Worst {
+        tau,
+        sigma,
+        sigma_same_reference,
+        skipped,
+    }
 }
 
 #[test]
 fn single_precision_errors_of_the_arm() {
     for offset in [0.001, 0.01, 0.1] {
-        let (tau, sigma, skipped) = worst(offset);
+        let Worst {
+            tau,
+            sigma,
+            sigma_same_reference,
+            skipped,
+        } = worst(offset);
         eprintln!(
-            "offset {offset}: τ relative error {tau:.2e}, σ relative error {sigma:.2e} \
-             ({skipped} of 400 points with |σ_i| < 1e-4 left out)"
+            "offset {offset}: τ relative error {tau:.2e}, σ relative error {sigma:.2e}, σ against \
+             f64 on the f32 reference {sigma_same_reference:.2e} ({skipped} of 400 points with \
+             |σ_i| < 1e-4 left out)"
         );
         // Issue 13's goal for the paper's arm: τ to 1e-5 relative.
         assert!(tau <= 1e-5, "offset {offset}: τ relative error {tau:e}");
         assert!(sigma.is_finite() && skipped < 100);
+        // With the f32 reference's rounding taken out, σ is as good as f32 arithmetic: the
+        // trace loses no digits of its own to cancellation (measured ≤ 5.2e-7).
+        assert!(
+            sigma_same_reference <= 1e-5,
+            "offset {offset}: σ on the same reference {sigma_same_reference:e}"
+        );
     }
 }
 
