@@ -144,19 +144,28 @@ pub fn simulate_with(
     run_validated(config, gains, law)
 }
 
-/// What a robustness study adds to a run (`crate::study`): viscous friction in the plant, the
-/// state measured by an encoder, one control tick of delay.
+/// How a robustness study's controller sees the plant (`crate::study`), for the arm and a
+/// robot alike.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measurement {
+    /// Encoder counts per revolution: the law sees the quantized angles of the revolute joints
+    /// and the rates estimated from them ([`VelocityEstimator`]); 0 = exact angles and rates.
+    /// A prismatic joint is measured exactly.
+    pub encoder_counts: u64,
+    /// Time constant of the rate estimate's first-order filter, s (0: none).
+    pub velocity_filter: f64,
+    /// The torque computed at tick k is applied from tick k + 1 (at tick 0, at once).
+    pub delay: bool,
+}
+
+/// What a robustness study adds to an arm run: viscous friction in the plant and the
+/// [`Measurement`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Realism {
     /// Viscous friction b_i θ̇_i of the plant, N·m·s/rad per joint.
     pub viscous: [f64; 2],
-    /// Encoder counts per revolution: the law sees the quantized angles and the velocities
-    /// estimated from them ([`VelocityEstimator`]); 0 = exact angles and rates.
-    pub encoder_counts: u64,
-    /// Time constant of the velocity estimate's first-order filter, s (0: none).
-    pub velocity_filter: f64,
-    /// The torque computed at tick k is applied from tick k + 1 (at tick 0, at once).
-    pub delay: bool,
+    /// How the law sees the state.
+    pub measurement: Measurement,
 }
 
 /// [`simulate_with`] with the plant and the measurement of `realism`. The divergence bounds
@@ -214,13 +223,13 @@ fn run_loop(
     };
     let mut samples = Vec::with_capacity(ticks + 1);
     let mut saturations = [0usize; 2];
-    let encoder = realism.filter(|r| r.encoder_counts > 0).map(|r| {
-        let q = |i: usize| quantize(x[i], r.encoder_counts);
-        let est = |i| VelocityEstimator::new(tc, r.velocity_filter, q(i), x[2 + i]);
-        (r.encoder_counts, [est(0), est(1)])
+    let measurement = realism.map(|r| &r.measurement);
+    let mut encoder = measurement.filter(|m| m.encoder_counts > 0).map(|m| {
+        let q = |i: usize| quantize(x[i], m.encoder_counts);
+        let est = |i| VelocityEstimator::new(tc, m.velocity_filter, q(i), x[2 + i]);
+        (m.encoder_counts, [est(0), est(1)])
     });
-    let mut encoder = encoder;
-    let delay = realism.is_some_and(|r| r.delay);
+    let delay = measurement.is_some_and(|m| m.delay);
     let mut held: Option<[f64; 2]> = None;
     for k in 0..=ticks {
         let t = tick_time(k, tc);

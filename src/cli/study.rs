@@ -1,25 +1,28 @@
 //! `tvsmc study --config C [--runs N] [--seed S] [--out DIR]`: the Monte Carlo robustness study
-//! of issue 14 on the paper's arm. Every run draws a [`Sample`] (seeded by `--seed` and the run
-//! index, so the results do not depend on the thread count) and simulates every law of
-//! [`ARM_LAWS`] on it ([`run_arm`]); the runs are spread over the cores (rayon), a progress bar
+//! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Sample`] (seeded by
+//! `--seed` and the run index, so the results do not depend on the thread count) and simulates
+//! every law of [`LAWS`] on it ([`run_arm`], [`run_robot`]); the runs are spread over the cores (rayon), a progress bar
 //! shows on a terminal, and Ctrl-C stops starting new runs: the finished ones are written.
 //! DIR gets `runs.csv`, `summary.csv`, `winners.csv`, `summary.md` and the box plots
 //! (`tvsmc_runtime::study::report`), all at once or not at all.
 
 use super::setup::load_run;
 use super::CliError;
-use crate::generated::GeneratedSource;
+use crate::generated::{GeneratedRobotSource, GeneratedSource};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use tvsmc_runtime::config::{Config, GainPath, RunConfig};
+use tvsmc_runtime::config::{Config, GainPath, LawKind, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::study::report::{check_out, write_study, ReportError, RunResult, Study};
-use tvsmc_runtime::study::run::{run_arm, ARM_LAWS};
-use tvsmc_runtime::study::sample::Sample;
+use tvsmc_runtime::scenario::RunError;
+use tvsmc_runtime::study::report::{
+    check_out, write_study, ReportError, RunMetrics, RunResult, Study,
+};
+use tvsmc_runtime::study::run::{run_arm, run_robot, LAWS};
+use tvsmc_runtime::study::sample::{Ranges, Sample};
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;
@@ -37,10 +40,49 @@ impl From<ReportError> for CliError {
     }
 }
 
-/// The study's finished runs, in run order, and whether it was interrupted (`stop` set).
+/// What a study runs on: the paper's arm or a URDF robot, from its config.
+#[derive(Clone, Copy)]
+pub enum Target<'a> {
+    Arm(&'a Config),
+    Robot(&'a RobotConfig),
+}
+
+impl Target<'_> {
+    /// Links (joints) sampled per run.
+    fn links(self) -> usize {
+        match self {
+            Target::Arm(_) => 2,
+            Target::Robot(c) => c.run.joints.len(),
+        }
+    }
+
+    /// The run's name, for errors.
+    fn name(self) -> String {
+        match self {
+            Target::Arm(c) => c.scenario.name.clone(),
+            Target::Robot(c) => c.run.name.clone(),
+        }
+    }
+
+    /// One law on one sample.
+    fn run(
+        self,
+        sample: &Sample,
+        law: LawKind,
+        gains: &dyn GainSource,
+    ) -> Result<RunMetrics, RunError> {
+        match self {
+            Target::Arm(c) => run_arm(c, sample, law, gains),
+            Target::Robot(c) => run_robot(c, sample, law, gains),
+        }
+    }
+}
+
+/// The study's finished runs, in run order (fewer than `runs` when `stop` was set).
 /// `progress` is called once per finished run.
 pub fn study_runs(
-    config: &Config,
+    target: Target<'_>,
+    ranges: &Ranges,
     gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
@@ -53,12 +95,12 @@ pub fn study_runs(
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let sample = Sample::draw(seed, i, 2, &config.study);
-            let metrics = ARM_LAWS
+            let sample = Sample::draw(seed, i, target.links(), ranges);
+            let metrics = LAWS
                 .iter()
-                .map(|&(law, _)| run_arm(config, &sample, law, gains))
+                .map(|&(law, _)| target.run(&sample, law, gains))
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| CliError::simulation(&config.scenario.name, e))?;
+                .map_err(|e| CliError::simulation(&target.name(), e))?;
             progress();
             Ok(Some(RunResult { sample, metrics }))
         })
@@ -68,31 +110,26 @@ pub fn study_runs(
 
 /// The study as a [`Study`] (N runs of every law), without writing anything.
 pub fn study(
-    config: &Config,
+    target: Target<'_>,
+    ranges: &Ranges,
+    gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
     stop: &AtomicBool,
 ) -> Result<Study, CliError> {
-    let gains = gains(config)?;
     let bar = if std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(runs as u64)
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let finished = study_runs(config, gains.as_ref(), runs, seed, stop, &|| bar.inc(1))?;
+    let finished = study_runs(target, ranges, gains, runs, seed, stop, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let laws = ARM_LAWS.iter().map(|(_, name)| name.to_string()).collect();
-    Ok(Study::new(
-        seed,
-        runs,
-        config.study.clone(),
-        laws,
-        finished,
-    )?)
+    let laws = LAWS.iter().map(|(_, name)| name.to_string()).collect();
+    Ok(Study::new(seed, runs, ranges.clone(), laws, finished)?)
 }
 
-/// The config's gain path for the tvsmc laws (the design model's gains, the same every run).
-fn gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError> {
+/// The arm config's gain path for the tvsmc laws (the design model's gains, the same every run).
+pub fn arm_gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError> {
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
     Ok(match config.scenario.path {
         GainPath::Generated => {
@@ -104,21 +141,24 @@ fn gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError> {
     })
 }
 
+/// A robot config's gain path: the compiled-in generated controller when the config asks for
+/// it, else the numeric path.
+fn robot_gains(config: &RobotConfig) -> Result<Box<dyn GainSource + Sync>, CliError> {
+    Ok(match config.path {
+        GainPath::Numeric => Box::new(config.gain_source().map_err(CliError::Design)?),
+        GainPath::Generated => Box::new(
+            GeneratedRobotSource::new(config)
+                .map_err(|e| CliError::Usage(format!("[scenario] path = \"generated\": {e}")))?,
+        ),
+    })
+}
+
 /// `tvsmc study`.
 pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(), CliError> {
     if runs == 0 {
         return Err(CliError::Usage("--runs: must be at least 1".into()));
     }
-    let config = match load_run(config_path)? {
-        RunConfig::Arm(c) => *c,
-        RunConfig::Robot(_) => {
-            return Err(CliError::Usage(format!(
-                "--config {}: the study runs the paper's arm (a config without [robot]); URDF \
-                 robots are not supported by `tvsmc study` yet",
-                config_path.display()
-            )))
-        }
-    };
+    let config = load_run(config_path)?;
     check_out(out)?;
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -127,7 +167,24 @@ pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(),
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
     let start = std::time::Instant::now();
-    let study = study(&config, runs, seed, &stop)?;
+    let study = match &config {
+        RunConfig::Arm(c) => study(
+            Target::Arm(c),
+            &c.study,
+            arm_gains(c)?.as_ref(),
+            runs,
+            seed,
+            &stop,
+        )?,
+        RunConfig::Robot(c) => study(
+            Target::Robot(c),
+            &c.study,
+            robot_gains(c)?.as_ref(),
+            runs,
+            seed,
+            &stop,
+        )?,
+    };
     let files = write_study(out, &study)?;
     let done = study.runs().len();
     if done < runs {
@@ -135,7 +192,7 @@ pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(),
     }
     println!(
         "{done} runs × {} laws in {:.1} s; wrote {} files to {}",
-        ARM_LAWS.len(),
+        LAWS.len(),
         start.elapsed().as_secs_f64(),
         files.len(),
         out.display()

@@ -127,6 +127,9 @@ pub struct RobotFile {
     pub simulation: RobotSimulationSection,
     #[serde(default)]
     pub disturbance: Vec<JointDisturbanceComponent>,
+    /// `[study]`: the perturbation ranges of `tvsmc study`.
+    #[serde(default)]
+    pub study: crate::study::sample::Ranges,
 }
 
 /// `[robot]`: the design model.
@@ -332,6 +335,8 @@ pub struct RobotConfig {
     /// `[scenario] path`: which path computes the gains (default numeric; the generated path
     /// is the controller compiled into the binary for a robot of the same kinematics).
     pub path: GainPath,
+    /// `[study]`: the perturbation ranges of `tvsmc study`.
+    pub study: crate::study::sample::Ranges,
 }
 
 /// `[sliding]` resolved: one value per joint.
@@ -519,7 +524,9 @@ impl RobotFile {
             feedforward,
             simulation: sim,
             disturbance,
+            study,
         } = self;
+        study.validate()?;
         if let Some(name) = &scenario.name {
             scenario_name(name)?;
         }
@@ -691,6 +698,7 @@ impl RobotFile {
             alpha,
             sliding,
             path: scenario.path.unwrap_or(GainPath::Numeric),
+            study,
         })
     }
 }

@@ -24,7 +24,8 @@ use crate::disturbance::shape;
 use crate::gains::{GainSource, Gains};
 use crate::law::sgn;
 use crate::law::Law;
-use crate::scenario::{tick_time, RunError};
+use crate::scenario::{tick_time, Measurement, RunError};
+use crate::study::sample::{quantize, VelocityEstimator};
 use tvsmc_core::chain::JointKind;
 
 /// A finished robot run.
@@ -102,6 +103,21 @@ pub fn simulate(
     gains: &dyn GainSource,
     law: &mut dyn Law,
 ) -> Result<RobotResult, RunError> {
+    simulate_measured(run, gains, law, None)
+}
+
+/// [`simulate`] with the law seeing the state through a study's [`Measurement`] (encoder,
+/// estimated rates, one tick of delay); the divergence bounds and the recording are of the
+/// true state.
+///
+/// # Panics
+/// As [`simulate`].
+pub fn simulate_measured(
+    run: &RobotRun,
+    gains: &dyn GainSource,
+    law: &mut dyn Law,
+    measurement: Option<&Measurement>,
+) -> Result<RobotResult, RunError> {
     let n = run.plant.chain.dof();
     assert_eq!(run.design.dof(), n, "design and plant joints");
     assert_eq!(gains.dims(), (2 * n, n), "gains for {n} joints");
@@ -137,6 +153,22 @@ pub fn simulate(
         .zip(&run.initial_offset)
         .map(|(a, b)| a + b)
         .collect();
+    let revolute = |i: usize| run.plant.chain.links[i].kind == JointKind::Revolute;
+    let mut encoder = measurement.filter(|m| m.encoder_counts > 0).map(|m| {
+        let est: Vec<VelocityEstimator> = (0..n)
+            .map(|i| {
+                let q = if revolute(i) {
+                    quantize(x[i], m.encoder_counts)
+                } else {
+                    x[i]
+                };
+                VelocityEstimator::new(tc, m.velocity_filter, q, x[n + i])
+            })
+            .collect();
+        (m.encoder_counts, est)
+    });
+    let delay = measurement.is_some_and(|m| m.delay);
+    let mut held: Option<Vec<f64>> = None;
     for k in 0..=ticks {
         let t = tick_time(k, tc);
         if k > 0 {
@@ -172,6 +204,17 @@ pub fn simulate(
                 });
             }
         }
+        if let Some((counts, est)) = &mut encoder {
+            for i in 0..n {
+                let q = if revolute(i) {
+                    quantize(x[i], *counts)
+                } else {
+                    x[i]
+                };
+                dx[i] = q - xs[i];
+                dx[n + i] = est[i].update(q) - xs[n + i];
+            }
+        }
         law.control(t, &g, &dx, &mut out);
         check_finite(t, &out.du, "du", "")?;
         check_finite(t, &out.sigma, "sigma", "")?;
@@ -187,6 +230,13 @@ pub fn simulate(
             saturations[i] += usize::from(clipped);
         }
         check_finite(t, &tau, "tau", "")?;
+        if delay {
+            // Apply the previous tick's torque (tick 0: its own); keep this one for the next.
+            match &mut held {
+                None => held = Some(tau.clone()),
+                Some(prev) => std::mem::swap(prev, &mut tau),
+            }
+        }
         disturbance_into(&run.disturbance, t, &mut dist);
         let (q, qd) = x.split_at(n);
         let (q_ref, qd_ref) = xs.split_at(n);
