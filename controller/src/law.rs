@@ -90,6 +90,7 @@ pub(crate) fn check_channels(m: usize, params: &[(&str, usize)]) {
 }
 
 /// Asserts the sizes [`Law::control`] requires for m channels.
+#[inline]
 pub(crate) fn check_sizes<R: Copy>(m: usize, g: &GainsView<'_, R>, dx: &[R], out: &Output<'_, R>) {
     assert_eq!(
         g.dims(),

@@ -30,6 +30,7 @@ fn dot<R: Float>(a: &[R], b: &[R]) -> R {
 
 /// Channel i of ω = T(t) Δx (24): ω_i = (ω_{2i}, ω_{2i+1}) = (c̃_i⁰ Δx, c̃_i¹ Δx) for
 /// μ = (2, …, 2).
+#[inline]
 pub fn omega_channel<R: Float>(g: &GainsView<'_, R>, dx: &[R], i: usize) -> [R; 2] {
     [dot(g.t_row(2 * i), dx), dot(g.t_row(2 * i + 1), dx)]
 }
@@ -67,6 +68,7 @@ impl<W> Feedback<W> {
     ///
     /// # Panics
     /// When m ≥ 3 and the workspace does not hold m² values.
+    #[inline]
     pub fn apply<R: Float>(&mut self, g: &GainsView<'_, R>, dx: &[R], v: &[R], du: &mut [R])
     where
         W: AsMut<[R]>,
