@@ -61,6 +61,45 @@ pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
     })
 }
 
+/// Why [`check_replaceable`] refuses a directory.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Refusal {
+    /// The path cannot be used at all (the reason, in words).
+    Unusable(String),
+    /// A non-empty directory that `marked` does not recognize as a command's earlier output.
+    Foreign,
+}
+
+/// Whether [`replace_dir`] may put a new directory at `out`: it is missing, an empty directory,
+/// or a directory `marked` recognizes as an earlier output of the same command (never a symbolic
+/// link, a file, or a path without a directory name).
+pub fn check_replaceable(out: &Path, marked: impl FnOnce(&Path) -> bool) -> Result<(), Refusal> {
+    let bad = |why: &str| Err(Refusal::Unusable(why.to_string()));
+    if out.file_name().is_none() {
+        return bad("names no directory (the path must end in a directory name)");
+    }
+    let meta = match std::fs::symlink_metadata(out) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return bad(&format!("cannot inspect it: {e}")),
+        Ok(m) => m,
+    };
+    if meta.file_type().is_symlink() {
+        return bad("is a symbolic link: give the directory itself");
+    }
+    if !meta.is_dir() {
+        return bad("exists and is not a directory");
+    }
+    let empty = match std::fs::read_dir(out) {
+        Ok(mut entries) => entries.next().is_none(),
+        Err(e) => return bad(&format!("cannot list the directory: {e}")),
+    };
+    if empty || marked(out) {
+        Ok(())
+    } else {
+        Err(Refusal::Foreign)
+    }
+}
+
 /// Fills a fresh temporary sibling directory of `out` with `fill`, then puts it in the place
 /// of `out` (a directory already there is removed only once the new one is in place; on any
 /// error the temporary directory is removed and `out` is left as it was). `tag` names the

@@ -400,11 +400,23 @@ pub(crate) fn render_all(
     Ok(written)
 }
 
-/// Draws `fig` to `stem.png` and `stem.svg`, atomically.
-pub(crate) fn render(
+/// A figure that draws itself on any plotters backend (a line figure here, a box plot in
+/// `crate::study::plot`), so that [`render`] writes both formats of every kind.
+pub(crate) trait Drawable {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
+}
+
+impl Drawable for Figure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        draw(root, self)
+    }
+}
+
+/// Draws `fig` to `stem.png` and `stem.svg`, atomically (`empty`: refused, nothing to plot).
+pub(crate) fn render<F: Drawable>(
     stem: &Path,
     empty: bool,
-    fig: &Figure,
+    fig: &F,
     size: (u32, u32),
 ) -> Result<[PathBuf; 2], PlotError> {
     let png = with_ext(stem, "png");
@@ -421,7 +433,7 @@ pub(crate) fn render(
     let tmp = output::temp_path(&png);
     let drawn = {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-        draw(&root, fig)
+        fig.draw(&root)
             .and_then(|()| root.present())
             .map_err(|e| e.to_string())
     };
@@ -434,7 +446,7 @@ pub(crate) fn render(
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
-        draw(&root, fig)
+        fig.draw(&root)
             .and_then(|()| root.present())
             .map_err(|e| fail(&svg, e.to_string()))?;
     }

@@ -127,7 +127,7 @@ fn pair(v: &[f64]) -> [f64; 2] {
 /// When `gains` is not sized for the arm (n = 4, m = 2): the simulator is the paper's arm.
 pub fn simulate(config: &Config, gains: &dyn GainSource) -> Result<Run, RunError> {
     config.validate()?;
-    run_validated(config, gains, config.law()?.as_mut())
+    run_loop(config, gains, config.law()?.as_mut(), None)
 }
 
 /// [`simulate`] with the law given (the config's `[sliding]` is not read): e.g. the config's
@@ -141,7 +141,7 @@ pub fn simulate_with(
     law: &mut dyn Law,
 ) -> Result<Run, RunError> {
     config.validate()?;
-    run_validated(config, gains, law)
+    run_loop(config, gains, law, None)
 }
 
 /// How a robustness study's controller sees the plant (`crate::study`), for the arm and a
@@ -180,16 +180,7 @@ pub fn simulate_realistic(
     run_loop(config, gains, law, Some(realism))
 }
 
-/// The run loop of [`simulate`] and [`simulate_with`] on a validated config.
-fn run_validated(
-    config: &Config,
-    gains: &dyn GainSource,
-    law: &mut dyn Law,
-) -> Result<Run, RunError> {
-    run_loop(config, gains, law, None)
-}
-
-/// The run loop, with a study's [`Realism`] or without.
+/// The run loop on a validated config, with a study's [`Realism`] or without.
 fn run_loop(
     config: &Config,
     gains: &dyn GainSource,

@@ -222,8 +222,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     let start = Instant::now();
     let stop = std::sync::atomic::AtomicBool::new(false);
     let target = super::study::Target::Arm(s3);
-    let done =
-        super::study::study_runs(target, &s3.study, &gsrc, STUDY_RUNS, 1, &stop, &|| {})?.len();
+    let done = super::study::study_runs(target, &gsrc, STUDY_RUNS, 1, &stop, &|| {})?.len();
     figs.push(Figure {
         key: "study_runs_per_min",
         what: "`tvsmc study` runs per minute (paper arm, s3, 20 s, 6 laws, all cores)",

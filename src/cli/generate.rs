@@ -59,7 +59,7 @@ use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
 use tvsmc_core::spatial::Inertia;
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
-use tvsmc_runtime::output::{replace_dir, OutputError};
+use tvsmc_runtime::output::{check_replaceable, replace_dir, OutputError, Refusal};
 
 /// `--inertials`: where the inertial parameters live in the generated code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -303,40 +303,22 @@ pub fn package_name(robot: &str) -> String {
 
 /// `--out` usable: missing, an empty directory, or a crate of an earlier `tvsmc generate`.
 fn check_out(out: &Path) -> Result<(), CliError> {
-    let bad = |why: String| Err(CliError::Usage(format!("--out {}: {why}", out.display())));
-    if out.file_name().is_none() {
-        return bad("names no directory (the path must end in a directory name)".into());
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return bad(format!("cannot inspect it: {e}")),
-        Ok(m) => m,
+    let marked = |out: &Path| {
+        std::fs::read_to_string(out.join("REPORT.md"))
+            .map(|t| t.lines().take(5).any(|l| l == REPORT_MARK))
+            .unwrap_or(false)
     };
-    if meta.file_type().is_symlink() {
-        return bad("is a symbolic link: give the directory itself".into());
-    }
-    if !meta.is_dir() {
-        return bad("exists and is not a directory".into());
-    }
-    let mut entries = match std::fs::read_dir(out) {
-        Ok(e) => e,
-        Err(e) => return bad(format!("cannot list the directory: {e}")),
-    };
-    if entries.next().is_none() {
-        return Ok(());
-    }
-    let ours = std::fs::read_to_string(out.join("REPORT.md"))
-        .map(|t| t.lines().take(5).any(|l| l == REPORT_MARK))
-        .unwrap_or(false);
-    if ours {
-        Ok(())
-    } else {
-        bad(format!(
-            "a non-empty directory that is not a crate written by tvsmc generate (no REPORT.md \
-             with the line \"{REPORT_MARK}\"): refusing to replace it; choose another directory \
-             or remove this one"
-        ))
-    }
+    check_replaceable(out, marked).map_err(|r| {
+        let why = match r {
+            Refusal::Unusable(why) => why,
+            Refusal::Foreign => format!(
+                "a non-empty directory that is not a crate written by tvsmc generate (no \
+                 REPORT.md with the line \"{REPORT_MARK}\"): refusing to replace it; choose \
+                 another directory or remove this one"
+            ),
+        };
+        CliError::Usage(format!("--out {}: {why}", out.display()))
+    })
 }
 
 /// Writes `files` (paths relative to `out`) into a temporary sibling of `out`, then puts it in

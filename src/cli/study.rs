@@ -47,12 +47,20 @@ pub enum Target<'a> {
     Robot(&'a RobotConfig),
 }
 
-impl Target<'_> {
+impl<'a> Target<'a> {
     /// Links (joints) sampled per run.
     fn links(self) -> usize {
         match self {
             Target::Arm(_) => 2,
             Target::Robot(c) => c.run.joints.len(),
+        }
+    }
+
+    /// The config's `[study]` ranges.
+    fn ranges(self) -> &'a Ranges {
+        match self {
+            Target::Arm(c) => &c.study,
+            Target::Robot(c) => &c.study,
         }
     }
 
@@ -82,7 +90,6 @@ impl Target<'_> {
 /// `progress` is called once per finished run.
 pub fn study_runs(
     target: Target<'_>,
-    ranges: &Ranges,
     gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
@@ -95,7 +102,7 @@ pub fn study_runs(
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let sample = Sample::draw(seed, i, target.links(), ranges);
+            let sample = Sample::draw(seed, i, target.links(), target.ranges());
             let metrics = LAWS
                 .iter()
                 .map(|&(law, _)| target.run(&sample, law, gains))
@@ -111,7 +118,6 @@ pub fn study_runs(
 /// The study as a [`Study`] (N runs of every law), without writing anything.
 pub fn study(
     target: Target<'_>,
-    ranges: &Ranges,
     gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
@@ -122,10 +128,16 @@ pub fn study(
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let finished = study_runs(target, ranges, gains, runs, seed, stop, &|| bar.inc(1))?;
+    let finished = study_runs(target, gains, runs, seed, stop, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let laws = LAWS.iter().map(|(_, name)| name.to_string()).collect();
-    Ok(Study::new(seed, runs, ranges.clone(), laws, finished)?)
+    Ok(Study::new(
+        seed,
+        runs,
+        target.ranges().clone(),
+        laws,
+        finished,
+    )?)
 }
 
 /// The arm config's gain path for the tvsmc laws (the design model's gains, the same every run).
@@ -167,24 +179,11 @@ pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(),
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
     let start = std::time::Instant::now();
-    let study = match &config {
-        RunConfig::Arm(c) => study(
-            Target::Arm(c),
-            &c.study,
-            arm_gains(c)?.as_ref(),
-            runs,
-            seed,
-            &stop,
-        )?,
-        RunConfig::Robot(c) => study(
-            Target::Robot(c),
-            &c.study,
-            robot_gains(c)?.as_ref(),
-            runs,
-            seed,
-            &stop,
-        )?,
+    let (target, gains) = match &config {
+        RunConfig::Arm(c) => (Target::Arm(c), arm_gains(c)?),
+        RunConfig::Robot(c) => (Target::Robot(c), robot_gains(c)?),
     };
+    let study = study(target, gains.as_ref(), runs, seed, &stop)?;
     let files = write_study(out, &study)?;
     let done = study.runs().len();
     if done < runs {

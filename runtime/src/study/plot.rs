@@ -25,10 +25,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::stats::quantile;
-use crate::output::{self, OutputError};
+use crate::output::OutputError;
 use crate::plot::{
-    ensure_font, fmt_num, log_range, padded_range, style_mesh, tick_formatter, with_ext,
-    DrawResult, PlotError, CAPTION_PX, FONT, MARGIN, PALETTE, SIZE_SINGLE, TITLE_PX, X_LABEL_AREA,
+    fmt_num, log_range, padded_range, style_mesh, tick_formatter, with_ext, DrawResult, Drawable,
+    PlotError, CAPTION_PX, FONT, MARGIN, PALETTE, SIZE_SINGLE, TITLE_PX, X_LABEL_AREA,
     Y_LABEL_AREA, Y_TICKS,
 };
 
@@ -199,42 +199,22 @@ pub fn box_plot(
     render(stem, &fig)
 }
 
-/// Draws `fig` to `stem.png` and `stem.svg`, atomically (as [`crate::plot`] does).
+/// Draws `fig` to `stem.png` and `stem.svg` with [`crate::plot`]'s writer, creating `stem`'s
+/// directory first.
 fn render(stem: &Path, fig: &BoxFigure) -> Result<[PathBuf; 2], PlotError> {
-    let png = with_ext(stem, "png");
-    let svg = with_ext(stem, "svg");
-    let fail = |path: &Path, message: String| PlotError::Draw {
-        path: path.to_path_buf(),
-        message,
-    };
     if let Some(parent) = stem.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(|source| OutputError {
             path: parent.to_path_buf(),
             source,
         })?;
     }
-    ensure_font().map_err(|m| fail(&png, m))?;
-    let tmp = output::temp_path(&png);
-    let drawn = {
-        let root = BitMapBackend::new(&tmp, SIZE_SINGLE).into_drawing_area();
-        draw(&root, fig)
-            .and_then(|()| root.present())
-            .map_err(|e| e.to_string())
-    };
-    if let Err(m) = drawn {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(&png, m));
+    crate::plot::render(stem, false, fig, SIZE_SINGLE)
+}
+
+impl Drawable for BoxFigure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        draw(root, self)
     }
-    output::commit(&tmp, &png)?;
-    let mut text = String::new();
-    {
-        let root = SVGBackend::with_string(&mut text, SIZE_SINGLE).into_drawing_area();
-        draw(&root, fig)
-            .and_then(|()| root.present())
-            .map_err(|e| fail(&svg, e.to_string()))?;
-    }
-    output::write_atomic(&svg, text.as_bytes())?;
-    Ok([png, svg])
 }
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &BoxFigure) -> DrawResult<DB> {

@@ -51,7 +51,7 @@ use std::path::{Path, PathBuf};
 use super::plot::box_plot;
 use super::sample::{Ranges, Sample};
 use super::stats::{paired, summarize, Paired, Summary};
-use crate::output::{replace_dir, OutputError};
+use crate::output::{check_replaceable, replace_dir, OutputError, Refusal};
 use crate::plot::PlotError;
 use crate::summary::{csv_field, fmt_sig};
 
@@ -581,45 +581,22 @@ pub fn summary_md(study: &Study) -> String {
 /// `out` usable by [`write_study`]: missing, an empty directory, or the output of an earlier study
 /// (its `summary.md` starts with [`MARK`]). Call it before a long study to fail early.
 pub fn check_out(out: &Path) -> Result<(), ReportError> {
-    let bad = |message: String| {
-        Err(ReportError::OutDir {
-            path: out.to_path_buf(),
-            message,
-        })
+    let marked = |out: &Path| {
+        std::fs::read_to_string(out.join("summary.md"))
+            .map(|t| t.lines().next() == Some(MARK))
+            .unwrap_or(false)
     };
-    if out.file_name().is_none() {
-        return bad("names no directory (the path must end in a directory name)".into());
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return bad(format!("cannot inspect it: {e}")),
-        Ok(m) => m,
-    };
-    if meta.file_type().is_symlink() {
-        return bad("is a symbolic link: give the directory itself".into());
-    }
-    if !meta.is_dir() {
-        return bad("exists and is not a directory".into());
-    }
-    match std::fs::read_dir(out) {
-        Ok(mut entries) => {
-            if entries.next().is_none() {
-                return Ok(());
-            }
-        }
-        Err(e) => return bad(format!("cannot list the directory: {e}")),
-    }
-    let ours = std::fs::read_to_string(out.join("summary.md"))
-        .map(|t| t.lines().next() == Some(MARK))
-        .unwrap_or(false);
-    if ours {
-        Ok(())
-    } else {
-        bad(format!(
-            "a non-empty directory that is not the output of a study (no summary.md starting \
-             with \"{MARK}\"): refusing to replace it; choose another directory or remove this one"
-        ))
-    }
+    check_replaceable(out, marked).map_err(|r| ReportError::OutDir {
+        path: out.to_path_buf(),
+        message: match r {
+            Refusal::Unusable(why) => why,
+            Refusal::Foreign => format!(
+                "a non-empty directory that is not the output of a study (no summary.md \
+                 starting with \"{MARK}\"): refusing to replace it; choose another directory or \
+                 remove this one"
+            ),
+        },
+    })
 }
 
 /// Writes every file of the module docs into `out` at once (module docs, "Writing"): the tables,

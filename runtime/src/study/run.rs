@@ -96,10 +96,10 @@ pub fn run_arm(
     let (mut c, realism) = perturbed(base, sample);
     c.sliding.law = law;
     let mut l = c.law()?;
-    match simulate_realistic(&c, gains, l.as_mut(), &realism) {
-        Ok(run) => {
+    or_diverged(
+        simulate_realistic(&c, gains, l.as_mut(), &realism).map(|run| {
             let m = compute(&run.samples, TRANSIENT_S);
-            Ok(RunMetrics {
+            RunMetrics {
                 rms_error: m.rms_err_mm,
                 max_error: m.max_err_mm,
                 chattering: m.chatter,
@@ -107,12 +107,17 @@ pub fn run_arm(
                 peak_torque: m.peak_tau,
                 clipped_ticks: run.saturations.iter().sum(),
                 diverged: false,
-            })
-        }
-        Err(RunError::Diverged { .. } | RunError::NonFinite { .. } | RunError::Gains { .. }) => {
-            Ok(RunMetrics::diverged())
-        }
-        Err(e) => Err(e),
+            }
+        }),
+    )
+}
+
+/// [`RunMetrics::diverged`] for a run that failed while it was simulated (a divergence, a
+/// non-finite value or gains: an error with a [`RunError::time`]); other errors stay errors.
+fn or_diverged(r: Result<RunMetrics, RunError>) -> Result<RunMetrics, RunError> {
+    match r {
+        Err(e) if e.time().is_some() => Ok(RunMetrics::diverged()),
+        r => r,
     }
 }
 
@@ -164,24 +169,19 @@ pub fn run_robot(
     let mut config = base.clone();
     config.sliding.law = law;
     let mut l = config.law()?;
-    match simulate_measured(&run, gains, l.as_mut(), Some(&measurement)) {
-        Ok(result) => {
-            let m = robot_metrics(&result.record, TRANSIENT_S);
-            Ok(RunMetrics {
-                rms_error: m.rms_tip_err_mm,
-                max_error: m.max_tip_err_mm,
-                chattering: m.chatter,
-                rms_torque: m.rms_tau,
-                peak_torque: m.peak_tau,
-                clipped_ticks: result.saturations.iter().sum(),
-                diverged: false,
-            })
+    let result = simulate_measured(&run, gains, l.as_mut(), Some(&measurement));
+    or_diverged(result.map(|result| {
+        let m = robot_metrics(&result.record, TRANSIENT_S);
+        RunMetrics {
+            rms_error: m.rms_tip_err_mm,
+            max_error: m.max_tip_err_mm,
+            chattering: m.chatter,
+            rms_torque: m.rms_tau,
+            peak_torque: m.peak_tau,
+            clipped_ticks: result.saturations.iter().sum(),
+            diverged: false,
         }
-        Err(RunError::Diverged { .. } | RunError::NonFinite { .. } | RunError::Gains { .. }) => {
-            Ok(RunMetrics::diverged())
-        }
-        Err(e) => Err(e),
-    }
+    }))
 }
 
 #[cfg(test)]
