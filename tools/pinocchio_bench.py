@@ -50,6 +50,13 @@ dtau/dq of one state against Pinocchio's Python bindings.
 With --tvsmc BIN it also runs `BIN bench --kv` in the same session, prints its lines that mention
 panda or ur5, and, where it has `gains_generated_ns_<robot>`, prints
 `ratio_generated_to_pinocchio_<robot>` = gains_generated_ns_<robot> / pinocchio_sum_ns_<robot>.
+
+With --native it also builds tvsmc as Pinocchio is built, for this machine's CPU (RUSTFLAGS="-C
+target-cpu=native", into target/pinocchio-bench/tvsmc-native), runs its bench and prints the same
+lines with the prefix `native_` and `ratio_native_generated_to_pinocchio_<robot>`: the comparison
+at equal instruction sets (AVX on both sides). The generated code is straight-line and about
+130 KB for Panda's gains, so it runs at the rate instructions are fetched; the shorter VEX
+encodings (three operands, no register copies) make it about a quarter faster.
 """
 import argparse
 import hashlib
@@ -217,6 +224,9 @@ def main():
     ap.add_argument("--library", action="store_true",
                     help="time the wheel's precompiled instantiations (libpinocchio_default) "
                          "instead of the header code compiled with -march=native")
+    ap.add_argument("--native", action="store_true",
+                    help="also build tvsmc with -C target-cpu=native (as Pinocchio is built, "
+                         "-march=native) and compare its bench too (keys native_*)")
     ap.add_argument("--states", type=int, default=1000)
     ap.add_argument("--repeats", type=int, default=11)
     ap.add_argument("--passes", type=int, default=2, help="batch = passes * states calls")
@@ -269,25 +279,57 @@ def main():
     sys.stdout.flush()
 
     if binary is not None:
-        t = subprocess.run([str(binary), "bench", "--kv"], capture_output=True, text=True,
-                           cwd=ROOT)
-        if t.returncode != 0:
-            sys.stderr.write(t.stdout + t.stderr)
-            die(f"`{binary} bench --kv` failed (exit {t.returncode})")
-        theirs = {}
-        for line in t.stdout.splitlines():
-            if "panda" in line or "ur5" in line:
-                print(line)
-                k, sep, v = line.partition("=")
-                if sep:
-                    theirs[k.strip()] = v.strip()
-        key = f"gains_generated_ns_{robot}"
-        if key in theirs:
-            try:
-                ratio = float(theirs[key]) / total
-                print(f"ratio_generated_to_pinocchio_{robot}={ratio:.3f}")
-            except ValueError:
-                print(f"# {key}={theirs[key]!r} is not a number: no ratio", file=sys.stderr)
+        theirs = run_bench(binary)
+        ratio(theirs, robot, total, "")
+
+    if args.native:
+        native = build_native()
+        theirs = run_bench(native, prefix="native_")
+        ratio(theirs, robot, total, "native_")
+
+
+def run_bench(binary, prefix=""):
+    """`binary bench --kv`: prints its lines that mention panda or ur5 (keys with `prefix`)."""
+    t = subprocess.run([str(binary), "bench", "--kv"], capture_output=True, text=True, cwd=ROOT)
+    if t.returncode != 0:
+        sys.stderr.write(t.stdout + t.stderr)
+        die(f"`{binary} bench --kv` failed (exit {t.returncode})")
+    theirs = {}
+    for line in t.stdout.splitlines():
+        if "panda" in line or "ur5" in line:
+            k, sep, v = line.partition("=")
+            if sep:
+                print(f"{prefix}{k.strip()}={v.strip()}")
+                theirs[k.strip()] = v.strip()
+    sys.stdout.flush()
+    return theirs
+
+
+def ratio(theirs, robot, total, prefix):
+    key = f"gains_generated_ns_{robot}"
+    if key in theirs:
+        try:
+            r = float(theirs[key]) / total
+            print(f"ratio_{prefix}generated_to_pinocchio_{robot}={r:.3f}")
+        except ValueError:
+            print(f"# {key}={theirs[key]!r} is not a number: no ratio", file=sys.stderr)
+
+
+def build_native():
+    """tvsmc built as Pinocchio is, for this machine's CPU: `cargo build --release` with
+    RUSTFLAGS="-C target-cpu=native" into target/pinocchio-bench/tvsmc-native (cargo rebuilds
+    what changed)."""
+    target = BUILD / "tvsmc-native"
+    env = dict(os.environ, RUSTFLAGS="-C target-cpu=native", CARGO_TARGET_DIR=str(target))
+    print("# cargo build --release --bin tvsmc with RUSTFLAGS='-C target-cpu=native' "
+          f"into {target.relative_to(ROOT)} (the first build takes a few minutes) ...",
+          file=sys.stderr)
+    r = subprocess.run(["cargo", "build", "--release", "--bin", "tvsmc"], cwd=ROOT, env=env,
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.stderr.write(r.stderr[-20000:])
+        die(f"cargo build (native) failed (exit {r.returncode})")
+    return target / "release" / "tvsmc"
 
 
 if __name__ == "__main__":

@@ -4,8 +4,8 @@
 //!
 //! Three functions are emitted; the trajectory stays outside, so one build serves every one:
 //! - `gains_from_jets(q, inertia, design)`: x*, u*, A, B, T, D, Λ (row-major) from the joint
-//!   jets, by M, Ṁ, M̈ along the reference (CRBA on jets) and ∂τ/∂q, ∂τ/∂q̇ (RNEA on vector
-//!   dual numbers): c̃_i⁰ = λ_i [M_i, 0], c̃_i¹ = λ_i [Ṁ_i, M_i],
+//!   jets, by M, Ṁ, M̈ along the reference (CRBA on jets), ∂τ/∂q and P = ∂(M q̇*)/∂q (RNEA on
+//!   vector dual numbers in q) and ∂τ/∂q̇ = Ṁ + P − Pᵀ: c̃_i⁰ = λ_i [M_i, 0], c̃_i¹ = λ_i [Ṁ_i, M_i],
 //!   c̃_i² = λ_i [M̈_i − (∂τ/∂q)_i, 2Ṁ_i − (∂τ/∂q̇)_i] (16), D_i (15), Λ = diag λ (13);
 //! - `control_from_jets(q, inertia, design, x, sliding)`: (τ, σ) of the continuous law
 //!   (33)–(41) on those gains;

@@ -452,6 +452,12 @@ impl<S: Scalar> Mechanical<S> for SerialChain<S> {
     fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U> {
         self.mass(q)
     }
+    /// M(q) w by the RNEA with the acceleration w, no velocity and no gravity: the chain is
+    /// rigid bodies and armatures (constant rotor inertias), so its velocity terms are the
+    /// Christoffel terms of M.
+    fn mass_times<U: Lift<S>>(&self, q: &[U], w: &[U]) -> Option<Vec<U>> {
+        Some(self.rnea_at(&self.transforms(q), None, Some(w), false))
+    }
 }
 
 #[cfg(test)]

@@ -15,7 +15,11 @@
 //! D_i = α_0^i c̃_i⁰ + α_1^i c̃_i¹ + c̃_i² (15), and Λ_ij = c̃_i¹ b_j = λ_i δ_ij (13), exactly:
 //! M⁻¹ appears only in the outputs A and B themselves. The same numbers as
 //! [`crate::placement::try_place_rows`] on the mechanical rows, to round-off (a test), for a
-//! fraction of the work: M to second order in t, and ∂τ/∂q, ∂τ/∂q̇ as values.
+//! fraction of the work: M to second order in t, and ∂τ/∂q, ∂τ/∂q̇ as values. For a plant
+//! whose velocity terms are the Christoffel terms of M (a serial chain,
+//! [`crate::plant::Mechanical::mass_times`]), ∂τ/∂q̇ = Ṁ + P − Pᵀ with P = ∂(M q̇*)/∂q
+//! ([`inverse_dynamics_partials_along`]): dual numbers in q only, a quarter fewer operations
+//! in the gains of Panda than dual numbers in q and q̇.
 //!
 //! Generic over the scalar and free of value-dependent branches, so it traces. Traced, its
 //! phases are sections of the generated code and its quantities carry names
@@ -27,6 +31,7 @@ use crate::linalg::{Ldlt, Mat};
 use crate::placement::Design;
 use crate::plant::{Mechanical, DIRECTIONS};
 use crate::real::{Real, Scalar};
+use core::ops::Range;
 use nalgebra::{Const, U1};
 use num_dual::DualSVec;
 
@@ -49,7 +54,8 @@ pub struct MechanicalGains<T> {
 }
 
 /// τ(q, q̇, q̈) and its partial derivatives ∂τ/∂q, ∂τ/∂q̇ (dof × dof, row i = ∂τ_i), by the
-/// inverse dynamics on vector dual numbers, [`DIRECTIONS`] directions a pass.
+/// inverse dynamics on vector dual numbers, [`DIRECTIONS`] directions a pass: the derivative of
+/// τ in every q_j and q̇_j (the reference of [`inverse_dynamics_partials_along`]).
 pub fn inverse_dynamics_partials<S: Scalar, P: Mechanical<S>>(
     plant: &P,
     q: &[S],
@@ -60,39 +66,95 @@ where
     DualSVec<S, DIRECTIONS>: Scalar,
 {
     let k = q.len();
-    let lift = |v: &[S]| -> Vec<DualSVec<S, DIRECTIONS>> {
-        v.iter().map(|&x| DualSVec::from_re(x)).collect()
-    };
-    let (q0, qd0, qdd0) = (lift(q), lift(qd), lift(qdd));
     let mut tau = vec![S::zero(); k];
     let (mut dq, mut dqd) = (Mat::zeros(k, k), Mat::zeros(k, k));
-    for first in (0..2 * k).step_by(DIRECTIONS) {
-        let width = DIRECTIONS.min(2 * k - first);
-        let (mut x, mut v) = (q0.clone(), qd0.clone());
-        for r in 0..width {
-            let seed = DualSVec::from_re(S::zero()).derivative(r);
-            let j = first + r;
-            if j < k {
-                x[j] += seed;
-            } else {
-                v[j - k] += seed;
-            }
-        }
-        let out = plant.inverse_dynamics(&x, &v, &qdd0);
+    for pass in passes(2 * k) {
+        let (x, v) = (seeded(q, 0, &pass), seeded(qd, k, &pass));
+        let out = plant.inverse_dynamics(&x, &v, &seeded(qdd, 0, &(0..0)));
         for (i, t) in out.iter().enumerate() {
             tau[i] = t.re;
-            let eps = t.eps.unwrap_generic(Const::<DIRECTIONS>, U1);
-            for r in 0..width {
-                let j = first + r;
+            for (j, e) in derivatives(t, &pass) {
                 if j < k {
-                    dq.set(i, j, eps[r]);
+                    dq.set(i, j, e);
                 } else {
-                    dqd.set(i, j - k, eps[r]);
+                    dqd.set(i, j - k, e);
                 }
             }
         }
     }
     (tau, dq, dqd)
+}
+
+/// The same as [`inverse_dynamics_partials`] along a reference whose Ṁ = Σ_k (∂M/∂q_k) q̇_k is
+/// known, with half the directions when the plant is Lagrangian ([`Mechanical::mass_times`]):
+/// its velocity terms are the Christoffel terms of M, h_i = Σ_jk Γ_ijk q̇_j q̇_k + g_i,
+/// Γ_ijk = ½(∂_k M_ij + ∂_j M_ik − ∂_i M_jk), so
+///
+/// ∂τ_i/∂q̇_l = Σ_k (∂_k M_il + ∂_l M_ik − ∂_i M_lk) q̇_k = Ṁ_il + P_il − P_li,
+///
+/// P = ∂(M(q) w)/∂q at w = q̇, exactly (no approximation). P and ∂τ/∂q come from one pass of
+/// dual numbers in the q directions (the chain's transforms shared); no direction in q̇.
+/// Otherwise, the dual numbers in q and q̇ of [`inverse_dynamics_partials`].
+pub fn inverse_dynamics_partials_along<S: Scalar, P: Mechanical<S>>(
+    plant: &P,
+    (q, qd, qdd): (&[S], &[S], &[S]),
+    m_dot: &Mat<S>,
+) -> (Vec<S>, Mat<S>, Mat<S>)
+where
+    DualSVec<S, DIRECTIONS>: Scalar,
+{
+    let k = q.len();
+    if plant.mass_times(q, qd).is_none() {
+        return inverse_dynamics_partials(plant, q, qd, qdd);
+    }
+    let mut tau = vec![S::zero(); k];
+    let (mut dq, mut p) = (Mat::zeros(k, k), Mat::zeros(k, k));
+    let none = 0..0;
+    for pass in passes(k) {
+        let (x, v) = (seeded(q, 0, &pass), seeded(qd, 0, &none));
+        let out = plant.inverse_dynamics(&x, &v, &seeded(qdd, 0, &none));
+        let momentum = (plant.mass_times(&x, &v)).expect("a Lagrangian plant: M(q) w");
+        for (i, (t, m)) in out.iter().zip(&momentum).enumerate() {
+            tau[i] = t.re;
+            derivatives(t, &pass).for_each(|(j, e)| dq.set(i, j, e));
+            derivatives(m, &pass).for_each(|(j, e)| p.set(i, j, e));
+        }
+    }
+    let p = p.named("p", "");
+    let dqd = Mat::from_fn(k, k, |i, l| m_dot.get(i, l) + p.get(i, l) - p.get(l, i));
+    (tau, dq, dqd)
+}
+
+/// The directions 0..count in passes of at most [`DIRECTIONS`].
+fn passes(count: usize) -> impl Iterator<Item = Range<usize>> {
+    (0..count)
+        .step_by(DIRECTIONS)
+        .map(move |first| first..count.min(first + DIRECTIONS))
+}
+
+/// `v` as dual numbers; entry j is direction `offset + j`, seeded (a unit derivative in its
+/// lane) when `pass` holds it.
+fn seeded<S: Scalar>(v: &[S], offset: usize, pass: &Range<usize>) -> Vec<DualSVec<S, DIRECTIONS>> {
+    (v.iter().enumerate())
+        .map(|(j, &x)| {
+            let d = DualSVec::from_re(x);
+            if pass.contains(&(offset + j)) {
+                d + DualSVec::from_re(S::zero()).derivative(offset + j - pass.start)
+            } else {
+                d
+            }
+        })
+        .collect()
+}
+
+/// (direction, derivative of `y` in it) for the directions of `pass`.
+fn derivatives<S: Scalar>(
+    y: &DualSVec<S, DIRECTIONS>,
+    pass: &Range<usize>,
+) -> impl Iterator<Item = (usize, S)> {
+    let eps = y.eps.unwrap_generic(Const::<DIRECTIONS>, U1);
+    let first = pass.start;
+    pass.clone().map(move |j| (j, eps[j - first]))
 }
 
 /// The gains at one time from the joint jets q*(t) (valid to second order: q*, q̇*, q̈*).
@@ -127,8 +189,10 @@ where
     let m = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(0));
     let md = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(1));
     let mdd = Mat::from_fn(k, k, |i, j| mj.get(i, j).derivative(2)).named_dot("m", "_ddot");
-    S::section("reference input u* = τ(q*, q̇*, q̈*) and ∂τ/∂q, ∂τ/∂q̇ (RNEA on dual numbers)");
-    let (us, dq, dqd) = inverse_dynamics_partials(plant, &qv, &qdv, &qddv);
+    S::section(
+        "reference input u* = τ(q*, q̇*, q̈*), ∂τ/∂q and P = ∂(M q̇*)/∂q (RNEA on dual numbers in q), ∂τ/∂q̇ = Ṁ + P − Pᵀ",
+    );
+    let (us, dq, dqd) = inverse_dynamics_partials_along(plant, (&qv, &qdv, &qddv), &md);
     let us: Vec<S> = (us.into_iter().enumerate())
         .map(|(i, u)| u.named_with("", || format!("u{}_ref", i + 1)))
         .collect();

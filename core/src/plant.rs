@@ -80,6 +80,15 @@ pub trait Mechanical<S: Scalar>: Plant<S> {
     fn inverse_dynamics<U: Lift<S>>(&self, q: &[U], qd: &[U], qdd: &[U]) -> Vec<U>;
     /// The mass matrix M(q), with f = (q̇, M⁻¹(u − C q̇)).
     fn mass_matrix<U: Lift<S>>(&self, q: &[U]) -> Mat<U>;
+    /// M(q) w, for a plant whose velocity terms are those of its mass matrix (a Lagrangian plant
+    /// with kinetic energy ½ q̇ᵀ M(q) q̇ and no other velocity dependence: rigid bodies, constant
+    /// rotor inertias). Then C q̇ is made of the Christoffel symbols of M and
+    /// ∂τ/∂q̇ = Ṁ + P − Pᵀ with P = ∂(M(q) w)/∂q at w = q̇ ([`crate::closed_form`]), fewer
+    /// operations than the derivative of the inverse dynamics in q̇. `None` (the default): the
+    /// plant makes no such claim, and ∂τ/∂q̇ comes from the inverse dynamics.
+    fn mass_times<U: Lift<S>>(&self, _q: &[U], _w: &[U]) -> Option<Vec<U>> {
+        None
+    }
     /// The letter of the generalized coordinates in names (`q1_ref`, `th1_ref_dot`, …).
     fn coordinate(&self) -> &'static str {
         "q"

@@ -9,7 +9,9 @@ use num_dual::Dual64;
 use serde::Deserialize;
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::chain::{ChainParams, JointKind, Link, Placement, SerialChain};
-use tvsmc_core::closed_form::mechanical_gains;
+use tvsmc_core::closed_form::{
+    inverse_dynamics_partials, inverse_dynamics_partials_along, mechanical_gains,
+};
 use tvsmc_core::jet::Jet;
 use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, rows_of, RowsMethod};
 use tvsmc_core::placement::{rates, try_place_rows, values, Design};
@@ -384,26 +386,55 @@ fn rnea_derivatives(chain: &SerialChain<f64>, q: &[f64], v: &[f64], a: &[f64]) -
     })
 }
 
+/// (∂τ/∂q, ∂τ/∂q̇) row-major by `closed_form::inverse_dynamics_partials_along`: ∂τ/∂q̇ =
+/// Ṁ + P − Pᵀ, with Ṁ along q(t) = q + v t (CRBA on jets).
+fn lagrangian_derivatives(
+    chain: &SerialChain<f64>,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> [Vec<f64>; 2] {
+    let jq: Vec<Jet<f64, 2>> = (0..q.len())
+        .map(|i| Jet::from_taylor(&[q[i], v[i]]))
+        .collect();
+    let mj = chain.mass_matrix(&jq);
+    let m_dot =
+        tvsmc_core::linalg::Mat::from_fn(q.len(), q.len(), |i, j| mj.get(i, j).derivative(1));
+    let (_, dq, dv) = inverse_dynamics_partials_along(chain, (q, v, a), &m_dot);
+    [dq.values(), dv.values()]
+}
+
 fn against_pinocchio(robot: &str, dof: usize) {
     const TOL: f64 = 1e-10;
     let fx = fixture(robot);
     assert_eq!(fx.links.len(), dof);
     assert!(fx.states.len() >= 20);
     let chain = fx.chain().model::<f64>();
-    let mut worst = [0.0f64; 5];
+    let mut worst = [0.0f64; 7];
     for (k, s) in fx.states.iter().enumerate() {
         let flat = |m: &[Vec<f64>]| m.concat();
         let [dq, dv] = rnea_derivatives(&chain, &s.q, &s.v, &s.a);
+        let [ldq, ldv] = lagrangian_derivatives(&chain, &s.q, &s.v, &s.a);
         let errs = [
             rel_err(&chain.mass(&s.q).values(), &flat(&s.m)),
             rel_err(&chain.rnea(&s.q, &s.v, &s.a), &s.tau),
             rel_err(&dq, &flat(&s.dtau_dq)),
             rel_err(&dv, &flat(&s.dtau_dv)),
             rel_err(&chain.tip_position(&s.q), &s.tip_position),
+            rel_err(&ldq, &flat(&s.dtau_dq)),
+            rel_err(&ldv, &flat(&s.dtau_dv)),
         ];
         for (i, (e, name)) in errs
             .iter()
-            .zip(["M", "tau", "dtau_dq", "dtau_dv", "tip_position"])
+            .zip([
+                "M",
+                "tau",
+                "dtau_dq",
+                "dtau_dv",
+                "tip_position",
+                "dtau_dq (Lagrangian)",
+                "dtau_dv = Mdot + P - P^T",
+            ])
             .enumerate()
         {
             assert!(
@@ -413,7 +444,7 @@ fn against_pinocchio(robot: &str, dof: usize) {
             worst[i] = worst[i].max(*e);
         }
     }
-    eprintln!("{robot}: worst relative errors M, tau, dtau_dq, dtau_dv, tip = {worst:?}");
+    eprintln!("{robot}: worst relative errors M, tau, dtau_dq, dtau_dv, tip, Lagrangian dtau_dq, dtau_dv = {worst:?}");
 }
 
 #[test]
@@ -456,6 +487,31 @@ fn dual_derivatives_are_consistent() {
             .collect();
         assert!(rel_err(&rate, &chain_rule) < 1e-12);
     }
+}
+
+/// ∂τ/∂q̇ = Ṁ + P − Pᵀ (P = ∂(M q̇)/∂q, `closed_form::inverse_dynamics_partials_along`) equals
+/// the dual numbers in q̇ of the inverse dynamics on the general chain (revolute and prismatic
+/// joints, oblique axes, armatures), and its ∂τ/∂q those in q; a plant that makes no
+/// Lagrangian claim (the paper's arm model) gets the dual numbers in both.
+#[test]
+fn lagrangian_velocity_partials_equal_the_dual_ones() {
+    let chain = general().model::<f64>();
+    let n = chain.dof();
+    let mut rng = Rng(0x0dd_ba11_cafe_f00d);
+    for _ in 0..20 {
+        let (q, v, a) = (rng.vec(n, 3.0), rng.vec(n, 2.0), rng.vec(n, 2.0));
+        let [dq, dv] = rnea_derivatives(&chain, &q, &v, &a);
+        let [ldq, ldv] = lagrangian_derivatives(&chain, &q, &v, &a);
+        assert!(rel_err(&ldq, &dq) < 1e-13, "dtau/dq");
+        let e = rel_err(&ldv, &dv);
+        assert!(e < 1e-12, "dtau/dqd: relative {e:.2e}");
+    }
+    let arm = ArmParams::paper().model::<f64>();
+    assert!(arm.mass_times(&[0.1, 0.2], &[0.3, 0.4]).is_none());
+    let m_dot = tvsmc_core::linalg::Mat::zeros(2, 2);
+    let (q, v, a) = ([0.1, 0.2], [0.3, -0.4], [0.5, 0.6]);
+    let along = inverse_dynamics_partials_along(&arm, (&q, &v, &a), &m_dot);
+    assert_eq!(along, inverse_dynamics_partials(&arm, &q, &v, &a));
 }
 
 #[test]

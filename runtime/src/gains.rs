@@ -122,9 +122,12 @@ impl Gains {
         ]
     }
 
-    /// True when every value is finite.
+    /// True when every value is finite (checked every tick: a branch-free pass per quantity,
+    /// which the compiler vectorizes, instead of stopping at the first non-finite value).
     pub fn is_finite(&self) -> bool {
-        self.values().all(f64::is_finite)
+        self.parts()
+            .iter()
+            .all(|v| v.iter().fold(true, |ok, x| ok & x.is_finite()))
     }
 
     /// The largest difference to `other`, quantity by quantity relative to the largest entry

@@ -320,6 +320,11 @@ fn robots() -> Result<Vec<Figure>, CliError> {
             &sliding,
         ));
     });
+    // The generated function alone, on precomputed jets (no reference, no copy, no check).
+    let bare = ns_per_call(11, 100, |k| {
+        let (q, _) = &jets[k % jets.len()];
+        black_box(panda::gains_from_jets(black_box(q), &inertia, &design));
+    });
     let mut robot = tvsmc_runtime::robot::simulator::Robot::new(&config.run.plant);
     let h = config.run.step;
     let rk4 = ns_per_call(11, 1000, |k| {
@@ -350,6 +355,12 @@ fn robots() -> Result<Vec<Figure>, CliError> {
             key: "gains_generated_ns_panda",
             what: "gains of the 7-joint Panda, generated (gains_into)",
             value: gains_generated,
+            unit: "ns",
+        },
+        Figure {
+            key: "gains_from_jets_ns_panda",
+            what: "Panda gains_from_jets alone (generated; jets precomputed)",
+            value: bare,
             unit: "ns",
         },
         Figure {
