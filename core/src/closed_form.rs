@@ -226,9 +226,11 @@ where
             a.set(k + i, j, sol[i]);
         }
     }
-    for (j, col) in minv_cols.iter().enumerate() {
-        for i in 0..k {
-            b.set(k + i, j, col[i]);
+    // M⁻¹ is symmetric: its lower triangle from the solves (the back substitution stops at
+    // row j for column j: the entries above are never read, so the trace drops them)
+    for i in 0..k {
+        for j in 0..k {
+            b.set(k + i, j, minv_cols[i.min(j)][i.max(j)]);
         }
     }
     let (a, b) = (a.named("a", "(55)"), b.named("b", "(55)"));
