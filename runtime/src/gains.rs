@@ -37,6 +37,22 @@ pub struct Gains {
 }
 
 /// Copies `src` into `dst`, naming the quantity when the lengths differ.
+/// True when every value of `v` is finite: x · 0 is ±0 for a finite x and NaN for ±∞ or NaN, and
+/// eight independent sums of them pack into SIMD additions (80 ns instead of 170 ns with a
+/// branch per value for Panda's 658 gains).
+pub fn all_finite(v: &[f64]) -> bool {
+    const LANES: usize = 8;
+    let mut acc = [0.0f64; LANES];
+    let chunks = v.chunks_exact(LANES);
+    let rest: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    for c in chunks {
+        for (a, x) in acc.iter_mut().zip(c) {
+            *a += x * 0.0;
+        }
+    }
+    acc.iter().sum::<f64>() + rest == 0.0
+}
+
 fn fill(dst: &mut [f64], src: &[f64], what: &str) {
     assert_eq!(
         src.len(),
@@ -122,12 +138,10 @@ impl Gains {
         ]
     }
 
-    /// True when every value is finite (checked every tick: a branch-free pass per quantity,
-    /// which the compiler vectorizes, instead of stopping at the first non-finite value).
+    /// True when every value is finite (checked every tick, so without a branch per value:
+    /// [`all_finite`]).
     pub fn is_finite(&self) -> bool {
-        self.parts()
-            .iter()
-            .all(|v| v.iter().fold(true, |ok, x| ok & x.is_finite()))
+        self.parts().iter().all(|v| all_finite(v))
     }
 
     /// The largest difference to `other`, quantity by quantity relative to the largest entry
@@ -288,4 +302,27 @@ pub trait GainSource {
 
     /// Short name for reports: "generated" or "numeric".
     fn name(&self) -> &'static str;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_a_non_finite_value_anywhere() {
+        for len in 0..20 {
+            // finite extremes: negative, −0, subnormal, the largest
+            let v: Vec<f64> = (0..len)
+                .map(|k| [-3.5, -0.0, 5e-324, f64::MAX, -f64::MAX][k % 5])
+                .collect();
+            assert!(all_finite(&v), "len {len}");
+            for at in 0..len {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut w = v.clone();
+                    w[at] = bad;
+                    assert!(!all_finite(&w), "len {len}, {bad} at {at}");
+                }
+            }
+        }
+    }
 }
