@@ -104,16 +104,16 @@ where
     DualSVec<S, DIRECTIONS>: Scalar,
 {
     let k = q.len();
-    if plant.mass_times(q, qd).is_none() {
-        return inverse_dynamics_partials(plant, q, qd, qdd);
-    }
     let mut tau = vec![S::zero(); k];
     let (mut dq, mut p) = (Mat::zeros(k, k), Mat::zeros(k, k));
     let none = 0..0;
     for pass in passes(k) {
         let (x, v) = (seeded(q, 0, &pass), seeded(qd, 0, &none));
+        // whether the plant is Lagrangian is a property of its type: known at the first pass
+        let Some(momentum) = plant.mass_times(&x, &v) else {
+            return inverse_dynamics_partials(plant, q, qd, qdd);
+        };
         let out = plant.inverse_dynamics(&x, &v, &seeded(qdd, 0, &none));
-        let momentum = (plant.mass_times(&x, &v)).expect("a Lagrangian plant: M(q) w");
         for (i, (t, m)) in out.iter().zip(&momentum).enumerate() {
             tau[i] = t.re;
             derivatives(t, &pass).for_each(|(j, e)| dq.set(i, j, e));
