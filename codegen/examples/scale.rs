@@ -1,9 +1,12 @@
-//! Scale study: the generator on planar n-link arms, n = 2 … max, μ = (2, …, 2) (the README's
+//! Scale study: the generator on planar n-link arms, n = 2 … max, μ = (2, …, 2), and (with
+//! `--spatial`) on the two shipped spatial robots, Panda (7 DOF) and UR5 (6 DOF) (the README's
 //! "Scale study").
 //!
 //!     cargo run --release -p tvsmc-codegen --example scale -- --max 6 --callgrind
+//!     cargo run --release -p tvsmc-codegen --example scale -- --spatial --no-planar --callgrind
 //!
-//! (`-- --help` lists the options.) For each n, `targets::nlink_with(n, …)` is emitted twice:
+//! (`-- --help` lists the options; `--no-planar` skips the planar series, `--min`/`--max` bound
+//! it.) For each n, `targets::nlink_with(n, …)` is emitted twice:
 //! *split*, bodies of more than `--split` statements as `#[inline(never)]` parts (the emitter's
 //! default, what build.rs emits), and *one body*, `split_at: None` (the same code while no body
 //! is that long). Each emission is
@@ -21,8 +24,18 @@
 //!    calls included, `valgrind --tool=callgrind --toggle-collect`), a figure that does not
 //!    depend on the machine's load.
 //!
-//! Prints the Markdown table of the README and writes `OUT/scale.md`, `OUT/scale.csv` (every
-//! figure), `OUT/scale.png` and `OUT/scale.svg` (`docs/scale.png`). One rustc runs at a time.
+//! The spatial series goes through the same steps for the split variant only (the emitter's
+//! default), in `OUT/<panda|ur5>/split/`: `robot::robot` as build.rs emits it (inertials as an
+//! input), with the benchmark [`ROBOT_WRAPPER`] (`gains_from_jets`, `control_from_jets`,
+//! `t_rate_from_jets` on 64 joint-sine jets). Expected values: `closed_form::mechanical_gains`
+//! on f64 (Ṫ its `t_dot`), and for the controller map the continuous law
+//! (`sliding::continuous`) on those gains, τ = u* + Δu, as `tests/generated_robots.rs` checks
+//! it.
+//!
+//! Prints the Markdown tables of the README and writes `OUT/scale.md`; for the planar series
+//! `OUT/scale.csv` (every figure), `OUT/scale.png` and `OUT/scale.svg` (`docs/scale.png`); for
+//! the spatial series `OUT/scale-spatial.csv` (every figure, one row per robot). One rustc runs
+//! at a time.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -32,14 +45,18 @@ use std::time::Instant;
 
 use clap::{CommandFactory, Parser};
 use plotters::prelude::*;
-use tvsmc_codegen::emit::{EmitOptions, EmittedFn, DEFAULT_SPLIT_AT};
-use tvsmc_codegen::targets::{nlink_with, NLINK_JET_LEN};
+use tvsmc_codegen::emit::{EmitOptions, Emitted, EmittedFn, DEFAULT_SPLIT_AT};
+use tvsmc_codegen::robot::{robot, Inertials, RobotTarget};
+use tvsmc_codegen::targets::{default_sliding, nlink_with, Shipped, NLINK_JET_LEN, PANDA, UR5};
+use tvsmc_core::chain::ChainParams;
+use tvsmc_core::closed_form::mechanical_gains;
 use tvsmc_core::jet::Jet;
-use tvsmc_core::layout;
+use tvsmc_core::layout::{self, CHAIN_JET_LEN};
+use tvsmc_core::linalg::Mat;
 use tvsmc_core::narm::NLinkArm;
 use tvsmc_core::numeric::{analyze, gains_at, gains_from_jets, GainsAt};
 use tvsmc_core::placement::Design;
-use tvsmc_core::reference::JointReference;
+use tvsmc_core::reference::{JointReference, JointSine};
 use tvsmc_core::sliding::{continuous, Channel};
 
 /// Scale study of the generator on planar n-link arms (see the doc of
@@ -65,6 +82,12 @@ struct Args {
     /// Also count instructions per call with valgrind's callgrind.
     #[arg(long)]
     callgrind: bool,
+    /// Also run the spatial series: the shipped Panda and UR5.
+    #[arg(long)]
+    spatial: bool,
+    /// Skip the planar series (with --spatial: the spatial series alone).
+    #[arg(long)]
+    no_planar: bool,
 }
 
 /// The functions `targets::nlink_with` emits, in table order.
@@ -80,10 +103,12 @@ const RUNS: usize = 3;
 /// Calls of a function under callgrind.
 const CALLS: usize = 1000;
 
-/// The benchmark's `main.rs`, the same for every n. `main INPUTS` checks and times every
-/// function, printing `NAME NS VALUES…` per line; `main INPUTS NAME CALLS` only calls one
-/// function, for callgrind.
-const WRAPPER: &str = r#"// Written by codegen/examples/scale.rs: the benchmark of gen.rs.
+/// What the two benchmark wrappers share: the `libm` shim, `gen.rs`, the timing and checking
+/// (`study`), reading the inputs. `main INPUTS` checks and times every function, printing
+/// `NAME NS VALUES…` per line; `main INPUTS NAME CALLS` only calls one function, for callgrind.
+macro_rules! wrapper_common {
+    () => {
+        r#"// Written by codegen/examples/scale.rs: the benchmark of gen.rs.
 
 /// The `libm` functions the emitter may call (`graph::Func`, `Func2`), on `std`.
 #[allow(dead_code)]
@@ -164,14 +189,29 @@ fn gains_values(g: gen::Gains) -> Vec<f64> {
     [&g.xs[..], &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda].concat()
 }
 
-fn main() {
+/// The arrays of the inputs file (one a line) and the mode: `Some((NAME, CALLS))` to only
+/// call NAME.
+fn read_args() -> (Vec<Vec<f64>>, Option<(String, usize)>) {
     let args: Vec<String> = std::env::args().collect();
     let text = std::fs::read_to_string(&args[1]).expect("the inputs file");
     let v: Vec<Vec<f64>> = text
         .lines()
         .map(|l| l.split_whitespace().map(|x| x.parse().expect("a number")).collect())
         .collect();
-    let mode = args.get(3).map(|c| (args[2].as_str(), c.parse().expect("a number of calls")));
+    let mode = args.get(3).map(|c| (args[2].clone(), c.parse().expect("a number of calls")));
+    (v, mode)
+}
+"#
+    };
+}
+
+/// The benchmark's `main.rs` for the planar arm, the same for every n.
+const WRAPPER: &str = concat!(
+    wrapper_common!(),
+    r#"
+fn main() {
+    let (v, mode) = read_args();
+    let mode = mode.as_ref().map(|(f, c)| (f.as_str(), *c));
     let (t0, rv, mv, dv) = (v[0][0], arr(&v[1]), arr(&v[2]), arr(&v[3]));
     let (xv, sv) = (arr(&v[4]), arr(&v[5]));
     let qs: Vec<_> = v[6..].iter().map(|q| arr(q)).collect();
@@ -192,7 +232,35 @@ fn main() {
     let t_dot = |r: gen::TRate| r.t_dot.to_vec();
     study("t_rate_from_jets", mode, |k| t_rate(q(k), m(), d()), t_dot);
 }
-"#;
+"#
+);
+
+/// The benchmark's `main.rs` for a robot (`robot::robot`): inputs inertia, design, x, sliding,
+/// then the joint jets.
+const ROBOT_WRAPPER: &str = concat!(
+    wrapper_common!(),
+    r#"
+fn main() {
+    let (v, mode) = read_args();
+    let mode = mode.as_ref().map(|(f, c)| (f.as_str(), *c));
+    let (mv, dv, xv, sv) = (arr(&v[0]), arr(&v[1]), arr(&v[2]), arr(&v[3]));
+    let qs: Vec<_> = v[4..].iter().map(|q| arr(q)).collect();
+    // every input passes through black_box at every call, so that nothing is hoisted
+    let q = |k: usize| black_box(&qs[k % qs.len()]);
+    let (m, d) = (|| black_box(&mv), || black_box(&dv));
+    let (x, s) = (|| black_box(&xv), || black_box(&sv));
+
+    let from_jets = black_box(gen::gains_from_jets as fn(&_, &_, &_) -> _);
+    study("gains_from_jets", mode, |k| from_jets(q(k), m(), d()), gains_values);
+    let control = black_box(gen::control_from_jets as fn(&_, &_, &_, &_, &_) -> _);
+    let tau_sigma = |c: gen::Control| [c.tau, c.sigma].concat();
+    study("control_from_jets", mode, |k| control(q(k), m(), d(), x(), s()), tau_sigma);
+    let t_rate = black_box(gen::t_rate_from_jets as fn(&_, &_, &_) -> _);
+    let t_dot = |r: gen::TRate| r.t_dot.to_vec();
+    study("t_rate_from_jets", mode, |k| t_rate(q(k), m(), d()), t_dot);
+}
+"#
+);
 
 /// One emission of one n, compiled and run.
 #[derive(Clone)]
@@ -262,6 +330,87 @@ fn gains_values(g: &GainsAt) -> Vec<f64> {
     [&g.xs[..], &g.us, &mats.concat()].concat()
 }
 
+/// The state x = x* + (0.01 rad, −0.02 rad/s), the channel gains s0 = 10, q = 0.5, k = 5 (as
+/// `tvsmc bench`), and (τ, σ) of the continuous law (33)–(41) there, by the numeric path.
+fn law_at(
+    (xs, us): (&[f64], &[f64]),
+    (t, d, lambda): (&Mat<f64>, &Mat<f64>, &Mat<f64>),
+    mu: &[usize],
+    alpha: &[Vec<f64>],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = us.len();
+    let x: Vec<f64> = (xs.iter().enumerate())
+        .map(|(i, v)| v + if i < n { 0.01 } else { -0.02 })
+        .collect();
+    let sliding = default_sliding(n);
+    let channels: Vec<Channel<f64>> = (0..n)
+        .map(|i| Channel {
+            s: vec![sliding[i]; mu[i] - 1],
+            q: sliding[n + i],
+            k: sliding[2 * n + i],
+        })
+        .collect();
+    let dx: Vec<f64> = x.iter().zip(xs).map(|(a, b)| a - b).collect();
+    let (du, sigma) = continuous(t, d, lambda, mu, alpha, &channels, &dx);
+    let tau: Vec<f64> = us.iter().zip(&du).map(|(u, d)| u + d).collect();
+    (x, sliding, [tau, sigma].concat())
+}
+
+/// Writes one array a line.
+fn write_lines(path: &Path, lines: &[Vec<f64>]) {
+    let text: Vec<String> = (lines.iter())
+        .map(|l| {
+            l.iter()
+                .map(|v| format!("{v:?}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect();
+    write(path, &(text.join("\n") + "\n"));
+}
+
+/// Writes the benchmark's inputs for a robot to `path` (inertia, design, x, sliding, then the
+/// joint jets, smooth joint sines) and returns what each function must compute from them, by
+/// the numeric path (`closed_form::mechanical_gains` on f64).
+fn robot_inputs(chain: &ChainParams, path: &Path) -> BTreeMap<&'static str, Vec<f64>> {
+    let model = chain.model::<f64>();
+    let n = model.dof();
+    let design = Design::default_for(n);
+    let sine = JointSine {
+        center: (0..n).map(|i| 0.1 * i as f64 - 0.2).collect(),
+        amplitude: vec![0.4; n],
+        period: (0..n).map(|i| 3.0 + 0.5 * i as f64).collect(),
+        phase: (0..n).map(|i| 0.7 * i as f64).collect(),
+    };
+    let qs: Vec<Vec<Jet<f64, CHAIN_JET_LEN>>> = (0..Q_SAMPLES)
+        .map(|k| sine.joints(Jet::variable(T_CHECK + 0.17 * k as f64)))
+        .collect();
+    let g = mechanical_gains(&model, &qs[0], &design);
+    let (x, sliding, tau_sigma) = law_at(
+        (&g.xs, &g.us),
+        (&g.t, &g.d, &g.lambda),
+        &vec![2; n],
+        &design.alpha,
+    );
+    let mut lines = vec![
+        layout::chain_inertia(&model),
+        layout::design(&design),
+        x,
+        sliding,
+    ];
+    lines.extend(qs.iter().map(|q| layout::joint_jets(q)));
+    write_lines(path, &lines);
+    let mats = [&g.a, &g.b, &g.t, &g.d, &g.lambda].map(|m| m.values());
+    BTreeMap::from([
+        (
+            "gains_from_jets",
+            [&g.xs[..], &g.us, &mats.concat()].concat(),
+        ),
+        ("control_from_jets", tau_sigma),
+        ("t_rate_from_jets", g.t_dot.values()),
+    ])
+}
+
 /// Writes the benchmark's inputs for the n-link arm to `path` (one array per line: t, reference,
 /// model, design, x, sliding, then the joint jets) and returns what each function must compute
 /// from them, by the numeric path.
@@ -271,29 +420,12 @@ fn inputs(n: usize, path: &Path) -> BTreeMap<&'static str, Vec<f64>> {
     let design = Design::default_for(n);
     let s = analyze(&arm, &reference, 0.0).expect("STEP 1 on the n-link arm");
     let at = gains_at(&arm, &reference, &design, &s, T_CHECK).expect("numeric gains");
-    // x = x*(t) + (0.01 rad, −0.02 rad/s); s0 = 10, q = 0.5, k = 5 (as `tvsmc bench`)
-    let x: Vec<f64> = (at.xs.iter().enumerate())
-        .map(|(i, v)| v + if i < n { 0.01 } else { -0.02 })
-        .collect();
-    let sliding = [vec![10.0; n], vec![0.5; n], vec![5.0; n]].concat();
-    let channels: Vec<Channel<f64>> = (0..n)
-        .map(|i| Channel {
-            s: vec![sliding[i]; s.mu[i] - 1],
-            q: sliding[n + i],
-            k: sliding[2 * n + i],
-        })
-        .collect();
-    let dx: Vec<f64> = x.iter().zip(&at.xs).map(|(a, b)| a - b).collect();
-    let (du, sigma) = continuous(
-        &at.t_mat,
-        &at.d,
-        &at.lambda,
+    let (x, sliding, tau_sigma) = law_at(
+        (&at.xs, &at.us),
+        (&at.t_mat, &at.d, &at.lambda),
         &s.mu,
         &design.alpha,
-        &channels,
-        &dx,
     );
-    let tau: Vec<f64> = at.us.iter().zip(&du).map(|(u, d)| u + d).collect();
     let qs: Vec<Vec<Jet<f64, NLINK_JET_LEN>>> = (0..Q_SAMPLES)
         .map(|k| reference.joints(Jet::variable(0.17 * k as f64)))
         .collect();
@@ -308,26 +440,25 @@ fn inputs(n: usize, path: &Path) -> BTreeMap<&'static str, Vec<f64>> {
         sliding,
     ];
     lines.extend(qs.iter().map(|q| layout::joint_jets(q)));
-    let text: Vec<String> = (lines.iter())
-        .map(|l| {
-            l.iter()
-                .map(|v| format!("{v:?}"))
-                .collect::<Vec<_>>()
-                .join(" ")
-        })
-        .collect();
-    write(path, &(text.join("\n") + "\n"));
+    write_lines(path, &lines);
     BTreeMap::from([
         ("gains", gains_values(&at)),
-        ("control", [tau, sigma].concat()),
+        ("control", tau_sigma),
         ("gains_from_jets", gains_values(&from_jets)),
         ("t_rate_from_jets", from_jets.t_dot.values()),
     ])
 }
 
 impl Variant {
-    /// Emits (timed), writes and compiles one variant, once per codegen-units in `cgus`.
-    fn build(n: usize, split_at: Option<usize>, dir: &Path, cgus: &[u32]) -> Variant {
+    /// Emits (timed), writes with the benchmark `wrapper` and compiles one variant, once per
+    /// codegen-units in `cgus`.
+    fn build(
+        emit: &dyn Fn(&EmitOptions) -> Emitted,
+        wrapper: &str,
+        split_at: Option<usize>,
+        dir: &Path,
+        cgus: &[u32],
+    ) -> Variant {
         let opts = EmitOptions {
             generated_by: "codegen/examples/scale.rs",
             split_at,
@@ -337,13 +468,13 @@ impl Variant {
         let mut emitted = None;
         for _ in 0..5 {
             let t = Instant::now();
-            emitted = Some(nlink_with(n, &opts));
+            emitted = Some(emit(&opts));
             ms.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let e = emitted.expect("emitted");
         std::fs::create_dir_all(dir).unwrap_or_else(|err| panic!("{}: {err}", dir.display()));
         write(&dir.join("gen.rs"), &e.code);
-        write(&dir.join("main.rs"), WRAPPER);
+        write(&dir.join("main.rs"), wrapper);
         let mut rustc_s = BTreeMap::new();
         for &cgu in cgus {
             let t = Instant::now();
@@ -395,7 +526,8 @@ impl Variant {
 
     /// Counts the instructions per call of each function with callgrind.
     fn count_instructions(&mut self, inputs: &Path) {
-        for name in FNS {
+        let names: Vec<String> = self.fns.iter().map(|f| f.name.clone()).collect();
+        for name in names {
             let out = self.bin.with_extension(format!("{name}.callgrind"));
             stdout_of(
                 Command::new("valgrind")
@@ -404,14 +536,14 @@ impl Variant {
                     .arg(format!("--toggle-collect=main::gen::{name}"))
                     .arg(&self.bin)
                     .arg(inputs)
-                    .arg(name)
+                    .arg(&name)
                     .arg(CALLS.to_string()),
             );
             let text = std::fs::read_to_string(&out).expect("callgrind's output");
             let total: f64 = (text.lines())
                 .find_map(|l| l.strip_prefix("totals: ")?.trim().parse().ok())
                 .unwrap_or_else(|| panic!("{}: no totals", out.display()));
-            self.ir.insert(name.into(), total / CALLS as f64);
+            self.ir.insert(name, total / CALLS as f64);
         }
     }
 
@@ -439,11 +571,18 @@ fn study(n: usize, args: &Args) -> Row {
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     let inputs_path = dir.join("inputs.txt");
     let expected = inputs(n, &inputs_path);
-    let mut split = Variant::build(n, Some(args.split), &dir.join("split"), &[1, 4]);
+    let emit = |opts: &EmitOptions| nlink_with(n, opts);
+    let mut split = Variant::build(
+        &emit,
+        WRAPPER,
+        Some(args.split),
+        &dir.join("split"),
+        &[1, 4],
+    );
     // (a one-body build left by an earlier run would mislead)
     let _ = std::fs::remove_dir_all(dir.join("one"));
     let mut one = (!args.no_one_body && split.parts() > 0)
-        .then(|| Variant::build(n, None, &dir.join("one"), &[1]));
+        .then(|| Variant::build(&emit, WRAPPER, None, &dir.join("one"), &[1]));
     for _ in 0..RUNS {
         split.bench(&inputs_path, &expected);
         if let Some(v) = &mut one {
@@ -471,6 +610,122 @@ fn study(n: usize, args: &Args) -> Row {
         one,
         load: [load, load1()],
     }
+}
+
+/// One robot of the spatial series: its split variant (the emitter's default, as build.rs).
+struct RobotRow {
+    name: &'static str,
+    dof: usize,
+    split: Variant,
+    load: [f64; 2],
+}
+
+fn robot_study(shipped: &Shipped, args: &Args) -> RobotRow {
+    let load = load1();
+    let dir = args.out.join(shipped.name);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let chain = shipped.chain();
+    let inputs_path = dir.join("inputs.txt");
+    let expected = robot_inputs(&chain, &inputs_path);
+    let emit = |opts: &EmitOptions| {
+        let target = RobotTarget {
+            chain: &chain,
+            description: format!("{}, the chain to `{}`.", shipped.source, shipped.tip),
+            inertials: Inertials::Input,
+        };
+        robot(&target, opts)
+    };
+    let split_dir = dir.join("split");
+    let mut split = Variant::build(&emit, ROBOT_WRAPPER, Some(args.split), &split_dir, &[1, 4]);
+    for _ in 0..RUNS {
+        split.bench(&inputs_path, &expected);
+    }
+    if args.callgrind {
+        split.count_instructions(&inputs_path);
+    }
+    RobotRow {
+        name: shipped.name,
+        dof: chain.dof(),
+        split,
+        load: [load, load1()],
+    }
+}
+
+/// The spatial series' table (every figure in `scale-spatial.csv`).
+fn robot_markdown(rows: &[RobotRow]) -> String {
+    let mut s = String::from(
+        "| robot | dof | `control_from_jets` flops | `gains_from_jets` flops | emitted `let`s \
+         | trace + emit, ms | rustc (split), s | `gains_from_jets` ns \
+         | `gains_from_jets` instructions |\n\
+         |---|--:|--:|--:|--:|--:|--:|--:|--:|\n",
+    );
+    for r in rows {
+        let v = &r.split;
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.0} | {} | {} | {} |",
+            r.name,
+            r.dof,
+            opt(v.flops("control_from_jets"), 0),
+            opt(v.flops("gains_from_jets"), 0),
+            v.lets(),
+            v.emit_ms,
+            opt(v.rustc_s.get(&1).copied(), 1),
+            opt(v.ns("gains_from_jets"), 0),
+            opt(v.ir.get("gains_from_jets").copied(), 0),
+        );
+    }
+    let (lo, hi) = range(rows.iter().flat_map(|r| r.load));
+    let cores = std::thread::available_parallelism().map_or(0, usize::from);
+    let _ = writeln!(
+        s,
+        "\n1-minute load average during the runs: {lo:.1} … {hi:.1}, on {cores} cores."
+    );
+    s
+}
+
+/// Every figure of the spatial series, one row per robot.
+fn robot_csv(rows: &[RobotRow]) -> String {
+    let cells = |r: &RobotRow| {
+        let v = &r.split;
+        let mut c = vec![
+            ("robot".to_string(), r.name.to_string()),
+            ("dof".into(), r.dof.to_string()),
+        ];
+        for f in &v.fns {
+            let k = &f.counts;
+            let counts = [
+                ("nodes", k.nodes),
+                ("flops", k.flops()),
+                ("calls", k.transcendental()),
+                ("lets", f.lets),
+                ("parts", f.parts),
+            ];
+            c.extend(counts.map(|(what, x)| (format!("{}_{what}", f.name), x.to_string())));
+        }
+        c.push(("lets".into(), v.lets().to_string()));
+        c.push(("parts".into(), v.parts().to_string()));
+        c.push(("trace_emit_ms".into(), format!("{:.1}", v.emit_ms)));
+        for cgu in [1, 4] {
+            let rustc = v.rustc_s.get(&cgu).copied();
+            c.push((format!("rustc_cgu{cgu}_s"), opt(rustc, 2)));
+        }
+        for f in &v.fns {
+            c.push((format!("{}_ns", f.name), opt(v.ns(&f.name), 1)));
+            let ir = v.ir.get(&f.name).copied();
+            c.push((format!("{}_instructions", f.name), opt(ir, 0)));
+        }
+        c.push(("load1_start".into(), format!("{:.2}", r.load[0])));
+        c.push(("load1_end".into(), format!("{:.2}", r.load[1])));
+        c
+    };
+    let header: Vec<String> = cells(&rows[0]).into_iter().map(|c| c.0).collect();
+    let mut s = header.join(",") + "\n";
+    for r in rows {
+        let values: Vec<String> = cells(r).into_iter().map(|c| c.1).collect();
+        s += &(values.join(",") + "\n");
+    }
+    s
 }
 
 /// `v` to `prec` decimals, empty if there is none.
@@ -764,37 +1019,71 @@ fn plot(rows: &[Row], out: &Path) {
 
 fn main() {
     let args = Args::parse();
-    if args.min < 2 || args.max < args.min {
+    if !args.no_planar && (args.min < 2 || args.max < args.min) {
         let kind = clap::error::ErrorKind::ValueValidation;
         Args::command()
             .error(kind, "need 2 <= --min <= --max")
             .exit();
     }
+    if args.no_planar && !args.spatial {
+        let kind = clap::error::ErrorKind::ArgumentConflict;
+        Args::command()
+            .error(kind, "--no-planar without --spatial: nothing to run")
+            .exit();
+    }
     std::fs::create_dir_all(&args.out).unwrap_or_else(|e| panic!("{}: {e}", args.out.display()));
-    let rows: Vec<Row> = (args.min..=args.max)
+    let planar = if args.no_planar {
+        0..0
+    } else {
+        args.min..args.max + 1
+    };
+    let rows: Vec<Row> = planar
         .map(|n| {
             eprintln!("n={n}: trace + emit, compile, run …");
             study(n, &args)
         })
         .collect();
+    let robots: Vec<RobotRow> = (if args.spatial { &[PANDA, UR5][..] } else { &[] })
+        .iter()
+        .map(|r| {
+            eprintln!("{}: trace + emit, compile, run …", r.name);
+            robot_study(r, &args)
+        })
+        .collect();
     let version = stdout_of(rustc().arg("--version"));
-    let md = format!(
-        "{}\n{}\nSplit: bodies of more than {} statements are emitted as `#[inline(never)]` \
+    let mut md = String::new();
+    if !rows.is_empty() {
+        md += &format!("{}\n{}\n", markdown(&rows), summary(&rows));
+    }
+    if !robots.is_empty() {
+        md += &format!(
+            "Spatial series (`robot::robot`, inertials as inputs, the split variant):\n\n{}\n",
+            robot_markdown(&robots)
+        );
+    }
+    md += &format!(
+        "Split: bodies of more than {} statements are emitted as `#[inline(never)]` \
          parts; one body: `split_at: None`. Emitted `let`s: in the file of the split variant. \
-         Trace + emit: median wall clock of `targets::nlink_with(n, …)` in this build of the \
-         example. rustc: wall clock of `rustc --edition 2021 -C opt-level=3 -C codegen-units=1` \
-         on the benchmark (every emitted function, a `std`-backed `libm` shim). ns: median \
-         over {RUNS} runs of the median of 15 repeats, inputs varied, through fn pointers. \
-         Instructions per call: callgrind. Every result equals the numeric path to a relative \
-         {TOL:e}. {}\n",
-        markdown(&rows),
-        summary(&rows),
+         Trace + emit: median wall clock of `targets::nlink_with(n, …)` (`robot::robot` for a \
+         robot) in this build of the example. rustc: wall clock of `rustc --edition 2021 -C \
+         opt-level=3 -C codegen-units=1` on the benchmark (every emitted function, a \
+         `std`-backed `libm` shim). ns: median over {RUNS} runs of the median of 15 repeats, \
+         inputs varied, through fn pointers. Instructions per call: callgrind. Every result \
+         equals the numeric path to a relative {TOL:e}. {}\n",
         args.split,
         version.trim(),
     );
     println!("{md}");
     write(&args.out.join("scale.md"), &md);
-    write(&args.out.join("scale.csv"), &csv(&rows));
-    plot(&rows, &args.out);
-    eprintln!("wrote {}/scale.{{md,csv,png,svg}}", args.out.display());
+    let mut written = vec!["scale.md"];
+    if !rows.is_empty() {
+        write(&args.out.join("scale.csv"), &csv(&rows));
+        plot(&rows, &args.out);
+        written.extend(["scale.csv", "scale.png", "scale.svg"]);
+    }
+    if !robots.is_empty() {
+        write(&args.out.join("scale-spatial.csv"), &robot_csv(&robots));
+        written.push("scale-spatial.csv");
+    }
+    eprintln!("wrote {}: {}", args.out.display(), written.join(", "));
 }
