@@ -685,6 +685,17 @@ fn robot_markdown(rows: &[RobotRow]) -> String {
 }
 
 /// Every figure of the spatial series, one row per robot.
+/// A CSV of `rows`, one line each, the header from the first row's (column, value) cells.
+fn table_csv<R>(rows: &[R], cells: impl Fn(&R) -> Vec<(String, String)>) -> String {
+    let header: Vec<String> = cells(&rows[0]).into_iter().map(|c| c.0).collect();
+    let mut s = header.join(",") + "\n";
+    for r in rows {
+        let values: Vec<String> = cells(r).into_iter().map(|c| c.1).collect();
+        s += &(values.join(",") + "\n");
+    }
+    s
+}
+
 fn robot_csv(rows: &[RobotRow]) -> String {
     let cells = |r: &RobotRow| {
         let v = &r.split;
@@ -719,13 +730,7 @@ fn robot_csv(rows: &[RobotRow]) -> String {
         c.push(("load1_end".into(), format!("{:.2}", r.load[1])));
         c
     };
-    let header: Vec<String> = cells(&rows[0]).into_iter().map(|c| c.0).collect();
-    let mut s = header.join(",") + "\n";
-    for r in rows {
-        let values: Vec<String> = cells(r).into_iter().map(|c| c.1).collect();
-        s += &(values.join(",") + "\n");
-    }
-    s
+    table_csv(rows, cells)
 }
 
 /// `v` to `prec` decimals, empty if there is none.
@@ -795,13 +800,7 @@ fn csv(rows: &[Row]) -> String {
         c.push(("load1_end".into(), format!("{:.2}", r.load[1])));
         c
     };
-    let header: Vec<String> = cells(&rows[0]).into_iter().map(|c| c.0).collect();
-    let mut s = header.join(",") + "\n";
-    for r in rows {
-        let values: Vec<String> = cells(r).into_iter().map(|c| c.1).collect();
-        s += &(values.join(",") + "\n");
-    }
-    s
+    table_csv(rows, cells)
 }
 
 /// Least-squares slope of log y against log x: y ∝ x^slope.
