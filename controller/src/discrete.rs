@@ -90,6 +90,8 @@ pub struct DiscreteChannel<R> {
     gamma: [R; 2],
     /// S_i in ω coordinates (scaled, `S_i[1] = 1`).
     s: [R; 2],
+    /// S_iᵀΓ_i, the divisor of the law (constant).
+    sg: R,
     /// v_i held since the last sample instant.
     held: R,
 }
@@ -115,14 +117,26 @@ impl<R: Float> DiscreteChannel<R> {
             return None;
         }
         let r = R::from_f64;
+        let (gamma, s) = (g.map(r), [r(raw[0] / raw[1]), R::ONE]);
         Some(DiscreteChannel {
             eta: r(eta),
             phi: f.map(|row| row.map(r)),
-            gamma: g.map(r),
-            s: [r(raw[0] / raw[1]), R::ONE],
+            gamma,
+            s,
+            sg: s[0] * gamma[0] + s[1] * gamma[1],
             held: R::ZERO,
         })
     }
+
+    /// A placeholder (all zeros) for filling an array before the channels are built.
+    const ZERO: Self = DiscreteChannel {
+        eta: R::ZERO,
+        phi: [[R::ZERO; 2]; 2],
+        gamma: [R::ZERO; 2],
+        s: [R::ZERO; 2],
+        sg: R::ZERO,
+        held: R::ZERO,
+    };
 
     /// σ_i = S_iᵀ ω_i.
     pub fn sigma(&self, w: [R; 2]) -> R {
@@ -131,14 +145,18 @@ impl<R: Float> DiscreteChannel<R> {
 
     /// v_i = −(S_iᵀΓ_i)⁻¹[S_iᵀ(Φ_i − I)ω_i + η_i σ_i] at ω_i (a sample instant's v).
     pub fn law(&self, w: [R; 2]) -> R {
-        let (s, f, g) = (self.s, self.phi, self.gamma);
-        let sg = s[0] * g[0] + s[1] * g[1];
+        self.law_at(w, self.sigma(w))
+    }
+
+    /// [`DiscreteChannel::law`] with σ_i = S_iᵀ ω_i already formed.
+    fn law_at(&self, w: [R; 2], sigma: R) -> R {
+        let (s, f) = (self.s, self.phi);
         let fw = [
             f[0][0] * w[0] + f[0][1] * w[1] - w[0],
             f[1][0] * w[0] + f[1][1] * w[1] - w[1],
         ];
         let sfw = s[0] * fw[0] + s[1] * fw[1];
-        -(sfw + self.eta * self.sigma(w)) / sg
+        -(sfw + self.eta * sigma) / self.sg
     }
 
     /// The surface S_i in ω coordinates (scaled so that `S_i[1] = 1`).
@@ -251,13 +269,7 @@ impl<R: Float, const M: usize> DiscreteSmc<[DiscreteChannel<R>; M], Square<R, M>
         ts: f64,
     ) -> Result<Self, LawError> {
         let clock = SampleClock::new(ts)?;
-        let mut channels = [DiscreteChannel {
-            eta: R::ZERO,
-            phi: [[R::ZERO; 2]; 2],
-            gamma: [R::ZERO; 2],
-            s: [R::ZERO; 2],
-            held: R::ZERO,
-        }; M];
+        let mut channels = [DiscreteChannel::ZERO; M];
         for (i, c) in channels.iter_mut().enumerate() {
             *c = channel(i, alpha[i], xi0[i], eta[i], ts)?;
         }
@@ -305,11 +317,12 @@ where
         let sample = self.clock.tick(t);
         for (i, c) in channels.iter_mut().enumerate() {
             let w = omega_channel(g, dx, i);
+            let sigma = c.sigma(w);
             if sample {
-                c.held = c.law(w);
+                c.held = c.law_at(w, sigma);
             }
             out.v[i] = c.held;
-            out.sigma[i] = c.sigma(w);
+            out.sigma[i] = sigma;
         }
         self.feedback.apply(g, dx, out.v, out.du);
     }

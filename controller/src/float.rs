@@ -27,14 +27,10 @@ pub trait Float:
     const ONE: Self;
     /// The nearest value (exact for f64).
     fn from_f64(x: f64) -> Self;
-    /// The value as f64 (exact).
-    fn to_f64(self) -> f64;
     /// |x|.
     fn abs(self) -> Self;
     /// `x.clamp(lo, hi)`, as the primitive's (NaN stays NaN).
     fn clamp(self, lo: Self, hi: Self) -> Self;
-    /// Neither infinite nor NaN.
-    fn is_finite(self) -> bool;
 }
 
 macro_rules! float {
@@ -47,20 +43,12 @@ macro_rules! float {
                 x as $t
             }
             #[inline]
-            fn to_f64(self) -> f64 {
-                self as f64
-            }
-            #[inline]
             fn abs(self) -> Self {
                 $abs(self)
             }
             #[inline]
             fn clamp(self, lo: Self, hi: Self) -> Self {
                 <$t>::clamp(self, lo, hi)
-            }
-            #[inline]
-            fn is_finite(self) -> bool {
-                <$t>::is_finite(self)
             }
         }
     };

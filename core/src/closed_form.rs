@@ -97,7 +97,9 @@ where
 /// Otherwise, the dual numbers in q and q̇ of [`inverse_dynamics_partials`].
 pub fn inverse_dynamics_partials_along<S: Scalar, P: Mechanical<S>>(
     plant: &P,
-    (q, qd, qdd): (&[S], &[S], &[S]),
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
     m_dot: &Mat<S>,
 ) -> (Vec<S>, Mat<S>, Mat<S>)
 where
@@ -192,7 +194,7 @@ where
     S::section(
         "reference input u* = τ(q*, q̇*, q̈*), ∂τ/∂q and P = ∂(M q̇*)/∂q (RNEA on dual numbers in q), ∂τ/∂q̇ = Ṁ + P − Pᵀ",
     );
-    let (us, dq, dqd) = inverse_dynamics_partials_along(plant, (&qv, &qdv, &qddv), &md);
+    let (us, dq, dqd) = inverse_dynamics_partials_along(plant, &qv, &qdv, &qddv, &md);
     let us: Vec<S> = (us.into_iter().enumerate())
         .map(|(i, u)| u.named_with("", || format!("u{}_ref", i + 1)))
         .collect();

@@ -400,7 +400,7 @@ fn lagrangian_derivatives(
     let mj = chain.mass_matrix(&jq);
     let m_dot =
         tvsmc_core::linalg::Mat::from_fn(q.len(), q.len(), |i, j| mj.get(i, j).derivative(1));
-    let (_, dq, dv) = inverse_dynamics_partials_along(chain, (q, v, a), &m_dot);
+    let (_, dq, dv) = inverse_dynamics_partials_along(chain, q, v, a, &m_dot);
     [dq.values(), dv.values()]
 }
 
@@ -510,7 +510,7 @@ fn lagrangian_velocity_partials_equal_the_dual_ones() {
     assert!(arm.mass_times(&[0.1, 0.2], &[0.3, 0.4]).is_none());
     let m_dot = tvsmc_core::linalg::Mat::zeros(2, 2);
     let (q, v, a) = ([0.1, 0.2], [0.3, -0.4], [0.5, 0.6]);
-    let along = inverse_dynamics_partials_along(&arm, (&q, &v, &a), &m_dot);
+    let along = inverse_dynamics_partials_along(&arm, &q, &v, &a, &m_dot);
     assert_eq!(along, inverse_dynamics_partials(&arm, &q, &v, &a));
 }
 

@@ -36,7 +36,6 @@ pub struct Gains {
     lambda: Vec<f64>,
 }
 
-/// Copies `src` into `dst`, naming the quantity when the lengths differ.
 /// True when every value of `v` is finite: x · 0 is ±0 for a finite x and NaN for ±∞ or NaN, and
 /// eight independent sums of them pack into SIMD additions (80 ns instead of 170 ns with a
 /// branch per value for Panda's 658 gains).
@@ -53,6 +52,7 @@ pub fn all_finite(v: &[f64]) -> bool {
     acc.iter().sum::<f64>() + rest == 0.0
 }
 
+/// Copies `src` into `dst`, naming the quantity when the lengths differ.
 fn fill(dst: &mut [f64], src: &[f64], what: &str) {
     assert_eq!(
         src.len(),
@@ -213,16 +213,6 @@ impl Gains {
     /// Λ(t)_ij of (14), (17).
     pub fn lambda(&self, i: usize, j: usize) -> f64 {
         self.lambda[i * self.m + j]
-    }
-
-    /// Row i of T (n values).
-    pub fn t_row(&self, i: usize) -> &[f64] {
-        &self.t[i * self.n..(i + 1) * self.n]
-    }
-
-    /// Row i of D (n values).
-    pub fn d_row(&self, i: usize) -> &[f64] {
-        &self.d[i * self.n..(i + 1) * self.n]
     }
 
     /// Λ row-major (m² values).

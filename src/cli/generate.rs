@@ -726,16 +726,20 @@ fn robot_checks(inertials: Inertials) -> Vec<Check> {
     ]
 }
 
+/// A state x and (τ, σ) of the law there.
+pub(crate) type StateOff = (Vec<f64>, Vec<f64>, Vec<f64>);
+
 /// A state x = x* + offset (rounded to `precision`) at which every |σ_i| ≥ [`FLOOR`] ·
-/// max_j |σ_j|: offsets drawn from `rng` (up to `scale` = (angle, rate)) until so, then
-/// `law(x)` = (τ, σ) there. None if 100 draws do not give one.
+/// max_j |σ_j|: offsets drawn from `rng` (up to 0.02 rad, 0.05 rad/s) until so, then
+/// `law(x)` = (τ, σ) there. An error naming the point `at` if 100 draws do not give one.
 pub(crate) fn state_off(
+    at: &str,
     xs: &[f64],
-    scale: (f64, f64),
     precision: Precision,
     rng: &mut Rng,
     law: impl Fn(&[f64]) -> (Vec<f64>, Vec<f64>),
-) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+) -> Result<StateOff, CliError> {
+    let scale = (0.02, 0.05);
     let n = xs.len() / 2;
     for _ in 0..100 {
         let x: Vec<f64> = (0..2 * n)
@@ -747,10 +751,34 @@ pub(crate) fn state_off(
         let (tau, sigma) = law(&x);
         let largest = sigma.iter().fold(0.0f64, |m, s| m.max(s.abs()));
         if sigma.iter().all(|s| s.abs() >= FLOOR * largest) && largest > 0.0 {
-            return Some((x, tau, sigma));
+            return Ok((x, tau, sigma));
         }
     }
-    None
+    Err(CliError::Check(format!(
+        "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
+    )))
+}
+
+/// The continuous law (33)–(41) on gains at one time as the map x → (τ, σ), τ = u* + Δu,
+/// Δx = x − x*, the channels from `sliding` ([`channels`]).
+pub(crate) fn continuous_law<'a>(
+    (xs, us): (&'a [f64], &'a [f64]),
+    (t, d, lambda): (
+        &'a tvsmc_core::linalg::Mat<f64>,
+        &'a tvsmc_core::linalg::Mat<f64>,
+        &'a tvsmc_core::linalg::Mat<f64>,
+    ),
+    mu: &'a [usize],
+    alpha: &'a [Vec<f64>],
+    sliding: &[f64],
+) -> impl Fn(&[f64]) -> (Vec<f64>, Vec<f64>) + 'a {
+    let chans = channels(sliding);
+    move |x: &[f64]| {
+        let dx: Vec<f64> = x.iter().zip(xs).map(|(a, b)| a - b).collect();
+        let (du, sigma) = continuous(t, d, lambda, mu, alpha, &chans, &dx);
+        let tau: Vec<f64> = us.iter().zip(&du).map(|(u, d)| u + d).collect();
+        (tau, sigma)
+    }
 }
 
 /// Continuous-law channels from `sliding` = [s0_1 … s0_m, q_1 … q_m, k_1 … k_m] (μ = 2 each).
@@ -785,12 +813,13 @@ pub(crate) fn design_of(v: &[f64], n: usize) -> Design<f64> {
 fn with_inertia(model: &SerialChain<f64>, inertia: &[f64]) -> SerialChain<f64> {
     let n = model.dof();
     let mut m = model.clone();
+    const K: usize = layout::CHAIN_LINK_PARAMETERS;
     for (i, j) in m.joints.iter_mut().enumerate() {
-        let p: [f64; 10] = inertia[10 * i..10 * i + 10]
+        let p: [f64; K] = inertia[K * i..K * (i + 1)]
             .try_into()
             .expect("ten per link");
         j.inertia = Inertia::from_parameters(&p);
-        j.armature = inertia[10 * n + i];
+        j.armature = inertia[K * n + i];
     }
     m
 }
@@ -820,26 +849,15 @@ fn record_at(
     let design = design_of(&design_in, n);
     let g = mechanical_gains(&model, &q, &design);
     let sliding = rounded(precision, &default_sliding(n));
-    let chans = channels(&sliding);
-    let law = |x: &[f64]| {
-        let dx: Vec<f64> = x.iter().zip(&g.xs).map(|(a, b)| a - b).collect();
-        let (du, sigma) = continuous(
-            &g.t,
-            &g.d,
-            &g.lambda,
-            &vec![2; n],
-            &design.alpha,
-            &chans,
-            &dx,
-        );
-        let tau: Vec<f64> = g.us.iter().zip(&du).map(|(u, d)| u + d).collect();
-        (tau, sigma)
-    };
-    let Some((x, tau, sigma)) = state_off(&g.xs, (0.02, 0.05), precision, rng, law) else {
-        return Err(CliError::Check(format!(
-            "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
-        )));
-    };
+    let mu = vec![2; n];
+    let law = continuous_law(
+        (&g.xs, &g.us),
+        (&g.t, &g.d, &g.lambda),
+        &mu,
+        &design.alpha,
+        &sliding,
+    );
+    let (x, tau, sigma) = state_off(&at, &g.xs, precision, rng, law)?;
     let mut inputs = vec![("q", q_in)];
     if inertials == Inertials::Input {
         inputs.push(("inertia", inertia));

@@ -60,7 +60,7 @@
 #![warn(missing_docs)]
 
 use tvsmc_controller::{
-    sgn, DiscreteChannel, DiscreteSmc, Float, GainsView, Law, LawError, Output, Square,
+    sgn, DiscreteChannel, DiscreteSmc, GainsView, Law, LawError, Output, Square,
 };
 
 /// The paper's arm's generated controller in single precision, `generated/arm_f32.rs` as checked
@@ -264,7 +264,7 @@ impl Controller {
 
 /// True when every value is finite.
 fn finite(parts: &[&[f32]]) -> bool {
-    parts.iter().all(|p| p.iter().all(|v| Float::is_finite(*v)))
+    parts.iter().all(|p| p.iter().all(|v| v.is_finite()))
 }
 
 /// Loops forever: this crate's code has no reachable panic (every size is fixed by type, every

@@ -54,7 +54,7 @@ impl ConfigError {
 
     /// A toml error on `text` as [`ConfigError::Parse`]; `path` is where deserializing stopped
     /// (`None` for a syntax error, found before deserializing).
-    pub(crate) fn from_toml(text: &str, path: Option<&Path>, e: &toml::de::Error) -> Self {
+    pub(super) fn from_toml(text: &str, path: Option<&Path>, e: &toml::de::Error) -> Self {
         let (line, column) = e.span().map(|span| position(text, span.start)).unzip();
         let key = path
             .filter(|p| p.iter().next().is_some())

@@ -251,7 +251,7 @@ pub(super) fn infinity() -> f64 {
 }
 
 /// Deserializes `text`, tracking the key path of the value being read for the error.
-fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ConfigError> {
     let de =
         toml::de::Deserializer::parse(text).map_err(|e| ConfigError::from_toml(text, None, &e))?;
     serde_path_to_error::deserialize(de)

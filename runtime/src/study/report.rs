@@ -627,23 +627,23 @@ pub fn write_study(out: &Path, study: &Study) -> Result<Vec<PathBuf>, ReportErro
             for m in PLOTTED {
                 let values: Vec<Vec<Option<f64>>> =
                     (0..study.laws.len()).map(|l| study.values(l, m)).collect();
+                if no_drawable(&values) {
+                    // every run diverged, or no value is > 0: nothing to draw for this metric
+                    continue;
+                }
                 let groups: Vec<(&str, &[Option<f64>])> = study
                     .laws
                     .iter()
                     .zip(&values)
                     .map(|(l, v)| (l.as_str(), v.as_slice()))
                     .collect();
-                match box_plot(&tmp.join(m.key()), m.title(), m.unit(), &groups, true) {
-                    Ok(files) => written.extend(
-                        files
-                            .iter()
-                            .filter_map(|f| f.file_name())
-                            .map(|f| out.join(f)),
-                    ),
-                    // Every run diverged, or no value is > 0: nothing to draw for this metric.
-                    Err(PlotError::Draw { .. }) if no_drawable(&values) => {}
-                    Err(e) => return Err(e.into()),
-                }
+                let files = box_plot(&tmp.join(m.key()), m.title(), m.unit(), &groups, true)?;
+                written.extend(
+                    files
+                        .iter()
+                        .filter_map(|f| f.file_name())
+                        .map(|f| out.join(f)),
+                );
             }
         }
         Ok(written)

@@ -239,10 +239,7 @@ impl Ranges {
     /// A missing table gives the defaults. Errors name the key (`study.viscous[1]`) as
     /// [`ConfigError`] does for the rest of a config.
     pub fn from_toml_str(text: &str) -> Result<Ranges, ConfigError> {
-        let de = toml::de::Deserializer::parse(text)
-            .map_err(|e| ConfigError::from_toml(text, None, &e))?;
-        let doc: Document = serde_path_to_error::deserialize(de)
-            .map_err(|e| ConfigError::from_toml(text, Some(e.path()), e.inner()))?;
+        let doc: Document = crate::config::parse_toml(text)?;
         doc.study.validate()?;
         Ok(doc.study)
     }

@@ -14,7 +14,7 @@
 //! for `control` the continuous law (33)–(41) ([`tvsmc_core::sliding::continuous`]) + u*.
 
 use super::{
-    channels, command_line, design_of, doc_comment, literals, literals_in, precision_note,
+    command_line, continuous_law, design_of, doc_comment, literals, literals_in, precision_note,
     round_to, rounded, selfcheck_rs, selfcheck_section, state_off, Check, CliError, Recorded,
     SelfCheck, GAINS_OUTPUTS, RANDOM_POINTS, REPORT_MARK, TRAJECTORY_POINTS,
 };
@@ -31,7 +31,6 @@ use tvsmc_core::numeric::{gains_at, gains_from_jets, GainsAt, RowsMethod, Struct
 use tvsmc_core::placement::Design;
 use tvsmc_core::reference::{Circle, JointReference};
 use tvsmc_core::sample::{random_design, Rng};
-use tvsmc_core::sliding::continuous;
 use tvsmc_runtime::config::{Config, LawKind};
 use tvsmc_runtime::numeric_source::arm_structure as config_structure;
 
@@ -243,18 +242,14 @@ fn record_at(
         ))
     };
     let g = gains_at(&plant, &circle, &design, s, inputs.t).map_err(bad)?;
-    let chans = channels(sliding);
-    let law = |x: &[f64]| {
-        let dx: Vec<f64> = x.iter().zip(&g.xs).map(|(a, b)| a - b).collect();
-        let (du, sigma) = continuous(&g.t_mat, &g.d, &g.lambda, &s.mu, &design.alpha, &chans, &dx);
-        let tau: Vec<f64> = g.us.iter().zip(&du).map(|(u, d)| u + d).collect();
-        (tau, sigma)
-    };
-    let Some((x, tau, sigma)) = state_off(&g.xs, (0.02, 0.05), precision, rng, law) else {
-        return Err(CliError::Check(format!(
-            "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
-        )));
-    };
+    let law = continuous_law(
+        (&g.xs, &g.us),
+        (&g.t_mat, &g.d, &g.lambda),
+        &s.mu,
+        &design.alpha,
+        sliding,
+    );
+    let (x, tau, sigma) = state_off(&at, &g.xs, precision, rng, law)?;
     let jets: Vec<Jet<f64, ARM_JET_LEN>> =
         q.chunks(ARM_JET_LEN).map(Jet::from_derivatives).collect();
     let gj = gains_from_jets(&plant, &jets, &design, s, inputs.t);
