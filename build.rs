@@ -1,11 +1,16 @@
 //! Runs the generator (`tvsmc-codegen`): traces the model and the pole-placement recursion of
-//! `tvsmc-core` on the symbolic scalar and writes straight-line Rust into OUT_DIR. The same text
-//! is checked in under `generated/` for reading; `tests/generated_fresh.rs` keeps them equal.
+//! `tvsmc-core` on the symbolic scalar and writes straight-line Rust into OUT_DIR, for the
+//! targets of `tvsmc_codegen::targets::TARGETS` that this crate compiles: the paper's arm always,
+//! the shipped robots (Panda, UR5) with the `shipped-robots` feature. It also writes
+//! `modules.rs`, the module wrappers `src/generated.rs` includes. The same text, for every
+//! target, is checked in under `generated/` for reading; `tests/generated_fresh.rs` keeps them
+//! equal.
 //!
-//! Inputs: this file and the build-dependencies `tvsmc-core` and `tvsmc-codegen` (cargo
-//! rebuilds and reruns the script when they change), nothing else.
+//! Inputs: this file, the `shipped-robots` feature and the build-dependencies `tvsmc-core` and
+//! `tvsmc-codegen` (cargo rebuilds and reruns the script when they change), nothing else.
 
 use std::path::Path;
+use tvsmc_codegen::targets::{compiled_modules_rs, Compiled, TARGETS};
 
 fn write(dir: &Path, name: &str, text: &str) {
     // An identical file stays untouched, so that rustc does not rebuild for nothing.
@@ -17,10 +22,19 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let out = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
     let out = Path::new(&out);
-    let all = tvsmc_codegen::targets::all();
-    for (name, emitted) in &all {
-        write(out, &format!("{name}.rs"), &emitted.code);
-        write(out, &format!("{name}.md"), &emitted.report);
+    let robots = std::env::var_os("CARGO_FEATURE_SHIPPED_ROBOTS").is_some();
+    let compiled: Vec<_> = TARGETS
+        .iter()
+        .filter(|t| match t.compiled {
+            Compiled::Always => true,
+            Compiled::ShippedRobots => robots,
+            Compiled::CheckedIn => false,
+        })
+        .collect();
+    for t in &compiled {
+        let emitted = t.emit();
+        write(out, &format!("{}.rs", t.name), &emitted.code);
+        write(out, &format!("{}.md", t.name), &emitted.report);
     }
-    write(out, "REPORT.md", &tvsmc_codegen::targets::report(&all));
+    write(out, "modules.rs", &compiled_modules_rs(&compiled));
 }

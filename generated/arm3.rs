@@ -1789,7 +1789,7 @@ pub struct Control {
     pub sigma: [f64; 3],
 }
 
-/// The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); no boundary layer, no friction feed-forward, sgn as f64::signum.
+/// The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); no boundary layer, no friction feed-forward, sgn as `signum` (sgn(±0) = ±1).
 ///
 /// Operations: 786 add, 909 mul, 7 div, 9 transcendental (6 sincos, 3 copysign).
 #[allow(

@@ -442,7 +442,7 @@ pub struct Control {
     pub sigma: [f32; 2],
 }
 
-/// The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); no boundary layer, no friction feed-forward, sgn as f64::signum.
+/// The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); no boundary layer, no friction feed-forward, sgn as `signum` (sgn(±0) = ±1).
 ///
 /// Operations: 141 add, 222 mul, 9 div, 7 transcendental (2 atan2, 2 copysign, 1 acos, 1 sincos, 1 sqrt).
 #[allow(

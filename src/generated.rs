@@ -1,6 +1,7 @@
 //! The code `build.rs` emitted into OUT_DIR (the same text is checked in under `generated/`),
 //! and the generated path as a [`GainSource`].
 
+#[allow(unused_imports)] // `targets` is named by `COMPILED_ROBOTS` when it holds a robot
 use tvsmc_codegen::targets::{self, Shipped};
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::jet::Jet;
@@ -77,90 +78,6 @@ pub mod stdmath_f32 {
         x.copysign(y)
     }
 }
-
-/// The paper's 2-link arm in single precision: the functions of [`arm`] on f32.
-pub mod arm_f32 {
-    use super::stdmath_f32 as libm;
-    include!(concat!(env!("OUT_DIR"), "/arm_f32.rs"));
-}
-
-/// The paper's 2-link arm: `gains(t, reference, model, design)`, `control`, `gains_from_jets`,
-/// `t_rate_from_jets`.
-pub mod arm {
-    use super::stdmath as libm;
-    include!(concat!(env!("OUT_DIR"), "/arm.rs"));
-}
-
-/// A planar 3-link rigid arm (μ = (2, 2, 2)), the generator's second plant.
-pub mod arm3 {
-    use super::stdmath as libm;
-    include!(concat!(env!("OUT_DIR"), "/arm3.rs"));
-}
-
-/// The Franka Panda (7 joints, `robots/panda.urdf` to `panda_link8`): `gains_from_jets(q,
-/// inertia, design)`, `control_from_jets`, `t_rate_from_jets`.
-pub mod panda {
-    use super::stdmath as libm;
-    include!(concat!(env!("OUT_DIR"), "/panda.rs"));
-}
-
-/// The UR5 (6 joints, `robots/ur5.urdf` to `tool0`): the same functions as [`panda`].
-pub mod ur5 {
-    use super::stdmath as libm;
-    include!(concat!(env!("OUT_DIR"), "/ur5.rs"));
-}
-
-/// The emitted texts, by file name, as build.rs wrote them (for the freshness test).
-pub const SOURCES: [(&str, &str); 15] = [
-    ("arm.rs", include_str!(concat!(env!("OUT_DIR"), "/arm.rs"))),
-    ("arm.md", include_str!(concat!(env!("OUT_DIR"), "/arm.md"))),
-    (
-        "arm_f32.rs",
-        include_str!(concat!(env!("OUT_DIR"), "/arm_f32.rs")),
-    ),
-    (
-        "arm_f32.md",
-        include_str!(concat!(env!("OUT_DIR"), "/arm_f32.md")),
-    ),
-    (
-        "arm3.rs",
-        include_str!(concat!(env!("OUT_DIR"), "/arm3.rs")),
-    ),
-    (
-        "arm3.md",
-        include_str!(concat!(env!("OUT_DIR"), "/arm3.md")),
-    ),
-    (
-        "panda.rs",
-        include_str!(concat!(env!("OUT_DIR"), "/panda.rs")),
-    ),
-    (
-        "panda.md",
-        include_str!(concat!(env!("OUT_DIR"), "/panda.md")),
-    ),
-    (
-        "panda_f32.rs",
-        include_str!(concat!(env!("OUT_DIR"), "/panda_f32.rs")),
-    ),
-    (
-        "panda_f32.md",
-        include_str!(concat!(env!("OUT_DIR"), "/panda_f32.md")),
-    ),
-    ("ur5.rs", include_str!(concat!(env!("OUT_DIR"), "/ur5.rs"))),
-    ("ur5.md", include_str!(concat!(env!("OUT_DIR"), "/ur5.md"))),
-    (
-        "ur5_f32.rs",
-        include_str!(concat!(env!("OUT_DIR"), "/ur5_f32.rs")),
-    ),
-    (
-        "ur5_f32.md",
-        include_str!(concat!(env!("OUT_DIR"), "/ur5_f32.md")),
-    ),
-    (
-        "REPORT.md",
-        include_str!(concat!(env!("OUT_DIR"), "/REPORT.md")),
-    ),
-];
 
 /// The generated path for the arm as a [`GainSource`]: [`arm::gains`] (or, in single precision,
 /// [`arm_f32::gains`]) with the config's reference, model and design in the input slots.
@@ -277,6 +194,7 @@ pub struct CompiledRobot {
     gains: fn(&[f64], &[f64], &[f64], &mut Gains),
 }
 
+#[allow(unused_macros)] // used by `COMPILED_ROBOTS` when it holds a robot
 macro_rules! compiled_robot {
     ($m:ident, $shipped:expr) => {
         CompiledRobot {
@@ -294,12 +212,11 @@ macro_rules! compiled_robot {
     };
 }
 
-/// The robots whose generated code is compiled into this binary (the shipped robots of
-/// `tvsmc_codegen::targets`, which build.rs emits).
-pub static COMPILED_ROBOTS: [CompiledRobot; 2] = [
-    compiled_robot!(panda, targets::PANDA),
-    compiled_robot!(ur5, targets::UR5),
-];
+// The modules build.rs emitted (`arm`, `arm_f32`, `arm3`; `panda` and `ur5` with the
+// `shipped-robots` feature), each with `libm` backed by std, `SOURCES` (their texts) and
+// `COMPILED_ROBOTS` (the shipped robots among them): derived from
+// `tvsmc_codegen::targets::TARGETS` (see build.rs).
+include!(concat!(env!("OUT_DIR"), "/modules.rs"));
 
 impl std::fmt::Debug for CompiledRobot {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -310,7 +227,7 @@ impl std::fmt::Debug for CompiledRobot {
 
 /// Why a robot config has no generated path in this binary.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("no generated controller for this robot is compiled in: {reason}. The compiled ones: {compiled}. The numeric path runs any robot (--path numeric); `tvsmc generate --config C --out DIR` writes this robot's generated controller as a crate of its own; to compile one into tvsmc, add its URDF to `codegen/src/targets.rs` and `src/generated.rs` (as Panda and UR5 are) and rebuild")]
+#[error("no generated controller for this robot is compiled in: {reason}. The compiled ones: {compiled}. The numeric path runs any robot (--path numeric); `tvsmc generate --config C --out DIR` writes this robot's generated controller as a crate of its own; to compile one into tvsmc, add it to `TARGETS` in `codegen/src/targets.rs` (as Panda and UR5 are) and rebuild")]
 pub struct NotCompiled {
     pub reason: String,
     pub compiled: String,
@@ -345,14 +262,25 @@ impl GeneratedRobotSource {
                     }
                 });
         let Some(compiled) = compiled else {
-            return Err(GenerationError::NotCompiled(NotCompiled {
-                reason: format!("its kinematics differ from each ({})", reasons.join("; ")),
-                compiled: COMPILED_ROBOTS
-                    .iter()
-                    .map(|r| format!("{r:?}"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            }));
+            return Err(GenerationError::NotCompiled(
+                if COMPILED_ROBOTS.is_empty() {
+                    NotCompiled {
+                        reason: "this build compiles no robot's generated code in".into(),
+                        compiled: "none (Panda and UR5 compile in with the `shipped-robots` \
+                               feature: `cargo run --release --features shipped-robots -- …`)"
+                            .into(),
+                    }
+                } else {
+                    NotCompiled {
+                        reason: format!("its kinematics differ from each ({})", reasons.join("; ")),
+                        compiled: COMPILED_ROBOTS
+                            .iter()
+                            .map(|r| format!("{r:?}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                    }
+                },
+            ));
         };
         let numeric = config.gain_source()?;
         let source = Self {

@@ -1,6 +1,6 @@
 //! tvsmc: the specialized controller generated at build time, and the command line around it.
 //!
-//! Pipeline (README, "Architecture"): model (`tvsmc-core`) → tracer/graph/emitter
+//! Pipeline (docs/architecture.md): model (`tvsmc-core`) → tracer/graph/emitter
 //! (`tvsmc-codegen`, run by `build.rs`) → generated code ([`generated`]) → runtime
 //! (`tvsmc-runtime`: laws, simulator) → CLI ([`cli`]).
 

@@ -1,5 +1,5 @@
-//! `tvsmc`: the command line. See the README for the subcommands and exit codes
-//! (0 ok, 1 run failed, 2 bad input).
+//! `tvsmc`: the command line. See the README for the subcommands and docs/errors.md for the exit
+//! codes (0 ok, 1 run failed, 2 bad input).
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

@@ -520,3 +520,23 @@ fn ur5_f32_crate_passes_its_self_check() {
         );
     }
 }
+
+/// A valid config always gives a crate (issue 20 §4): a 7-joint arm whose wrist link is 1000×
+/// lighter than its first and has no armature, on `tvsmc config --robot` defaults. σ_i scales
+/// with joint i's inertia, so the self-check's states must judge each σ_i on its own scale;
+/// the crate's self-check then passes in f64.
+#[test]
+fn a_light_wrist_without_armature_gives_a_crate_that_passes_its_self_check() {
+    let tmp = temp("light-wrist");
+    let urdf = repo("tests/data/light_wrist.urdf");
+    let o = tvsmc(&["config", "--robot", s(&urdf), "--tip", "end"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let config = tmp.0.join("light_wrist.toml");
+    std::fs::write(&config, &o.stdout).unwrap();
+    let out = tmp.0.join("crate");
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&out)]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let (ok, text) = cargo_test(&out, "light-wrist");
+    assert!(ok, "the light wrist's self-check failed:\n{text}");
+    assert!(text.contains("test control_from_jets_matches_the_numeric_path ... ok"));
+}

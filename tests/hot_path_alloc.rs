@@ -131,6 +131,7 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
 
 /// The robots' generated functions allocate nothing (their outputs are arrays).
 #[test]
+#[cfg(feature = "shipped-robots")]
 fn generated_robot_functions_do_not_allocate() {
     use tvsmc::generated::panda;
     let q: [f64; 21] = std::array::from_fn(|i| 0.1 * i as f64 - 1.0);

@@ -418,7 +418,11 @@ fn path_generated_runs_the_shipped_robots_and_refuses_others() {
     let words = [
         "--path generated",
         "no generated controller for this robot is compiled in",
-        "panda (robots/panda.urdf to panda_link8)",
+        if cfg!(feature = "shipped-robots") {
+            "panda (robots/panda.urdf to panda_link8)"
+        } else {
+            "--features shipped-robots"
+        },
         "--path numeric",
         "codegen/src/targets.rs",
     ];
@@ -434,6 +438,13 @@ fn path_generated_runs_the_shipped_robots_and_refuses_others() {
     }
     let config = robot_files(&dir.0, &pendulum, "[scenario]\npath = \"generated\"");
     refused(&tvsmc(&["gains", "--config", s(&config)]), &words);
+    if !cfg!(feature = "shipped-robots") {
+        // Without the feature, a shipped robot is refused the same way.
+        let config = repo("configs/ur5-joint-sine.toml");
+        let o = tvsmc(&["gains", "--config", s(&config), "--path", "generated"]);
+        refused(&o, &words);
+        return;
+    }
     // A shipped robot: the same table on both paths, to round-off.
     let config = repo("configs/ur5-joint-sine.toml");
     let table = |path: &str| {

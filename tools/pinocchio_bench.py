@@ -239,7 +239,7 @@ def main():
     if args.tvsmc:
         binary = pathlib.Path(args.tvsmc).resolve()
         if not binary.is_file() or not os.access(binary, os.X_OK):
-            die(f"--tvsmc {args.tvsmc}: no such executable (build it with `cargo build --release`)")
+            die(f"--tvsmc {args.tvsmc}: no such executable (build it with `cargo build --release --features shipped-robots`)")
     pin, prefix = find_prefix()
     exe, flags = build(prefix, args.library)
     robot, tip = args.robot, ROBOTS[args.robot]
@@ -316,16 +316,18 @@ def ratio(theirs, robot, total, prefix):
 
 
 def build_native():
-    """tvsmc built as Pinocchio is, for this machine's CPU: `cargo build --release` with
+    """tvsmc built as Pinocchio is, for this machine's CPU: `cargo build --release --features
+    shipped-robots` with
     RUSTFLAGS="-C target-cpu=native" into target/pinocchio-bench/tvsmc-native (cargo rebuilds
     what changed)."""
     target = BUILD / "tvsmc-native"
     env = dict(os.environ, RUSTFLAGS="-C target-cpu=native", CARGO_TARGET_DIR=str(target))
-    print("# cargo build --release --bin tvsmc with RUSTFLAGS='-C target-cpu=native' "
+    print("# cargo build --release --features shipped-robots --bin tvsmc with "
+          "RUSTFLAGS='-C target-cpu=native' "
           f"into {target.relative_to(ROOT)} (the first build takes a few minutes) ...",
           file=sys.stderr)
-    r = subprocess.run(["cargo", "build", "--release", "--bin", "tvsmc"], cwd=ROOT, env=env,
-                       capture_output=True, text=True)
+    r = subprocess.run(["cargo", "build", "--release", "--features", "shipped-robots",
+                        "--bin", "tvsmc"], cwd=ROOT, env=env, capture_output=True, text=True)
     if r.returncode != 0:
         sys.stderr.write(r.stderr[-20000:])
         die(f"cargo build (native) failed (exit {r.returncode})")

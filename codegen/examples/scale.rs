@@ -1,6 +1,6 @@
 //! Scale study: the generator on planar n-link arms, n = 2 … max, μ = (2, …, 2), and (with
-//! `--spatial`) on the two shipped spatial robots, Panda (7 DOF) and UR5 (6 DOF) (the README's
-//! "Scale study").
+//! `--spatial`) on the two shipped spatial robots, Panda (7 DOF) and UR5 (6 DOF)
+//! (docs/performance.md, "Scale study").
 //!
 //!     cargo run --release -p tvsmc-codegen --example scale -- --max 6 --callgrind
 //!     cargo run --release -p tvsmc-codegen --example scale -- --spatial --no-planar --callgrind
@@ -32,10 +32,10 @@
 //! (`sliding::continuous`) on those gains, τ = u* + Δu, as `tests/generated_robots.rs` checks
 //! it.
 //!
-//! Prints the Markdown tables of the README and writes `OUT/scale.md`; for the planar series
-//! `OUT/scale.csv` (every figure), `OUT/scale.png` and `OUT/scale.svg` (`docs/scale.png`); for
-//! the spatial series `OUT/scale-spatial.csv` (every figure, one row per robot). One rustc runs
-//! at a time.
+//! Prints the Markdown tables of docs/performance.md and writes `OUT/scale.md`; for the planar
+//! series `OUT/scale.csv` (every figure), `OUT/scale.png` and `OUT/scale.svg` (`docs/scale.png`);
+//! for the spatial series `OUT/scale-spatial.csv` (every figure, one row per robot). One rustc
+//! runs at a time.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -738,7 +738,7 @@ fn opt(v: Option<f64>, prec: usize) -> String {
     v.map_or(String::new(), |v| format!("{v:.prec$}"))
 }
 
-/// The README's table.
+/// The planar table of docs/performance.md.
 fn markdown(rows: &[Row]) -> String {
     let mut s = String::from(
         "| n | `control` flops | `gains` flops | emitted `let`s | trace + emit, ms \
@@ -1005,8 +1005,22 @@ fn plot(rows: &[Row], out: &Path) {
     .unwrap_or_else(|_| panic!("assets/DejaVuSans.ttf is not a valid font"));
     let size = (1560, 540);
     let png = out.join("scale.png");
-    draw(&BitMapBackend::new(&png, size).into_drawing_area(), rows)
+    let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    draw(
+        &BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(),
+        rows,
+    )
+    .unwrap_or_else(|e| panic!("{}: {e}", png.display()));
+    // The `png` crate directly, as tvsmc's plots do (plotters' encoder pulls in `image`).
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, size.0, size.1);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder
+        .write_header()
+        .and_then(|mut w| w.write_image_data(&rgb))
         .unwrap_or_else(|e| panic!("{}: {e}", png.display()));
+    std::fs::write(&png, &bytes).unwrap_or_else(|e| panic!("{}: {e}", png.display()));
     let mut svg = String::new();
     draw(
         &SVGBackend::with_string(&mut svg, size).into_drawing_area(),

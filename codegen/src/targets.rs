@@ -139,7 +139,7 @@ const CONTROL_DOC: &str =
     "The whole controller map (t, x) → (τ, σ) for the continuous sliding-mode law (33)–(41): \
 reference jets, linearization, pole placement and the law in one function. τ = u*(t) + Δu, \
 Δu = Λ⁻¹(−D Δx + v), v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*(t); \
-no boundary layer, no friction feed-forward, sgn as f64::signum.";
+no boundary layer, no friction feed-forward, sgn as `signum` (sgn(±0) = ±1).";
 const RATE_DOC: &str =
     "Ṫ(t), the time derivative of T(t) of (25), row-major, for checking identity (26): \
 Ṫ + T(A − BΛ⁻¹D) − A*T = 0.";
@@ -557,18 +557,184 @@ pub fn ur5() -> Emitted {
     shipped(&UR5, Precision::F64)
 }
 
-/// Every module `build.rs` emits, by file stem: the paper's arm (f64 and f32), the 3-link
-/// arm, and the shipped robots (f64 and f32).
+/// Where a [`Target`]'s code is compiled besides the checked-in `generated/` crate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Compiled {
+    /// Always, into the `tvsmc` crate: the paper's path.
+    Always,
+    /// Into the `tvsmc` crate with its `shipped-robots` feature (`--path generated` for a
+    /// shipped robot, its bench keys).
+    ShippedRobots,
+    /// Only in `generated/` (the f32 robots: `tvsmc generate` writes them for a crate).
+    CheckedIn,
+}
+
+/// One module the generator emits for this repository: `generated/{name}.rs`, and, as
+/// [`Target::compiled`] says, the same text in the `tvsmc` crate (through its build.rs).
+/// [`TARGETS`] is the one list that build.rs, `src/generated.rs`, `generated/lib.rs` and the
+/// freshness test read.
+#[derive(Clone, Copy)]
+pub struct Target {
+    /// The module's file stem.
+    pub name: &'static str,
+    /// The module's doc line in the crates that compile it.
+    pub doc: &'static str,
+    pub precision: Precision,
+    pub compiled: Compiled,
+    /// The shipped robot it is the controller of, if any.
+    pub robot: Option<&'static Shipped>,
+    emit: fn() -> Emitted,
+}
+
+impl Target {
+    /// Traces and emits the module.
+    pub fn emit(&self) -> Emitted {
+        (self.emit)()
+    }
+}
+
+impl std::fmt::Debug for Target {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Target")
+            .field("name", &self.name)
+            .field("compiled", &self.compiled)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Every module the generator emits for this repository, in `generated/lib.rs` order: the
+/// paper's arm (f64 and f32) and the 3-link arm, compiled into `tvsmc` always; the shipped
+/// robots in f64 (compiled in with the `shipped-robots` feature) and in f32 (checked in only).
+pub const TARGETS: [Target; 7] = [
+    Target {
+        name: "arm",
+        doc: "The paper's 2-link arm: `gains(t, reference, model, design)`, `control`, `gains_from_jets`, `t_rate_from_jets`.",
+        precision: Precision::F64,
+        compiled: Compiled::Always,
+        robot: None,
+        emit: arm,
+    },
+    Target {
+        name: "arm_f32",
+        doc: "The paper's 2-link arm in single precision: the functions of `arm` on f32.",
+        precision: Precision::F32,
+        compiled: Compiled::Always,
+        robot: None,
+        emit: arm_f32,
+    },
+    Target {
+        name: "arm3",
+        doc: "A planar 3-link rigid arm (μ = (2, 2, 2)), the generator's second plant.",
+        precision: Precision::F64,
+        compiled: Compiled::Always,
+        robot: None,
+        emit: || nlink(3),
+    },
+    Target {
+        name: "panda",
+        doc: "The Franka Panda (7 joints, `robots/panda.urdf` to `panda_link8`): `gains_from_jets(q, inertia, design)`, `control_from_jets`, `t_rate_from_jets`.",
+        precision: Precision::F64,
+        compiled: Compiled::ShippedRobots,
+        robot: Some(&PANDA),
+        emit: panda,
+    },
+    Target {
+        name: "ur5",
+        doc: "The UR5 (6 joints, `robots/ur5.urdf` to `tool0`): the same functions as `panda`.",
+        precision: Precision::F64,
+        compiled: Compiled::ShippedRobots,
+        robot: Some(&UR5),
+        emit: ur5,
+    },
+    Target {
+        name: "panda_f32",
+        doc: "The Franka Panda in single precision.",
+        precision: Precision::F32,
+        compiled: Compiled::CheckedIn,
+        robot: Some(&PANDA),
+        emit: || shipped(&PANDA, Precision::F32),
+    },
+    Target {
+        name: "ur5_f32",
+        doc: "The UR5 in single precision.",
+        precision: Precision::F32,
+        compiled: Compiled::CheckedIn,
+        robot: Some(&UR5),
+        emit: || shipped(&UR5, Precision::F32),
+    },
+];
+
+/// Every target of [`TARGETS`] emitted, by file stem (what `generated/` holds).
 pub fn all() -> Vec<(&'static str, Emitted)> {
-    vec![
-        ("arm", arm()),
-        ("arm_f32", arm_f32()),
-        ("arm3", nlink(3)),
-        ("panda", panda()),
-        ("panda_f32", shipped(&PANDA, Precision::F32)),
-        ("ur5", ur5()),
-        ("ur5_f32", shipped(&UR5, Precision::F32)),
-    ]
+    emitted(TARGETS.iter())
+}
+
+/// The given targets emitted, by file stem.
+pub fn emitted<'a>(targets: impl Iterator<Item = &'a Target>) -> Vec<(&'static str, Emitted)> {
+    targets.map(|t| (t.name, t.emit())).collect()
+}
+
+/// `generated/lib.rs`: the checked-in text compiled as a `#![no_std]` crate, one module per
+/// target.
+pub fn generated_lib_rs() -> String {
+    let mut s = String::from(
+        "//! The generated controller code, checked in, compiled as a `#![no_std]` crate without an\n\
+         //! allocator: the proof that what `build.rs` emits runs on an embedded target. Copy `arm.rs`\n\
+         //! (and a `libm` dependency) into a firmware crate to use it there.\n\
+         //!\n\
+         //! @generated from `tvsmc_codegen::targets::TARGETS` — do not edit (the freshness test\n\
+         //! `tests/generated_fresh.rs` rewrites it).\n\
+         #![no_std]\n\
+         #![forbid(unsafe_code)]\n",
+    );
+    for t in &TARGETS {
+        s.push_str(&format!(
+            "\n/// {}\npub mod {} {{\n    include!(\"{}.rs\");\n}}\n",
+            t.doc, t.name, t.name
+        ));
+    }
+    s
+}
+
+/// The module wrappers `src/generated.rs` includes from OUT_DIR (build.rs writes them for the
+/// targets it emitted): each module with `libm` backed by std (`stdmath` or `stdmath_f32`), and
+/// `SOURCES` (the emitted texts, by file name) and `COMPILED_ROBOTS` (the shipped robots among
+/// them, each through `compiled_robot!` with its [`Shipped`] const, named as its module in
+/// upper case).
+pub fn compiled_modules_rs(targets: &[&Target]) -> String {
+    let mut s =
+        String::from("// @generated by tvsmc build.rs from tvsmc_codegen::targets::TARGETS.\n");
+    for t in targets {
+        let math = match t.precision {
+            Precision::F64 => "stdmath",
+            Precision::F32 => "stdmath_f32",
+        };
+        s.push_str(&format!(
+            "\n/// {}\npub mod {} {{\n    use super::{math} as libm;\n    include!(concat!(env!(\"OUT_DIR\"), \"/{}.rs\"));\n}}\n",
+            t.doc, t.name, t.name
+        ));
+    }
+    s.push_str("\n/// The emitted texts, by file name, as build.rs wrote them (for the freshness test).\npub const SOURCES: &[(&str, &str)] = &[\n");
+    for t in targets {
+        for ext in ["rs", "md"] {
+            s.push_str(&format!(
+                "    (\"{0}.{ext}\", include_str!(concat!(env!(\"OUT_DIR\"), \"/{0}.{ext}\"))),\n",
+                t.name
+            ));
+        }
+    }
+    s.push_str("];\n\n/// The robots whose generated code is compiled into this binary.\npub static COMPILED_ROBOTS: &[CompiledRobot] = &[\n");
+    for t in targets {
+        if let (Some(_), Precision::F64) = (t.robot, t.precision) {
+            s.push_str(&format!(
+                "    compiled_robot!({}, targets::{}),\n",
+                t.name,
+                t.name.to_uppercase()
+            ));
+        }
+    }
+    s.push_str("];\n");
+    s
 }
 
 /// The human-readable report of every emitted module (generated/REPORT.md).

@@ -1,7 +1,7 @@
 //! Joint positions at given times, through quintic segments: a C² reference whose jets are
 //! exact (every derivative is that of the segment's polynomial).
 //!
-//! The rule (documented in the README's config reference):
+//! The rule (the one docs/robots.md's config reference points to):
 //! - Between waypoints k and k + 1 (times t_k < t_{k+1}) each joint follows the quintic with the
 //!   given positions, velocities v_k, v_{k+1} and zero accelerations at both ends.
 //! - v at the first and last waypoint is 0 (rest to rest). At an interior waypoint the velocity is

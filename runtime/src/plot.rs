@@ -430,18 +430,15 @@ pub(crate) fn render<F: Drawable>(
     }
     ensure_font().map_err(|m| fail(&png, m))?;
 
-    let tmp = output::temp_path(&png);
-    let drawn = {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+    let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         fig.draw(&root)
             .and_then(|()| root.present())
-            .map_err(|e| e.to_string())
-    };
-    if let Err(m) = drawn {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(&png, m));
+            .map_err(|e| fail(&png, e.to_string()))?;
     }
-    output::commit(&tmp, &png)?;
+    let encoded = encode_png(&rgb, size).map_err(|e| fail(&png, e.to_string()))?;
+    output::write_atomic(&png, &encoded)?;
 
     let mut text = String::new();
     {
@@ -452,6 +449,17 @@ pub(crate) fn render<F: Drawable>(
     }
     output::write_atomic(&svg, text.as_bytes())?;
     Ok([png, svg])
+}
+
+/// An 8-bit RGB image as PNG bytes (the `png` crate; plotters' own encoder would pull in `image`
+/// and its JPEG decoder for this one call).
+fn encode_png(rgb: &[u8], (width, height): (u32, u32)) -> Result<Vec<u8>, png::EncodingError> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.write_header()?.write_image_data(rgb)?;
+    Ok(bytes)
 }
 
 /// `stem` + `.ext`, keeping any dots already in the stem (`s5-pp-dsmc-eta1.5` stays whole).

@@ -31,9 +31,10 @@
 //! that is a small difference of large terms, a joint's τ near 0) are held to an absolute floor
 //! relative to that largest entry, which is the size of the rounding errors they carry. tol is
 //! [`F64_TOLERANCE`], or [`F32_TOLERANCE`] ([`F32_SIGMA_TOLERANCE`] for σ, which x − x*
-//! amplifies); their docs give the measured errors. The states x
-//! of the control map keep every |σ_i| ≥ [`FLOOR`] · max_j |σ_j| (offsets redrawn otherwise),
-//! so sgn σ_i is the same in either precision.
+//! amplifies); their docs give the measured errors. The states x of the control map keep every
+//! |σ_i| ≥ [`FLOOR`] times σ_i's own scale (its largest value over the candidate states of
+//! `state_off`), so sgn σ_i is the same in either precision, on a heavy shoulder and a light
+//! wrist alike.
 //!
 //! Everything is written into a temporary sibling of DIR and renamed into place at the end. DIR
 //! may be missing, empty, or a crate an earlier `tvsmc generate` wrote (its `REPORT.md` carries
@@ -605,7 +606,8 @@ fn selfcheck_section(points: &str, precision: Precision) -> String {
          entry i of an output passes when |got − e_i| ≤ tol · max(|e_i|, {FLOOR:e} · max_j \
          |e_j|), the max over the entries of that output at that point (an absolute floor for \
          entries far below the largest of their quantity, which carry rounding errors of its \
-         size), tol = {tol}. The states x keep every |σ_i| ≥ {FLOOR:e} · max_j |σ_j|, so sgn σ is the same in \
+         size), tol = {tol}. The states x keep every |σ_i| ≥ {FLOOR:e} times σ_i's own \
+         scale (its largest value over {STATE_DRAWS} candidate states), so sgn σ is the same in \
          any precision. `cargo test -- --nocapture` prints the worst error of each output.\n",
         ty = precision.type_name(),
         tol = tolerance_text(precision),
@@ -729,9 +731,16 @@ fn robot_checks(inertials: Inertials) -> Vec<Check> {
 /// A state x and (τ, σ) of the law there.
 pub(crate) type StateOff = (Vec<f64>, Vec<f64>, Vec<f64>);
 
-/// A state x = x* + offset (rounded to `precision`) at which every |σ_i| ≥ [`FLOOR`] ·
-/// max_j |σ_j|: offsets drawn from `rng` (up to 0.02 rad, 0.05 rad/s) until so, then
-/// `law(x)` = (τ, σ) there. An error naming the point `at` if 100 draws do not give one.
+/// Candidate states [`state_off`] draws at each point.
+const STATE_DRAWS: usize = 32;
+
+/// A state x = x* + offset (rounded to `precision`) at which every σ_i is well away from 0 on
+/// its own scale: [`STATE_DRAWS`] offsets drawn from `rng` (up to 0.02 rad, 0.05 rad/s), the
+/// scale of σ_i the largest |σ_i| among them, and the first draw with every |σ_i| ≥ [`FLOOR`] ·
+/// its scale chosen; then `law(x)` = (τ, σ) there. σ_i scales with joint i's inertia, which
+/// differs by orders of magnitude between a shoulder and a wrist, so each channel is judged
+/// against itself, not against the largest. An error naming the point `at` and the channel if
+/// some σ_i is 0 at every draw, or if no draw has them all away from 0.
 pub(crate) fn state_off(
     at: &str,
     xs: &[f64],
@@ -741,22 +750,42 @@ pub(crate) fn state_off(
 ) -> Result<StateOff, CliError> {
     let scale = (0.02, 0.05);
     let n = xs.len() / 2;
-    for _ in 0..100 {
-        let x: Vec<f64> = (0..2 * n)
-            .map(|i| {
-                let s = if i < n { scale.0 } else { scale.1 };
-                round_to(precision, xs[i] + s * rng.next())
-            })
-            .collect();
-        let (tau, sigma) = law(&x);
-        let largest = sigma.iter().fold(0.0f64, |m, s| m.max(s.abs()));
-        if sigma.iter().all(|s| s.abs() >= FLOOR * largest) && largest > 0.0 {
-            return Ok((x, tau, sigma));
-        }
+    let draws: Vec<Vec<f64>> = (0..STATE_DRAWS)
+        .map(|_| {
+            (0..2 * n)
+                .map(|i| {
+                    let s = if i < n { scale.0 } else { scale.1 };
+                    round_to(precision, xs[i] + s * rng.next())
+                })
+                .collect()
+        })
+        .collect();
+    let laws: Vec<(Vec<f64>, Vec<f64>)> = draws.iter().map(|x| law(x)).collect();
+    let m = laws[0].1.len();
+    let own: Vec<f64> = (0..m)
+        .map(|i| {
+            laws.iter()
+                .fold(0.0f64, |a, (_, sigma)| a.max(sigma[i].abs()))
+        })
+        .collect();
+    if let Some(i) = own.iter().position(|s| !(*s > 0.0 && s.is_finite())) {
+        return Err(CliError::Check(format!(
+            "σ_{} is {} at every state near x* at {at}: no self-check can be recorded",
+            i + 1,
+            if own[i] == 0.0 { "0" } else { "not finite" }
+        )));
     }
-    Err(CliError::Check(format!(
-        "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
-    )))
+    let away = |sigma: &[f64]| sigma.iter().zip(&own).all(|(s, o)| s.abs() >= FLOOR * o);
+    match draws
+        .into_iter()
+        .zip(laws)
+        .find(|(_, (_, sigma))| away(sigma))
+    {
+        Some((x, (tau, sigma))) => Ok((x, tau, sigma)),
+        None => Err(CliError::Check(format!(
+            "no state with every |σ_i| away from 0 at {at}: no self-check can be recorded"
+        ))),
+    }
 }
 
 /// The continuous law (33)–(41) on gains at one time as the map x → (τ, σ), τ = u* + Δu,
