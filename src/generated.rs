@@ -282,7 +282,7 @@ impl GeneratedRobotSource {
                 },
             ));
         };
-        let numeric = config.gain_source()?;
+        let numeric = config.boxed_gain_source()?;
         let source = Self {
             compiled,
             reference: config.reference().clone(),

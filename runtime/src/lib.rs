@@ -3,6 +3,7 @@
 //! numeric path alike.
 
 pub mod baseline;
+pub mod check;
 pub mod claims;
 pub mod config;
 pub mod disturbance;

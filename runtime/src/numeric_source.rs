@@ -46,6 +46,19 @@ impl NumericSource {
     }
 }
 
+impl NumericSource {
+    /// [`NumericSource::new`] behind the trait object the run loops take. Made here, so that
+    /// the trait's methods for the arm are compiled once, in this crate, not again in each
+    /// caller that boxes it.
+    pub fn boxed(
+        model: &ArmParams,
+        circle: &Circle<f64>,
+        design: &Design<f64>,
+    ) -> Result<Box<dyn GainSource + Sync>, GainError> {
+        Ok(Box::new(Self::new(model, circle, design)?))
+    }
+}
+
 impl<P: Mechanical<f64>, R: JointReference<f64>> NumericSource<P, R> {
     /// Any mechanical plant along any joint reference: STEP 1 at t = `t0`, which must give
     /// μ = (2, …, 2) (what the laws are built for), and the design checked against μ. The gains

@@ -51,7 +51,7 @@ pub fn gain_source(config: &Config, path: PathKind) -> Result<Box<dyn GainSource
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
     Ok(match path {
         PathKind::Numeric => {
-            Box::new(NumericSource::new(&model, &circle, &design).map_err(CliError::Design)?)
+            NumericSource::boxed(&model, &circle, &design).map_err(CliError::Design)?
         }
         PathKind::Generated => {
             Box::new(GeneratedSource::new(&model, &circle, &design).map_err(CliError::Design)?)
@@ -94,7 +94,7 @@ pub fn robot_gain_source(
     flag: Option<PathKind>,
 ) -> Result<Box<dyn GainSource>, CliError> {
     Ok(match flag.unwrap_or(config.path.into()) {
-        PathKind::Numeric => Box::new(config.gain_source().map_err(CliError::Design)?),
+        PathKind::Numeric => config.boxed_gain_source().map_err(CliError::Design)?,
         PathKind::Generated => {
             Box::new(GeneratedRobotSource::new(config).map_err(|e| match e {
                 GenerationError::NotCompiled(e) => {

@@ -148,7 +148,7 @@ pub fn arm_gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError
             Box::new(GeneratedSource::new(&model, &circle, &design).map_err(CliError::Design)?)
         }
         GainPath::Numeric => {
-            Box::new(NumericSource::new(&model, &circle, &design).map_err(CliError::Design)?)
+            NumericSource::boxed(&model, &circle, &design).map_err(CliError::Design)?
         }
     })
 }
@@ -157,7 +157,7 @@ pub fn arm_gains(config: &Config) -> Result<Box<dyn GainSource + Sync>, CliError
 /// it, else the numeric path.
 fn robot_gains(config: &RobotConfig) -> Result<Box<dyn GainSource + Sync>, CliError> {
     Ok(match config.path {
-        GainPath::Numeric => Box::new(config.gain_source().map_err(CliError::Design)?),
+        GainPath::Numeric => config.boxed_gain_source().map_err(CliError::Design)?,
         GainPath::Generated => Box::new(
             GeneratedRobotSource::new(config)
                 .map_err(|e| CliError::Usage(format!("[scenario] path = \"generated\": {e}")))?,

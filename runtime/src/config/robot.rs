@@ -51,7 +51,7 @@ use super::validate::{
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
 use super::{GainPath, LawKind, PolePlacementSection, SimulationSection, SlidingSection};
 use crate::baseline::Baseline;
-use crate::gains::GainError;
+use crate::gains::{GainError, GainSource};
 use crate::law::{Law, LawError, Precision};
 use crate::numeric_source::NumericSource;
 use crate::robot::{JointDisturbance, JointTrajectory, PlantSpec, RobotRun};
@@ -422,6 +422,12 @@ impl RobotConfig {
     /// The numeric gain source (STEP 1 at t = 0, which must give μ = (2, …, 2)).
     pub fn gain_source(&self) -> Result<RobotSource, GainError> {
         NumericSource::mechanical(self.model(), self.reference().clone(), &self.design(), 0.0)
+    }
+
+    /// [`RobotConfig::gain_source`] behind the trait object the run loops take (made here, so
+    /// that the trait's methods are compiled once, in this crate).
+    pub fn boxed_gain_source(&self) -> Result<Box<dyn GainSource + Sync>, GainError> {
+        Ok(Box::new(self.gain_source()?))
     }
 }
 
@@ -1661,7 +1667,6 @@ mod tests {
         )
         .unwrap();
         let s = c.gain_source().unwrap();
-        use crate::gains::GainSource;
         assert_eq!(s.dims(), (4, 2));
         assert_eq!(s.structure().mu, [2, 2]);
         assert!(s.detail(1.0).unwrap().residual(&c.design().alpha) < 1e-9);

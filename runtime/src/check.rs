@@ -1,0 +1,133 @@
+//! What `tvsmc check` measures: STEP 1 along the reference, the residual of identity (26), the
+//! conditioning of R and T, each with the time where it is worst, over one period of the arm's
+//! circle or the simulated horizon of a robot's trajectory, on the numeric path (which carries R
+//! and Ṫ). The CLI prints the [`Report`] and judges it against [`IDENTITY_TOL`] and
+//! [`COND_LIMIT`].
+
+use crate::config::{Config, RobotConfig};
+use crate::gains::GainError;
+use crate::numeric_source::NumericSource;
+use tvsmc_core::linalg::condition_number;
+use tvsmc_core::numeric::{controllability_at, MethodError};
+use tvsmc_core::plant::Mechanical;
+use tvsmc_core::reference::JointReference;
+
+/// Why a check could not be measured (the CLI exits 1 on each).
+#[derive(Debug, thiserror::Error)]
+pub enum CheckError {
+    /// The numeric path could not be built (STEP 1 at t = 0, the design).
+    #[error(transparent)]
+    Source(#[from] GainError),
+    /// STEP 1 or the gains failed at a sample.
+    #[error(transparent)]
+    Method(#[from] MethodError),
+    /// STEP 1 gives another μ at a later sample.
+    #[error(
+        "at t = {t} s STEP 1 gives μ = {mu:?}, but μ = {at0:?} at t = 0: the structure changes"
+    )]
+    StructureChanges {
+        t: f64,
+        mu: Vec<usize>,
+        at0: Vec<usize>,
+    },
+}
+
+/// Largest accepted relative residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, relative to the largest
+/// entry of Ṫ and TA.
+pub const IDENTITY_TOL: f64 = 1e-9;
+/// Condition number of R or T past which controllability counts as lost.
+pub const COND_LIMIT: f64 = 1e8;
+/// Samples per period of the reference (the arm).
+pub const SAMPLES: usize = 1000;
+/// Samples over the horizon of a robot config: STEP 1, the gains and R of a 7-joint robot take
+/// about 75 ms per sample (Panda, release build: 101 samples in 7.7 s).
+pub const ROBOT_SAMPLES: usize = 101;
+
+/// The worst value of a quantity and where it occurs.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Worst {
+    pub value: f64,
+    pub t: f64,
+}
+
+impl Worst {
+    fn update(&mut self, value: f64, t: f64) {
+        if value > self.value || value.is_nan() {
+            *self = Worst { value, t };
+        }
+    }
+}
+
+/// What `check` measures.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub mu: Vec<usize>,
+    pub residual: Worst,
+    pub cond_r: Worst,
+    pub cond_t: Worst,
+    /// Smallest STEP-1 margin (relative residual of a kept column of U_c).
+    pub margin: Worst,
+    pub samples: usize,
+}
+
+/// Runs the checks on the numeric path (which carries R and Ṫ) over one period.
+pub fn measure(config: &Config) -> Result<Report, CheckError> {
+    let (model, circle, design) = (config.model_params(), config.circle(), config.design());
+    // The config is validated (design included): what fails here is STEP 1 at t = 0, i.e.
+    // controllability, which is what `check` reports (exit 1).
+    let source = NumericSource::new(&model, &circle, &design)?;
+    let times = (0..SAMPLES).map(|k| circle.period * k as f64 / SAMPLES as f64);
+    measure_source(&source, &design.alpha, times)
+}
+
+/// The checks on a robot config over [0, duration], at [`ROBOT_SAMPLES`] times (both ends
+/// included).
+pub fn measure_robot(config: &RobotConfig) -> Result<Report, CheckError> {
+    let source = config.gain_source()?;
+    let d = config.horizon();
+    let times = (0..ROBOT_SAMPLES).map(|k| d * k as f64 / (ROBOT_SAMPLES - 1) as f64);
+    measure_source(&source, &config.design().alpha, times)
+}
+
+/// STEP 1, identity (26) and the conditioning of R and T of `source` at `times`.
+fn measure_source<P: Mechanical<f64>, R: JointReference<f64>>(
+    source: &NumericSource<P, R>,
+    alpha: &[Vec<f64>],
+    times: impl Iterator<Item = f64>,
+) -> Result<Report, CheckError> {
+    let mu = source.structure().mu.clone();
+    let mut r = Report {
+        mu: mu.clone(),
+        residual: Worst::default(),
+        cond_r: Worst::default(),
+        cond_t: Worst::default(),
+        margin: Worst {
+            value: f64::INFINITY,
+            t: 0.0,
+        },
+        samples: 0,
+    };
+    for t in times {
+        let idx = controllability_at(source.plant(), source.reference(), t)?;
+        if idx.mu != mu {
+            return Err(CheckError::StructureChanges {
+                t,
+                mu: idx.mu,
+                at0: mu,
+            });
+        }
+        if idx.margin < r.margin.value {
+            r.margin = Worst {
+                value: idx.margin,
+                t,
+            };
+        }
+        let g = source.detail(t)?;
+        let rt = source.r_at(t)?;
+        r.residual.update(g.residual(alpha), t);
+        r.cond_r.update(condition_number(&rt), t);
+        r.cond_t.update(condition_number(&g.t_mat), t);
+        r.samples += 1;
+    }
+    Ok(r)
+}
