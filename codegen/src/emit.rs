@@ -29,7 +29,7 @@
 //! rendered as plain `//` comments.
 
 use crate::graph::{self, Func, Graph, NodeId, Op, OpCounts};
-use crate::sym::Sym;
+use crate::sym::{self, Sym};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::BTreeMap;
@@ -376,7 +376,7 @@ fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
     let roots: Vec<NodeId> = spec
         .outputs
         .iter()
-        .flat_map(|(_, v)| v.iter().map(|&s| graph::check(g, s)))
+        .flat_map(|(_, v)| v.iter().map(|&s| sym::check(g, s)))
         .collect();
     let live = g.reachable(&roots);
     let pairs = g.sincos_pairs(&live);

@@ -1,6 +1,8 @@
-//! The expression graph behind [`Sym`]: a thread-local, hash-consed arena of nodes.
+//! The expression graph behind `Sym` ([`crate::sym`]): a thread-local, hash-consed arena of
+//! nodes. It knows nothing of `Sym`: the handles, the arena check and the evaluation of traced
+//! outputs ([`crate::sym::eval`], [`crate::sym::count_ops`]) are in [`crate::sym`].
 //!
-//! Every node of a [`Sym`] is made by a constructor of [`Graph`] ([`Graph::constant`],
+//! Every node of a `Sym` is made by a constructor of [`Graph`] ([`Graph::constant`],
 //! [`Graph::input`], [`Graph::add`], [`Graph::sub`], [`Graph::mul`], [`Graph::div`],
 //! [`Graph::neg`], [`Graph::un`], [`Graph::bin`]), which first folds constants and trivial
 //! identities (x·0, x·1, x+0, x−x, −(−x), c⊕c, …) and then looks the normalized operation up
@@ -14,11 +16,10 @@
 //! the emitter's `let`s and comments only: no fold, no lookup and no count reads them.
 //!
 //! Output is never produced by iterating a hash map: nodes are numbered in creation
-//! order and every walk over the graph ([`Graph::reachable`], [`eval`], [`count_ops`]) goes by
+//! order and every walk over the graph ([`Graph::reachable`], [`Graph::eval`], [`Graph::count_ops`]) goes by
 //! increasing node id, which is a topological order (operands are always created before
 //! the node that uses them).
 
-use crate::sym::Sym;
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -681,182 +682,15 @@ pub fn with<R>(f: impl FnOnce(&mut Graph) -> R) -> R {
     ARENA.with(|g| f(&mut g.borrow_mut()))
 }
 
-/// Start a fresh arena on this thread. [`Sym`]s created before are invalidated
+/// Start a fresh arena on this thread. `Sym`s created before are invalidated
 /// (using one afterwards panics with a clear message).
 pub fn reset() {
     with(|g| *g = Graph::new());
 }
 
 /// Take the finished graph out of this thread's arena, leaving a fresh one.
-/// [`Sym`]s created before are invalidated for further tracing, but their ids
-/// ([`Sym::id`]) index into the returned graph.
+/// `Sym`s created before are invalidated for further tracing, but their ids (`Sym::id`) index
+/// into the returned graph.
 pub fn take() -> Graph {
     with(std::mem::take)
-}
-
-/// Check that `s` belongs to the current arena and return its id.
-pub(crate) fn check(g: &Graph, s: Sym) -> NodeId {
-    assert!(
-        s.epoch() == g.epoch,
-        "tvsmc-codegen: Sym #{} is from another arena (created before graph::reset/take, \
-         or on another thread)",
-        s.id()
-    );
-    s.id()
-}
-
-/// Evaluate `outputs` on `inputs` (`inputs[arg][index]`) in the current arena.
-///
-/// This is the reference interpreter of the generated code: same operations, same
-/// `libm` functions, same order of evaluation.
-pub fn eval(outputs: &[Sym], inputs: &[&[f64]]) -> Vec<f64> {
-    with(|g| {
-        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
-        g.eval(&roots, inputs)
-    })
-}
-
-/// Operation counts of `outputs` in the current arena.
-pub fn count_ops(outputs: &[Sym]) -> OpCounts {
-    with(|g| {
-        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
-        g.count_ops(&roots)
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use num_dual::DualNum;
-    use num_traits::{One, Zero};
-
-    fn x(i: usize) -> Sym {
-        Sym::input(0, i, 1.5 + i as f64)
-    }
-
-    #[test]
-    fn folding_rules() {
-        reset();
-        let (a, b) = (x(0), x(1));
-        let zero = Sym::zero();
-        let one = Sym::one();
-        assert_eq!((a * zero).id(), zero.id());
-        assert_eq!((zero * a).id(), zero.id());
-        assert_eq!((a * one).id(), a.id());
-        assert_eq!((one * a).id(), a.id());
-        assert_eq!((a + zero).id(), a.id());
-        assert_eq!((zero + a).id(), a.id());
-        assert_eq!((a - zero).id(), a.id());
-        assert_eq!((zero - a).op(), Op::Neg(a.id()));
-        assert_eq!((a / one).id(), a.id());
-        assert_eq!((-(-a)).id(), a.id());
-        assert_eq!((a * -1.0).op(), Op::Neg(a.id()));
-        assert_eq!((Sym::constant(-1.0) * a).op(), Op::Neg(a.id()));
-        assert!((a - a).is_zero());
-        assert_eq!((Sym::constant(2.0) * 3.5).as_const(), Some(7.0));
-        assert_eq!((Sym::constant(2.0) - 3.5).as_const(), Some(-1.5));
-        assert_eq!(Sym::constant(2.0).sqrt().as_const(), Some(libm::sqrt(2.0)));
-        // exact reciprocal only
-        let h = a / 4.0;
-        match h.op() {
-            Op::Mul(p, q) => {
-                assert_eq!(p, a.id());
-                assert_eq!(Sym::constant(0.25).id(), q);
-            }
-            op => panic!("expected a multiplication, got {op:?}"),
-        }
-        assert!(matches!((a / 3.0).op(), Op::Div(..)));
-        assert!(matches!((a / 0.0).op(), Op::Div(..)));
-        // a + (−b) → a − b, a − (−b) → a + b, −(a − b) → b − a
-        assert_eq!((a + -b).op(), Op::Sub(a.id(), b.id()));
-        assert_eq!((a - -b).id(), (a + b).id());
-        assert_eq!((-(a - b)).op(), Op::Sub(b.id(), a.id()));
-        // −0.0 is the zero node
-        assert!(Sym::constant(-0.0).is_zero());
-        assert_eq!(Sym::constant(-0.0).value().to_bits(), 0.0f64.to_bits());
-    }
-
-    #[test]
-    fn structural_zero_not_sample_zero() {
-        reset();
-        let a = Sym::input(0, 0, 0.0);
-        assert_eq!(a.value(), 0.0);
-        assert!(!a.is_zero());
-        assert!(Sym::constant(0.0).is_zero());
-        assert!(!Sym::input(0, 1, 1.0).is_one());
-        assert!(Sym::constant(1.0).is_one());
-    }
-
-    #[test]
-    fn hash_consing_is_cse() {
-        reset();
-        let (a, b) = (x(0), x(1));
-        let e1 = (a * b).sin() + a;
-        let n = with(|g| g.len());
-        let e2 = (a * b).sin() + a;
-        assert_eq!(e1.id(), e2.id());
-        assert_eq!(with(|g| g.len()), n, "no new node for the same expression");
-        // commutativity
-        assert_eq!((a * b).id(), (b * a).id());
-        assert_eq!((a + b).id(), (b + a).id());
-        assert_ne!((a - b).id(), (b - a).id());
-        assert_eq!(Sym::input(0, 0, 1.5).id(), a.id());
-    }
-
-    #[test]
-    fn op_counts_of_known_expression() {
-        reset();
-        let (a, b, c) = (x(0), x(1), x(2));
-        // (a·b + c)/a − sqrt(a·b) + sin(c)·cos(c) + atan2(a, b)
-        let ab = a * b;
-        let _dead = (a * c).exp() + b * b; // unreachable from the output
-        let e = (ab + c) / a - ab.sqrt() + c.sin() * c.cos() + a.atan2(b);
-        let k = count_ops(&[e]);
-        assert_eq!(k.inputs, 3);
-        assert_eq!(k.adds, 4);
-        assert_eq!(k.muls, 2);
-        assert_eq!(k.divs, 1);
-        assert_eq!(k.transcendental(), 3);
-        assert_eq!(k.calls.get("sincos"), Some(&1));
-        assert_eq!(k.calls.get("sqrt"), Some(&1));
-        assert_eq!(k.calls.get("atan2"), Some(&1));
-        assert_eq!(k.calls.get("exp"), None);
-        assert_eq!(k.flops(), 7);
-        // 3 inputs + 4 add + 2 mul + 1 div + sqrt, sin, cos, atan2
-        assert_eq!(k.nodes, 14);
-        assert_eq!(
-            k.summary(),
-            "4 add, 2 mul, 1 div, 3 transcendental (1 atan2, 1 sincos, 1 sqrt)"
-        );
-    }
-
-    #[test]
-    fn eval_matches_samples() {
-        reset();
-        let (a, b) = (x(0), x(1));
-        let e = [(a * b).sin() / b - a.powi(3), a.atan2(b) * 0.5 + b.ln()];
-        let v = eval(&e, &[&[1.5, 2.5]]);
-        assert_eq!(v, vec![e[0].value(), e[1].value()]);
-        let v = eval(&e, &[&[-0.3, 0.7]]);
-        let want0 = libm::sin(-0.3 * 0.7) / 0.7 - (-0.3f64 * -0.3) * -0.3;
-        assert!((v[0] - want0).abs() < 1e-15);
-    }
-
-    #[test]
-    #[should_panic(expected = "another arena")]
-    fn stale_handle_is_rejected() {
-        reset();
-        let a = x(0);
-        reset();
-        let _ = a + 1.0;
-    }
-
-    #[test]
-    fn take_returns_graph() {
-        reset();
-        let a = x(0) * x(1);
-        let g = take();
-        assert!(matches!(g.op(a.id()), Op::Mul(..)));
-        assert!(with(|g| g.is_empty()));
-    }
 }

@@ -1,11 +1,16 @@
 //! tvsmc-codegen: the generator behind tvsmc's specialized controller.
 //!
-//! - [`sym`]: [`Sym`], the symbolic tracing scalar (implements `num_dual::DualNum`);
+//! - [`sym`]: [`Sym`], the symbolic tracing scalar (implements `num_dual::DualNum`), and the
+//!   evaluation of traced outputs ([`sym::eval`], the reference interpreter);
 //! - [`graph`]: the thread-local hash-consed expression arena, folding, interpreter
-//!   ([`graph::eval`]) and operation counts;
+//!   and operation counts;
 //! - [`emit`]: turns traced outputs into a straight-line Rust module ([`emit_module`]);
 //! - [`targets`]: what build.rs emits, the paper's arm and the n-link arm traced through
 //!   `tvsmc-core`;
+//! - [`shipped`]: the robots of `robots/` whose controllers are emitted for this repository
+//!   (Panda, UR5);
+//! - `trace` (private): what every traced target shares (named inputs, the sample state, the
+//!   continuous law traced on the gains);
 //! - [`robot`]: the controller of any serial chain (a URDF robot), the closed form of a
 //!   mechanical plant traced with the kinematics folded in;
 //! - [`builder`]: [`Builder`], the build-script API: a URDF robot's controller written into
@@ -13,13 +18,13 @@
 //!
 //! ```
 //! use num_dual::{Dual, DualNum};
-//! use tvsmc_codegen::{emit_module, graph, EmitOptions, FnSpec, Sym};
+//! use tvsmc_codegen::{emit_module, graph, sym, EmitOptions, FnSpec, Sym};
 //!
 //! graph::reset();
 //! let x = Sym::input(0, 0, 0.7); // x[0], sampled at 0.7
 //! let d = Dual::new(x, Sym::constant(1.0));
 //! let y = d.sin() * d; // y.eps = d/dx (x sin x)
-//! assert_eq!(graph::eval(&[y.eps], &[&[0.0]]), vec![0.0]);
+//! assert_eq!(sym::eval(&[y.eps], &[&[0.0]]), vec![0.0]);
 //! let e = emit_module("Example.", &[FnSpec {
 //!     name: "deriv".into(),
 //!     doc: "d/dx (x sin x)".into(),
@@ -35,10 +40,13 @@ pub mod builder;
 pub mod emit;
 pub mod graph;
 pub mod robot;
+pub mod shipped;
 pub mod sym;
 pub mod targets;
+mod trace;
 
 pub use builder::Builder;
 pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec, Precision};
-pub use graph::{count_ops, eval, OpCounts};
+pub use graph::OpCounts;
 pub use sym::Sym;
+pub use sym::{count_ops, eval};

@@ -20,7 +20,7 @@
 use crate::emit::{emit_module, EmitOptions, Emitted, FnSpec};
 use crate::graph;
 use crate::sym::Sym;
-use crate::targets::{default_sliding, design_inputs, jets_input, sample_state, traced_law};
+use crate::trace::{default_sliding, design_inputs, jets_input, sample_state, traced_law};
 use tvsmc_core::chain::{ChainParams, SerialChain};
 use tvsmc_core::closed_form::{mechanical_gains, MechanicalGains};
 use tvsmc_core::jet::Jet;

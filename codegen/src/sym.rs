@@ -30,7 +30,7 @@
 //!   `powf`/`powd` with non-small-integer exponents as `pow`; `sph_j0/1/2` are traced
 //!   through their closed forms in sin/cos (no small-argument branch).
 
-use crate::graph::{self, Func, Func2, Graph, NodeId, Op};
+use crate::graph::{self, Func, Func2, Graph, NodeId, Op, OpCounts};
 use num_dual::{DualNum, DualStruct, Mappable};
 use num_traits::{FromPrimitive, Inv, Num, One, Signed, Zero};
 use std::cell::Cell;
@@ -71,7 +71,7 @@ impl Sym {
         graph::with(|g| {
             let id = f(g);
             // a result folded to a constant carries exactly that constant as its sample
-            // (e.g. inf·0 folds to 0), so that samples always agree with `graph::eval`
+            // (e.g. inf·0 folds to 0), so that samples always agree with [`eval`]
             let val = g.op(id).as_const().unwrap_or(val);
             Sym {
                 id,
@@ -115,7 +115,7 @@ impl Sym {
 
     /// The recorded operation of this node.
     pub fn op(self) -> Op {
-        graph::with(|g| g.op(graph::check(g, self)))
+        graph::with(|g| g.op(check(g, self)))
     }
 
     /// The constant value if this is a constant node.
@@ -126,7 +126,7 @@ impl Sym {
     fn un(self, f: Func) -> Sym {
         let val = f.apply(self.val);
         Sym::make(val, |g| {
-            let a = graph::check(g, self);
+            let a = check(g, self);
             g.un(f, a)
         })
     }
@@ -134,16 +134,16 @@ impl Sym {
     fn bin(self, f: Func2, other: Sym) -> Sym {
         let val = f.apply(self.val, other.val);
         Sym::make(val, |g| {
-            let a = graph::check(g, self);
-            let b = graph::check(g, other);
+            let a = check(g, self);
+            let b = check(g, other);
             g.bin(f, a, b)
         })
     }
 
     fn arith(self, other: Sym, val: f64, f: fn(&mut Graph, NodeId, NodeId) -> NodeId) -> Sym {
         Sym::make(val, |g| {
-            let a = graph::check(g, self);
-            let b = graph::check(g, other);
+            let a = check(g, self);
+            let b = check(g, other);
             f(g, a, b)
         })
     }
@@ -256,7 +256,7 @@ impl Neg for Sym {
     type Output = Sym;
     fn neg(self) -> Sym {
         Sym::make(-self.val, |g| {
-            let a = graph::check(g, self);
+            let a = check(g, self);
             g.neg(a)
         })
     }
@@ -421,7 +421,7 @@ impl tvsmc_core::real::Named for Sym {
     const RECORDS: bool = true;
     fn record_name(self, name: &str, eq: &str) -> Sym {
         graph::with(|g| {
-            let id = graph::check(g, self);
+            let id = check(g, self);
             g.set_name(id, name, eq);
         });
         self
@@ -592,10 +592,41 @@ impl DualNum for Sym {
     }
 }
 
+/// Check that `s` belongs to the current arena and return its id.
+pub(crate) fn check(g: &Graph, s: Sym) -> NodeId {
+    assert!(
+        s.epoch() == g.epoch(),
+        "tvsmc-codegen: Sym #{} is from another arena (created before graph::reset/take, \
+         or on another thread)",
+        s.id()
+    );
+    s.id()
+}
+
+/// Evaluate `outputs` on `inputs` (`inputs[arg][index]`) in the current arena (graph.rs's
+/// [`Graph::eval`] on their nodes).
+///
+/// This is the reference interpreter of the generated code: same operations, same
+/// `libm` functions, same order of evaluation.
+pub fn eval(outputs: &[Sym], inputs: &[&[f64]]) -> Vec<f64> {
+    graph::with(|g| {
+        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
+        g.eval(&roots, inputs)
+    })
+}
+
+/// Operation counts of `outputs` in the current arena.
+pub fn count_ops(outputs: &[Sym]) -> OpCounts {
+    graph::with(|g| {
+        let roots: Vec<NodeId> = outputs.iter().map(|&s| check(g, s)).collect();
+        g.count_ops(&roots)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graph::{count_ops, eval, reset};
+    use crate::graph::reset;
     use num_dual::{Dual, Dual2, Dual3, HyperDual};
 
     fn assert_dual<D: DualNum<Primitive = f64> + Copy + Send + Sync>() {}
@@ -780,5 +811,144 @@ mod tests {
         b -= &a;
         b /= 2.0;
         assert_eq!(b.value(), ((3.0 + 1.0) * 3.0 - 3.0) / 2.0);
+    }
+}
+
+#[cfg(test)]
+mod graph_tests {
+    //! The arena's folding and hash-consing, through the `Sym` constructors.
+    use super::*;
+    use crate::graph::*;
+    use num_dual::DualNum;
+    use num_traits::{One, Zero};
+
+    fn x(i: usize) -> Sym {
+        Sym::input(0, i, 1.5 + i as f64)
+    }
+
+    #[test]
+    fn folding_rules() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let zero = Sym::zero();
+        let one = Sym::one();
+        assert_eq!((a * zero).id(), zero.id());
+        assert_eq!((zero * a).id(), zero.id());
+        assert_eq!((a * one).id(), a.id());
+        assert_eq!((one * a).id(), a.id());
+        assert_eq!((a + zero).id(), a.id());
+        assert_eq!((zero + a).id(), a.id());
+        assert_eq!((a - zero).id(), a.id());
+        assert_eq!((zero - a).op(), Op::Neg(a.id()));
+        assert_eq!((a / one).id(), a.id());
+        assert_eq!((-(-a)).id(), a.id());
+        assert_eq!((a * -1.0).op(), Op::Neg(a.id()));
+        assert_eq!((Sym::constant(-1.0) * a).op(), Op::Neg(a.id()));
+        assert!((a - a).is_zero());
+        assert_eq!((Sym::constant(2.0) * 3.5).as_const(), Some(7.0));
+        assert_eq!((Sym::constant(2.0) - 3.5).as_const(), Some(-1.5));
+        assert_eq!(Sym::constant(2.0).sqrt().as_const(), Some(libm::sqrt(2.0)));
+        // exact reciprocal only
+        let h = a / 4.0;
+        match h.op() {
+            Op::Mul(p, q) => {
+                assert_eq!(p, a.id());
+                assert_eq!(Sym::constant(0.25).id(), q);
+            }
+            op => panic!("expected a multiplication, got {op:?}"),
+        }
+        assert!(matches!((a / 3.0).op(), Op::Div(..)));
+        assert!(matches!((a / 0.0).op(), Op::Div(..)));
+        // a + (−b) → a − b, a − (−b) → a + b, −(a − b) → b − a
+        assert_eq!((a + -b).op(), Op::Sub(a.id(), b.id()));
+        assert_eq!((a - -b).id(), (a + b).id());
+        assert_eq!((-(a - b)).op(), Op::Sub(b.id(), a.id()));
+        // −0.0 is the zero node
+        assert!(Sym::constant(-0.0).is_zero());
+        assert_eq!(Sym::constant(-0.0).value().to_bits(), 0.0f64.to_bits());
+    }
+
+    #[test]
+    fn structural_zero_not_sample_zero() {
+        reset();
+        let a = Sym::input(0, 0, 0.0);
+        assert_eq!(a.value(), 0.0);
+        assert!(!a.is_zero());
+        assert!(Sym::constant(0.0).is_zero());
+        assert!(!Sym::input(0, 1, 1.0).is_one());
+        assert!(Sym::constant(1.0).is_one());
+    }
+
+    #[test]
+    fn hash_consing_is_cse() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let e1 = (a * b).sin() + a;
+        let n = with(|g| g.len());
+        let e2 = (a * b).sin() + a;
+        assert_eq!(e1.id(), e2.id());
+        assert_eq!(with(|g| g.len()), n, "no new node for the same expression");
+        // commutativity
+        assert_eq!((a * b).id(), (b * a).id());
+        assert_eq!((a + b).id(), (b + a).id());
+        assert_ne!((a - b).id(), (b - a).id());
+        assert_eq!(Sym::input(0, 0, 1.5).id(), a.id());
+    }
+
+    #[test]
+    fn op_counts_of_known_expression() {
+        reset();
+        let (a, b, c) = (x(0), x(1), x(2));
+        // (a·b + c)/a − sqrt(a·b) + sin(c)·cos(c) + atan2(a, b)
+        let ab = a * b;
+        let _dead = (a * c).exp() + b * b; // unreachable from the output
+        let e = (ab + c) / a - ab.sqrt() + c.sin() * c.cos() + a.atan2(b);
+        let k = count_ops(&[e]);
+        assert_eq!(k.inputs, 3);
+        assert_eq!(k.adds, 4);
+        assert_eq!(k.muls, 2);
+        assert_eq!(k.divs, 1);
+        assert_eq!(k.transcendental(), 3);
+        assert_eq!(k.calls.get("sincos"), Some(&1));
+        assert_eq!(k.calls.get("sqrt"), Some(&1));
+        assert_eq!(k.calls.get("atan2"), Some(&1));
+        assert_eq!(k.calls.get("exp"), None);
+        assert_eq!(k.flops(), 7);
+        // 3 inputs + 4 add + 2 mul + 1 div + sqrt, sin, cos, atan2
+        assert_eq!(k.nodes, 14);
+        assert_eq!(
+            k.summary(),
+            "4 add, 2 mul, 1 div, 3 transcendental (1 atan2, 1 sincos, 1 sqrt)"
+        );
+    }
+
+    #[test]
+    fn eval_matches_samples() {
+        reset();
+        let (a, b) = (x(0), x(1));
+        let e = [(a * b).sin() / b - a.powi(3), a.atan2(b) * 0.5 + b.ln()];
+        let v = eval(&e, &[&[1.5, 2.5]]);
+        assert_eq!(v, vec![e[0].value(), e[1].value()]);
+        let v = eval(&e, &[&[-0.3, 0.7]]);
+        let want0 = libm::sin(-0.3 * 0.7) / 0.7 - (-0.3f64 * -0.3) * -0.3;
+        assert!((v[0] - want0).abs() < 1e-15);
+    }
+
+    #[test]
+    #[should_panic(expected = "another arena")]
+    fn stale_handle_is_rejected() {
+        reset();
+        let a = x(0);
+        reset();
+        let _ = a + 1.0;
+    }
+
+    #[test]
+    fn take_returns_graph() {
+        reset();
+        let a = x(0) * x(1);
+        let g = take();
+        assert!(matches!(g.op(a.id()), Op::Mul(..)));
+        assert!(with(|g| g.is_empty()));
     }
 }

@@ -20,7 +20,11 @@
 
 use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec, Precision};
 use crate::graph;
+use crate::shipped::shipped;
+pub use crate::shipped::{panda, ur5, Shipped, PANDA, UR5};
 use crate::sym::Sym;
+pub use crate::trace::default_sliding;
+use crate::trace::{build_rs, design_inputs, jets_input, sample_state, traced_law};
 use tvsmc_core::arm::{ArmModel, ArmParams};
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, ARM_JET_LEN};
@@ -31,7 +35,6 @@ use tvsmc_core::placement::{try_place_rows, Design};
 use tvsmc_core::plant::{linearize, mechanical_reference, Mechanical};
 use tvsmc_core::real::Real;
 use tvsmc_core::reference::{Circle, JointReference, JointSine};
-use tvsmc_core::sliding::{continuous, Channel};
 
 /// Traced outputs, each row-major.
 struct Traced {
@@ -100,38 +103,6 @@ fn gains_outputs(t: &Traced) -> Vec<(String, Vec<Sym>)> {
     ]
 }
 
-pub(crate) fn design_inputs(arg: usize, design: &Design<f64>) -> (Design<Sym>, usize) {
-    let mut k = 0;
-    let mut next = |v: f64, name: String| {
-        let s = Sym::input(arg, k, v).named(&name);
-        k += 1;
-        s
-    };
-    let lambda = (design.lambda.iter().enumerate())
-        .map(|(i, &v)| next(v, format!("lambda{}", i + 1)))
-        .collect();
-    let alpha = (design.alpha.iter().enumerate())
-        .map(|(i, a)| {
-            (a.iter().enumerate())
-                .map(|(j, &v)| next(v, format!("alpha{}_{j}", i + 1)))
-                .collect()
-        })
-        .collect();
-    (Design { lambda, alpha }, k)
-}
-
-pub(crate) fn jets_input<const N: usize>(arg: usize, q: &[Jet<f64, N>]) -> Vec<Jet<Sym, N>> {
-    q.iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let d: Vec<Sym> = (0..N)
-                .map(|k| Sym::input(arg, i * N + k, j.derivative(k)))
-                .collect();
-            Jet::from_derivatives(&d)
-        })
-        .collect()
-}
-
 const GAINS_DOC: &str =
     "The linearization (54)–(55) along the reference and the time-varying pole placement \
 (7)–(25): x*, u*, A(t), B(t), T(t), D(t), Λ(t), each row-major.";
@@ -183,52 +154,6 @@ fn control_spec(
         out_struct: "Control".into(),
         outputs: vec![("tau".into(), tau), ("sigma".into(), sigma)],
     }
-}
-
-/// (τ, σ) of the continuous law (33)–(41) on traced gains (T, D, Λ) and reference (x*, u*):
-/// the state x is input argument `x_arg` (sampled at `x_sample`; its entries named after
-/// `coordinate`: `q1`, …, `q1_dot`, …), the channel gains `[s0_1 … s0_m, q_1 … q_m, k_1 …
-/// k_m]` argument `x_arg + 1` (sampled at `sliding`); τ = u* + Δu.
-pub(crate) fn traced_law(
-    (t, d, lambda): (&Mat<Sym>, &Mat<Sym>, &Mat<Sym>),
-    mu: &[usize],
-    alpha: &[Vec<Sym>],
-    (xs, us): (&[Sym], &[Sym]),
-    (x_arg, coordinate): (usize, &str),
-    x_sample: &[f64],
-    sliding: &[f64],
-) -> (Vec<Sym>, Vec<Sym>) {
-    let m = mu.len();
-    Sym::section("continuous sliding-mode law (33)–(41)");
-    let dof = x_sample.len() / 2;
-    let x: Vec<Sym> = (0..x_sample.len())
-        .map(|i| {
-            let (j, dot) = (i % dof + 1, if i < dof { "" } else { "_dot" });
-            Sym::input(x_arg, i, x_sample[i]).named(&format!("{coordinate}{j}{dot}"))
-        })
-        .collect();
-    let gain = ["s0", "q", "k"];
-    let g: Vec<Sym> = (0..3 * m)
-        .map(|i| {
-            let name = format!("{}_{}", gain[i / m], i % m + 1);
-            Sym::input(x_arg + 1, i, sliding[i]).named(&name)
-        })
-        .collect();
-    let channels: Vec<Channel<Sym>> = (0..m)
-        .map(|i| Channel {
-            s: vec![g[i]; mu[i] - 1],
-            q: g[m + i],
-            k: g[2 * m + i],
-        })
-        .collect();
-    let dx: Vec<Sym> = (x.iter().zip(xs).enumerate())
-        .map(|(i, (&a, &b))| (a - b).named(&format!("dx{}", i + 1)))
-        .collect();
-    let (du, sigma) = continuous(t, d, lambda, mu, alpha, &channels, &dx);
-    let tau: Vec<Sym> = (us.iter().zip(&du).enumerate())
-        .map(|(i, (&u, &d))| (u + d).named(&format!("tau{}", i + 1)))
-        .collect();
-    (tau, sigma)
 }
 
 /// Emits the three functions for one plant, given closures that build the traced inputs.
@@ -316,14 +241,6 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     )
 }
 
-/// How build.rs emits: the default layout, in files headed as written by build.rs.
-fn build_rs() -> EmitOptions {
-    EmitOptions {
-        generated_by: "tvsmc build.rs",
-        ..EmitOptions::default()
-    }
-}
-
 /// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
 pub fn arm() -> Emitted {
     arm_with(&build_rs())
@@ -407,20 +324,6 @@ pub fn arm_with(opts: &EmitOptions) -> Emitted {
     )
 }
 
-/// Default continuous-law gains of the benchmark map, `[s0_1 … s0_m, q_1 … q_m, k_1 … k_m]`:
-/// s0 = 10, q = 0.5, k = 5 per channel (sample values of the traced `sliding` input).
-pub fn default_sliding(m: usize) -> Vec<f64> {
-    [vec![10.0; m], vec![0.5; m], vec![5.0; m]].concat()
-}
-
-/// A sample state near the reference (only the sample values of the trace depend on it).
-pub(crate) fn sample_state<const N: usize>(q: &[Jet<f64, N>]) -> Vec<f64> {
-    q.iter()
-        .map(|j| j.re() + 0.01)
-        .chain(q.iter().map(|j| j.derivative(1) - 0.02))
-        .collect()
-}
-
 /// A planar n-link rigid arm (recursive Newton–Euler) along a joint-space sine reference.
 pub fn nlink(n: usize) -> Emitted {
     nlink_with(n, &build_rs())
@@ -480,81 +383,6 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
         &default_sliding(n),
         opts,
     )
-}
-
-/// A robot shipped in `robots/` whose controller build.rs emits (and the binary compiles in).
-pub struct Shipped {
-    /// File stem of its module (`generated/{name}.rs`) and of its URDF.
-    pub name: &'static str,
-    /// The URDF's text.
-    pub urdf: &'static str,
-    /// The chain's tip link.
-    pub tip: &'static str,
-    /// Where it comes from, for the module doc.
-    pub source: &'static str,
-}
-
-impl Shipped {
-    /// The chain its code was generated for (default gravity, no armature).
-    pub fn chain(&self) -> tvsmc_core::chain::ChainParams {
-        tvsmc_urdf::parse(self.urdf, self.tip, &tvsmc_urdf::Options::default())
-            .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", self.name))
-            .chain
-    }
-}
-
-/// The Franka Panda, to `panda_link8`.
-pub const PANDA: Shipped = Shipped {
-    name: "panda",
-    urdf: include_str!("../../robots/panda.urdf"),
-    tip: "panda_link8",
-    source: "Franka Emika Panda, robots/panda.urdf (example-robot-data)",
-};
-
-/// The UR5, to `tool0`.
-pub const UR5: Shipped = Shipped {
-    name: "ur5",
-    urdf: include_str!("../../robots/ur5.urdf"),
-    tip: "tool0",
-    source: "Universal Robots UR5, robots/ur5.urdf (example-robot-data)",
-};
-
-/// A shipped robot's controller: the chain to its tip, default gravity, no armature in the
-/// model (the armatures are inputs, with the inertials).
-fn shipped(robot: &Shipped, precision: Precision) -> Emitted {
-    let parsed = tvsmc_urdf::parse(robot.urdf, robot.tip, &tvsmc_urdf::Options::default())
-        .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", robot.name));
-    crate::robot::robot(
-        &crate::robot::RobotTarget {
-            chain: &parsed.chain,
-            description: format!(
-                "{}, the chain from `{}` to `{}`; gravity (0, 0, −9.81) m/s² in the root frame.{}",
-                robot.source,
-                parsed.root,
-                parsed.tip,
-                match precision {
-                    Precision::F64 => "",
-                    Precision::F32 =>
-                        "\nSingle precision: every input, output and constant is f32 (libm's f32 functions).",
-                }
-            ),
-            inertials: crate::robot::Inertials::Input,
-        },
-        &EmitOptions {
-            precision,
-            ..build_rs()
-        },
-    )
-}
-
-/// Panda's controller (`generated/panda.rs`).
-pub fn panda() -> Emitted {
-    shipped(&PANDA, Precision::F64)
-}
-
-/// UR5's controller (`generated/ur5.rs`).
-pub fn ur5() -> Emitted {
-    shipped(&UR5, Precision::F64)
 }
 
 /// Where a [`Target`]'s code is compiled besides the checked-in `generated/` crate.

@@ -3,7 +3,7 @@
 //! along x) costs no more than the hand-written planar arm.
 
 use tvsmc_codegen::graph;
-use tvsmc_codegen::sym::{comparisons, Sym};
+use tvsmc_codegen::sym::{self, comparisons, Sym};
 use tvsmc_core::chain::{ChainParams, JointKind, Link, Placement};
 use tvsmc_core::narm::NLinkArm;
 use tvsmc_core::plant::{linearize, Plant};
@@ -79,7 +79,7 @@ fn tracing_the_chain_compares_no_value() {
 /// Flops of the traced f of a plant with 6 states and 3 inputs.
 fn flops_of_f<P: Plant<Sym>>(plant: &P) -> usize {
     let out = plant.f(&inputs(0, 6), &inputs(1, 3));
-    graph::count_ops(&out).flops()
+    sym::count_ops(&out).flops()
 }
 
 #[test]

@@ -8,7 +8,7 @@ mod generated {
 }
 
 use common::{emit_sample, model_and_jacobian, Rng};
-use tvsmc_codegen::graph;
+use tvsmc_codegen::sym;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()))
@@ -23,7 +23,7 @@ fn compiled_code_matches_interpreter_and_numeric_path() {
         let p = [rng.next(0.1, 2.0), rng.next(-1.0, 1.0), rng.next(0.2, 1.5)];
         let g = generated::sample(&q, &p);
         let compiled: Vec<f64> = g.f.iter().chain(&g.jac).copied().collect();
-        let interpreted = graph::eval(&outs, &[&q, &p]);
+        let interpreted = sym::eval(&outs, &[&q, &p]);
         assert_eq!(
             compiled, interpreted,
             "compiled code and interpreter agree bit for bit"

@@ -9,6 +9,7 @@ pub mod config;
 pub mod disturbance;
 pub mod gains;
 pub mod law;
+pub mod measurement;
 pub mod metrics;
 pub mod numeric_source;
 pub mod output;

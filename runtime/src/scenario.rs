@@ -16,9 +16,9 @@ use crate::config::{Config, ConfigError};
 use crate::disturbance;
 use crate::gains::{GainError, GainSource, Gains};
 use crate::law::{Law, LawError};
+use crate::measurement::{quantize, VelocityEstimator};
 use crate::record::Sample;
 use crate::simulator::{coulomb, Arm};
-use crate::study::sample::{quantize, VelocityEstimator};
 use tvsmc_core::arm::forward_kinematics;
 
 /// Why a run failed.

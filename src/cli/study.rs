@@ -14,6 +14,7 @@ use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use tvsmc_runtime::config::study::Ranges;
 use tvsmc_runtime::config::{Config, GainPath, LawKind, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
@@ -22,7 +23,7 @@ use tvsmc_runtime::study::report::{
     check_out, write_study, ReportError, RunMetrics, RunResult, Study,
 };
 use tvsmc_runtime::study::run::{run_arm, run_robot, LAWS};
-use tvsmc_runtime::study::sample::{Ranges, Sample};
+use tvsmc_runtime::study::sample::Sample;
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;

@@ -19,6 +19,7 @@
 mod error;
 mod law;
 pub mod robot;
+pub mod study;
 pub mod validate;
 
 pub use error::ConfigError;
@@ -48,7 +49,7 @@ pub struct Config {
     /// Input disturbance: the sum of these components, added to τ at the plant.
     pub disturbance: Vec<DisturbanceComponent>,
     /// `[study]`: the perturbation ranges of `tvsmc study` (ignored by every other command).
-    pub study: crate::study::sample::Ranges,
+    pub study: study::Ranges,
 }
 
 /// `[scenario]`: naming and which gain path to use.

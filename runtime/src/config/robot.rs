@@ -129,7 +129,7 @@ pub struct RobotFile {
     pub disturbance: Vec<JointDisturbanceComponent>,
     /// `[study]`: the perturbation ranges of `tvsmc study`.
     #[serde(default)]
-    pub study: crate::study::sample::Ranges,
+    pub study: super::study::Ranges,
 }
 
 /// `[robot]`: the design model.
@@ -336,7 +336,7 @@ pub struct RobotConfig {
     /// is the controller compiled into the binary for a robot of the same kinematics).
     pub path: GainPath,
     /// `[study]`: the perturbation ranges of `tvsmc study`.
-    pub study: crate::study::sample::Ranges,
+    pub study: super::study::Ranges,
 }
 
 /// `[sliding]` resolved: one value per joint.

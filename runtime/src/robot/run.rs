@@ -24,8 +24,8 @@ use crate::disturbance::shape;
 use crate::gains::{GainSource, Gains};
 use crate::law::sgn;
 use crate::law::Law;
+use crate::measurement::{quantize, VelocityEstimator};
 use crate::scenario::{tick_time, Measurement, RunError};
-use crate::study::sample::{quantize, VelocityEstimator};
 use tvsmc_core::chain::JointKind;
 
 /// A finished robot run.

@@ -49,8 +49,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::plot::box_plot;
-use super::sample::{Ranges, Sample};
+use super::sample::Sample;
 use super::stats::{paired, summarize, Paired, Summary};
+use crate::config::study::Ranges;
 use crate::output::{check_replaceable, replace_dir, OutputError, Refusal};
 use crate::plot::PlotError;
 use crate::summary::{csv_field, fmt_sig};

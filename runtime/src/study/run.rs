@@ -17,7 +17,8 @@
 //! robot's run is perturbed alike ([`perturbed_robot`], [`run_robot`]).
 
 use super::report::RunMetrics;
-use super::sample::{Ranges, Sample};
+use super::sample::Sample;
+use crate::config::study::Ranges;
 use crate::config::{Config, LawKind, RobotConfig};
 use crate::gains::GainSource;
 use crate::metrics::{compute, TRANSIENT_S};
