@@ -1,0 +1,462 @@
+//! The defaults of a robot config and `tvsmc config --robot`'s commented default config
+//! ([`robot_config_text`]): a joint sine inside the URDF limits, q sized from the effort
+//! limits, the torque limits and the initial offset, each with the rule behind it.
+
+use super::*;
+
+/// The position range assumed for a joint without both limits, as a half-range: π rad (a turn)
+/// for a revolute joint, 0.5 m for a prismatic one.
+fn free_half_range(kind: JointKind) -> f64 {
+    match kind {
+        JointKind::Revolute => std::f64::consts::PI,
+        JointKind::Prismatic => 0.5,
+    }
+}
+
+/// `x` rounded to 4 decimals.
+fn round4(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+/// (center, half-range) of a joint's position limits; a joint without both limits is centred
+/// inside the one it has (or at 0) with [`free_half_range`].
+fn range(j: &JointInfo) -> (f64, f64) {
+    let free = free_half_range(j.kind);
+    match (j.lower, j.upper) {
+        (Some(lo), Some(hi)) => {
+            let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let r = round4(c);
+            // Round the centre only where that keeps the sine well inside.
+            let c = if (r - c).abs() <= 0.1 * h { r } else { c };
+            (c, h)
+        }
+        (Some(lo), None) => (lo + free, free),
+        (None, Some(hi)) => (hi - free, free),
+        (None, None) => (0.0, free),
+    }
+}
+
+/// The default joint sine: center mid-range, periods 8 s (base) to 4 s (tip) in steps rounded
+/// to 0.1 s, phase 0, amplitude by [`default_amplitude`].
+pub fn default_sine(joints: &[JointInfo]) -> JointSine<f64> {
+    let n = joints.len();
+    let period: Vec<f64> = (0..n)
+        .map(|i| {
+            if n == 1 {
+                6.0
+            } else {
+                (80.0 - 40.0 * i as f64 / (n - 1) as f64).round() / 10.0
+            }
+        })
+        .collect();
+    JointSine {
+        center: joints.iter().map(|j| range(j).0).collect(),
+        amplitude: default_amplitude(joints, &period),
+        period,
+        phase: vec![0.0; n],
+    }
+}
+
+/// 20 % of each joint's half-range, capped so that the peak speed 2π a / period is at most half
+/// the velocity limit; rounded down to 4 decimals.
+pub fn default_amplitude(joints: &[JointInfo], period: &[f64]) -> Vec<f64> {
+    joints
+        .iter()
+        .zip(period)
+        .map(|(j, &p)| {
+            let mut a = 0.2 * range(j).1;
+            if let Some(v) = j.velocity {
+                a = a.min(0.5 * v * p / (2.0 * std::f64::consts::PI));
+            }
+            (a * 1e4).floor() / 1e4
+        })
+        .collect()
+}
+
+/// The rule for the switching gain q of (35): 5 % of each joint's effort limit (the paper's
+/// q = 1 N·m against 20 N·m motors), 1 where the URDF gives no effort limit (or 0).
+pub fn default_q(joints: &[JointInfo]) -> Vec<f64> {
+    joints
+        .iter()
+        .map(|j| match j.effort {
+            Some(e) if e > 0.0 => round4(0.05 * e),
+            _ => 1.0,
+        })
+        .collect()
+}
+
+/// The URDF effort limits as torque limits, `inf` for a joint without one (or with 0, which
+/// URDF files write for "unspecified"); `None` when no joint has one.
+pub fn default_torque_limit(joints: &[JointInfo]) -> Option<Vec<f64>> {
+    let l: Vec<f64> = joints
+        .iter()
+        .map(|j| j.effort.filter(|&e| e > 0.0).unwrap_or(f64::INFINITY))
+        .collect();
+    l.iter().any(|x| x.is_finite()).then_some(l)
+}
+
+/// x(0) − x*(0): the arm's (−0.05, +0.1) repeated over the positions, rates 0.
+pub fn default_initial_offset(n: usize) -> Vec<f64> {
+    (0..2 * n)
+        .map(|k| match k {
+            k if k >= n => 0.0,
+            k if k % 2 == 0 => -0.05,
+            _ => 0.1,
+        })
+        .collect()
+}
+
+// ---------------------------------------------------------------------------------------------
+// The default config of a robot, as commented TOML.
+
+/// `[a, b, …]` with each number in shortest round-trip form (`inf` for infinity).
+fn list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A TOML basic string.
+fn quoted(s: &str) -> String {
+    let mut q = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => q.push_str("\\\""),
+            '\\' => q.push_str("\\\\"),
+            c if c.is_control() => q.push_str(&format!("\\u{:04X}", c as u32)),
+            c => q.push(c),
+        }
+    }
+    q.push('"');
+    q
+}
+
+/// The full default config of a run on `robot` (parsed from the file `urdf`, as the config is to
+/// name it), commented with units and the rule behind every default: what `tvsmc config --robot`
+/// prints. It resolves to the same run as a config holding only `[robot] urdf` and `tip`
+/// (tested); an error is a default that does not validate for this robot.
+pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigError> {
+    let minimal = format!(
+        "[robot]\nurdf = {}\ntip = {}\n",
+        quoted(urdf),
+        quoted(&robot.tip)
+    );
+    let c = parse_toml::<RobotFile>(&minimal)?.resolve_robot(
+        robot.clone(),
+        urdf.into(),
+        Path::new(""),
+    )?;
+    let (run, joints, n) = (&c.run, &c.joints, c.dof());
+    let JointTrajectory::Sine(sine) = &run.reference else {
+        unreachable!("the default trajectory is a joint sine")
+    };
+    let per_link =
+        |f: fn(&Link) -> f64| list(&run.plant.chain.links.iter().map(f).collect::<Vec<_>>());
+    let design_armature: Vec<f64> = run.design.links.iter().map(|l| l.armature).collect();
+    let friction: Vec<f64> = joints.iter().map(|j| j.friction).collect();
+    let alpha: Vec<String> = c.alpha.iter().map(|a| list(a)).collect();
+    let limit = run
+        .torque_limit
+        .clone()
+        .unwrap_or_else(|| vec![f64::INFINITY; n]);
+    let sl = &c.sliding;
+    let mut o = format!(
+        "# tvsmc configuration for the robot {} ({urdf}): the chain {} -> {}, {n} joints.\n\
+         # Every key except [robot] urdf and tip is optional; a missing key takes the value shown\n\
+         # here, derived from the URDF by the rule in its comment. Unknown keys are errors.\n\
+         # Per-joint values are arrays in chain order (root -> tip); units are those of each joint:\n\
+         # rad, rad/s, N m for a revolute joint, m, m/s, N for a prismatic one. The joints:\n",
+        quoted(&c.robot_name),
+        c.root,
+        c.tip
+    );
+    for (i, j) in joints.iter().enumerate() {
+        let [pos, vel, eff] = units(j.kind).map(|u| u.replace('·', " "));
+        let opt = |x: Option<f64>| x.map_or("none".into(), |x| format!("{x}"));
+        let kind = match j.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        o.push_str(&format!(
+            "#   {:>2} {:<24} {kind:<9} position [{}, {}] {pos}, velocity {} {vel}, effort {} {eff}\n",
+            i + 1,
+            j.name,
+            opt(j.lower),
+            opt(j.upper),
+            opt(j.velocity),
+            opt(j.effort),
+        ));
+    }
+    let sections: [(&str, Vec<(String, String)>); 8] = [
+        (
+            "[robot]                          # the design model the gains come from",
+            vec![
+                (format!("urdf = {}", quoted(urdf)), "the URDF, relative to this file's directory (as given to tvsmc config --robot)".into()),
+                (format!("tip = {}", quoted(&c.tip)), "the chain runs from the root link to this link".into()),
+                (format!("gravity = {}", list(&run.design.gravity)), "m/s^2, in the root frame".into()),
+                (
+                    format!("armature = {}", list(&design_armature)),
+                    "reflected rotor inertia added to M's diagonal, kg m^2 (kg if prismatic)".into(),
+                ),
+                (
+                    format!("coulomb = {}", list(&friction)),
+                    "the model's Coulomb friction, N m, for [feedforward] only: the URDF <dynamics friction>".into(),
+                ),
+            ],
+        ),
+        (
+            "[scenario]",
+            vec![
+                (format!("name = {}", quoted(&run.name)), "scenario name (output directory name)".into()),
+                (
+                    "path = \"numeric\"".into(),
+                    "gains by dual numbers at run time; \"generated\": the controller compiled into tvsmc for this robot (Panda and UR5 ship)".into(),
+                ),
+            ],
+        ),
+        (
+            "[trajectory]                     # q*_i(t) = center_i + amplitude_i sin(2 pi t / period_i + phase_i)",
+            vec![
+                ("kind = \"joint_sine\"".into(), "or \"waypoints\" (times, positions: below)".into()),
+                (
+                    format!("center = {}", list(&sine.center)),
+                    "mid-range of each joint's <limit lower upper> (0 without limits)".into(),
+                ),
+                (
+                    format!("amplitude = {}", list(&sine.amplitude)),
+                    "20 % of the half-range (a turn if unlimited), at most so that the peak speed is half the velocity limit".into(),
+                ),
+                (format!("period = {}", list(&sine.period)), "s, from 8 s at the base to 4 s at the tip".into()),
+                (format!("phase = {}", list(&sine.phase)), "rad".into()),
+            ],
+        ),
+        (
+            "[pole_placement]                 # (9), (12): alpha^i(p) = p^2 + alpha1 p + alpha0",
+            vec![
+                (format!("lambda = {}", list(&c.lambda)), "lambda_i, nonzero".into()),
+                (
+                    format!("alpha = [{}]", alpha.join(", ")),
+                    "[alpha0 (1/s^2), alpha1 (1/s)] per joint: a double pole at -10 1/s".into(),
+                ),
+            ],
+        ),
+        (
+            "[sliding]",
+            vec![
+                (
+                    "law = \"discrete\"".into(),
+                    "\"none\" (pole placement only), \"continuous\" (33)-(41), \"discrete\" (42)-(52)".into(),
+                ),
+                (format!("s0 = {}", list(&sl.s0)), "continuous surface s(p) = p + s0, 1/s".into()),
+                (
+                    format!("q = {}", list(&sl.q)),
+                    "continuous switching gain of (35): 5 % of each effort limit (the paper: 1 N m for 20 N m), 1 without".into(),
+                ),
+                (format!("k = {}", list(&sl.k)), "continuous proportional reaching gain of (35), 1/s".into()),
+                (
+                    format!("boundary_layer = {}", list(&sl.boundary_layer)),
+                    "width phi of sat(sigma/phi) replacing sgn(sigma); 0 = off".into(),
+                ),
+                (format!("eta = {}", list(&sl.eta)), "discrete reaching gain of (46), in (0, 2)".into()),
+                (format!("xi0 = {}", list(&sl.xi0)), "discrete surface xi(z) = z + xi0, |xi0| < 1".into()),
+                (
+                    format!("sample_period = {:?}", sl.sample_period),
+                    "Ts of the discrete law, s; a multiple of control_period".into(),
+                ),
+            ],
+        ),
+        (
+            "[plant]                          # the simulated robot: the same URDF, with these mismatches\n\
+             # urdf = \"other.urdf\"            # another URDF of the robot (same tip, same number of joints)",
+            vec![
+                ("payload = 0.0".into(), "kg, a point mass at the tip frame's origin".into()),
+                ("mass_scale = 1.0".into(), "scale on every link's mass and inertia".into()),
+                (
+                    format!("coulomb = {}", list(&run.plant.coulomb)),
+                    "Coulomb friction, N m (Karnopp stick-slip): the URDF <dynamics friction>".into(),
+                ),
+                (
+                    format!("viscous = {}", list(&run.plant.viscous)),
+                    "viscous friction, N m s/rad: the URDF <dynamics damping>".into(),
+                ),
+                (format!("armature = {}", per_link(|l| l.armature)), "kg m^2: [robot] armature".into()),
+                (
+                    format!("stick_velocity = {:?}", run.plant.stick_velocity),
+                    "Karnopp zero-velocity band, rad/s".into(),
+                ),
+            ],
+        ),
+        (
+            "[feedforward]",
+            vec![(
+                "friction = false".into(),
+                "add the model's Coulomb friction F sgn(qd*) ([robot] coulomb) to tau".into(),
+            )],
+        ),
+        (
+            "[simulation]",
+            vec![
+                (
+                    format!("duration = {:?}", run.duration),
+                    "simulated time, s; the trajectory is checked against the limits over it".into(),
+                ),
+                (format!("step = {:?}", run.step), "RK4 integration step, s".into()),
+                (
+                    format!("control_period = {:?}", run.control_period),
+                    "s (torque held between ticks); a multiple of step".into(),
+                ),
+                (
+                    format!("initial_offset = {}", list(&run.initial_offset)),
+                    "x(0) - x*(0): n positions, then n rates".into(),
+                ),
+                (
+                    format!("torque_limit = {}", list(&limit)),
+                    "|tau_i| limit, applied and counted: the URDF effort limits (inf: none)".into(),
+                ),
+                (
+                    format!("max_angle_error = {:?}", run.max_angle_error),
+                    "stop the run when |q_i - q*_i| exceeds this".into(),
+                ),
+                (format!("max_rate = {:?}", run.max_rate), "stop the run when |qd_i| exceeds this".into()),
+            ],
+        ),
+    ];
+    for (header, keys) in sections {
+        o.push_str(&format!("\n{header}\n"));
+        for (key_value, comment) in keys {
+            // The comment at column 34, on the line before when the value is long.
+            if key_value.chars().count() > 32 {
+                o.push_str(&format!("# {comment}\n{key_value}\n"));
+            } else {
+                o.push_str(&format!("{key_value:<32} # {comment}\n"));
+            }
+        }
+        if header.starts_with("[trajectory]") {
+            let up: Vec<f64> = sine
+                .center
+                .iter()
+                .zip(&sine.amplitude)
+                .map(|(c, a)| round4(c + a))
+                .collect();
+            o.push_str(&format!(
+                "# Waypoints instead: quintic segments through the positions (C2), at rest at the first\n\
+                 # and last one, velocities at the others by the via-point rule (core::waypoints).\n\
+                 # kind = \"waypoints\"\n\
+                 # times = [0.0, 5.0, 10.0]       # s, strictly increasing\n\
+                 # positions = [{0}, {1}, {0}]   # one row of {n} joint positions per time\n",
+                list(&sine.center),
+                list(&up),
+            ));
+        }
+    }
+    let mut amp = vec![0.0; n];
+    amp[0] = 1.0;
+    o.push_str(&format!(
+        "\n# Input disturbance added to tau at the plant: the sum of any number of components, one\n\
+         # amplitude per joint (kinds \"step\", \"pulse\", \"sine\", as for the 2-link arm).\n\
+         # [[disturbance]]\n\
+         # kind = \"step\"                  # amplitude for start <= t < end\n\
+         # amplitude = {0}\n\
+         # start = 5.0                    # s\n\
+         # end = inf                      # s (inf = never ends)\n\
+         #\n\
+         # [[disturbance]]\n\
+         # kind = \"sine\"                  # amplitude sin(2 pi frequency (t - start) + phase) on [start, end)\n\
+         # amplitude = {0}\n\
+         # frequency = 0.5                # Hz\n",
+        list(&amp)
+    ));
+    Ok(o)
+}
+
+#[cfg(test)]
+#[allow(clippy::approx_constant)] // 4-decimal values the configs hold, not approximations of π
+mod tests {
+    use super::*;
+    use crate::config::robot::testing::*;
+
+    #[test]
+    fn the_printed_default_config_is_the_default_for_every_shipped_robot() {
+        for (file, tip, n) in [
+            ("panda.urdf", "panda_link8", 7),
+            ("ur5.urdf", "tool0", 6),
+            ("paper-arm.urdf", "end", 2),
+        ] {
+            let robot =
+                tvsmc_urdf::parse_file(robots().join(file), tip, &Options::default()).unwrap();
+            let text = robot_config_text(file, &robot).unwrap();
+            let printed = resolve(&text).unwrap_or_else(|e| panic!("{file}: {e}\n{text}"));
+            let minimal =
+                resolve(&format!("[robot]\nurdf = \"{file}\"\ntip = \"{tip}\"\n")).unwrap();
+            assert_eq!(printed, minimal, "{file}");
+            assert_eq!(printed.dof(), n);
+            assert_eq!(printed.law().unwrap().channels(), n);
+            let d = printed.design();
+            assert_eq!((d.lambda.len(), d.alpha.len()), (n, n));
+            // The commented-out waypoints are a valid trajectory too.
+            let waypoints: String = text
+                .lines()
+                .map(|l| match l.strip_prefix("# ") {
+                    Some(l)
+                        if ["kind = \"waypoints", "times =", "positions ="]
+                            .iter()
+                            .any(|k| l.starts_with(k)) =>
+                    {
+                        format!("{l}\n")
+                    }
+                    _ if l.starts_with("kind = \"joint_sine\"")
+                        || ["center", "amplitude", "period", "phase"]
+                            .iter()
+                            .any(|k| l.starts_with(&format!("{k} = "))) =>
+                    {
+                        String::new()
+                    }
+                    _ => format!("{l}\n"),
+                })
+                .collect();
+            let w = resolve(&waypoints).unwrap_or_else(|e| panic!("{file}: {e}\n{waypoints}"));
+            assert!(matches!(w.run.reference, JointTrajectory::Waypoints(_)));
+        }
+    }
+
+    #[test]
+    fn defaults_follow_the_documented_rules() {
+        let c = resolve(PANDA).unwrap();
+        let JointTrajectory::Sine(s) = &c.run.reference else {
+            panic!()
+        };
+        // Joint 4: [-3.0718, -0.0698] → centre −1.5708, amplitude 20 % of 1.501 rad.
+        assert_eq!(s.center[3], -1.5708);
+        assert_eq!(s.amplitude[3], 0.3002);
+        assert_eq!(s.period, [8.0, 7.3, 6.7, 6.0, 5.3, 4.7, 4.0]);
+        assert_eq!(c.sliding.q, [4.35, 4.35, 4.35, 4.35, 0.6, 0.6, 0.6]);
+        assert_eq!(
+            c.run.torque_limit.as_deref(),
+            Some(&[87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0][..])
+        );
+        assert_eq!(c.run.plant.viscous, [0.003; 7]);
+        assert_eq!(c.run.plant.chain, c.run.design);
+        assert_eq!(c.run.name, "panda");
+        assert_eq!(c.run.joints[0], "panda_joint1");
+        assert_eq!(c.run.friction_feedforward, None);
+        // The velocity cap: a continuous joint (no position limits, half-range π) with a slow
+        // velocity limit, 0.5 · 0.5 rad/s · 8 s / 2π = 0.3183 < 0.2 π.
+        let j = |velocity| JointInfo {
+            name: "j".into(),
+            kind: JointKind::Revolute,
+            lower: None,
+            upper: None,
+            velocity,
+            effort: None,
+            damping: 0.0,
+            friction: 0.0,
+        };
+        assert_eq!(default_amplitude(&[j(Some(0.5))], &[8.0]), [0.3183]);
+        assert_eq!(default_amplitude(&[j(None)], &[8.0]), [0.6283]);
+        assert_eq!(default_q(&[j(None)]), [1.0]);
+        assert_eq!(default_torque_limit(&[j(None)]), None);
+        assert_eq!(
+            default_initial_offset(3),
+            [-0.05, 0.1, -0.05, 0.0, 0.0, 0.0]
+        );
+    }
+}
