@@ -6,7 +6,8 @@ use crate::emit::{EmitOptions, Emitted, Precision};
 use crate::robot;
 use crate::trace::build_rs;
 
-/// A robot shipped in `robots/` whose controller build.rs emits (and the binary compiles in).
+/// A robot shipped in `robots/` whose controller is emitted into `generated/` (and, with the
+/// `shipped-robots` feature, by build.rs into the `tvsmc` binary).
 pub struct Shipped {
     /// File stem of its module (`generated/{name}.rs`) and of its URDF.
     pub name: &'static str,

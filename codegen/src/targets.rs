@@ -494,12 +494,7 @@ pub const TARGETS: [Target; 7] = [
 
 /// Every target of [`TARGETS`] emitted, by file stem (what `generated/` holds).
 pub fn all() -> Vec<(&'static str, Emitted)> {
-    emitted(TARGETS.iter())
-}
-
-/// The given targets emitted, by file stem.
-pub fn emitted<'a>(targets: impl Iterator<Item = &'a Target>) -> Vec<(&'static str, Emitted)> {
-    targets.map(|t| (t.name, t.emit())).collect()
+    TARGETS.iter().map(|t| (t.name, t.emit())).collect()
 }
 
 /// `generated/lib.rs`: the checked-in text compiled as a `#![no_std]` crate, one module per
