@@ -40,7 +40,7 @@ pub const COND_LIMIT: f64 = 1e8;
 /// Samples per period of the reference (the arm).
 pub const SAMPLES: usize = 1000;
 /// Samples over the horizon of a robot config: STEP 1, the gains and R of a 7-joint robot take
-/// about 75 ms per sample (Panda, release build: 101 samples in 7.7 s).
+/// about 50 ms per sample (Panda, release build: 101 samples in 5.3 s).
 pub const ROBOT_SAMPLES: usize = 101;
 
 /// The worst value of a quantity and where it occurs.

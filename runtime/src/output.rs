@@ -15,7 +15,7 @@ pub struct OutputError {
 
 /// The temporary sibling used for `path` (same directory, so the rename is atomic).
 /// Keeps the extension last (`x.tmp.png`) so format-by-extension writers still work.
-pub fn temp_path(path: &Path) -> PathBuf {
+fn temp_path(path: &Path) -> PathBuf {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -48,17 +48,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         let _ = std::fs::remove_file(&tmp);
     }
     result.map_err(err)
-}
-
-/// Moves a finished temporary file (from [`temp_path`]) into place.
-pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
-    std::fs::rename(tmp, path).map_err(|source| {
-        let _ = std::fs::remove_file(tmp);
-        OutputError {
-            path: path.to_path_buf(),
-            source,
-        }
-    })
 }
 
 /// Why [`check_replaceable`] refuses a directory.
