@@ -1,8 +1,7 @@
 //! The code `build.rs` emitted into OUT_DIR (the same text is checked in under `generated/`),
 //! and the generated path as a [`GainSource`].
 
-#[allow(unused_imports)] // `targets` is named by `COMPILED_ROBOTS` when it holds a robot
-use tvsmc_codegen::targets::{self, Shipped};
+use tvsmc_codegen::targets::Shipped;
 use tvsmc_core::arm::ArmParams;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{self, CHAIN_JET_LEN};
@@ -194,11 +193,15 @@ pub struct CompiledRobot {
     gains: fn(&[f64], &[f64], &[f64], &mut Gains),
 }
 
-#[allow(unused_macros)] // used by `COMPILED_ROBOTS` when it holds a robot
+/// The entry of `COMPILED_ROBOTS` for the module `$m`, target `$i` of `TARGETS`.
+#[cfg_attr(not(feature = "shipped-robots"), allow(unused_macros))]
 macro_rules! compiled_robot {
-    ($m:ident, $shipped:expr) => {
+    ($m:ident, $i:expr) => {
         CompiledRobot {
-            robot: &$shipped,
+            robot: match tvsmc_codegen::targets::TARGETS[$i].robot {
+                Some(robot) => robot,
+                None => panic!("COMPILED_ROBOTS names a target that is not a robot"),
+            },
             gains: |q, inertia, design, out| {
                 let len = "input lengths are checked by GeneratedRobotSource::new";
                 let g = $m::gains_from_jets(

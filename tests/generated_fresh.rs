@@ -87,7 +87,6 @@ fn emission_is_deterministic_and_equal_to_what_build_rs_compiled() {
         .collect();
     let compiled: Vec<&str> = tvsmc::generated::SOURCES
         .iter()
-        .filter(|(name, _)| name.ends_with(".rs"))
         .map(|(name, text)| {
             assert_eq!(
                 emitted[*name], *text,

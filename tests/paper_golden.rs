@@ -18,8 +18,8 @@ use tvsmc::cli::PathKind;
 const RECORDED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/paper.sha256");
 
 /// `sha256sum` lines for one path's outputs: every scenario's `trajectory.csv`, then the summaries.
-fn digests(label: &str, out: &Path) -> String {
-    let (runs, _) = paper(out, Some(path_kind(label))).expect("paper runs");
+fn digests(label: &str, path: PathKind, out: &Path) -> String {
+    let (runs, _) = paper(out, Some(path)).expect("paper runs");
     assert_eq!(runs.len(), 5);
     let mut files: Vec<String> = runs
         .iter()
@@ -39,21 +39,16 @@ fn digests(label: &str, out: &Path) -> String {
     s
 }
 
-fn path_kind(label: &str) -> PathKind {
-    match label {
-        "generated" => PathKind::Generated,
-        "numeric" => PathKind::Numeric,
-        _ => unreachable!("{label}"),
-    }
-}
-
 #[test]
 fn paper_outputs_match_the_recorded_sha256() {
     let base = std::env::temp_dir().join(format!("tvsmc-golden-{}", std::process::id()));
-    let got = ["generated", "numeric"]
-        .iter()
-        .map(|label| digests(label, &base.join(label)))
-        .collect::<String>();
+    let got = [
+        ("generated", PathKind::Generated),
+        ("numeric", PathKind::Numeric),
+    ]
+    .into_iter()
+    .map(|(label, path)| digests(label, path, &base.join(label)))
+    .collect::<String>();
     let _ = std::fs::remove_dir_all(&base);
     let recorded = std::fs::read_to_string(RECORDED).unwrap_or_default();
     if got == recorded {

@@ -43,6 +43,15 @@ pub enum MethodError {
 /// Longest jet the numeric path dispatches to.
 pub const MAX_JET_LEN: usize = 33;
 
+/// The jet lengths the numeric path is compiled for (each one instance of its generic code):
+/// a jet of any length L ≤ [`MAX_JET_LEN`] runs as the shortest of them ≥ L.
+pub const JET_LENS: [usize; 5] = [3, 5, 9, 17, MAX_JET_LEN];
+
+/// The jet length a request for `len` runs with ([`JET_LENS`]), `None` past [`MAX_JET_LEN`].
+pub fn supported_len(len: usize) -> Option<usize> {
+    JET_LENS.into_iter().find(|&n| n >= len)
+}
+
 /// The structure found at a sample time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Structure {
@@ -145,16 +154,17 @@ impl GainsAt {
     }
 }
 
-/// Calls `$f::<N>(args)` with the smallest supported jet length N ≥ `$len`.
+/// Calls `$f::<N>(args)` with N = [`supported_len`]`($len)`; one arm per entry of
+/// [`JET_LENS`] (a test checks that every length up to [`MAX_JET_LEN`] is served).
 macro_rules! dispatch {
     ($len:expr, $f:ident ( $($arg:expr),* )) => {
-        match $len {
-            0..=3 => Ok($f::<_, _, 3>($($arg),*)),
-            4..=5 => Ok($f::<_, _, 5>($($arg),*)),
-            6..=9 => Ok($f::<_, _, 9>($($arg),*)),
-            10..=17 => Ok($f::<_, _, 17>($($arg),*)),
-            18..=MAX_JET_LEN => Ok($f::<_, _, MAX_JET_LEN>($($arg),*)),
-            l => Err(MethodError::JetTooLong(l)),
+        match supported_len($len) {
+            Some(3) => Ok($f::<_, _, 3>($($arg),*)),
+            Some(5) => Ok($f::<_, _, 5>($($arg),*)),
+            Some(9) => Ok($f::<_, _, 9>($($arg),*)),
+            Some(17) => Ok($f::<_, _, 17>($($arg),*)),
+            Some(MAX_JET_LEN) => Ok($f::<_, _, MAX_JET_LEN>($($arg),*)),
+            _ => Err(MethodError::JetTooLong($len)),
         }
     };
 }
@@ -261,13 +271,15 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
     t0: f64,
 ) -> Result<Structure, MethodError> {
     let idx = controllability_at(plant, reference, t0)?;
-    // The general rows: the shortest jets that determine them.
+    // The general rows: the shortest jets that determine them. A probe that fails at a length
+    // fails at every length that runs as the same jets, so the next probe is past them.
+    let past = |len: usize| supported_len(len).unwrap_or(len) + 2;
     let mut jet_len = 3;
     let (order, structural) = loop {
         if let Some(found) = dispatch!(jet_len, probe_inverse(plant, reference, t0, &idx.mu))? {
             break found;
         }
-        jet_len += 2;
+        jet_len = past(jet_len);
     };
     let r_jet_len = jet_len;
     // The mechanical rows, when they agree, need shorter jets (θ* to order 2 for the arm).
@@ -279,7 +291,7 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
     if structural {
         jet_len = 3;
         while !dispatch!(jet_len, probe_mass(plant, reference, t0, &idx.mu))? {
-            jet_len += 2;
+            jet_len = past(jet_len);
         }
     }
     Ok(Structure {
@@ -489,6 +501,23 @@ pub fn hurwitz(a: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn jet_len_of<A, B, const N: usize>(_: A, _: B) -> usize {
+        N
+    }
+
+    #[test]
+    fn every_length_up_to_the_longest_is_dispatched_to_the_shortest_jets_that_hold_it() {
+        for len in 0..=MAX_JET_LEN {
+            let n = dispatch!(len, jet_len_of((), ())).unwrap();
+            assert_eq!(Some(n), supported_len(len), "length {len}");
+            assert!(n >= len && JET_LENS.contains(&n));
+        }
+        assert!(matches!(
+            dispatch!(MAX_JET_LEN + 1, jet_len_of((), ())),
+            Err(MethodError::JetTooLong(34))
+        ));
+    }
 
     #[test]
     fn hurwitz_examples() {

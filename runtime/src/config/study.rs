@@ -123,11 +123,9 @@ struct Document {
     study: Ranges,
 }
 
+/// The error of `[study] field`.
 fn invalid(field: &str, message: String) -> ConfigError {
-    ConfigError::Invalid {
-        field: format!("study.{field}"),
-        message,
-    }
+    super::validate::invalid(format!("study.{field}"), message)
 }
 
 /// `i` finite, lo ≤ hi, and lo ≥ `min` (`strict`: lo > `min`).
