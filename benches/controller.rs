@@ -65,9 +65,9 @@ fn benches(c: &mut Criterion) {
     let gsrc = GeneratedSource::new(&params, &circle, &design).unwrap();
     c.bench_function("simulate_1s_s2", |b| {
         b.iter(|| {
-            tvsmc_runtime::scenario::simulate(black_box(&cfg), &gsrc)
+            tvsmc_runtime::run::arm::simulate(black_box(&cfg), &gsrc)
                 .unwrap()
-                .samples
+                .record
                 .len()
         })
     });

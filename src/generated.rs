@@ -12,7 +12,7 @@ use tvsmc_runtime::config::RobotConfig;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains};
 use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::numeric_source::arm_structure;
-use tvsmc_runtime::robot::JointTrajectory;
+use tvsmc_runtime::run::robot::JointTrajectory;
 
 /// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
 /// platform's libm, faster than the pure-Rust `libm` crate). The checked-in copy under

@@ -141,5 +141,5 @@ fn the_s2_scenario_in_single_precision_tracks_like_f64() {
         "f32 RMS error {e32:e} mm against f64 {e64:e} mm"
     );
     // The f32 run is a different computation, not the f64 one relabelled.
-    assert_ne!(r32.samples, r64.samples);
+    assert_ne!(r32.run.record, r64.run.record);
 }

@@ -121,7 +121,7 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
             // the run (a list that grows with it): not part of the loop, so not counted.
             let validation = allocations(|| c.validate().unwrap());
             allocations(|| {
-                tvsmc_runtime::scenario::simulate(&c, &source).unwrap();
+                tvsmc_runtime::run::arm::simulate(&c, &source).unwrap();
             }) - validation
         };
         let (short, long) = (run(0.2), run(1.0));

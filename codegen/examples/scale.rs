@@ -25,7 +25,7 @@
 //!    depend on the machine's load.
 //!
 //! The spatial series goes through the same steps for the split variant only (the emitter's
-//! default), in `OUT/<panda|ur5>/split/`: `robot::robot` as build.rs emits it (inertials as an
+//! default), in `OUT/<panda|ur5>/split/`: `chain::robot` as build.rs emits it (inertials as an
 //! input), with the benchmark [`ROBOT_WRAPPER`] (`gains_from_jets`, `control_from_jets`,
 //! `t_rate_from_jets` on 64 joint-sine jets). Expected values: `closed_form::mechanical_gains`
 //! on f64 (Ṫ its `t_dot`), and for the controller map the continuous law
@@ -45,8 +45,8 @@ use std::time::Instant;
 
 use clap::{CommandFactory, Parser};
 use plotters::prelude::*;
+use tvsmc_codegen::chain::{robot, Inertials, RobotTarget};
 use tvsmc_codegen::emit::{EmitOptions, Emitted, EmittedFn, DEFAULT_SPLIT_AT};
-use tvsmc_codegen::robot::{robot, Inertials, RobotTarget};
 use tvsmc_codegen::targets::{default_sliding, nlink_with, Shipped, NLINK_JET_LEN, PANDA, UR5};
 use tvsmc_core::chain::ChainParams;
 use tvsmc_core::closed_form::mechanical_gains;
@@ -235,7 +235,7 @@ fn main() {
 "#
 );
 
-/// The benchmark's `main.rs` for a robot (`robot::robot`): inputs inertia, design, x, sliding,
+/// The benchmark's `main.rs` for a robot (`chain::robot`): inputs inertia, design, x, sliding,
 /// then the joint jets.
 const ROBOT_WRAPPER: &str = concat!(
     wrapper_common!(),
@@ -1070,14 +1070,14 @@ fn main() {
     }
     if !robots.is_empty() {
         md += &format!(
-            "Spatial series (`robot::robot`, inertials as inputs, the split variant):\n\n{}\n",
+            "Spatial series (`chain::robot`, inertials as inputs, the split variant):\n\n{}\n",
             robot_markdown(&robots)
         );
     }
     md += &format!(
         "Split: bodies of more than {} statements are emitted as `#[inline(never)]` \
          parts; one body: `split_at: None`. Emitted `let`s: in the file of the split variant. \
-         Trace + emit: median wall clock of `targets::nlink_with(n, …)` (`robot::robot` for a \
+         Trace + emit: median wall clock of `targets::nlink_with(n, …)` (`chain::robot` for a \
          robot) in this build of the example. rustc: wall clock of `rustc --edition 2021 -C \
          opt-level=3 -C codegen-units=1` on the benchmark (every emitted function, a \
          `std`-backed `libm` shim). ns: median over {RUNS} runs of the median of 15 repeats, \

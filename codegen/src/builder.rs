@@ -2,9 +2,9 @@
 //! in the manner of prost-build or bindgen.
 //!
 //! [`Builder`] reads the URDF (`tvsmc-urdf`), traces the controller of the chain from the URDF's
-//! root link to the tip ([`crate::robot`]) and writes `{module}.rs` (the module body: `Gains`,
+//! root link to the tip ([`crate::chain`]) and writes `{module}.rs` (the module body: `Gains`,
 //! `Control`, `TRate` and the functions `gains_from_jets`, `control_from_jets`,
-//! `t_rate_from_jets`; input layouts in [`crate::robot`]'s doc and in the file's header) and
+//! `t_rate_from_jets`; input layouts in [`crate::chain`]'s doc and in the file's header) and
 //! `{module}.md` (operation counts, of both [`Inertials`] modes) into a directory, normally
 //! `OUT_DIR`. A file whose text would not change is left untouched, so rustc does not rebuild.
 //!
@@ -46,16 +46,16 @@
 //! returns a [`GenerationInfo`]: what was generated from what (the URDF's SHA-256 included),
 //! for reports; `tvsmc generate` is built on it.
 
+use crate::chain::{robot, RobotTarget};
 use crate::emit::{EmitOptions, Emitted, EmittedFn, Precision};
-use crate::robot::{robot, RobotTarget};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tvsmc_core::chain::ChainParams;
 use tvsmc_urdf::UrdfError;
 
-/// Where the inertial parameters live ([`crate::robot::Inertials`], re-exported for build scripts).
-pub use crate::robot::Inertials;
+/// Where the inertial parameters live ([`crate::chain::Inertials`], re-exported for build scripts).
+pub use crate::chain::Inertials;
 
 /// Why [`Builder`] could not generate: each names the file (or the setting) and the reason.
 #[derive(Debug, thiserror::Error)]

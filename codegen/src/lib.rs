@@ -11,7 +11,7 @@
 //!   (Panda, UR5);
 //! - `trace` (private): what every traced target shares (named inputs, the sample state, the
 //!   continuous law traced on the gains);
-//! - [`robot`]: the controller of any serial chain (a URDF robot), the closed form of a
+//! - [`chain`]: the controller of any serial chain (a URDF robot), the closed form of a
 //!   mechanical plant traced with the kinematics folded in;
 //! - [`builder`]: [`Builder`], the build-script API: a URDF robot's controller written into
 //!   `OUT_DIR` by a user's `build.rs`.
@@ -37,9 +37,9 @@
 //! ```
 
 pub mod builder;
+pub mod chain;
 pub mod emit;
 pub mod graph;
-pub mod robot;
 pub mod shipped;
 pub mod sym;
 pub mod targets;

@@ -2,8 +2,8 @@
 //! (Panda and UR5, in `generated/`, and compiled into `tvsmc` with its `shipped-robots`
 //! feature): their URDFs, tips and sources, and the emission of each.
 
+use crate::chain;
 use crate::emit::{EmitOptions, Emitted, Precision};
-use crate::robot;
 use crate::trace::build_rs;
 
 /// A robot shipped in `robots/` whose controller is emitted into `generated/` (and, with the
@@ -49,8 +49,8 @@ pub const UR5: Shipped = Shipped {
 pub(crate) fn shipped(shipped: &Shipped, precision: Precision) -> Emitted {
     let parsed = tvsmc_urdf::parse(shipped.urdf, shipped.tip, &tvsmc_urdf::Options::default())
         .unwrap_or_else(|e| panic!("robots/{}.urdf: {e}", shipped.name));
-    robot::robot(
-        &robot::RobotTarget {
+    chain::robot(
+        &chain::RobotTarget {
             chain: &parsed.chain,
             description: format!(
                 "{}, the chain from `{}` to `{}`; gravity (0, 0, −9.81) m/s² in the root frame.{}",
@@ -63,7 +63,7 @@ pub(crate) fn shipped(shipped: &Shipped, precision: Precision) -> Emitted {
                         "\nSingle precision: every input, output and constant is f32 (libm's f32 functions).",
                 }
             ),
-            inertials: robot::Inertials::Input,
+            inertials: chain::Inertials::Input,
         },
         &EmitOptions {
             precision,

@@ -9,7 +9,7 @@
 use proc_macro2::{Group, TokenStream, TokenTree};
 use quote::ToTokens;
 use std::collections::BTreeMap;
-use tvsmc_codegen::robot::{robot, Inertials, RobotTarget};
+use tvsmc_codegen::chain::{robot, Inertials, RobotTarget};
 use tvsmc_codegen::{targets, EmitOptions, Emitted};
 
 fn with_names(names: bool) -> EmitOptions {

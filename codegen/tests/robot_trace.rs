@@ -1,9 +1,9 @@
-//! What the robot target's trace leaves in the code (`tvsmc_codegen::robot`): the structure of
+//! What the robot target's trace leaves in the code (`tvsmc_codegen::chain`): the structure of
 //! the model shows in the counts. A joint axis along gravity at the root leaves no sin/cos,
 //! quarter turns and zero offsets leave no near-zero literal and no multiplication by 0 or 1,
 //! baked inertials fold further than inputs, and tracing compares no value.
 
-use tvsmc_codegen::robot::{robot, Inertials, RobotTarget};
+use tvsmc_codegen::chain::{robot, Inertials, RobotTarget};
 use tvsmc_codegen::sym::comparisons;
 use tvsmc_codegen::{EmitOptions, Emitted};
 use tvsmc_core::chain::{ChainParams, JointKind, Link, Placement};

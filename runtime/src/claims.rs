@@ -24,7 +24,7 @@
 
 use crate::config::{Config, LawKind};
 use crate::metrics::{self, Metrics};
-use crate::record::Sample;
+use crate::recording::Recording;
 
 /// Smallest chattering ratio s1 / s2 that upholds the claim.
 pub const CHATTER_RATIO: f64 = 5.0;
@@ -44,7 +44,7 @@ pub const BOUNDED_MM: f64 = 25.0;
 pub struct Observed<'a> {
     pub name: &'a str,
     pub config: &'a Config,
-    pub samples: &'a [Sample],
+    pub record: &'a Recording,
     pub metrics: &'a Metrics,
 }
 
@@ -115,7 +115,7 @@ fn reaching(r: &Observed) -> Vec<Claim> {
     (0..2)
         .map(|i| {
             let eta = r.config.sliding.eta[i];
-            let sigma: Vec<f64> = metrics::sigma_at_instants(r.samples, i, 0.0, ts)
+            let sigma: Vec<f64> = metrics::sigma_at_instants(r.record, i, 0.0, ts)
                 .iter()
                 .take(REACHING_SAMPLES)
                 .map(|p| p.1)

@@ -1,11 +1,103 @@
 //! The measurement model: what a controller sees of the plant at each control tick, in one place
-//! for every run loop. An encoder of finitely many counts per revolution ([`quantize`]), the
-//! rate estimated from the quantized angles by a backward difference ([`backward_difference`])
-//! and a first-order filter ([`low_pass`]), both in [`VelocityEstimator`]. The one-tick delay
-//! between measurement and torque is applied by the run loops. Its defaults and why are the
-//! `[study]` table's ([`crate::config::study`]).
+//! for every run ([`Measurement`], applied by [`Sensor`] and [`Delay`] in `crate::run`). An
+//! encoder of finitely many counts per revolution on each revolute joint ([`quantize`]; a
+//! prismatic joint is measured exactly), the rate estimated from the quantized angles by a
+//! backward difference ([`backward_difference`]) and a first-order filter ([`low_pass`]), both in
+//! [`VelocityEstimator`], and one control tick of delay between measurement and torque. Its
+//! defaults and why are the `[study]` table's ([`crate::config::study`]).
 
+use crate::plant::JointKind;
 use std::f64::consts::TAU;
+
+/// How a run's controller sees the plant (a robustness study's realism; `None` in a run: the
+/// exact state, at once).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measurement {
+    /// Encoder counts per revolution: the law sees the quantized angles of the revolute joints
+    /// and the rates estimated from them ([`VelocityEstimator`]); 0 = exact angles and rates.
+    /// A prismatic joint is measured exactly.
+    pub encoder_counts: u64,
+    /// Time constant of the rate estimate's first-order filter, s (0: none).
+    pub velocity_filter: f64,
+    /// The torque computed at tick k is applied from tick k + 1 (at tick 0, at once).
+    pub delay: bool,
+}
+
+/// The encoder and the rate estimators of one run: Δx as the law sees it.
+#[derive(Clone, Debug)]
+pub struct Sensor {
+    counts: u64,
+    revolute: Vec<bool>,
+    rates: Vec<VelocityEstimator>,
+}
+
+impl Sensor {
+    /// The sensor of `m` for joints of `kinds` at the initial state x0 = (q, q̇) (the estimates
+    /// start at q̇(0)), ticking every `period` s; `None` when the law sees the exact state.
+    pub fn new(
+        m: Option<&Measurement>,
+        kinds: &[JointKind],
+        x0: &[f64],
+        period: f64,
+    ) -> Option<Self> {
+        let m = m.filter(|m| m.encoder_counts > 0)?;
+        let n = kinds.len();
+        let revolute: Vec<bool> = kinds.iter().map(|k| *k == JointKind::Revolute).collect();
+        let mut s = Sensor {
+            counts: m.encoder_counts,
+            revolute,
+            rates: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let q = s.position(i, x0[i]);
+            s.rates.push(VelocityEstimator::new(
+                period,
+                m.velocity_filter,
+                q,
+                x0[n + i],
+            ));
+        }
+        Some(s)
+    }
+
+    /// Joint i's position as measured.
+    fn position(&self, i: usize, q: f64) -> f64 {
+        if self.revolute[i] {
+            quantize(q, self.counts)
+        } else {
+            q
+        }
+    }
+
+    /// Writes Δx = (q̂ − q*, q̂̇ − q̇*) into `dx` for the true state x and the reference xs (2n
+    /// values each); call once per control tick.
+    pub fn error(&mut self, x: &[f64], xs: &[f64], dx: &mut [f64]) {
+        let n = self.rates.len();
+        for i in 0..n {
+            let q = self.position(i, x[i]);
+            dx[i] = q - xs[i];
+            dx[n + i] = self.rates[i].update(q) - xs[n + i];
+        }
+    }
+}
+
+/// One control tick of delay: the torque computed at tick k is applied from tick k + 1 (at tick
+/// 0, at once).
+#[derive(Clone, Debug, Default)]
+pub struct Delay {
+    held: Option<Vec<f64>>,
+}
+
+impl Delay {
+    /// Replaces `tau` (this tick's torque) by the previous tick's (at the first tick, keeps it),
+    /// and keeps this tick's for the next.
+    pub fn apply(&mut self, tau: &mut Vec<f64>) {
+        match &mut self.held {
+            None => self.held = Some(tau.clone()),
+            Some(prev) => std::mem::swap(prev, tau),
+        }
+    }
+}
 
 /// An angle as an encoder of `counts` counts per revolution reports it: the nearest multiple of
 /// 2π/counts (halves rounded away from zero), rad. `counts` = 0 is an ideal encoder (the angle

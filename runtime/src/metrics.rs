@@ -1,28 +1,31 @@
-//! Scalar metrics of one run, computed from the recorded [`Sample`]s, and the measures behind the
-//! paper's claims about the approach of σ to the surface (§3.3, (48)), which
-//! [`crate::claims`] checks.
+//! Scalar metrics of one run, computed from its [`Recording`] (the arm and a robot alike), and
+//! the measures behind the paper's claims about the approach of σ to the surface (§3.3, (48)),
+//! which [`crate::claims`] checks.
 //!
 //! # Definitions
 //!
-//! All metrics except `peak_tau` and `final_err_mm` are taken over the *evaluation window*: the
-//! samples with t ≥ `transient_s`, in recorded order (one per control tick). A metric whose window
-//! is empty (or has a single sample, for the chattering index) is `NaN`; a NaN or infinite
-//! recorded value propagates into the metrics it enters.
+//! The metrics except the peaks and the final errors are taken over the *evaluation window*: the
+//! rows with t ≥ `transient_s` (reported: [`TRANSIENT_S`] = 2 s), in recorded order (one per
+//! control tick); the *final* errors are the max over the last second of the run
+//! (t ≥ t_end − 1 s, whatever the transient): the convergence bound a run reaches; the peaks are
+//! over the whole run. A metric whose window is empty (or has a single row, for the chattering
+//! index) is `NaN`; a NaN or infinite recorded value propagates into the metrics it enters.
 //!
-//! - **End-point error** e(t) = ‖(X, Y) − (X*, Y*)‖, in mm (`xy`, `xy_ref` are in m).
-//!   `rms_err_mm` = sqrt(mean e²) and `max_err_mm` = max e over the window.
-//! - **Final error** `final_err_mm` = max e over the last second of the run
-//!   (t ≥ t_end − 1 s, whatever the transient): the convergence bound a run reaches.
-//! - **RMS |σ|** `rms_sigma` = sqrt(mean(σ1² + σ2²)) over the window, in the units of σ
-//!   (N·m·s for λ = 1: σ = s0 ỹ + dỹ/dt with ỹ = λ M(θ*) Δθ). 0 for the pole-placement-only law.
-//! - **RMS τ** `rms_tau` = sqrt(mean(τ1² + τ2²)) over the window, N·m (applied torque, before
-//!   the disturbance). `rms_du` is the same for the feedback part Δu.
-//! - **Peak torque** `peak_tau` = max over the whole run (transient included) of max(|τ1|, |τ2|),
-//!   N·m: what the motors must deliver.
+//! - **Task-space error** e(t) = ‖point − point*‖ in mm (the arm's end point (X, Y) against the
+//!   circle, by `hypot`; a robot's tip in space): `rms_err_mm` = sqrt(mean e²), `max_err_mm` and
+//!   `final_err_mm`.
+//! - **Joint error** e_q = q − q*, rad (m for a prismatic joint). Per joint i: RMS
+//!   sqrt(mean e_i²) and max |e_i|; of the norm ‖e_q‖ = sqrt(Σ_i e_i²): RMS, max and final.
+//! - **RMS ‖σ‖** `rms_sigma` = sqrt(mean Σ_i σ_i²), in the units of σ (N·m·s for λ = 1:
+//!   σ = s0 ỹ + dỹ/dt with ỹ = λ M(q*) Δq). 0 for the pole-placement-only law.
+//! - **RMS ‖τ‖** `rms_tau` = sqrt(mean Σ_i τ_i²) of the applied input (before the disturbance),
+//!   N·m; `rms_du` the same of the feedback part Δu.
+//! - **Peak torque** `peak_tau` = max over the run of max_i |τ_i|, N·m (per joint in
+//!   [`JointMetrics::peak_tau`]): what the motors must deliver.
 //! - **Chattering index** `chatter` = total variation of Δu per second,
-//!   Σ_k (|Δu1(k+1) − Δu1(k)| + |Δu2(k+1) − Δu2(k)|) / (t_last − t_first), over consecutive
-//!   samples of the window, N·m/s. A smooth Δu gives a small index; a law switching ±q every
-//!   control tick of length h gives about 2q/h per channel.
+//!   Σ_k Σ_i |Δu_i(k+1) − Δu_i(k)| / (t_last − t_first), over consecutive rows of the window,
+//!   N·m/s. A smooth Δu gives a small index; a law switching ±q every control tick of length h
+//!   gives about 2q/h per channel.
 //!
 //! # Sign alternation and monotone approach
 //!
@@ -37,115 +40,133 @@
 //! - *Monotone approach*: |σ_(k+1)| ≤ |σ_k| for every k until |σ_k| is within `band`; what
 //!   happens inside the band is not checked. (48) with 0 < η ≤ 1.
 
-use crate::record::Sample;
+use crate::recording::{Recording, Tick};
 
 /// The transient the reported metrics leave out, s: the convergence from the initial offset.
 pub const TRANSIENT_S: f64 = 2.0;
 
-/// Metrics of one run; see the [module documentation](self) for the definitions.
+/// Per-joint figures.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Metrics {
-    /// RMS end-point error over t ≥ transient, mm.
-    pub rms_err_mm: f64,
-    /// Max end-point error over t ≥ transient, mm.
-    pub max_err_mm: f64,
-    /// Max end-point error over the last second of the run, mm.
-    pub final_err_mm: f64,
-    /// sqrt(mean(σ1² + σ2²)) over t ≥ transient (units of σ).
-    pub rms_sigma: f64,
-    /// sqrt(mean(τ1² + τ2²)) over t ≥ transient, N·m.
-    pub rms_tau: f64,
-    /// sqrt(mean(Δu1² + Δu2²)) over t ≥ transient, N·m.
-    pub rms_du: f64,
-    /// max |τ_i| over the whole run, N·m.
+pub struct JointMetrics {
+    /// RMS of q_i − q*_i over the window, rad (m).
+    pub rms_err: f64,
+    /// Max |q_i − q*_i| over the window, rad (m).
+    pub max_err: f64,
+    /// Max |τ_i| over the run, N·m (N).
     pub peak_tau: f64,
-    /// Total variation of Δu per second over t ≥ transient, N·m/s.
+}
+
+/// Metrics of one run; see the [module documentation](self) for the definitions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metrics {
+    /// RMS task-space error over the window, mm.
+    pub rms_err_mm: f64,
+    /// Max task-space error over the window, mm.
+    pub max_err_mm: f64,
+    /// Max task-space error over the last second, mm.
+    pub final_err_mm: f64,
+    /// RMS ‖q − q*‖ over the window, rad.
+    pub rms_joint_err: f64,
+    /// Max ‖q − q*‖ over the window, rad.
+    pub max_joint_err: f64,
+    /// Max ‖q − q*‖ over the last second, rad.
+    pub final_joint_err: f64,
+    /// sqrt(mean Σ σ_i²) over the window (units of σ).
+    pub rms_sigma: f64,
+    /// sqrt(mean Σ τ_i²) over the window, N·m.
+    pub rms_tau: f64,
+    /// sqrt(mean Σ Δu_i²) over the window, N·m.
+    pub rms_du: f64,
+    /// max_i peak |τ_i| over the whole run, N·m.
+    pub peak_tau: f64,
+    /// Total variation of Δu per second over the window, N·m/s.
     pub chatter: f64,
+    /// One per joint, chain order.
+    pub joints: Vec<JointMetrics>,
     /// The transient excluded from the window, s.
     pub transient_s: f64,
     /// Length of the evaluation window, t_last − t_first, s.
     pub window_s: f64,
-    /// Number of samples in the evaluation window.
+    /// Number of rows in the evaluation window.
     pub samples: usize,
 }
 
+fn sum_sq(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
+}
+
+/// NaN-propagating max; NaN for an empty iterator.
+fn max_of(it: impl Iterator<Item = f64>) -> f64 {
+    let mut m = f64::NAN;
+    for (k, v) in it.enumerate() {
+        if v.is_nan() {
+            return f64::NAN;
+        }
+        if k == 0 || v > m {
+            m = v;
+        }
+    }
+    m
+}
+
 /// Computes the [`Metrics`] of a run, excluding t < `transient_s` (see the module docs).
-pub fn compute(samples: &[Sample], transient_s: f64) -> Metrics {
-    let window: Vec<&Sample> = samples.iter().filter(|s| s.t >= transient_s).collect();
-    let n = window.len();
-    let mean = |f: &dyn Fn(&Sample) -> f64| -> f64 {
-        if n == 0 {
+pub fn compute(record: &Recording, transient_s: f64) -> Metrics {
+    let window: Vec<Tick<'_>> = record.from_time(transient_s).collect();
+    let count = window.len();
+    let mean = |f: &dyn Fn(&Tick<'_>) -> f64| -> f64 {
+        if count == 0 {
             f64::NAN
         } else {
-            window.iter().map(|s| f(s)).sum::<f64>() / n as f64
+            window.iter().map(f).sum::<f64>() / count as f64
         }
     };
-    let max_of = |it: &mut dyn Iterator<Item = f64>| -> f64 {
-        // NaN-propagating max; NaN for an empty iterator.
-        let mut m = f64::NAN;
-        let mut first = true;
-        for v in it {
-            if v.is_nan() {
-                return f64::NAN;
+    let t_end = record.iter().next_back().map_or(f64::NAN, |r| r.t());
+    let last_second = || record.from_time(t_end - 1.0);
+    let joints = (0..record.dof())
+        .map(|i| {
+            let e = |r: &Tick<'_>| r.q()[i] - r.q_ref()[i];
+            JointMetrics {
+                rms_err: mean(&|r| e(r).powi(2)).sqrt(),
+                max_err: max_of(window.iter().map(|r| e(r).abs())),
+                peak_tau: max_of(record.iter().map(|r| r.tau()[i].abs())),
             }
-            if first || v > m {
-                m = v;
-                first = false;
-            }
-        }
-        m
-    };
-
-    let rms_err_mm = mean(&|s| err_mm(s).powi(2)).sqrt();
-    let max_err_mm = max_of(&mut window.iter().map(|s| err_mm(s)));
-    let rms_sigma = mean(&|s| s.sigma[0].powi(2) + s.sigma[1].powi(2)).sqrt();
-    let rms_tau = mean(&|s| s.tau[0].powi(2) + s.tau[1].powi(2)).sqrt();
-    let rms_du = mean(&|s| s.du[0].powi(2) + s.du[1].powi(2)).sqrt();
-
-    let t_end = samples
-        .iter()
-        .map(|s| s.t)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let final_err_mm = max_of(&mut samples.iter().filter(|s| s.t >= t_end - 1.0).map(err_mm));
-    let peak_tau = max_of(
-        &mut samples
-            .iter()
-            .flat_map(|s| [s.tau[0].abs(), s.tau[1].abs()].into_iter()),
-    );
-
-    let window_s = if n == 0 {
-        f64::NAN
-    } else {
-        window[n - 1].t - window[0].t
+        })
+        .collect::<Vec<_>>();
+    let window_s = match (window.first(), window.last()) {
+        (Some(a), Some(b)) => b.t() - a.t(),
+        _ => f64::NAN,
     };
     let variation: f64 = window
         .windows(2)
-        .map(|w| (w[1].du[0] - w[0].du[0]).abs() + (w[1].du[1] - w[0].du[1]).abs())
+        .map(|w| {
+            w[1].du()
+                .iter()
+                .zip(w[0].du())
+                .map(|(a, b)| (a - b).abs())
+                .sum::<f64>()
+        })
         .sum();
-    let chatter = if n >= 2 && window_s > 0.0 {
-        variation / window_s
-    } else {
-        f64::NAN
-    };
-
     Metrics {
-        rms_err_mm,
-        max_err_mm,
-        final_err_mm,
-        rms_sigma,
-        rms_tau,
-        rms_du,
-        peak_tau,
-        chatter,
+        rms_err_mm: mean(&|r| r.point_err_mm().powi(2)).sqrt(),
+        max_err_mm: max_of(window.iter().map(Tick::point_err_mm)),
+        final_err_mm: max_of(last_second().map(|r| r.point_err_mm())),
+        rms_joint_err: mean(&|r| r.joint_err().powi(2)).sqrt(),
+        max_joint_err: max_of(window.iter().map(Tick::joint_err)),
+        final_joint_err: max_of(last_second().map(|r| r.joint_err())),
+        rms_sigma: mean(&|r| sum_sq(r.sigma())).sqrt(),
+        rms_tau: mean(&|r| sum_sq(r.tau())).sqrt(),
+        rms_du: mean(&|r| sum_sq(r.du())).sqrt(),
+        peak_tau: max_of(joints.iter().map(|j| j.peak_tau)),
+        chatter: if count >= 2 && window_s > 0.0 {
+            variation / window_s
+        } else {
+            f64::NAN
+        },
+        joints,
         transient_s,
         window_s,
-        samples: n,
+        samples: count,
     }
-}
-
-/// End-point error ‖(X, Y) − (X*, Y*)‖ of one sample, mm.
-pub fn err_mm(s: &Sample) -> f64 {
-    ((s.xy[0] - s.xy_ref[0]).hypot(s.xy[1] - s.xy_ref[1])) * 1e3
 }
 
 /// Fraction of consecutive pairs of `values` with opposite signs (σ_k σ_(k+1) < 0); `NaN` when
@@ -176,9 +197,9 @@ pub fn monotone_until_band(values: &[f64], band: f64) -> bool {
 /// recorded tick before the next instant are skipped.
 ///
 /// # Panics
-/// If `channel` > 1 or `sample_period` is not positive.
+/// If `channel` is not a joint of the recording or `sample_period` is not positive.
 pub fn sigma_at_instants(
-    samples: &[Sample],
+    record: &Recording,
     channel: usize,
     from_t: f64,
     sample_period: f64,
@@ -190,13 +211,14 @@ pub fn sigma_at_instants(
     let eps = 1e-9 * sample_period;
     let mut next_k = (from_t / sample_period - 1e-9).ceil().max(0.0);
     let mut out = Vec::new();
-    for s in samples {
-        if s.t < from_t - eps {
+    for s in record.iter() {
+        let t = s.t();
+        if t < from_t - eps {
             continue;
         }
-        if s.t >= next_k * sample_period - eps {
-            out.push((s.t, s.sigma[channel]));
-            next_k = ((s.t + eps) / sample_period).floor() + 1.0;
+        if t >= next_k * sample_period - eps {
+            out.push((t, s.sigma()[channel]));
+            next_k = ((t + eps) / sample_period).floor() + 1.0;
         }
     }
     out
@@ -205,6 +227,39 @@ pub fn sigma_at_instants(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::recording::{Columns, Row};
+
+    /// A tick of a 2-joint arm run, as the tests fill it.
+    #[derive(Clone, Copy, Debug, Default)]
+    struct Sample {
+        t: f64,
+        xy: [f64; 2],
+        xy_ref: [f64; 2],
+        tau: [f64; 2],
+        du: [f64; 2],
+        sigma: [f64; 2],
+    }
+
+    /// The recording of `samples` (angles and rates 0).
+    fn rec(samples: &[Sample]) -> Recording {
+        let mut r = Recording::with_capacity(2, Columns::ARM, samples.len());
+        for s in samples {
+            r.push(&Row {
+                t: s.t,
+                q: &[0.0; 2],
+                qd: &[0.0; 2],
+                q_ref: &[0.0; 2],
+                qd_ref: &[0.0; 2],
+                point: &s.xy,
+                point_ref: &s.xy_ref,
+                tau: &s.tau,
+                du: &s.du,
+                sigma: &s.sigma,
+                dist: &[0.0; 2],
+            });
+        }
+        r
+    }
 
     /// 1 ms ticks over [0, t_end]; the closure fills each sample.
     fn run(t_end: f64, f: impl Fn(f64, &mut Sample)) -> Vec<Sample> {
@@ -234,7 +289,7 @@ mod tests {
             s.tau = [3.0, -4.0];
             s.sigma = [0.6, 0.8];
         });
-        let m = compute(&s, 0.5);
+        let m = compute(&rec(&s), 0.5);
         assert!(close(m.rms_err_mm, 5.0, 1e-9), "{m:?}");
         assert!(close(m.max_err_mm, 5.0, 1e-9));
         assert!(close(m.final_err_mm, 5.0, 1e-9));
@@ -254,12 +309,12 @@ mod tests {
             s.xy = [0.3 + if t < 1.0 { 0.05 } else { 0.001 }, 0.05];
             s.tau = [if t < 1.0 { 30.0 } else { 1.0 }, 0.0];
         });
-        let m = compute(&s, 1.0);
+        let m = compute(&rec(&s), 1.0);
         assert!(close(m.max_err_mm, 1.0, 1e-9), "{m:?}");
         assert!(close(m.rms_err_mm, 1.0, 1e-9));
         assert!(close(m.rms_tau, 1.0, 1e-12));
         assert_eq!(m.peak_tau, 30.0, "peak torque includes the transient");
-        let all = compute(&s, 0.0);
+        let all = compute(&rec(&s), 0.0);
         assert!(close(all.max_err_mm, 50.0, 1e-9));
         assert!(all.rms_err_mm > 20.0);
     }
@@ -271,7 +326,7 @@ mod tests {
             s.xy_ref = [0.3, 0.05];
             s.xy = [0.3, 0.05 + 2e-3 * (2.0 * std::f64::consts::PI * t).sin()];
         });
-        let m = compute(&s, 0.0);
+        let m = compute(&rec(&s), 0.0);
         assert!(close(m.rms_err_mm, 2.0 / 2f64.sqrt(), 1e-3), "{m:?}");
         assert!(close(m.max_err_mm, 2.0, 1e-6));
     }
@@ -284,21 +339,21 @@ mod tests {
             let k = (t / 1e-3).round() as i64;
             s.du = [if k % 2 == 0 { q } else { -q }, 0.0];
         });
-        let m = compute(&s, 0.0);
+        let m = compute(&rec(&s), 0.0);
         assert!(close(m.chatter, 2.0 * q / 1e-3, 1e-9), "{m:?}");
         // A smooth Δu2 = sin t: total variation over [0, π/2] is 1.
         let s = run(std::f64::consts::FRAC_PI_2, |t, s| s.du = [0.0, t.sin()]);
-        let m = compute(&s, 0.0);
+        let m = compute(&rec(&s), 0.0);
         assert!(close(m.chatter, 1.0 / s.last().unwrap().t, 1e-6), "{m:?}");
     }
 
     #[test]
     fn empty_window_is_nan() {
         let s = run(1.0, |_, _| {});
-        let m = compute(&s, 5.0);
+        let m = compute(&rec(&s), 5.0);
         assert!(m.rms_err_mm.is_nan() && m.max_err_mm.is_nan() && m.chatter.is_nan());
         assert_eq!(m.samples, 0);
-        let m = compute(&[], 0.0);
+        let m = compute(&rec(&[]), 0.0);
         assert!(m.rms_tau.is_nan() && m.peak_tau.is_nan() && m.final_err_mm.is_nan());
     }
 
@@ -306,7 +361,7 @@ mod tests {
     fn nan_propagates() {
         let mut s = run(1.0, |_, s| s.xy = [0.1, 0.1]);
         s[500].xy[0] = f64::NAN;
-        let m = compute(&s, 0.0);
+        let m = compute(&rec(&s), 0.0);
         assert!(m.rms_err_mm.is_nan() && m.max_err_mm.is_nan());
     }
 
@@ -320,7 +375,7 @@ mod tests {
 
     /// σ_`channel` at the instants of period `ts` from `from_t` on.
     fn sampled(s: &[Sample], channel: usize, from_t: f64, ts: f64) -> Vec<f64> {
-        sigma_at_instants(s, channel, from_t, ts)
+        sigma_at_instants(&rec(s), channel, from_t, ts)
             .into_iter()
             .map(|(_, v)| v)
             .collect()
@@ -366,13 +421,13 @@ mod tests {
         let every_tick: Vec<f64> = s.iter().map(|s| s.sigma[0]).collect();
         assert!(alternation_fraction(&every_tick) < 0.2);
         assert_eq!(alternation_fraction(&sampled(&s, 0, 0.0, ts)), 1.0);
-        let inst = sigma_at_instants(&s, 0, 0.0, ts);
+        let inst = sigma_at_instants(&rec(&s), 0, 0.0, ts);
         assert_eq!(inst.len(), 21);
         for (k, (t, _)) in inst.iter().enumerate() {
             assert!((t - k as f64 * ts).abs() < 1e-9, "instant {k} at {t}");
         }
         // Starting mid-period picks the next instant.
-        let inst = sigma_at_instants(&s, 0, 0.055, ts);
+        let inst = sigma_at_instants(&rec(&s), 0, 0.055, ts);
         assert!((inst[0].0 - 0.06).abs() < 1e-9);
     }
 
@@ -381,5 +436,109 @@ mod tests {
         assert_eq!(alternation_fraction(&[0.0, 0.0, 0.0]), 0.0);
         assert_eq!(alternation_fraction(&[1.0, -1.0, 0.0, 1.0]), 1.0 / 3.0);
         assert!(alternation_fraction(&[1.0]).is_nan());
+    }
+}
+
+#[cfg(test)]
+mod joint_tests {
+    use super::*;
+    use crate::recording::{Columns, Row};
+
+    /// 1 ms rows over [0, t_end] of a 2-joint run; `f(t)` gives (q − q*, tip offset (m), τ, Δu,
+    /// σ), with q* = 0 and tip* = 0.
+    #[allow(clippy::type_complexity)]
+    fn record(
+        t_end: f64,
+        f: impl Fn(f64) -> ([f64; 2], [f64; 3], [f64; 2], [f64; 2], [f64; 2]),
+    ) -> Recording {
+        let rows = (t_end / 1e-3).round() as usize;
+        let mut r = Recording::with_capacity(2, Columns::CHAIN, rows + 1);
+        for k in 0..=rows {
+            let t = k as f64 * 1e-3;
+            let (e, tip, tau, du, sigma) = f(t);
+            r.push(&Row {
+                t,
+                q: &e,
+                qd: &[0.0; 2],
+                q_ref: &[0.0; 2],
+                qd_ref: &[0.0; 2],
+                point: &tip,
+                point_ref: &[0.0; 3],
+                tau: &tau,
+                du: &du,
+                sigma: &sigma,
+                dist: &[0.0; 2],
+            });
+        }
+        r
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-9 * (1.0 + b.abs())
+    }
+
+    #[test]
+    fn constant_errors_transient_excluded() {
+        // After 1 s: e_q = (3e-3, -4e-3) rad → ‖e_q‖ = 5e-3; tip off by (2, 3, 6) mm → 7 mm;
+        // τ = (3, -4) → 5; σ = (0.6, 0.8) → 1. Before: much larger.
+        let r = record(3.0, |t| {
+            let big = if t < 1.0 { 10.0 } else { 1.0 };
+            (
+                [3e-3 * big, -4e-3 * big],
+                [2e-3 * big, 3e-3, 6e-3],
+                [3.0 * big, -4.0],
+                [0.0, 0.0],
+                [0.6, 0.8],
+            )
+        });
+        let m = compute(&r, 1.0);
+        assert!(
+            close(m.rms_joint_err, 5e-3) && close(m.max_joint_err, 5e-3),
+            "{m:?}"
+        );
+        assert!(close(m.final_joint_err, 5e-3));
+        assert!(close(m.rms_err_mm, 7.0) && close(m.max_err_mm, 7.0));
+        assert!(close(m.final_err_mm, 7.0));
+        assert!(close(m.rms_tau, 5.0) && close(m.rms_sigma, 1.0));
+        assert!(close(m.joints[0].rms_err, 3e-3) && close(m.joints[1].max_err, 4e-3));
+        assert_eq!(m.joints[0].peak_tau, 30.0, "peaks include the transient");
+        assert_eq!((m.joints[1].peak_tau, m.peak_tau), (4.0, 30.0));
+        assert_eq!(m.chatter, 0.0);
+        assert_eq!(m.samples, 2001);
+        assert!(close(m.window_s, 2.0));
+    }
+
+    #[test]
+    fn chattering_sums_over_joints() {
+        // Δu_1 = ±q and Δu_2 = ∓q every tick: 2 · 2q per tick.
+        let q = 0.5;
+        let r = record(2.0, |t| {
+            let s = if (t / 1e-3).round() as i64 % 2 == 0 {
+                q
+            } else {
+                -q
+            };
+            ([0.0; 2], [0.0; 3], [0.0; 2], [s, -s], [0.0; 2])
+        });
+        assert!(close(compute(&r, 0.0).chatter, 4.0 * q / 1e-3));
+    }
+
+    #[test]
+    fn empty_window_is_nan_and_nan_propagates() {
+        let r = record(1.0, |_| ([0.0; 2], [0.0; 3], [0.0; 2], [0.0; 2], [0.0; 2]));
+        let m = compute(&r, 5.0);
+        assert!(m.rms_err_mm.is_nan() && m.max_joint_err.is_nan() && m.chatter.is_nan());
+        assert_eq!(m.samples, 0);
+        let r = record(1.0, |t| {
+            let v = if (t - 0.5).abs() < 1e-9 {
+                f64::NAN
+            } else {
+                0.0
+            };
+            ([v, 0.0], [0.0; 3], [0.0; 2], [0.0; 2], [0.0; 2])
+        });
+        let m = compute(&r, 0.0);
+        assert!(m.rms_joint_err.is_nan() && m.joints[0].max_err.is_nan());
+        assert!(!m.rms_err_mm.is_nan());
     }
 }

@@ -1,165 +1,142 @@
-//! Atomic output: every file is written to a temporary sibling and renamed into place, so an
-//! interrupted or failed run never leaves a truncated file where a complete one was.
+//! The one output writer of a run ([`write_run`]): `trajectory.csv` ([`crate::recording`]) and
+//! the figures of the run's plant ([`crate::plot::run_plots`]); for a robot run also its
+//! summaries ([`write_robot_run`]: `summary.csv`, `summary.md`, [`crate::summary`]) with the
+//! metrics over t ≥ 2 s ([`TRANSIENT_S`]). The paper's set of runs adds its own summary of
+//! every scenario (`tvsmc paper`).
+//!
+//! Every file is written atomically (temporary sibling, then rename; [`crate::atomic`]); the same
+//! result gives the same bytes (the PNGs aside, which are not compared).
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// Why a file could not be written.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {source}")]
-pub struct OutputError {
-    pub path: PathBuf,
-    #[source]
-    pub source: std::io::Error,
+use crate::atomic::write_atomic;
+use crate::metrics::{self, Metrics, TRANSIENT_S};
+use crate::plot::{create_dir, run_plots, PlotError};
+use crate::run::RunResult;
+use crate::summary::{run_csv, run_md};
+
+/// Writes `dir/trajectory.csv` and the figures of `result` (the directory is created if
+/// missing; each file atomically). A file that cannot be written is a [`PlotError::Output`].
+pub fn write_run(dir: &Path, result: &RunResult) -> Result<(), PlotError> {
+    create_dir(dir)?;
+    write_atomic(&dir.join("trajectory.csv"), result.record.csv().as_bytes())?;
+    run_plots(dir, result)?;
+    Ok(())
 }
 
-/// The temporary sibling used for `path` (same directory, so the rename is atomic).
-/// Keeps the extension last (`x.tmp.png`) so format-by-extension writers still work.
-fn temp_path(path: &Path) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let name = match path.extension() {
-        Some(ext) => format!(
-            ".{stem}.{}.tmp.{}",
-            std::process::id(),
-            ext.to_string_lossy()
-        ),
-        None => format!(".{stem}.{}.tmp", std::process::id()),
-    };
-    path.with_file_name(name)
-}
-
-/// Writes `bytes` to `path` atomically (temporary file, fsync, rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let err = |source| OutputError {
-        path: path.to_path_buf(),
-        source,
-    };
-    let tmp = temp_path(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(err)
-}
-
-/// Why [`check_replaceable`] refuses a directory.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Refusal {
-    /// The path cannot be used at all (the reason, in words).
-    Unusable(String),
-    /// A non-empty directory that `marked` does not recognize as a command's earlier output.
-    Foreign,
-}
-
-/// Whether [`replace_dir`] may put a new directory at `out`: it is missing, an empty directory,
-/// or a directory `marked` recognizes as an earlier output of the same command (never a symbolic
-/// link, a file, or a path without a directory name).
-pub fn check_replaceable(out: &Path, marked: impl FnOnce(&Path) -> bool) -> Result<(), Refusal> {
-    let bad = |why: &str| Err(Refusal::Unusable(why.to_string()));
-    if out.file_name().is_none() {
-        return bad("names no directory (the path must end in a directory name)");
-    }
-    let meta = match std::fs::symlink_metadata(out) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return bad(&format!("cannot inspect it: {e}")),
-        Ok(m) => m,
-    };
-    if meta.file_type().is_symlink() {
-        return bad("is a symbolic link: give the directory itself");
-    }
-    if !meta.is_dir() {
-        return bad("exists and is not a directory");
-    }
-    let empty = match std::fs::read_dir(out) {
-        Ok(mut entries) => entries.next().is_none(),
-        Err(e) => return bad(&format!("cannot list the directory: {e}")),
-    };
-    if empty || marked(out) {
-        Ok(())
-    } else {
-        Err(Refusal::Foreign)
-    }
-}
-
-/// Fills a fresh temporary sibling directory of `out` with `fill`, then puts it in the place
-/// of `out` (a directory already there is removed only once the new one is in place; on any
-/// error the temporary directory is removed and `out` is left as it was). `tag` names the
-/// temporary (`.{out name}.{tag}.{pid}.tmp`). The caller decides whether `out` may be replaced.
-pub fn replace_dir<T, E: From<OutputError>>(
-    out: &Path,
-    tag: &str,
-    fill: impl FnOnce(&Path) -> Result<T, E>,
-) -> Result<T, E> {
-    let fail = |path: &Path, source: std::io::Error| {
-        E::from(OutputError {
-            path: path.to_path_buf(),
-            source,
-        })
-    };
-    let parent = match out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    std::fs::create_dir_all(&parent).map_err(|e| fail(&parent, e))?;
-    let tag = format!(".{name}.{tag}.{}", std::process::id());
-    let tmp = parent.join(format!("{tag}.tmp"));
-    let old = parent.join(format!("{tag}.old"));
-    let _ = std::fs::remove_dir_all(&tmp);
-    let result = (|| {
-        std::fs::create_dir(&tmp).map_err(|e| fail(&tmp, e))?;
-        let value = fill(&tmp)?;
-        if out.exists() {
-            std::fs::rename(out, &old).map_err(|e| fail(out, e))?;
-            if let Err(e) = std::fs::rename(&tmp, out) {
-                let _ = std::fs::rename(&old, out);
-                return Err(fail(out, e));
-            }
-            let _ = std::fs::remove_dir_all(&old);
-        } else {
-            std::fs::rename(&tmp, out).map_err(|e| fail(out, e))?;
-        }
-        Ok(value)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+/// [`write_run`], then `dir/summary.csv` and `dir/summary.md` of one robot run; returns the
+/// metrics (over t ≥ [`TRANSIENT_S`]).
+pub fn write_robot_run(dir: &Path, result: &RunResult) -> Result<Metrics, PlotError> {
+    write_run(dir, result)?;
+    let m = metrics::compute(&result.record, TRANSIENT_S);
+    write_atomic(&dir.join("summary.csv"), run_csv(result, &m).as_bytes())?;
+    write_atomic(&dir.join("summary.md"), run_md(result, &m).as_bytes())?;
+    Ok(m)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plant::JointKind;
+    use crate::recording::{Columns, Recording, Row};
+    use crate::summary::run_text;
+
+    fn result() -> RunResult {
+        let mut record = Recording::with_capacity(2, Columns::CHAIN, 3001);
+        for k in 0..=3000 {
+            let t = k as f64 * 1e-3;
+            record.push(&Row {
+                t,
+                q: &[1e-3, -2e-3],
+                qd: &[0.0; 2],
+                q_ref: &[0.0; 2],
+                qd_ref: &[0.0; 2],
+                point: &[0.003, 0.0, 0.004],
+                point_ref: &[0.0; 3],
+                tau: &[2.0, -1.0],
+                du: &[0.5, 0.25],
+                sigma: &[0.0; 2],
+                dist: &[0.0; 2],
+            });
+        }
+        RunResult {
+            name: "two, joints".into(),
+            joints: vec!["j1".into(), "j2".into()],
+            kinds: vec![JointKind::Revolute; 2],
+            record,
+            saturations: vec![0, 3],
+            law: "discrete sliding mode",
+            gains: "numeric",
+        }
+    }
 
     #[test]
-    fn writes_and_leaves_no_temporary() {
-        let dir = std::env::temp_dir().join(format!("tvsmc-out-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let p = dir.join("a.csv");
-        write_atomic(&p, b"x\n1\n").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"x\n1\n");
-        let leftovers: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .contains(".tmp")
-            })
+    fn summaries_state_the_metrics() {
+        let r = result();
+        let m = metrics::compute(&r.record, TRANSIENT_S);
+        let csv = run_csv(&r, &m);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 2);
+        assert!(lines[0].starts_with(
+            "scenario,rms_joint_err_rad,max_joint_err_rad,final_joint_err_rad,rms_tip_err_mm,"
+        ));
+        assert!(lines[0].ends_with(
+            ",window_s,samples,rms_err_q1_rad,max_err_q1_rad,peak_tau1,clipped1,\
+             rms_err_q2_rad,max_err_q2_rad,peak_tau2,clipped2"
+        ));
+        let row: Vec<&str> = lines[1].split(',').collect();
+        assert_eq!(row[0], "\"two");
+        let values: Vec<f64> = lines[1]
+            .trim_start_matches("\"two, joints\",")
+            .split(',')
+            .map(|v| v.parse().unwrap())
             .collect();
-        assert!(leftovers.is_empty());
+        assert_eq!(values.len(), lines[0].split(',').count() - 1);
+        // tip error 5 mm throughout, τ peak 2, window 1 s of 1001 rows, joint 2 clipped 3 ticks.
+        assert_eq!(values[3], 5.0);
+        assert_eq!(values[9], 2.0);
+        assert_eq!(&values[11..14], &[2.0, 1.0, 1001.0]);
+        assert_eq!(*values.last().unwrap(), 3.0);
+        let md = run_md(&r, &m);
+        assert!(md.contains("| final tip error (mm) | 5.000 |"), "{md}");
+        assert!(
+            md.contains("| 2 | j2 | 0.002000 | 0.002000 | 1.000 | 3 |"),
+            "{md}"
+        );
+        let text = run_text(&r, &m);
+        assert!(text.contains("RMS 5.000, max 5.000, final 5.000"), "{text}");
+        assert!(
+            text.contains("torque limit reached on [0, 3] control ticks"),
+            "{text}"
+        );
+    }
+
+    /// The files a run writes, in a fixed order (PNG bytes are not compared).
+    const FILES: [&str; 7] = [
+        "trajectory.csv",
+        "summary.csv",
+        "summary.md",
+        "joint_error.svg",
+        "torque.svg",
+        "sigma.svg",
+        "tip_error.svg",
+    ];
+
+    #[test]
+    fn writes_every_file_and_the_same_bytes_twice() {
+        let r = result();
+        let dir = std::env::temp_dir().join(format!("tvsmc-robot-out-{}", std::process::id()));
+        let read = |name: &str| std::fs::read(dir.join(name)).unwrap();
+        let m = write_robot_run(&dir, &r).unwrap();
+        assert_eq!(m.final_err_mm, 5.0);
+        let first: Vec<Vec<u8>> = FILES.iter().map(|f| read(f)).collect();
+        for f in ["joint_error", "torque", "sigma", "tip_error"] {
+            assert!(!read(&format!("{f}.png")).is_empty(), "{f}.png");
+        }
+        assert_eq!(first[0], r.record.csv().into_bytes());
+        write_robot_run(&dir, &r).unwrap();
+        let second: Vec<Vec<u8>> = FILES.iter().map(|f| read(f)).collect();
+        assert!(first == second, "the same result wrote different bytes");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -16,8 +16,8 @@ use std::io::{BufRead, Write};
 use crate::config::{Config, RobotConfig};
 use crate::gains::{GainSource, Gains};
 use crate::law::Law;
-use crate::robot::run::applied_input;
-use crate::scenario::RunError;
+use crate::run::applied_input;
+use crate::run::RunError;
 
 /// Why serving stopped.
 #[derive(Debug, thiserror::Error)]
@@ -124,8 +124,8 @@ pub fn serve_robot(
         gains,
         law: config.law().map_err(RunError::from)?,
         fields,
-        feedforward: config.run.friction_feedforward.clone(),
-        torque_limit: config.run.torque_limit.clone(),
+        feedforward: config.run.spec.friction_feedforward.clone(),
+        torque_limit: config.run.spec.torque_limit.clone(),
     };
     serve_with(controller, input, output, errors)
 }

@@ -1,10 +1,26 @@
-//! The summary of a set of runs: `summary.csv` (exact values, for programs), `summary.md` (a
-//! Markdown table with units in the header, plus notes such as the checked paper claims) and an
-//! aligned plain-text table for the terminal. The metrics are defined in [`crate::metrics`].
+//! The summaries of runs, from their metrics ([`crate::metrics`]); pure functions of their
+//! input: the same rows give the same bytes.
 //!
-//! All three are pure functions of their input: the same rows give the same bytes.
+//! **A set of runs** (the paper's scenarios, `tvsmc paper` and the arm's `tvsmc simulate`, one
+//! row per run): `summary.csv` ([`summary_csv`], exact values, for programs), `summary.md`
+//! ([`summary_md`], a Markdown table with units in the header, plus notes such as the checked
+//! paper claims) and an aligned plain-text table for the terminal ([`table`]).
+//!
+//! **One robot run, per joint** (a robot's `tvsmc simulate`):
+//! - `summary.csv` ([`run_csv`]): a header and one row, values in Rust's shortest round-trip
+//!   form (`NaN` when undefined): `scenario, rms_joint_err_rad, max_joint_err_rad,
+//!   final_joint_err_rad, rms_tip_err_mm, max_tip_err_mm, final_tip_err_mm, rms_sigma, rms_tau,
+//!   rms_du, peak_tau, chatter_Nm_per_s, transient_s, window_s, samples`, then per joint
+//!   i = 1 … n `rms_err_q{i}_rad, max_err_q{i}_rad, peak_tau{i}, clipped{i}` (clipped: control
+//!   ticks at which the torque limit cut τ_i). For a prismatic joint, rad reads m and N·m reads N.
+//! - `summary.md` ([`run_md`]): the same as two Markdown tables (the run, then one row per
+//!   joint), four significant digits, with the law, the gain path and the windows;
+//! - a few lines for the terminal ([`run_text`]).
+
+use std::fmt::Write as _;
 
 use crate::metrics::Metrics;
+use crate::run::RunResult;
 
 /// One column: CSV name, Markdown header (with units), terminal header (name, unit), value,
 /// and how the human-readable outputs print it.
@@ -276,6 +292,126 @@ pub(crate) fn csv_field(s: &str) -> String {
     }
 }
 
+/// The columns of the run, in CSV order: (CSV name, Markdown name, value).
+fn run_columns(m: &Metrics) -> [(&'static str, &'static str, f64); 12] {
+    [
+        ("rms_joint_err_rad", "RMS ‖q − q*‖ (rad)", m.rms_joint_err),
+        ("max_joint_err_rad", "max ‖q − q*‖ (rad)", m.max_joint_err),
+        (
+            "final_joint_err_rad",
+            "final ‖q − q*‖ (rad)",
+            m.final_joint_err,
+        ),
+        ("rms_tip_err_mm", "RMS tip error (mm)", m.rms_err_mm),
+        ("max_tip_err_mm", "max tip error (mm)", m.max_err_mm),
+        ("final_tip_err_mm", "final tip error (mm)", m.final_err_mm),
+        ("rms_sigma", "RMS ‖σ‖ (N·m·s)", m.rms_sigma),
+        ("rms_tau", "RMS ‖τ‖ (N·m)", m.rms_tau),
+        ("rms_du", "RMS ‖Δu‖ (N·m)", m.rms_du),
+        ("peak_tau", "peak |τ_i| (N·m)", m.peak_tau),
+        ("chatter_Nm_per_s", "chattering (N·m/s)", m.chatter),
+        ("transient_s", "transient (s)", m.transient_s),
+    ]
+}
+
+/// A robot's `summary.csv`: one run, with a block of columns per joint (module docs).
+pub fn run_csv(result: &RunResult, m: &Metrics) -> String {
+    let cols = run_columns(m);
+    let mut head = String::from("scenario");
+    let mut row = csv_field(&result.name);
+    for (name, _, v) in cols {
+        let _ = write!(head, ",{name}");
+        let _ = write!(row, ",{v}");
+    }
+    let _ = write!(head, ",window_s,samples");
+    let _ = write!(row, ",{},{}", m.window_s, m.samples);
+    for (i, (j, clipped)) in m.joints.iter().zip(&result.saturations).enumerate() {
+        let i = i + 1;
+        let _ = write!(
+            head,
+            ",rms_err_q{i}_rad,max_err_q{i}_rad,peak_tau{i},clipped{i}"
+        );
+        let _ = write!(row, ",{},{},{},{clipped}", j.rms_err, j.max_err, j.peak_tau);
+    }
+    format!("{head}\n{row}\n")
+}
+
+/// A robot's `summary.md`: the run's metrics, then one row per joint (module docs).
+pub fn run_md(result: &RunResult, m: &Metrics) -> String {
+    let mut out = format!("# tvsmc robot run: {}\n\n", result.name);
+    let _ = writeln!(
+        out,
+        "{} joints, law: {}, gains: {} path.\n",
+        result.joints.len(),
+        result.law,
+        result.gains
+    );
+    out.push_str("| metric | value |\n|---|---:|\n");
+    for (_, human, v) in run_columns(m) {
+        let _ = writeln!(out, "| {} | {} |", human.replace('|', "\\|"), fmt_sig(v));
+    }
+    out.push_str("\n| joint | name | RMS error (rad) | max error (rad) | peak \\|τ\\| (N·m) | clipped ticks |\n");
+    out.push_str("|---:|---|---:|---:|---:|---:|\n");
+    for (i, j) in m.joints.iter().enumerate() {
+        let name = result.joints.get(i).map_or("", String::as_str);
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} |",
+            i + 1,
+            name.replace('|', "\\|"),
+            fmt_sig(j.rms_err),
+            fmt_sig(j.max_err),
+            fmt_sig(j.peak_tau),
+            result.saturations.get(i).copied().unwrap_or(0)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nRMS, max, chatter over t ≥ {} s ({} rows, {} s); final = max over the last second; \
+         peaks over the whole run. Chattering is the total variation of Δu per second, summed \
+         over the joints. A prismatic joint's errors are in m and its input in N.",
+        m.transient_s, m.samples, m.window_s
+    );
+    out
+}
+
+/// A few lines for the terminal: the law, the tip and joint errors, σ, τ, chattering, and the
+/// control ticks clipped per joint when any were.
+pub fn run_text(result: &RunResult, m: &Metrics) -> String {
+    let f = fmt_sig;
+    let mut out = format!(
+        "{}: {}, {} path, {} joints\n\
+         tip error (mm):         RMS {}, max {}, final {}\n\
+         joint error ‖q − q*‖:   RMS {}, max {}, final {} (rad)\n\
+         RMS ‖σ‖ {} N·m·s, RMS ‖τ‖ {} N·m, peak |τ_i| {} N·m, chattering {} N·m/s\n\
+         (RMS, max, chattering over t ≥ {} s; final = max over the last second)\n",
+        result.name,
+        result.law,
+        result.gains,
+        result.joints.len(),
+        f(m.rms_err_mm),
+        f(m.max_err_mm),
+        f(m.final_err_mm),
+        f(m.rms_joint_err),
+        f(m.max_joint_err),
+        f(m.final_joint_err),
+        f(m.rms_sigma),
+        f(m.rms_tau),
+        f(m.peak_tau),
+        f(m.chatter),
+        m.transient_s,
+    );
+    if result.saturations.iter().any(|&k| k > 0) {
+        let _ = writeln!(
+            out,
+            "torque limit reached on {:?} control ticks (joints 1 … {})",
+            result.saturations,
+            result.saturations.len()
+        );
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -285,11 +421,15 @@ mod tests {
             rms_err_mm: x,
             max_err_mm: 2.0 * x,
             final_err_mm: 0.5 * x,
+            rms_joint_err: 0.0,
+            max_joint_err: 0.0,
+            final_joint_err: 0.0,
             rms_sigma: 0.0,
             rms_tau: 1.25,
             rms_du: 0.125,
             peak_tau: 12.0,
             chatter: 1234.5678,
+            joints: Vec::new(),
             transient_s: 2.0,
             window_s: 8.0,
             samples: 8001,

@@ -8,11 +8,12 @@ use tvsmc_core::reference::JointSine;
 use tvsmc_runtime::baseline::{Baseline, BaselineKind};
 use tvsmc_runtime::config::{Config, LawKind};
 use tvsmc_runtime::metrics::compute;
+use tvsmc_runtime::metrics::compute as robot_metrics;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::robot::metrics::compute as robot_metrics;
-use tvsmc_runtime::robot::run::simulate as simulate_robot;
-use tvsmc_runtime::robot::{JointTrajectory, PlantSpec, RobotRun};
-use tvsmc_runtime::scenario::simulate;
+use tvsmc_runtime::plant::chain::ChainSpec;
+use tvsmc_runtime::run::arm::simulate;
+use tvsmc_runtime::run::robot::{simulate as simulate_robot, JointTrajectory, RobotRun};
+use tvsmc_runtime::run::RunSpec;
 
 const KINDS: [(LawKind, BaselineKind); 3] = [
     (LawKind::ComputedTorque, BaselineKind::ComputedTorque),
@@ -33,7 +34,7 @@ fn baselines_track_the_nominal_arm() {
         let gains = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
         let run = simulate(&c, &gains).unwrap();
         assert_eq!(run.law, kind.name());
-        let m = compute(&run.samples, 2.0);
+        let m = compute(&run.record, 2.0);
         eprintln!(
             "{}: RMS {:.3e} mm, final {:.3e} mm",
             kind.name(),
@@ -68,33 +69,36 @@ fn baselines_track_the_nominal_panda() {
         phase: (0..N).map(|i| 0.7 * i as f64).collect(),
     };
     let run = RobotRun {
-        name: "panda".into(),
-        joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
         design: robot.chain.clone(),
-        plant: PlantSpec {
+        plant: ChainSpec {
             chain: robot.chain.clone(),
             coulomb: vec![0.0; N],
             viscous: vec![0.0; N],
             stick_velocity: 1e-3,
         },
         reference: JointTrajectory::Sine(sine),
-        friction_feedforward: None,
-        torque_limit: None,
-        duration: 2.0,
-        step: 1e-4,
-        control_period: 1e-3,
-        initial_offset: (0..2 * N)
-            .map(|i| {
-                if i < N {
-                    0.05 * (-1f64).powi(i as i32)
-                } else {
-                    0.0
-                }
-            })
-            .collect(),
-        max_angle_error: 1.0,
-        max_rate: 50.0,
-        disturbance: Vec::new(),
+        spec: RunSpec {
+            name: "panda".into(),
+            joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
+            friction_feedforward: None,
+            torque_limit: None,
+            duration: 2.0,
+            step: 1e-4,
+            control_period: 1e-3,
+            initial_state: None,
+            initial_offset: (0..2 * N)
+                .map(|i| {
+                    if i < N {
+                        0.05 * (-1f64).powi(i as i32)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            max_angle_error: 1.0,
+            max_rate: 50.0,
+            disturbance: Vec::new(),
+        },
     };
     let model = robot.chain.model::<f64>();
     let gains = NumericSource::mechanical(
@@ -116,7 +120,7 @@ fn baselines_track_the_nominal_panda() {
         eprintln!(
             "Panda {}: final tip error {:.3e} mm, final ‖q − q*‖ {:.3e} rad",
             kind.name(),
-            m.final_tip_err_mm,
+            m.final_err_mm,
             m.final_joint_err
         );
         // Measured: 0.026, 0.87 and 3.2 mm (from 68 mm at t = 0). Computed torque leaves the
@@ -127,6 +131,6 @@ fn baselines_track_the_nominal_panda() {
             BaselineKind::SlotineLi => 3.0,
             BaselineKind::Pid => 10.0,
         };
-        assert!(m.final_tip_err_mm < bound, "{}: {m:?}", kind.name());
+        assert!(m.final_err_mm < bound, "{}: {m:?}", kind.name());
     }
 }

@@ -6,7 +6,44 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use tvsmc_runtime::plot::{overlay_error, scenario_plots, PlotError};
-use tvsmc_runtime::record::Sample;
+use tvsmc_runtime::recording::{Columns, Recording, Row};
+
+/// A tick of a synthetic arm run.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    t: f64,
+    th: [f64; 2],
+    thd: [f64; 2],
+    th_ref: [f64; 2],
+    thd_ref: [f64; 2],
+    xy: [f64; 2],
+    xy_ref: [f64; 2],
+    tau: [f64; 2],
+    du: [f64; 2],
+    sigma: [f64; 2],
+    dist: [f64; 2],
+}
+
+/// The arm's recording of `samples`.
+fn rec(samples: &[Sample]) -> Recording {
+    let mut r = Recording::with_capacity(2, Columns::ARM, samples.len());
+    for s in samples {
+        r.push(&Row {
+            t: s.t,
+            q: &s.th,
+            qd: &s.thd,
+            q_ref: &s.th_ref,
+            qd_ref: &s.thd_ref,
+            point: &s.xy,
+            point_ref: &s.xy_ref,
+            tau: &s.tau,
+            du: &s.du,
+            sigma: &s.sigma,
+            dist: &s.dist,
+        });
+    }
+    r
+}
 
 const L1: f64 = 0.2;
 const L2: f64 = 0.2;
@@ -103,7 +140,7 @@ fn leftovers(dir: &Path) -> Vec<String> {
 fn writes_every_figure_as_png_and_svg() {
     let dir = scratch("all");
     let s = synthetic(10.0, 2e-4, 0.8, true, true);
-    let files = scenario_plots(&dir, "s3-pp-dsmc-dist", &s).unwrap();
+    let files = scenario_plots(&dir, "s3-pp-dsmc-dist", &rec(&s)).unwrap();
     let names: Vec<String> = files
         .iter()
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
@@ -147,10 +184,18 @@ fn writes_every_figure_as_png_and_svg() {
 fn svg_is_byte_identical_across_runs() {
     let (a, b) = (scratch("det-a"), scratch("det-b"));
     let s = synthetic(6.0, 1e-3, 0.5, true, true);
-    scenario_plots(&a, "det", &s).unwrap();
-    scenario_plots(&b, "det", &s).unwrap();
-    overlay_error(&a.join("overlay"), &[("one", &s), ("two", &s[100..])]).unwrap();
-    overlay_error(&b.join("overlay"), &[("one", &s), ("two", &s[100..])]).unwrap();
+    scenario_plots(&a, "det", &rec(&s)).unwrap();
+    scenario_plots(&b, "det", &rec(&s)).unwrap();
+    overlay_error(
+        &a.join("overlay"),
+        &[("one", &rec(&s)), ("two", &rec(&s[100..]))],
+    )
+    .unwrap();
+    overlay_error(
+        &b.join("overlay"),
+        &[("one", &rec(&s)), ("two", &rec(&s[100..]))],
+    )
+    .unwrap();
     for name in [
         "path",
         "torque",
@@ -177,7 +222,11 @@ fn overlay_keeps_dots_in_the_stem() {
     let dir = scratch("overlay");
     let s3 = synthetic(10.0, 2e-4, 0.0, true, true);
     let s4 = synthetic(10.0, 2e-3, 0.0, true, false);
-    let files = overlay_error(&dir.join("error-s3-vs-s4.v1"), &[("s3", &s3), ("s4", &s4)]).unwrap();
+    let files = overlay_error(
+        &dir.join("error-s3-vs-s4.v1"),
+        &[("s3", &rec(&s3)), ("s4", &rec(&s4))],
+    )
+    .unwrap();
     assert_eq!(
         files,
         vec![
@@ -193,7 +242,7 @@ fn overlay_keeps_dots_in_the_stem() {
 #[test]
 fn empty_run_is_an_error_naming_the_file() {
     let dir = scratch("empty");
-    let err = scenario_plots(&dir, "empty", &[]).unwrap_err();
+    let err = scenario_plots(&dir, "empty", &rec(&[])).unwrap_err();
     assert!(matches!(err, PlotError::Draw { .. }));
     let msg = err.to_string();
     assert!(
@@ -204,7 +253,7 @@ fn empty_run_is_an_error_naming_the_file() {
         std::fs::read_dir(&dir).unwrap().next().is_none(),
         "nothing written"
     );
-    let err = overlay_error(&dir.join("ov"), &[("a", &[])]).unwrap_err();
+    let err = overlay_error(&dir.join("ov"), &[("a", &rec(&[]))]).unwrap_err();
     assert!(err.to_string().contains("ov.png"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -216,7 +265,7 @@ fn unwritable_directory_is_an_error_naming_it() {
     let blocker = dir.join("file");
     std::fs::write(&blocker, b"x").unwrap();
     let s = synthetic(1.0, 0.0, 0.0, false, false);
-    let err = scenario_plots(&blocker.join("sub"), "x", &s).unwrap_err();
+    let err = scenario_plots(&blocker.join("sub"), "x", &rec(&s)).unwrap_err();
     // The message names the directory that could not be made.
     let want = blocker.join("sub").display().to_string();
     assert!(err.to_string().contains(&want), "{err}");
@@ -230,6 +279,6 @@ fn non_finite_values_do_not_break_plotting() {
     s[700].tau[0] = f64::NAN;
     s[701].xy[1] = f64::INFINITY;
     s[702].sigma[1] = f64::NAN;
-    scenario_plots(&dir, "nan", &s).unwrap();
+    scenario_plots(&dir, "nan", &rec(&s)).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
 }

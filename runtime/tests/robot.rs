@@ -24,14 +24,15 @@ use tvsmc_core::placement::Design;
 use tvsmc_core::plant::Plant;
 use tvsmc_core::reference::JointSine;
 use tvsmc_runtime::config::DisturbanceKind;
+use tvsmc_runtime::disturbance::JointDisturbance;
 use tvsmc_runtime::gains::Gains;
 use tvsmc_runtime::law::{DiscreteSmc, Law, LawOutput};
+use tvsmc_runtime::metrics::{compute, Metrics};
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::robot::metrics::{compute, tip_err_mm, RobotMetrics};
-use tvsmc_runtime::robot::run::{simulate, RobotResult};
-use tvsmc_runtime::robot::simulator::Robot;
-use tvsmc_runtime::robot::{JointDisturbance, JointTrajectory, PlantSpec, RobotRun};
-use tvsmc_runtime::scenario::RunError;
+use tvsmc_runtime::plant::chain::{Chain, ChainSpec};
+use tvsmc_runtime::plant::rk4::Rk4;
+use tvsmc_runtime::run::robot::{simulate, JointTrajectory, RobotRun};
+use tvsmc_runtime::run::{RunError, RunResult, RunSpec};
 use tvsmc_urdf::{parse_file, Options, Robot as Urdf};
 
 const N: usize = 7;
@@ -65,33 +66,36 @@ const COULOMB: [f64; N] = [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3];
 fn run(duration: f64) -> RobotRun {
     let robot = panda();
     RobotRun {
-        name: "panda".into(),
-        joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
         design: robot.chain.clone(),
-        plant: PlantSpec {
+        plant: ChainSpec {
             chain: robot.chain.clone(),
             coulomb: COULOMB.to_vec(),
             viscous: robot.joints.iter().map(|j| j.damping).collect(),
             stick_velocity: 1e-3,
         },
         reference: JointTrajectory::Sine(sine()),
-        friction_feedforward: Some(COULOMB.to_vec()),
-        torque_limit: Some(robot.joints.iter().map(|j| j.effort.unwrap()).collect()),
-        duration,
-        step: 1e-4,
-        control_period: 1e-3,
-        initial_offset: (0..2 * N)
-            .map(|i| {
-                if i < N {
-                    0.05 * (-1f64).powi(i as i32)
-                } else {
-                    0.0
-                }
-            })
-            .collect(),
-        max_angle_error: 1.0,
-        max_rate: 50.0,
-        disturbance: Vec::new(),
+        spec: RunSpec {
+            name: "panda".into(),
+            joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
+            friction_feedforward: Some(COULOMB.to_vec()),
+            torque_limit: Some(robot.joints.iter().map(|j| j.effort.unwrap()).collect()),
+            duration,
+            step: 1e-4,
+            control_period: 1e-3,
+            initial_state: None,
+            initial_offset: (0..2 * N)
+                .map(|i| {
+                    if i < N {
+                        0.05 * (-1f64).powi(i as i32)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            max_angle_error: 1.0,
+            max_rate: 50.0,
+            disturbance: Vec::new(),
+        },
     }
 }
 
@@ -101,7 +105,7 @@ fn law() -> DiscreteSmc {
 
 /// Simulates `r` (design = `r.design`) on the numeric path; the result, its metrics over
 /// t ≥ [`TRANSIENT`] and the wall time.
-fn closed_loop(r: &RobotRun) -> (RobotResult, RobotMetrics) {
+fn closed_loop(r: &RobotRun) -> (RunResult, Metrics) {
     let start = std::time::Instant::now();
     let gains = NumericSource::mechanical(
         r.design.model::<f64>(),
@@ -116,12 +120,12 @@ fn closed_loop(r: &RobotRun) -> (RobotResult, RobotMetrics) {
         "{}: {:.1} s simulated in {:.2} s; tip error RMS {:.3e} mm, max {:.3e} mm, final {:.3e} mm; \
          ‖q − q*‖ RMS {:.3e} rad, final {:.3e} rad; peak |τ| {:.3} N·m; RMS ‖σ‖ {:.3e}; \
          chatter {:.3e} N·m/s; clipped {:?}",
-        r.name,
-        r.duration,
+        r.spec.name,
+        r.spec.duration,
         start.elapsed().as_secs_f64(),
-        m.rms_tip_err_mm,
-        m.max_tip_err_mm,
-        m.final_tip_err_mm,
+        m.rms_err_mm,
+        m.max_err_mm,
+        m.final_err_mm,
         m.rms_joint_err,
         m.final_joint_err,
         m.peak_tau,
@@ -133,8 +137,8 @@ fn closed_loop(r: &RobotRun) -> (RobotResult, RobotMetrics) {
 }
 
 /// The undisturbed, matched run, simulated once for the tests that read it.
-fn nominal() -> &'static (RobotResult, RobotMetrics) {
-    static RUN: OnceLock<(RobotResult, RobotMetrics)> = OnceLock::new();
+fn nominal() -> &'static (RunResult, Metrics) {
+    static RUN: OnceLock<(RunResult, Metrics)> = OnceLock::new();
     RUN.get_or_init(|| closed_loop(&run(3.0)))
 }
 
@@ -144,12 +148,12 @@ fn nominal() -> &'static (RobotResult, RobotMetrics) {
 #[test]
 fn panda_converges_under_discrete_smc() {
     let (result, m) = nominal();
-    let e0 = tip_err_mm(&result.record.get(0));
+    let e0 = result.record.get(0).point_err_mm();
     assert!(e0 > 60.0, "starts {e0} mm off");
     assert!(
-        m.final_tip_err_mm < 0.02,
+        m.final_err_mm < 0.02,
         "final tip error {} mm",
-        m.final_tip_err_mm
+        m.final_err_mm
     );
     assert!(
         m.final_joint_err < 1e-4,
@@ -157,9 +161,9 @@ fn panda_converges_under_discrete_smc() {
         m.final_joint_err
     );
     assert!(
-        m.max_tip_err_mm < 0.02,
+        m.max_err_mm < 0.02,
         "max tip error {} mm over t ≥ 1 s",
-        m.max_tip_err_mm
+        m.max_err_mm
     );
     let limit: Vec<f64> = panda().joints.iter().map(|j| j.effort.unwrap()).collect();
     for row in result.record.iter().filter(|r| r.t() >= 0.1) {
@@ -187,7 +191,7 @@ fn panda_converges_under_discrete_smc() {
 #[test]
 fn panda_rejects_an_input_disturbance() {
     let mut r = run(3.0);
-    r.name = "panda-dist".into();
+    r.spec.name = "panda-dist".into();
     let effort = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0];
     let component = |kind, share: f64, start| JointDisturbance {
         kind,
@@ -201,16 +205,16 @@ fn panda_rejects_an_input_disturbance() {
         frequency: 1.0,
         phase: 0.0,
     };
-    r.disturbance = vec![
+    r.spec.disturbance = vec![
         component(DisturbanceKind::Step, 0.03, 1.0),
         component(DisturbanceKind::Sine, 0.02, 0.0),
     ];
     let (result, m) = closed_loop(&r);
     assert!(result.record.iter().any(|t| t.dist()[0] != 0.0));
     assert!(
-        m.final_tip_err_mm < 8.0,
+        m.final_err_mm < 8.0,
         "final tip error {} mm",
-        m.final_tip_err_mm
+        m.final_err_mm
     );
     assert!(
         m.final_joint_err < 0.03,
@@ -224,13 +228,13 @@ fn panda_rejects_an_input_disturbance() {
 #[test]
 fn panda_tracks_with_an_unmodelled_payload() {
     let mut r = run(3.0);
-    r.name = "panda-payload".into();
+    r.spec.name = "panda-payload".into();
     r.plant.chain.add_tip_payload(1.0);
     let (_, m) = closed_loop(&r);
     assert!(
-        m.final_tip_err_mm < 8.0,
+        m.final_err_mm < 8.0,
         "final tip error {} mm",
-        m.final_tip_err_mm
+        m.final_err_mm
     );
     assert!(
         m.final_joint_err < 0.03,
@@ -330,8 +334,8 @@ fn a_flipped_law_diverges_with_a_named_error() {
 // ------------------------------------------------------------------ the simulator alone
 
 /// Panda without friction.
-fn frictionless() -> Robot {
-    Robot::new(&PlantSpec {
+fn frictionless() -> Chain {
+    Chain::new(&ChainSpec {
         chain: panda().chain.clone(),
         coulomb: vec![0.0; N],
         viscous: vec![0.0; N],
@@ -351,6 +355,7 @@ fn state() -> Vec<f64> {
 #[test]
 fn frictionless_simulator_is_the_chain_and_conserves_energy() {
     let mut robot = frictionless();
+    let mut rk4 = Rk4::new(N);
     let mut x = state();
     let u: Vec<f64> = (0..N).map(|i| 0.5 * i as f64 - 1.0).collect();
     let (qdd, friction) = robot.acceleration(&x, &u);
@@ -384,7 +389,7 @@ fn frictionless_simulator_is_the_chain_and_conserves_energy() {
     let e0 = energy(&x);
     let h = 1e-4;
     for k in 0..5000 {
-        robot.rk4_step(&mut x, k as f64 * h, h, |_, u| u.fill(0.0));
+        rk4.step(&mut robot, &mut x, k as f64 * h, h, |_, u| u.fill(0.0));
     }
     let drift = (energy(&x) - e0).abs();
     eprintln!("energy {e0:.6} J, drift {drift:.2e} J over 0.5 s of free motion");
@@ -401,7 +406,7 @@ fn frictionless_simulator_is_the_chain_and_conserves_energy() {
 #[test]
 fn stick_slip_holds_below_the_level_and_releases_above() {
     let levels = [2.0, 2.0, 2.0, 2.0, 0.5, 0.5, 0.5];
-    let robot = Robot::new(&PlantSpec {
+    let robot = Chain::new(&ChainSpec {
         chain: panda().chain.clone(),
         coulomb: levels.to_vec(),
         viscous: vec![0.1; N],

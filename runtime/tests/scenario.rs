@@ -10,8 +10,9 @@ use tvsmc_runtime::claims::{self, Observed};
 use tvsmc_runtime::config::{Config, LawKind};
 use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::record::Sample;
-use tvsmc_runtime::scenario::{run, simulate, write_csv, RunError};
+use tvsmc_runtime::recording::Recording;
+use tvsmc_runtime::run::arm::{run, simulate};
+use tvsmc_runtime::run::RunError;
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::summary;
 
@@ -29,11 +30,15 @@ fn same_config_gives_byte_identical_csv() {
     let mut c = scenario("s3-pp-dsmc-dist");
     c.simulation.duration = 1.0;
     let g = source(&c);
-    let a = write_csv(&run(&c, &g).unwrap());
-    let b = write_csv(&run(&c, &g).unwrap());
+    let a = run(&c, &g).unwrap().csv();
+    let b = run(&c, &g).unwrap().csv();
     assert_eq!(a, b);
     let mut lines = a.lines();
-    assert_eq!(lines.next().unwrap(), Sample::HEADER.join(","));
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,th1,th2,thd1,thd2,th1_ref,th2_ref,thd1_ref,thd2_ref,X,Y,X_ref,Y_ref,\
+         tau1,tau2,du1,du2,sigma1,sigma2,dist1,dist2"
+    );
     assert_eq!(a.lines().count(), 1 + 1001);
     // Times are the decimal ones (k / 1000), and every value parses back exactly.
     let row: Vec<f64> = a
@@ -45,7 +50,7 @@ fn same_config_gives_byte_identical_csv() {
         .collect();
     assert_eq!(row[0], 0.003);
     let samples = run(&c, &g).unwrap();
-    assert_eq!(row, samples[3].values().to_vec());
+    assert_eq!(row, samples.get(3).values().to_vec());
 }
 
 #[test]
@@ -86,9 +91,9 @@ fn torque_limit_is_applied_and_counted() {
     let r = simulate(&c, &g).unwrap();
     assert!(r.saturations[0] > 0);
     assert!(r
-        .samples
+        .record
         .iter()
-        .all(|s| s.tau[0].abs() <= 5.0 && s.tau[1].abs() <= 5.0));
+        .all(|s| s.tau()[0].abs() <= 5.0 && s.tau()[1].abs() <= 5.0));
 }
 
 #[test]
@@ -113,7 +118,7 @@ fn the_paper_claims_hold_and_the_figures_match_the_recorded_ones() {
         .iter()
         .map(|(_, text)| Config::parse_and_validate(text).unwrap())
         .collect();
-    let runs: Vec<(Vec<Sample>, Metrics)> = configs
+    let runs: Vec<(Recording, Metrics)> = configs
         .iter()
         .map(|c| {
             let s = run(c, &source(c)).unwrap_or_else(|e| panic!("{}: {e}", c.scenario.name));
@@ -127,7 +132,7 @@ fn the_paper_claims_hold_and_the_figures_match_the_recorded_ones() {
         .map(|(c, (samples, metrics))| Observed {
             name: &c.scenario.name,
             config: c,
-            samples,
+            record: samples,
             metrics,
         })
         .collect();
@@ -140,7 +145,7 @@ fn the_paper_claims_hold_and_the_figures_match_the_recorded_ones() {
     let rows: Vec<(String, Metrics)> = configs
         .iter()
         .zip(&runs)
-        .map(|(c, r)| (c.scenario.name.clone(), r.1))
+        .map(|(c, r)| (c.scenario.name.clone(), r.1.clone()))
         .collect();
     let bad = figures::regressions(&summary::summary_csv(&rows));
     assert!(

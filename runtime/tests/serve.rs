@@ -46,7 +46,11 @@ fn answers_valid_lines_and_reports_bad_ones() {
         let (xs, us) = (gt.xs(), gt.us());
         let dx: [f64; 4] = std::array::from_fn(|i| x[i] - xs[i]);
         l.control(*t, &gt, &dx, &mut o);
-        let ff = tvsmc_runtime::scenario::friction_feedforward(&c, [xs[2], xs[3]]);
+        let ff: [f64; 2] = if c.feedforward.friction {
+            std::array::from_fn(|i| c.model.friction[i] * tvsmc_runtime::law::sgn(xs[2 + i]))
+        } else {
+            [0.0; 2]
+        };
         let tau = [us[0] + o.du[0] + ff[0], us[1] + o.du[1] + ff[1]];
         assert_eq!(lines[k], vec![tau[0], tau[1], o.sigma[0], o.sigma[1]]);
     }

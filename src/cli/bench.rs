@@ -188,10 +188,10 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     let mut walls = Vec::new();
     for _ in 0..SIM_REPEATS {
         let start = Instant::now();
-        let run = tvsmc_runtime::scenario::simulate(s2, &gsrc)
+        let run = tvsmc_runtime::run::arm::simulate(s2, &gsrc)
             .map_err(|e| CliError::simulation(&s2.scenario.name, e))?;
         walls.push(start.elapsed().as_secs_f64());
-        black_box(run.samples.len());
+        black_box(run.record.len());
     }
     walls.sort_by(f64::total_cmp);
     let wall = walls[walls.len() / 2];
@@ -225,7 +225,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         .expect("s3 ships");
     let start = Instant::now();
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let target = super::study::Target::Arm(s3);
+    let target = tvsmc_runtime::study::run::Base::Arm(s3);
     let done = super::study::study_runs(target, &gsrc, STUDY_RUNS, 1, &stop, &|| {})?.len();
     figs.push(Figure {
         key: "study_runs_per_min",

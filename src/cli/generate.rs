@@ -53,7 +53,7 @@ use super::{CliError, PrecisionArg};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tvsmc_codegen::builder::{inertials_name, tuple, BuildError, GenerationInfo};
-use tvsmc_codegen::robot::Inertials;
+use tvsmc_codegen::chain::Inertials;
 use tvsmc_codegen::targets::default_sliding;
 use tvsmc_codegen::{Builder, Emitted, Precision};
 use tvsmc_core::chain::{ChainParams, SerialChain};
@@ -65,8 +65,8 @@ use tvsmc_core::reference::JointReference;
 use tvsmc_core::sample::{perturbed_chain, random_design, random_jets, Rng};
 use tvsmc_core::sliding::{continuous, Channel};
 use tvsmc_core::spatial::Inertia;
+use tvsmc_runtime::atomic::{check_replaceable, replace_dir, OutputError, Refusal};
 use tvsmc_runtime::config::{RobotConfig, RunConfig};
-use tvsmc_runtime::output::{check_replaceable, replace_dir, OutputError, Refusal};
 
 /// `--inertials`: where the inertial parameters live in the generated code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]

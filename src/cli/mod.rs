@@ -12,11 +12,11 @@ pub mod study;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use tvsmc_core::numeric::MethodError;
+use tvsmc_runtime::atomic::OutputError;
 use tvsmc_runtime::config::{ConfigError, GainPath};
 use tvsmc_runtime::gains::GainError;
-use tvsmc_runtime::output::OutputError;
 use tvsmc_runtime::plot::PlotError;
-use tvsmc_runtime::scenario::RunError;
+use tvsmc_runtime::run::RunError;
 use tvsmc_runtime::serve::ServeError;
 
 /// Which implementation computes the gains.

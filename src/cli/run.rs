@@ -5,16 +5,16 @@ use super::setup::{gain_source, load_run, path_of, robot_gain_source};
 use super::{CliError, PathKind};
 use crate::generated::GeneratedSource;
 use std::path::{Path, PathBuf};
+use tvsmc_runtime::atomic::write_atomic;
 use tvsmc_runtime::claims::{self, Claim, Observed};
 use tvsmc_runtime::config::{Config, LawKind, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
-use tvsmc_runtime::output::write_atomic;
-use tvsmc_runtime::record::Sample;
-use tvsmc_runtime::robot::output::{summary_text, write_outputs};
-use tvsmc_runtime::robot::run::simulate as simulate_robot;
-use tvsmc_runtime::scenario::{simulate_with, write_csv, RunError};
+use tvsmc_runtime::output::{write_robot_run, write_run};
+use tvsmc_runtime::run::arm::simulate_with;
+use tvsmc_runtime::run::robot::simulate as simulate_robot;
+use tvsmc_runtime::run::{RunError, RunResult};
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::{plot, summary};
 
@@ -22,9 +22,8 @@ use tvsmc_runtime::{plot, summary};
 pub struct Outcome {
     pub name: String,
     pub config: Config,
-    pub samples: Vec<Sample>,
+    pub run: RunResult,
     pub metrics: Metrics,
-    pub saturations: [usize; 2],
 }
 
 /// Checks that `dir` can be created and written, before any work is done.
@@ -81,24 +80,19 @@ pub fn simulate_in(
         .map_err(|e| CliError::simulation(name, RunError::from(e)))?;
     let run = simulate_with(config, gains.as_ref(), law.as_mut())
         .map_err(|e| CliError::simulation(name, e))?;
-    let metrics = metrics::compute(&run.samples, TRANSIENT_S);
+    let metrics = metrics::compute(&run.record, TRANSIENT_S);
     Ok(Outcome {
         name: config.scenario.name.clone(),
         config: config.clone(),
-        samples: run.samples,
+        run,
         metrics,
-        saturations: run.saturations,
     })
 }
 
 /// Writes DIR/trajectory.csv and the plots of a finished run (each file atomically).
 pub fn write_one(o: &Outcome, dir: &Path) -> Result<(), CliError> {
     prepare_dir(dir)?;
-    write_atomic(
-        &dir.join("trajectory.csv"),
-        write_csv(&o.samples).as_bytes(),
-    )?;
-    plot::scenario_plots(dir, &o.name, &o.samples)?;
+    write_run(dir, &o.run)?;
     Ok(())
 }
 
@@ -109,7 +103,7 @@ pub fn claims(runs: &[Outcome]) -> Vec<Claim> {
         .map(|r| Observed {
             name: &r.name,
             config: &r.config,
-            samples: &r.samples,
+            record: &r.run.record,
             metrics: &r.metrics,
         })
         .collect();
@@ -148,16 +142,16 @@ pub fn simulate_cmd(
     prepare_dir(out)?;
     let o = simulate_in(&config, path, precision)?;
     write_one(&o, out)?;
-    let rows = vec![(o.name.clone(), o.metrics)];
+    let rows = vec![(o.name.clone(), o.metrics.clone())];
     write_atomic(
         &out.join("summary.csv"),
         summary::summary_csv(&rows).as_bytes(),
     )?;
     print!("{}", summary::table(&rows));
-    if o.saturations != [0, 0] {
+    if o.run.saturations.iter().any(|&k| k > 0) {
         println!(
             "torque limit reached on {:?} control ticks (joint 1, joint 2)",
-            o.saturations
+            o.run.saturations
         );
     }
     println!("wrote {}", out.display());
@@ -165,13 +159,13 @@ pub fn simulate_cmd(
 }
 
 /// `tvsmc simulate` for a URDF robot (numeric path): DIR/trajectory.csv, summary.csv,
-/// summary.md and the figures ([`write_outputs`]), the summary printed.
+/// summary.md and the figures ([`write_robot_run`]), the summary printed.
 fn simulate_robot_cmd(
     config: &RobotConfig,
     out: &Path,
     path: Option<PathKind>,
 ) -> Result<(), CliError> {
-    let name = &config.run.name;
+    let name = &config.run.spec.name;
     let gains = robot_gain_source(config, path)?;
     let mut law = config
         .law()
@@ -179,8 +173,8 @@ fn simulate_robot_cmd(
     prepare_dir(out)?;
     let result = simulate_robot(&config.run, gains.as_ref(), law.as_mut())
         .map_err(|e| CliError::simulation(name, e))?;
-    let metrics = write_outputs(out, &result)?;
-    print!("{}", summary_text(&result, &metrics));
+    let metrics = write_robot_run(out, &result)?;
+    print!("{}", summary::run_text(&result, &metrics));
     println!("wrote {}", out.display());
     Ok(())
 }
@@ -220,13 +214,16 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
         plot::overlay_error(
             &out.join("s3-vs-s4-error"),
             &[
-                (s3.name.as_str(), &s3.samples[..]),
-                (s4.name.as_str(), &s4.samples[..]),
+                (s3.name.as_str(), &s3.run.record),
+                (s4.name.as_str(), &s4.run.record),
             ],
         )?;
     }
     let claims = claims(&runs);
-    let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
+    let rows: Vec<(String, Metrics)> = runs
+        .iter()
+        .map(|r| (r.name.clone(), r.metrics.clone()))
+        .collect();
     let mut notes: Vec<String> = claims.iter().map(Claim::to_string).collect();
     notes.push(format!(
         "laws: {}",
@@ -260,7 +257,10 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
 /// `tvsmc paper [--out DIR]`.
 pub fn paper_cmd(out: &Path, path: Option<PathKind>) -> Result<(), CliError> {
     let (runs, claims) = paper(out, path)?;
-    let rows: Vec<(String, Metrics)> = runs.iter().map(|r| (r.name.clone(), r.metrics)).collect();
+    let rows: Vec<(String, Metrics)> = runs
+        .iter()
+        .map(|r| (r.name.clone(), r.metrics.clone()))
+        .collect();
     print!("{}", summary::table(&rows));
     println!();
     for c in &claims {

@@ -1,7 +1,7 @@
 //! `tvsmc study --config C [--runs N] [--seed S] [--out DIR]`: the Monte Carlo robustness study
-//! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Sample`] (seeded by
+//! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Draw`] (seeded by
 //! `--seed` and the run index, so the results do not depend on the thread count) and simulates
-//! every law of [`LAWS`] on it ([`run_arm`], [`run_robot`]); the runs are spread over the cores (rayon), a progress bar
+//! every law of [`LAWS`] on it ([`Base::run`]); the runs are spread over the cores (rayon), a progress bar
 //! shows on a terminal, and Ctrl-C stops starting new runs: the finished ones are written.
 //! DIR gets `runs.csv`, `summary.csv`, `winners.csv`, `summary.md` and the box plots
 //! (`tvsmc_runtime::study::report`), all at once or not at all.
@@ -14,16 +14,12 @@ use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use tvsmc_runtime::config::study::Ranges;
-use tvsmc_runtime::config::{Config, GainPath, LawKind, RobotConfig, RunConfig};
+use tvsmc_runtime::config::{Config, GainPath, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::scenario::RunError;
-use tvsmc_runtime::study::report::{
-    check_out, write_study, ReportError, RunMetrics, RunResult, Study,
-};
-use tvsmc_runtime::study::run::{run_arm, run_robot, LAWS};
-use tvsmc_runtime::study::sample::Sample;
+use tvsmc_runtime::study::draw::Draw;
+use tvsmc_runtime::study::report::{check_out, write_study, ReportError, RunResult, Study};
+use tvsmc_runtime::study::run::{Base, LAWS};
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;
@@ -41,56 +37,10 @@ impl From<ReportError> for CliError {
     }
 }
 
-/// What a study runs on: the paper's arm or a URDF robot, from its config.
-#[derive(Clone, Copy)]
-pub enum Target<'a> {
-    Arm(&'a Config),
-    Robot(&'a RobotConfig),
-}
-
-impl<'a> Target<'a> {
-    /// Links (joints) sampled per run.
-    fn links(self) -> usize {
-        match self {
-            Target::Arm(_) => 2,
-            Target::Robot(c) => c.run.joints.len(),
-        }
-    }
-
-    /// The config's `[study]` ranges.
-    fn ranges(self) -> &'a Ranges {
-        match self {
-            Target::Arm(c) => &c.study,
-            Target::Robot(c) => &c.study,
-        }
-    }
-
-    /// The run's name, for errors.
-    fn name(self) -> String {
-        match self {
-            Target::Arm(c) => c.scenario.name.clone(),
-            Target::Robot(c) => c.run.name.clone(),
-        }
-    }
-
-    /// One law on one sample.
-    fn run(
-        self,
-        sample: &Sample,
-        law: LawKind,
-        gains: &dyn GainSource,
-    ) -> Result<RunMetrics, RunError> {
-        match self {
-            Target::Arm(c) => run_arm(c, sample, law, gains),
-            Target::Robot(c) => run_robot(c, sample, law, gains),
-        }
-    }
-}
-
 /// The study's finished runs, in run order (fewer than `runs` when `stop` was set).
 /// `progress` is called once per finished run.
 pub fn study_runs(
-    target: Target<'_>,
+    target: Base<'_>,
     gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
@@ -103,14 +53,14 @@ pub fn study_runs(
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let sample = Sample::draw(seed, i, target.links(), target.ranges());
+            let draw = Draw::for_run(seed, i, target.links(), target.ranges());
             let metrics = LAWS
                 .iter()
-                .map(|&(law, _)| target.run(&sample, law, gains))
+                .map(|&(law, _)| target.run(&draw, law, gains))
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| CliError::simulation(&target.name(), e))?;
+                .map_err(|e| CliError::simulation(target.name(), e))?;
             progress();
-            Ok(Some(RunResult { sample, metrics }))
+            Ok(Some(RunResult { draw, metrics }))
         })
         .collect::<Result<_, CliError>>()?;
     Ok(results.into_iter().flatten().collect())
@@ -118,7 +68,7 @@ pub fn study_runs(
 
 /// The study as a [`Study`] (N runs of every law), without writing anything.
 pub fn study(
-    target: Target<'_>,
+    target: Base<'_>,
     gains: &(dyn GainSource + Sync),
     runs: usize,
     seed: u64,
@@ -181,8 +131,8 @@ pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(),
     }
     let start = std::time::Instant::now();
     let (target, gains) = match &config {
-        RunConfig::Arm(c) => (Target::Arm(c), arm_gains(c)?),
-        RunConfig::Robot(c) => (Target::Robot(c), robot_gains(c)?),
+        RunConfig::Arm(c) => (Base::Arm(c), arm_gains(c)?),
+        RunConfig::Robot(c) => (Base::Robot(c), robot_gains(c)?),
     };
     let study = study(target, gains.as_ref(), runs, seed, &stop)?;
     let files = write_study(out, &study)?;

@@ -4,11 +4,14 @@
 
 use tvsmc_core::arm::{forward_kinematics, ArmParams};
 use tvsmc_embedded_example::{Controller, Params, PAPER_S2};
-use tvsmc_runtime::simulator::Arm;
+use tvsmc_runtime::plant::arm::Arm;
+use tvsmc_runtime::plant::rk4::Rk4;
+use tvsmc_runtime::plant::Plant;
 
 /// End-point errors (mm) at every tick of `ticks` 1 ms ticks, and the peak |τ| (N·m).
 fn run(params: Params, plant: ArmParams, ticks: usize) -> (Vec<f64>, f64) {
-    let arm = Arm::new(plant, 1e-3);
+    let mut arm = Arm::new(plant, 1e-3);
+    let mut rk4 = Rk4::new(2);
     let mut ctl = Controller::new(params).expect("valid");
     let x0 = ctl.reference_at(0.0).expect("finite").map(f64::from);
     let mut x = [x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3]];
@@ -26,8 +29,11 @@ fn run(params: Params, plant: ArmParams, ticks: usize) -> (Vec<f64>, f64) {
         errors.push(1e3 * ((p[0] - p_ref[0]).powi(2) + (p[1] - p_ref[1]).powi(2)).sqrt());
         let tau = tau.map(f64::from);
         peak = peak.max(tau[0].abs()).max(tau[1].abs());
+        arm.begin_tick(&x);
         for i in 0..10 {
-            x = arm.rk4_step(&x, t + i as f64 * 1e-4, 1e-4, |_| tau);
+            rk4.step(&mut arm, &mut x, t + i as f64 * 1e-4, 1e-4, |_, u| {
+                u.copy_from_slice(&tau)
+            });
         }
     }
     (errors, peak)

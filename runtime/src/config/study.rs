@@ -1,6 +1,6 @@
 //! The `[study]` table of a config: the [`Ranges`] the study's perturbations are drawn from
 //! (`tvsmc study` only), with their defaults and the TOML table that overrides them. What one
-//! run draws from them is `crate::study::sample::Sample`.
+//! run draws from them is `crate::study::draw::Draw`.
 //!
 //! # Defaults ([`Ranges::default`]) and why
 //!

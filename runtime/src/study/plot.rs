@@ -25,7 +25,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::stats::quantile;
-use crate::output::OutputError;
+use crate::atomic::OutputError;
 use crate::plot::{
     fmt_num, log_range, padded_range, style_mesh, tick_formatter, with_ext, DrawResult, Drawable,
     PlotError, CAPTION_PX, FONT, MARGIN, PALETTE, SIZE_SINGLE, TITLE_PX, X_LABEL_AREA,

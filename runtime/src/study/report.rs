@@ -8,7 +8,7 @@
 //! - `runs.csv`: one row per run and law, runs in ascending index, laws in the study's order:
 //!   `run, mass_scale_1..n, payload_fraction, coulomb_scale, viscous, disturbance_scale,
 //!   encoder_counts, delay, initial_offset_1..n, law, rms_error, max_error, chattering,
-//!   rms_torque, peak_torque, clipped_ticks, diverged` (the [`super::sample::Sample`] fields,
+//!   rms_torque, peak_torque, clipped_ticks, diverged` (the [`super::draw::Draw`] fields,
 //!   1-based per link, then the [`RunMetrics`]). A diverged run has empty metric fields and
 //!   `diverged` = 1; `delay` is 0/1.
 //! - `summary.csv`: one row per law and metric (laws in order, metrics in [`Metric::ALL`]
@@ -48,11 +48,11 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::draw::Draw;
 use super::plot::box_plot;
-use super::sample::Sample;
 use super::stats::{paired, summarize, Paired, Summary};
+use crate::atomic::{check_replaceable, replace_dir, OutputError, Refusal};
 use crate::config::study::Ranges;
-use crate::output::{check_replaceable, replace_dir, OutputError, Refusal};
 use crate::plot::PlotError;
 use crate::summary::{csv_field, fmt_sig};
 
@@ -173,7 +173,7 @@ impl Metric {
 /// One run: its sample and the metrics of every law, in the study's law order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
-    pub sample: Sample,
+    pub draw: Draw,
     pub metrics: Vec<RunMetrics>,
 }
 
@@ -227,10 +227,10 @@ impl Study {
                 return bad(format!("law `{l}` is listed twice"));
             }
         }
-        runs.sort_by_key(|r| r.sample.run);
+        runs.sort_by_key(|r| r.draw.run);
         for w in runs.windows(2) {
-            if w[0].sample.run == w[1].sample.run {
-                return bad(format!("run {} is there twice", w[0].sample.run));
+            if w[0].draw.run == w[1].draw.run {
+                return bad(format!("run {} is there twice", w[0].draw.run));
             }
         }
         if runs.len() > planned_runs {
@@ -239,21 +239,21 @@ impl Study {
                 runs.len()
             ));
         }
-        let links = runs.first().map(|r| r.sample.mass_scale.len());
+        let links = runs.first().map(|r| r.draw.mass_scale.len());
         for r in &runs {
             if r.metrics.len() != laws.len() {
                 return bad(format!(
                     "run {} has {} metric sets for {} laws",
-                    r.sample.run,
+                    r.draw.run,
                     r.metrics.len(),
                     laws.len()
                 ));
             }
-            let n = r.sample.mass_scale.len();
-            if Some(n) != links || r.sample.initial_offset.len() != n {
+            let n = r.draw.mass_scale.len();
+            if Some(n) != links || r.draw.initial_offset.len() != n {
                 return bad(format!(
                     "run {} has a sample of another number of links",
-                    r.sample.run
+                    r.draw.run
                 ));
             }
         }
@@ -289,7 +289,7 @@ impl Study {
 
     /// The number of links of the samples (0 for no runs).
     fn links(&self) -> usize {
-        self.runs.first().map_or(0, |r| r.sample.mass_scale.len())
+        self.runs.first().map_or(0, |r| r.draw.mass_scale.len())
     }
 }
 
@@ -380,7 +380,7 @@ pub fn runs_csv(study: &Study) -> String {
     }
     s.push_str(",diverged\n");
     for r in &study.runs {
-        let x = &r.sample;
+        let x = &r.draw;
         let mut head = x.run.to_string();
         for v in &x.mass_scale {
             let _ = write!(head, ",{}", real(Some(*v)));
@@ -690,7 +690,7 @@ mod tests {
                     metrics(0.1 * x)
                 };
                 RunResult {
-                    sample: Sample::draw(5, k, 2, &r),
+                    draw: Draw::for_run(5, k, 2, &r),
                     metrics: vec![fast, metrics(x), RunMetrics::diverged()],
                 }
             })
@@ -806,7 +806,7 @@ mod tests {
             r.clone(),
             vec!["a".into()],
             vec![RunResult {
-                sample: Sample::draw(1, 0, 2, &r),
+                draw: Draw::for_run(1, 0, 2, &r),
                 metrics: vec![metrics(1.0)],
             }],
         )
@@ -820,7 +820,7 @@ mod tests {
     fn inconsistent_results_are_refused() {
         let r = Ranges::default();
         let run = |k, n| RunResult {
-            sample: Sample::draw(1, k, 2, &r),
+            draw: Draw::for_run(1, k, 2, &r),
             metrics: vec![metrics(1.0); n],
         };
         let new = |laws: Vec<&str>, runs| {
@@ -839,7 +839,7 @@ mod tests {
         assert!(new(vec!["a"], vec![run(0, 2)]).contains("2 metric sets for 1 laws"));
         assert!(new(vec!["a"], vec![run(0, 1), run(0, 1)]).contains("run 0 is there twice"));
         let mut odd = run(1, 1);
-        odd.sample = Sample::draw(1, 1, 3, &r);
+        odd.draw = Draw::for_run(1, 1, 3, &r);
         assert!(new(vec!["a"], vec![run(0, 1), odd]).contains("another number of links"));
     }
 
@@ -889,7 +889,7 @@ mod tests {
             r.clone(),
             vec!["a".into()],
             vec![RunResult {
-                sample: Sample::draw(1, 0, 2, &r),
+                draw: Draw::for_run(1, 0, 2, &r),
                 metrics: vec![RunMetrics::diverged()],
             }],
         )

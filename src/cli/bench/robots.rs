@@ -46,13 +46,13 @@ fn gains_ns(source: &dyn GainSource, duration: f64) -> f64 {
 pub(super) fn robots() -> Result<Vec<Figure>, CliError> {
     let config = robot_config("panda-joint-sine.toml")?;
     let ur5 = robot_config("ur5-joint-sine.toml")?;
-    let duration = config.run.duration;
+    let duration = config.run.spec.duration;
     let source = robot_gain_source(&config, Some(PathKind::Numeric))?;
     let generated = robot_gain_source(&config, Some(PathKind::Generated))?;
     let ur5_generated = robot_gain_source(&ur5, Some(PathKind::Generated))?;
     let gains = gains_ns(source.as_ref(), duration);
     let gains_generated = gains_ns(generated.as_ref(), duration);
-    let gains_ur5 = gains_ns(ur5_generated.as_ref(), ur5.run.duration);
+    let gains_ur5 = gains_ns(ur5_generated.as_ref(), ur5.run.spec.duration);
     // States along the reference, with their u* (the RK4 step's input).
     let (n, m) = source.dims();
     let mut g = Gains::zeros(n, m);
@@ -98,22 +98,25 @@ pub(super) fn robots() -> Result<Vec<Figure>, CliError> {
         let (q, _) = &jets[k % jets.len()];
         black_box(panda::gains_from_jets(black_box(q), &inertia, &design));
     });
-    let mut robot = tvsmc_runtime::robot::simulator::Robot::new(&config.run.plant);
-    let h = config.run.step;
+    let mut robot = tvsmc_runtime::plant::chain::Chain::new(&config.run.plant);
+    let mut driver = tvsmc_runtime::plant::rk4::Rk4::new(config.dof());
+    let h = config.run.spec.step;
     let rk4 = ns_per_call(11, 1000, |k| {
         let (x0, u) = &states[k % states.len()];
         let mut x = x0.clone();
-        robot.rk4_step(&mut x, black_box(0.0), h, |_, out| out.copy_from_slice(u));
+        driver.step(&mut robot, &mut x, black_box(0.0), h, |_, out| {
+            out.copy_from_slice(u)
+        });
         black_box(&x);
     });
     let mut run = config.run.clone();
-    run.duration = PANDA_SIM_S;
-    let name = &run.name;
+    run.spec.duration = PANDA_SIM_S;
+    let name = &run.spec.name;
     let mut law = config
         .law()
         .map_err(|e| CliError::simulation(name, e.into()))?;
     let start = Instant::now();
-    let result = tvsmc_runtime::robot::run::simulate(&run, source.as_ref(), law.as_mut())
+    let result = tvsmc_runtime::run::robot::simulate(&run, source.as_ref(), law.as_mut())
         .map_err(|e| CliError::simulation(name, e))?;
     let wall = start.elapsed().as_secs_f64();
     black_box(&result);

@@ -155,6 +155,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
     let friction: Vec<f64> = joints.iter().map(|j| j.friction).collect();
     let alpha: Vec<String> = c.alpha.iter().map(|a| list(a)).collect();
     let limit = run
+        .spec
         .torque_limit
         .clone()
         .unwrap_or_else(|| vec![f64::INFINITY; n]);
@@ -206,7 +207,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
         (
             "[scenario]",
             vec![
-                (format!("name = {}", quoted(&run.name)), "scenario name (output directory name)".into()),
+                (format!("name = {}", quoted(&run.spec.name)), "scenario name (output directory name)".into()),
                 (
                     "path = \"numeric\"".into(),
                     "gains by dual numbers at run time; \"generated\": the controller compiled into tvsmc for this robot (Panda and UR5 ship)".into(),
@@ -296,16 +297,16 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             "[simulation]",
             vec![
                 (
-                    format!("duration = {:?}", run.duration),
+                    format!("duration = {:?}", run.spec.duration),
                     "simulated time, s; the trajectory is checked against the limits over it".into(),
                 ),
-                (format!("step = {:?}", run.step), "RK4 integration step, s".into()),
+                (format!("step = {:?}", run.spec.step), "RK4 integration step, s".into()),
                 (
-                    format!("control_period = {:?}", run.control_period),
+                    format!("control_period = {:?}", run.spec.control_period),
                     "s (torque held between ticks); a multiple of step".into(),
                 ),
                 (
-                    format!("initial_offset = {}", list(&run.initial_offset)),
+                    format!("initial_offset = {}", list(&run.spec.initial_offset)),
                     "x(0) - x*(0): n positions, then n rates".into(),
                 ),
                 (
@@ -313,10 +314,10 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                     "|tau_i| limit, applied and counted: the URDF effort limits (inf: none)".into(),
                 ),
                 (
-                    format!("max_angle_error = {:?}", run.max_angle_error),
+                    format!("max_angle_error = {:?}", run.spec.max_angle_error),
                     "stop the run when |q_i - q*_i| exceeds this".into(),
                 ),
-                (format!("max_rate = {:?}", run.max_rate), "stop the run when |qd_i| exceeds this".into()),
+                (format!("max_rate = {:?}", run.spec.max_rate), "stop the run when |qd_i| exceeds this".into()),
             ],
         ),
     ];
@@ -430,14 +431,14 @@ mod tests {
         assert_eq!(s.period, [8.0, 7.3, 6.7, 6.0, 5.3, 4.7, 4.0]);
         assert_eq!(c.sliding.q, [4.35, 4.35, 4.35, 4.35, 0.6, 0.6, 0.6]);
         assert_eq!(
-            c.run.torque_limit.as_deref(),
+            c.run.spec.torque_limit.as_deref(),
             Some(&[87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0][..])
         );
         assert_eq!(c.run.plant.viscous, [0.003; 7]);
         assert_eq!(c.run.plant.chain, c.run.design);
-        assert_eq!(c.run.name, "panda");
-        assert_eq!(c.run.joints[0], "panda_joint1");
-        assert_eq!(c.run.friction_feedforward, None);
+        assert_eq!(c.run.spec.name, "panda");
+        assert_eq!(c.run.spec.joints[0], "panda_joint1");
+        assert_eq!(c.run.spec.friction_feedforward, None);
         // The velocity cap: a continuous joint (no position limits, half-range π) with a slow
         // velocity limit, 0.5 · 0.5 rad/s · 8 s / 2π = 0.3183 < 0.2 π.
         let j = |velocity| JointInfo {

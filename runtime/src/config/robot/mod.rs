@@ -51,10 +51,13 @@ use super::validate::{
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
 use super::{GainPath, LawKind, PolePlacementSection, SimulationSection, SlidingSection};
 use crate::baseline::Baseline;
+use crate::disturbance::JointDisturbance;
 use crate::gains::{GainError, GainSource};
 use crate::law::{Law, LawError, Precision};
 use crate::numeric_source::NumericSource;
-use crate::robot::{JointDisturbance, JointTrajectory, PlantSpec, RobotRun};
+use crate::plant::chain::ChainSpec;
+use crate::run::robot::{JointTrajectory, RobotRun};
+use crate::run::RunSpec;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use tvsmc_core::chain::{JointKind, Link, SerialChain};
@@ -424,7 +427,7 @@ impl RobotConfig {
 
     /// The horizon the trajectory was checked over: the simulated duration, s.
     pub fn horizon(&self) -> f64 {
-        self.run.duration
+        self.run.spec.duration
     }
 
     /// The numeric gain source (STEP 1 at t = 0, which must give μ = (2, …, 2)).

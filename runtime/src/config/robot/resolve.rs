@@ -197,20 +197,23 @@ impl RobotFile {
             root: robot.root,
             tip: robot.tip,
             run: RobotRun {
-                name,
-                joints: joints.iter().map(|j| j.name.clone()).collect(),
                 design,
                 plant,
                 reference,
-                friction_feedforward: feedforward.friction.then_some(coulomb),
-                torque_limit,
-                duration: sim.duration,
-                step: sim.step,
-                control_period: sim.control_period,
-                initial_offset,
-                max_angle_error: sim.max_angle_error,
-                max_rate: sim.max_rate,
-                disturbance,
+                spec: RunSpec {
+                    name,
+                    joints: joints.iter().map(|j| j.name.clone()).collect(),
+                    friction_feedforward: feedforward.friction.then_some(coulomb),
+                    torque_limit,
+                    duration: sim.duration,
+                    step: sim.step,
+                    control_period: sim.control_period,
+                    initial_state: None,
+                    initial_offset,
+                    max_angle_error: sim.max_angle_error,
+                    max_rate: sim.max_rate,
+                    disturbance,
+                },
             },
             joints: robot.joints,
             lambda,
@@ -360,7 +363,7 @@ fn resolve_plant(
     options: &Options,
     robot: &Robot,
     armature: &[f64],
-) -> Result<PlantSpec, ConfigError> {
+) -> Result<ChainSpec, ConfigError> {
     let n = robot.joints.len();
     let own;
     let urdf = match &p.urdf {
@@ -407,7 +410,7 @@ fn resolve_plant(
         link.armature = a;
     }
     chain.add_tip_payload(p.payload);
-    Ok(PlantSpec {
+    Ok(ChainSpec {
         chain,
         coulomb,
         viscous,
@@ -447,7 +450,7 @@ mod tests {
         }
         assert_eq!(c.run.plant.coulomb[4], 0.1);
         // The feed-forward uses the design model's friction (the URDF's: 0 for Panda).
-        assert_eq!(c.run.friction_feedforward, Some(vec![0.0; 7]));
+        assert_eq!(c.run.spec.friction_feedforward, Some(vec![0.0; 7]));
         // The point mass adds m |d|² − m d dᵀ about the new centre: the tensor stays symmetric
         // and its trace grows.
         let tr = |i: &[[f64; 3]; 3]| i[0][0] + i[1][1] + i[2][2];

@@ -12,12 +12,15 @@
 //! alone (no hidden mode), so RK4 stays a fixed-step method on a piecewise-smooth field; a stuck
 //! joint keeps its (in-band, tiny) velocity, a drift of at most `stick_velocity` rad/s.
 //!
-//! **Cost.** M and C depend on θ2 only through sin θ2 and cos θ2. [`Arm::rk4_step_sc`] takes them
-//! for the start state and hands them on for the end state by the angle-addition formulas (the
-//! RK4 stages do the same for their small increments), so a run of steps needs one `sin_cos` at
-//! its start: the simulator takes a fresh one at every control tick.
+//! **Cost.** M and C depend on θ2 only through sin θ2 and cos θ2. The arm takes them once per
+//! control tick ([`Plant::begin_tick`]) and hands them on from stage to stage and step to step
+//! by the angle-addition formulas (`rotate`, for the small increments of θ2 within a step), so
+//! the steps of a control period need one `sin_cos`.
 
-use tvsmc_core::arm::{ArmModel, ArmParams};
+use super::{JointKind, Plant};
+use crate::law::sgn;
+use crate::recording::Columns;
+use tvsmc_core::arm::{forward_kinematics, ArmModel, ArmParams};
 
 /// The true arm.
 #[derive(Clone, Debug)]
@@ -27,6 +30,8 @@ pub struct Arm {
     stick_velocity: f64,
     /// Viscous friction b_i θ̇_i per joint, N·m·s/rad (0: none, the paper's arm).
     viscous: Option<[f64; 2]>,
+    /// (sin θ2, cos θ2) of the current step's start state.
+    sc: (f64, f64),
 }
 
 impl Arm {
@@ -37,6 +42,7 @@ impl Arm {
             model: params.model::<f64>(),
             stick_velocity,
             viscous: None,
+            sc: (0.0, 1.0),
         }
     }
 
@@ -138,59 +144,43 @@ impl Arm {
         }
         unreachable!("at most two joints can be released")
     }
+}
 
-    /// ẋ = (θ̇, θ̈).
-    pub fn derivative(&self, x: &[f64; 4], torque: [f64; 2]) -> [f64; 4] {
-        let (a, _) = self.acceleration(x, torque);
-        [x[2], x[3], a[0], a[1]]
+impl Plant for Arm {
+    fn dof(&self) -> usize {
+        2
     }
 
-    /// One classical RK4 step of length h from time t, the input torque given as a function of
-    /// time (held control torque plus the disturbance).
-    pub fn rk4_step(
-        &self,
-        x: &[f64; 4],
-        t: f64,
-        h: f64,
-        torque: impl Fn(f64) -> [f64; 2],
-    ) -> [f64; 4] {
-        self.rk4_step_sc(x, x[1].sin_cos(), t, h, torque).0
+    fn kind(&self, _: usize) -> JointKind {
+        JointKind::Revolute
     }
 
-    /// [`Arm::rk4_step`] given (sin θ2, cos θ2) of x; also returns them for the new state, by
-    /// rotation (so consecutive steps need no transcendental call).
+    fn columns(&self) -> Columns {
+        Columns::ARM
+    }
+
+    /// The end point (X, Y) (60)–(61) of the plant's links.
+    fn point(&self, q: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&forward_kinematics(self.params.l, [q[0], q[1]]));
+    }
+
+    /// The stages after the first rotate the step's (sin, cos) θ2 by their small increment of θ2.
     #[inline]
-    pub fn rk4_step_sc(
-        &self,
-        x: &[f64; 4],
-        sc: (f64, f64),
-        t: f64,
-        h: f64,
-        torque: impl Fn(f64) -> [f64; 2],
-    ) -> ([f64; 4], (f64, f64)) {
-        let add = |x: &[f64; 4], k: &[f64; 4], s: f64| {
-            [
-                x[0] + s * k[0],
-                x[1] + s * k[1],
-                x[2] + s * k[2],
-                x[3] + s * k[3],
-            ]
-        };
-        // The later stages rotate (sin, cos) θ2 by their small increment of θ2.
-        let stage = |y: &[f64; 4], u: [f64; 2]| {
-            let (a, _) = self.acceleration_sc(y, rotate(sc, y[1] - x[1]), u);
-            [y[2], y[3], a[0], a[1]]
-        };
-        let (u_mid, u_end) = (torque(t + h / 2.0), torque(t + h));
-        let k1 = stage(x, torque(t));
-        let k2 = stage(&add(x, &k1, h / 2.0), u_mid);
-        let k3 = stage(&add(x, &k2, h / 2.0), u_mid);
-        let k4 = stage(&add(x, &k3, h), u_end);
-        let mut y = *x;
-        for i in 0..4 {
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        (y, rotate(sc, y[1] - x[1]))
+    fn stage(&mut self, start: &[f64], y: &[f64], input: &[f64], out: &mut [f64]) {
+        let y: &[f64; 4] = y.try_into().expect("the arm's state has 4 entries");
+        let sc = rotate(self.sc, y[1] - start[1]);
+        let (a, _) = self.acceleration_sc(y, sc, [input[0], input[1]]);
+        out.copy_from_slice(&[y[2], y[3], a[0], a[1]]);
+    }
+
+    /// Hands (sin, cos) θ2 on to the end state, by rotation.
+    fn stepped(&mut self, start: &[f64], end: &[f64]) {
+        self.sc = rotate(self.sc, end[1] - start[1]);
+    }
+
+    /// A fresh `sin_cos` of θ2.
+    fn begin_tick(&mut self, x: &[f64]) {
+        self.sc = x[1].sin_cos();
     }
 }
 
@@ -198,15 +188,6 @@ impl Arm {
 /// plant and the design model's friction feed-forward.
 pub fn coulomb(level: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     [level[0] * sgn(v[0]), level[1] * sgn(v[1])]
-}
-
-/// sgn with sgn(0) = sgn(NaN) = 0.
-fn sgn(x: f64) -> f64 {
-    if x == 0.0 || x.is_nan() {
-        0.0
-    } else {
-        x.signum()
-    }
 }
 
 /// (sin(θ + δ), cos(θ + δ)) from (sin θ, cos θ) by the angle-addition formulas, with sin δ and
@@ -264,10 +245,19 @@ fn solve_stuck(
 
 #[cfg(test)]
 mod tests {
+    use super::super::rk4::Rk4;
     use super::*;
 
     fn arm() -> Arm {
         Arm::new(ArmParams::paper(), 1e-3)
+    }
+
+    /// One RK4 step through the driver from a fresh (sin, cos) θ2.
+    fn step(a: &mut Arm, x: &[f64; 4], t: f64, h: f64, u: impl Fn(f64) -> [f64; 2]) -> [f64; 4] {
+        let mut y = *x;
+        a.begin_tick(&y);
+        Rk4::new(2).step(a, &mut y, t, h, |s, out| out.copy_from_slice(&u(s)));
+        y
     }
 
     #[test]
@@ -287,13 +277,13 @@ mod tests {
 
     #[test]
     fn coulomb_outside_the_band_and_energy_decays() {
-        let a = arm();
+        let mut a = arm();
         let mut x = [0.0, 1.0, 1.0, -0.5];
         let (_, f) = a.acceleration(&x, [0.0; 2]);
         assert_eq!(f, [2.0, -0.25]);
         // Free motion with friction comes to rest and stays there.
         for k in 0..20000 {
-            x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
+            x = step(&mut a, &x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
         }
         assert!(x[2].abs() < 1e-3 && x[3].abs() < 1e-3, "{x:?}");
     }
@@ -302,7 +292,7 @@ mod tests {
     fn frictionless_rk4_conserves_energy() {
         let mut p = ArmParams::paper();
         p.friction = [0.0; 2];
-        let a = Arm::new(p, 1e-3);
+        let mut a = Arm::new(p, 1e-3);
         let energy = |x: &[f64; 4]| {
             let (m11, m12, m22) = p.model::<f64>().mass(x[1]);
             0.5 * (m11 * x[2] * x[2] + 2.0 * m12 * x[2] * x[3] + m22 * x[3] * x[3])
@@ -310,23 +300,24 @@ mod tests {
         let mut x = [0.0, 1.0, 1.0, -2.0];
         let e0 = energy(&x);
         for k in 0..10000 {
-            x = a.rk4_step(&x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
+            x = step(&mut a, &x, k as f64 * 1e-4, 1e-4, |_| [0.0; 2]);
         }
         assert!((energy(&x) - e0).abs() < 1e-9 * e0);
     }
 
     #[test]
     fn carried_sin_cos_matches_fresh_steps() {
-        // Ten steps handing (sin, cos) θ2 on by rotation (as the simulator does within a control
+        // Ten steps handing (sin, cos) θ2 on by rotation (as the run loop does within a control
         // period) against ten steps each starting from a fresh sin_cos.
-        let a = arm();
+        let (mut a, mut b) = (arm(), arm());
         let (mut x, mut y): ([f64; 4], [f64; 4]) = ([0.3, 1.0, 2.0, -5.0], [0.3, 1.0, 2.0, -5.0]);
-        let mut sc = y[1].sin_cos();
         let u = |s: f64| [1.0 + s, -0.5];
+        let mut rk4 = Rk4::new(2);
+        b.begin_tick(&y);
         for k in 0..10 {
             let t = k as f64 * 1e-4;
-            x = a.rk4_step(&x, t, 1e-4, u);
-            (y, sc) = a.rk4_step_sc(&y, sc, t, 1e-4, u);
+            x = step(&mut a, &x, t, 1e-4, u);
+            rk4.step(&mut b, &mut y, t, 1e-4, |s, out| out.copy_from_slice(&u(s)));
         }
         for i in 0..4 {
             assert!(
@@ -336,8 +327,9 @@ mod tests {
         }
         let (s, c) = y[1].sin_cos();
         assert!(
-            (sc.0 - s).abs() < 1e-15 && (sc.1 - c).abs() < 1e-15,
-            "{sc:?}"
+            (b.sc.0 - s).abs() < 1e-15 && (b.sc.1 - c).abs() < 1e-15,
+            "{:?}",
+            b.sc
         );
     }
 }

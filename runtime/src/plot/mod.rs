@@ -1,23 +1,14 @@
-//! Figures of a run, as PNG and SVG: the §5 figures of the paper (Fig. 4–14) from the recorded
-//! [`Sample`]s.
-//!
-//! Per scenario ([`scenario_plots`]):
-//! - `path`: end point (X, Y) against the desired circle (60)–(61), m, equal aspect;
-//! - `torque`: applied torque τ1, τ2 (top) and the feedback part Δu1, Δu2 (bottom), N·m;
-//! - `sigma`: σ1 (top) and σ2 (bottom), each on its own scale;
-//! - `joint_error`: θ1 − θ1*, θ2 − θ2*, mrad;
-//! - `disturbance`: the input disturbance d1, d2, N·m.
-//!
-//! Across scenarios ([`overlay_error`]): the end-point error ‖(X, Y) − (X*, Y*)‖ in mm against
-//! time, linear (top) and logarithmic (bottom), one line per run (scenario 3 against 4 in the
-//! paper run).
+//! Figures of a run, as PNG and SVG, from its [`Recording`]: the §5 figures of the paper
+//! (Fig. 4–14) for the arm ([`arm`]), one line per joint for a robot ([`chain`]);
+//! [`run_plots`] draws the set of the run's plant. The box plots of a study use the same
+//! machinery (`crate::study::plot`).
 //!
 //! Text uses the embedded DejaVu Sans (`assets/DejaVuSans.ttf`, registered once as
 //! `sans-serif`), so rendering does not depend on system fonts. Long series are decimated before
 //! drawing by keeping, per bucket of about one pixel column, the first, minimum, maximum and last
 //! point: the envelope of a chattering signal is kept exactly. Every file is written atomically
-//! (temporary sibling, then rename; see [`crate::output`]); the SVG is rendered into memory, and
-//! the same samples give the same SVG bytes.
+//! (temporary sibling, then rename; see [`crate::atomic`]); the SVG is rendered into memory, and
+//! the same rows give the same SVG bytes.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -27,8 +18,14 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::output::{self, OutputError};
-use crate::record::Sample;
+pub mod arm;
+pub mod chain;
+
+pub use arm::{overlay_error, scenario_plots};
+
+use crate::atomic::{self, OutputError};
+use crate::recording::Recording;
+use crate::run::RunResult;
 
 /// Why a figure could not be made; names the file.
 #[derive(Debug, thiserror::Error)]
@@ -41,6 +38,44 @@ pub enum PlotError {
     Output(#[from] OutputError),
 }
 
+/// Writes the figures of `result` into `dir` (created if missing), each as `.png` and `.svg`:
+/// the arm's five ([`scenario_plots`]) for a planar end point, else a robot's four
+/// ([`chain::robot_plots`]). Returns the files written, PNG before SVG.
+pub fn run_plots(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, PlotError> {
+    if result.record.columns().point_dim() == 2 {
+        scenario_plots(dir, &result.name, &result.record)
+    } else {
+        chain::robot_plots(dir, result)
+    }
+}
+
+/// `dir`, created if missing.
+pub(crate) fn create_dir(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// One line per joint of `f(row, i)` against t, labelled `label(i)`, in the colours `colors`
+/// (cycled).
+pub(crate) fn per_joint(
+    rec: &Recording,
+    colors: &[RGBColor],
+    label: impl Fn(usize) -> String,
+    f: impl Fn(&crate::recording::Tick<'_>, usize) -> f64,
+) -> Vec<Line> {
+    (0..rec.dof())
+        .map(|i| Line {
+            label: label(i),
+            color: colors[i % colors.len()],
+            width: 1,
+            dashed: false,
+            points: decimate(&rec.iter().map(|r| (r.t(), f(&r, i))).collect::<Vec<_>>()),
+        })
+        .collect()
+}
+
 /// Size of a single-panel time figure, px.
 pub const SIZE_SINGLE: (u32, u32) = (1000, 560);
 /// Size of a two-panel time figure, px.
@@ -49,12 +84,12 @@ pub const SIZE_DOUBLE: (u32, u32) = (1000, 820);
 pub const SIZE_PATH: (u32, u32) = (820, 820);
 
 /// Points kept per drawn time series at most: 4 per bucket (see the module docs).
-const BUCKETS: usize = 1000;
+pub(crate) const BUCKETS: usize = 1000;
 /// Points kept of the end-point path at most.
-const PATH_POINTS: usize = 4000;
+pub(crate) const PATH_POINTS: usize = 4000;
 
-const C1: RGBColor = RGBColor(31, 119, 180); // channel 1, run 1: blue
-const C2: RGBColor = RGBColor(214, 39, 40); // channel 2, run 2: red
+pub(crate) const C1: RGBColor = RGBColor(31, 119, 180); // channel 1, run 1: blue
+pub(crate) const C2: RGBColor = RGBColor(214, 39, 40); // channel 2, run 2: red
 /// Lines of one figure in order (runs, or a robot's joints): matplotlib's `tab10` colours.
 pub(crate) const PALETTE: [RGBColor; 10] = [
     C1,
@@ -68,7 +103,7 @@ pub(crate) const PALETTE: [RGBColor; 10] = [
     RGBColor(127, 127, 127),
     RGBColor(188, 189, 34),
 ];
-const REF_COLOR: RGBColor = RGBColor(40, 40, 40);
+pub(crate) const REF_COLOR: RGBColor = RGBColor(40, 40, 40);
 const GRID_BOLD: RGBColor = RGBColor(205, 205, 205);
 const GRID_LIGHT: RGBColor = RGBColor(236, 236, 236);
 
@@ -97,7 +132,7 @@ pub(crate) fn ensure_font() -> Result<(), String> {
             plotters::style::register_font(
                 FONT,
                 FontStyle::Normal,
-                include_bytes!("../../assets/DejaVuSans.ttf"),
+                include_bytes!("../../../assets/DejaVuSans.ttf"),
             )
             .map_err(|_| "the embedded font assets/DejaVuSans.ttf is not a valid font".to_string())
         })
@@ -142,231 +177,6 @@ pub(crate) enum Figure {
         lines: Vec<Line>,
         markers: Vec<Marker>,
     },
-}
-
-/// Writes the five figures of one run into `dir` (created if missing): `path`, `torque`, `sigma`,
-/// `joint_error`, `disturbance`, each as `.png` and `.svg`. `title` heads every figure (e.g. the
-/// scenario name). Returns the files written, PNG before SVG, in that order.
-pub fn scenario_plots(
-    dir: &Path,
-    title: &str,
-    samples: &[Sample],
-) -> Result<Vec<PathBuf>, PlotError> {
-    std::fs::create_dir_all(dir).map_err(|source| OutputError {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let figures = [
-        ("path", path_figure(title, samples), SIZE_PATH),
-        ("torque", torque_figure(title, samples), SIZE_DOUBLE),
-        ("sigma", sigma_figure(title, samples), SIZE_DOUBLE),
-        (
-            "joint_error",
-            joint_error_figure(title, samples),
-            SIZE_SINGLE,
-        ),
-        (
-            "disturbance",
-            disturbance_figure(title, samples),
-            SIZE_SINGLE,
-        ),
-    ];
-    render_all(dir, samples.is_empty(), &figures)
-}
-
-/// Writes `path_stem.png` and `path_stem.svg`: the end-point error (mm) of each named run
-/// against time, linear scale on top, log scale below. The parent directory is created if
-/// missing. Returns the two files written.
-pub fn overlay_error(
-    path_stem: &Path,
-    runs: &[(&str, &[Sample])],
-) -> Result<Vec<PathBuf>, PlotError> {
-    if let Some(parent) = path_stem.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|source| OutputError {
-            path: parent.to_path_buf(),
-            source,
-        })?;
-    }
-    let lines = |log: bool| -> Vec<Line> {
-        runs.iter()
-            .enumerate()
-            .map(|(i, (name, samples))| Line {
-                label: name.to_string(),
-                color: PALETTE[i % PALETTE.len()],
-                width: if log { 1 } else { 2 },
-                dashed: false,
-                points: decimate(
-                    &samples
-                        .iter()
-                        .map(|s| (s.t, crate::metrics::err_mm(s)))
-                        .collect::<Vec<_>>(),
-                ),
-            })
-            .collect()
-    };
-    let names: Vec<&str> = runs.iter().map(|(n, _)| *n).collect();
-    let fig = Figure::Time {
-        title: format!("End-point tracking error: {}", names.join(" vs ")),
-        t: time_range(runs.iter().flat_map(|(_, s)| s.iter())),
-        panels: vec![
-            Panel {
-                caption: Some("linear scale".into()),
-                y_label: "‖e‖ (mm)".into(),
-                lines: lines(false),
-                log_y: false,
-            },
-            Panel {
-                caption: Some("logarithmic scale".into()),
-                y_label: "‖e‖ (mm)".into(),
-                lines: lines(true),
-                log_y: true,
-            },
-        ],
-    };
-    let empty = runs.iter().all(|(_, s)| s.is_empty());
-    Ok(render(path_stem, empty, &fig, SIZE_DOUBLE)?.to_vec())
-}
-
-fn path_figure(title: &str, samples: &[Sample]) -> Figure {
-    // Every stride-th sample and the last one.
-    let n = samples.len();
-    let stride = n.div_ceil(PATH_POINTS).max(1);
-    let mut idx: Vec<usize> = (0..n).step_by(stride).collect();
-    if n > 0 && idx.last() != Some(&(n - 1)) {
-        idx.push(n - 1);
-    }
-    let take = |f: fn(&Sample) -> [f64; 2]| -> Vec<(f64, f64)> {
-        idx.iter()
-            .map(|&i| f(&samples[i]))
-            .filter(|p| p[0].is_finite() && p[1].is_finite())
-            .map(|p| (p[0], p[1]))
-            .collect()
-    };
-    let mut markers = Vec::new();
-    if let Some(first) = samples.first() {
-        markers.push(Marker {
-            label: format!("start, t = {} s", fmt_num(first.t)),
-            color: C1,
-            filled: true,
-            at: (first.xy[0], first.xy[1]),
-        });
-        markers.push(Marker {
-            label: format!("desired start, t = {} s", fmt_num(first.t)),
-            color: REF_COLOR,
-            filled: false,
-            at: (first.xy_ref[0], first.xy_ref[1]),
-        });
-    }
-    Figure::Path {
-        title: format!("{title}: end-point path"),
-        lines: vec![
-            Line {
-                label: "desired (X*, Y*)".into(),
-                color: REF_COLOR,
-                width: 1,
-                dashed: true,
-                points: take(|s| s.xy_ref),
-            },
-            Line {
-                label: "end point (X, Y)".into(),
-                color: C1,
-                width: 2,
-                dashed: false,
-                points: take(|s| s.xy),
-            },
-        ],
-        markers,
-    }
-}
-
-/// Two lines (channels 1, 2) of `f(sample)` against t.
-fn channels(samples: &[Sample], names: [&str; 2], f: impl Fn(&Sample) -> [f64; 2]) -> Vec<Line> {
-    (0..2)
-        .map(|i| Line {
-            label: names[i].to_string(),
-            color: [C1, C2][i],
-            width: 1,
-            dashed: false,
-            points: decimate(&samples.iter().map(|s| (s.t, f(s)[i])).collect::<Vec<_>>()),
-        })
-        .collect()
-}
-
-fn torque_figure(title: &str, samples: &[Sample]) -> Figure {
-    Figure::Time {
-        title: format!("{title}: control input"),
-        t: time_range(samples.iter()),
-        panels: vec![
-            Panel {
-                caption: Some("applied torque τ = u* + Δu".into()),
-                y_label: "τ (N·m)".into(),
-                lines: channels(samples, ["τ₁ (joint 1)", "τ₂ (joint 2)"], |s| s.tau),
-                log_y: false,
-            },
-            Panel {
-                caption: Some("feedback part Δu (pole placement + sliding mode)".into()),
-                y_label: "Δu (N·m)".into(),
-                lines: channels(samples, ["Δu₁ (joint 1)", "Δu₂ (joint 2)"], |s| s.du),
-                log_y: false,
-            },
-        ],
-    }
-}
-
-fn sigma_figure(title: &str, samples: &[Sample]) -> Figure {
-    let lines = channels(samples, ["σ₁", "σ₂"], |s| s.sigma);
-    let panels = if samples.iter().all(|s| s.sigma == [0.0, 0.0]) {
-        vec![Panel {
-            caption: Some("σ ≡ 0: this law has no sliding surface".into()),
-            y_label: "σ (N·m·s)".into(),
-            lines,
-            log_y: false,
-        }]
-    } else {
-        lines
-            .into_iter()
-            .map(|line| Panel {
-                caption: Some(format!("sliding variable {}", line.label)),
-                y_label: format!("{} (N·m·s)", line.label),
-                lines: vec![line],
-                log_y: false,
-            })
-            .collect()
-    };
-    Figure::Time {
-        title: format!("{title}: sliding variables"),
-        t: time_range(samples.iter()),
-        panels,
-    }
-}
-
-fn joint_error_figure(title: &str, samples: &[Sample]) -> Figure {
-    Figure::Time {
-        title: format!("{title}: joint tracking error"),
-        t: time_range(samples.iter()),
-        panels: vec![Panel {
-            caption: None,
-            y_label: "θ − θ* (mrad)".into(),
-            lines: channels(samples, ["θ₁ − θ₁*", "θ₂ − θ₂*"], |s| {
-                [(s.th[0] - s.th_ref[0]) * 1e3, (s.th[1] - s.th_ref[1]) * 1e3]
-            }),
-            log_y: false,
-        }],
-    }
-}
-
-fn disturbance_figure(title: &str, samples: &[Sample]) -> Figure {
-    let none = samples.iter().all(|s| s.dist == [0.0, 0.0]);
-    Figure::Time {
-        title: format!("{title}: input disturbance"),
-        t: time_range(samples.iter()),
-        panels: vec![Panel {
-            caption: none.then(|| "no disturbance in this run".to_string()),
-            y_label: "d (N·m)".into(),
-            lines: channels(samples, ["d₁ (joint 1)", "d₂ (joint 2)"], |s| s.dist),
-            log_y: false,
-        }],
-    }
 }
 
 /// Draws each `(name, figure, size)` to `dir/name.{png,svg}` ([`render`]). The figures are
@@ -438,7 +248,7 @@ pub(crate) fn render<F: Drawable>(
             .map_err(|e| fail(&png, e.to_string()))?;
     }
     let encoded = encode_png(&rgb, size).map_err(|e| fail(&png, e.to_string()))?;
-    output::write_atomic(&png, &encoded)?;
+    atomic::write_atomic(&png, &encoded)?;
 
     let mut text = String::new();
     {
@@ -447,7 +257,7 @@ pub(crate) fn render<F: Drawable>(
             .and_then(|()| root.present())
             .map_err(|e| fail(&svg, e.to_string()))?;
     }
-    output::write_atomic(&svg, text.as_bytes())?;
+    atomic::write_atomic(&svg, text.as_bytes())?;
     Ok([png, svg])
 }
 
@@ -706,11 +516,6 @@ fn draw_lines<'a, DB: DrawingBackend + 'a, CT: CoordTranslate<From = (f64, f64)>
     Ok(())
 }
 
-/// [t_first, t_last] over the samples (finite times), or [0, 1] if there are none.
-fn time_range<'a>(samples: impl Iterator<Item = &'a Sample>) -> Range<f64> {
-    time_span(samples.map(|s| s.t))
-}
-
 /// [t_first, t_last] over the finite times, or [0, 1] if there are none.
 pub(crate) fn time_span(times: impl Iterator<Item = f64>) -> Range<f64> {
     let (lo, hi) = bounds(times).unwrap_or((0.0, 1.0));
@@ -883,7 +688,7 @@ mod tests {
         assert_eq!((lo, hi), (-0.5, 10.5));
         assert_eq!(log_range([0.02, 3.0, 0.0].into_iter()), (0.01, 10.0));
         assert_eq!(log_range([1e-12, 1.0].into_iter()), (1e-6, 1.0));
-        assert_eq!(time_range([].iter()), 0.0..1.0);
+        assert_eq!(time_span([].into_iter()), 0.0..1.0);
     }
 
     #[test]

@@ -1,12 +1,12 @@
 //! What goes wrong in one run of the study (issue 14, "Monte Carlo over what goes wrong in
-//! practice"): the [`Sample`] of one run, drawn from the config's [`Ranges`] (the `[study]`
+//! practice"): the [`Draw`] of one run, drawn from the config's [`Ranges`] (the `[study]`
 //! table, [`crate::config::study`], which gives the defaults and why); the encoder model the
 //! controller sees the plant through is [`crate::measurement`].
 //!
 //!
 //! # Reproducibility
 //!
-//! [`Sample::draw`] is a pure function of `(seed, run, n_links, ranges)`: every field is drawn from
+//! [`Draw::for_run`] is a pure function of `(seed, run, n_links, ranges)`: every field is drawn from
 //! its own [`SplitMix64`] stream keyed by the seed, the run index and the field, so a run's sample
 //! does not depend on which runs were drawn before it, on the thread that draws it, or (for the
 //! scalar fields) on the number of links. A parallel study therefore gives the same samples for
@@ -62,7 +62,7 @@ impl SplitMix64 {
     }
 }
 
-/// The stream of each field of a [`Sample`] ([`SplitMix64::for_run`]'s `stream`).
+/// The stream of each field of a [`Draw`] ([`SplitMix64::for_run`]'s `stream`).
 #[repr(u64)]
 enum Stream {
     Mass = 1,
@@ -77,7 +77,7 @@ enum Stream {
 
 /// What goes wrong in one run; every law of the study runs on the same sample.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Sample {
+pub struct Draw {
     /// The run index it was drawn for.
     pub run: usize,
     /// Mass and inertia scale per link, 1.
@@ -98,17 +98,17 @@ pub struct Sample {
     pub initial_offset: Vec<f64>,
 }
 
-impl Sample {
+impl Draw {
     /// The sample of run `run` of the study seeded by `seed`, for an arm of `n_links` links (one
     /// joint per link), drawn from `ranges` (assumed [validated](Ranges::validate)). Pure: the
     /// same arguments give the same sample, whatever was drawn before (module docs).
-    pub fn draw(seed: u64, run: usize, n_links: usize, ranges: &Ranges) -> Sample {
+    pub fn for_run(seed: u64, run: usize, n_links: usize, ranges: &Ranges) -> Draw {
         let rng = |s: Stream| SplitMix64::for_run(seed, run, s as u64);
         let mut mass = rng(Stream::Mass);
         let mut offset = rng(Stream::Offset);
         let d = ranges.initial_offset;
         let counts = &ranges.encoder_counts;
-        Sample {
+        Draw {
             run,
             mass_scale: (0..n_links)
                 .map(|_| mass.uniform(ranges.mass_scale))
@@ -150,13 +150,13 @@ mod tests {
     #[test]
     fn draws_are_pure_and_independent_of_order() {
         let r = Ranges::default();
-        let forward: Vec<Sample> = (0..50).map(|k| Sample::draw(7, k, 2, &r)).collect();
-        let backward: Vec<Sample> = (0..50).rev().map(|k| Sample::draw(7, k, 2, &r)).collect();
+        let forward: Vec<Draw> = (0..50).map(|k| Draw::for_run(7, k, 2, &r)).collect();
+        let backward: Vec<Draw> = (0..50).rev().map(|k| Draw::for_run(7, k, 2, &r)).collect();
         assert!(forward.iter().eq(backward.iter().rev()));
         assert_ne!(forward[0], forward[1]);
-        assert_ne!(Sample::draw(8, 0, 2, &r), forward[0]);
+        assert_ne!(Draw::for_run(8, 0, 2, &r), forward[0]);
         // The scalar fields do not depend on the number of links.
-        let seven = Sample::draw(7, 3, 7, &r);
+        let seven = Draw::for_run(7, 3, 7, &r);
         assert_eq!(seven.coulomb_scale, forward[3].coulomb_scale);
         assert_eq!(seven.encoder_counts, forward[3].encoder_counts);
         assert_eq!(seven.mass_scale[..2], forward[3].mass_scale[..]);
@@ -167,7 +167,7 @@ mod tests {
     fn draws_stay_in_their_ranges_and_cover_them() {
         let r = Ranges::default();
         let n = 4000;
-        let s: Vec<Sample> = (0..n).map(|k| Sample::draw(42, k, 2, &r)).collect();
+        let s: Vec<Draw> = (0..n).map(|k| Draw::for_run(42, k, 2, &r)).collect();
         let inside = |v: f64, i: Interval| i.lo <= v && v <= i.hi;
         for x in &s {
             assert!(x.mass_scale.iter().all(|&m| inside(m, r.mass_scale)));
@@ -178,7 +178,7 @@ mod tests {
             assert!(r.encoder_counts.contains(&x.encoder_counts));
             assert!(x.initial_offset.iter().all(|o| o.abs() <= 0.1));
         }
-        let mean = |f: &dyn Fn(&Sample) -> f64| s.iter().map(f).sum::<f64>() / n as f64;
+        let mean = |f: &dyn Fn(&Draw) -> f64| s.iter().map(f).sum::<f64>() / n as f64;
         assert!((mean(&|x| x.mass_scale[1]) - 1.0).abs() < 0.01);
         assert!((mean(&|x| x.coulomb_scale) - 1.0).abs() < 0.04);
         assert!((mean(&|x| x.delay as u8 as f64) - 0.5).abs() < 0.03);
@@ -193,12 +193,12 @@ mod tests {
             delay_probability: 1.0,
             ..Ranges::default()
         };
-        let x = Sample::draw(1, 1, 2, &fixed);
+        let x = Draw::for_run(1, 1, 2, &fixed);
         assert_eq!((x.coulomb_scale, x.delay), (1.0, true));
         let never = Ranges {
             delay_probability: 0.0,
             ..Ranges::default()
         };
-        assert!((0..200).all(|k| !Sample::draw(1, k, 2, &never).delay));
+        assert!((0..200).all(|k| !Draw::for_run(1, k, 2, &never).delay));
     }
 }

@@ -1,6 +1,6 @@
-//! Figures of a robot run, as PNG and SVG, drawn with the arm's machinery ([`crate::plot`]: the
-//! embedded font, decimation that keeps the envelope, atomic writes, same rows → same SVG
-//! bytes), one line per joint in the colours of matplotlib's `tab10`:
+//! Figures of a robot run, as PNG and SVG (the machinery of [`super`]: the embedded font,
+//! decimation that keeps the envelope, atomic writes, same rows → same SVG bytes), one line per
+//! joint in the colours of matplotlib's `tab10`:
 //!
 //! - `joint_error`: q_i − q*_i, mrad (mm for a prismatic joint);
 //! - `torque`: applied input τ_i (top) and the feedback part Δu_i (bottom), N·m;
@@ -9,32 +9,12 @@
 
 use std::path::{Path, PathBuf};
 
-use super::metrics::tip_err_mm;
-use super::record::{Recording, Tick};
-use super::run::RobotResult;
-use crate::output::OutputError;
-use crate::plot::{
-    decimate, render_all, time_span, Figure, Line, Panel, PlotError, PALETTE, SIZE_DOUBLE,
-    SIZE_SINGLE,
+use super::{
+    create_dir, decimate, per_joint, render_all, time_span, Figure, Line, Panel, PlotError,
+    PALETTE, SIZE_DOUBLE, SIZE_SINGLE,
 };
-use tvsmc_core::chain::JointKind;
-
-/// One line per joint of `f(row)[i]` against t, labelled `label(i)` (i from 0).
-fn per_joint(
-    rec: &Recording,
-    label: impl Fn(usize) -> String,
-    f: impl Fn(&Tick<'_>, usize) -> f64,
-) -> Vec<Line> {
-    (0..rec.dof())
-        .map(|i| Line {
-            label: label(i),
-            color: PALETTE[i % PALETTE.len()],
-            width: 1,
-            dashed: false,
-            points: decimate(&rec.iter().map(|r| (r.t(), f(&r, i))).collect::<Vec<_>>()),
-        })
-        .collect()
-}
+use crate::plant::JointKind;
+use crate::run::RunResult;
 
 fn panel(caption: Option<&str>, y_label: &str, lines: Vec<Line>, log_y: bool) -> Panel {
     Panel {
@@ -47,11 +27,8 @@ fn panel(caption: Option<&str>, y_label: &str, lines: Vec<Line>, log_y: bool) ->
 
 /// Writes the four figures of `result` into `dir` (created if missing), each as `.png` and
 /// `.svg`. Returns the files written, PNG before SVG, in the order of the module docs.
-pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, PlotError> {
-    std::fs::create_dir_all(dir).map_err(|source| OutputError {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+pub fn robot_plots(dir: &Path, result: &RunResult) -> Result<Vec<PathBuf>, PlotError> {
+    create_dir(dir)?;
     let (rec, title) = (&result.record, result.name.as_str());
     let t = time_span(rec.iter().map(|r| r.t()));
     let time = |title: String, panels: Vec<Panel>| Figure::Time {
@@ -69,7 +46,12 @@ pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, Plo
     };
     let prismatic = result.kinds.contains(&JointKind::Prismatic);
     let error_unit = if prismatic { "mrad or mm" } else { "mrad" };
-    let sigma = per_joint(rec, |i| format!("σ{}", i + 1), |r, i| r.sigma()[i]);
+    let sigma = per_joint(
+        rec,
+        &PALETTE,
+        |i| format!("σ{}", i + 1),
+        |r, i| r.sigma()[i],
+    );
     let no_sigma = rec.iter().all(|r| r.sigma().iter().all(|&s| s == 0.0));
     let tip = |log: bool| {
         vec![Line {
@@ -79,7 +61,7 @@ pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, Plo
             dashed: false,
             points: decimate(
                 &rec.iter()
-                    .map(|r| (r.t(), tip_err_mm(&r)))
+                    .map(|r| (r.t(), r.point_err_mm()))
                     .collect::<Vec<_>>(),
             ),
         }]
@@ -92,7 +74,7 @@ pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, Plo
                 vec![panel(
                     None,
                     &format!("q − q* ({error_unit})"),
-                    per_joint(rec, joint, |r, i| (r.q()[i] - r.q_ref()[i]) * 1e3),
+                    per_joint(rec, &PALETTE, joint, |r, i| (r.q()[i] - r.q_ref()[i]) * 1e3),
                     false,
                 )],
             ),
@@ -106,13 +88,13 @@ pub fn robot_plots(dir: &Path, result: &RobotResult) -> Result<Vec<PathBuf>, Plo
                     panel(
                         Some("applied input τ = u* + Δu"),
                         "τ (N·m)",
-                        per_joint(rec, |i| format!("τ{}", i + 1), |r, i| r.tau()[i]),
+                        per_joint(rec, &PALETTE, |i| format!("τ{}", i + 1), |r, i| r.tau()[i]),
                         false,
                     ),
                     panel(
                         Some("feedback part Δu (pole placement + sliding mode)"),
                         "Δu (N·m)",
-                        per_joint(rec, |i| format!("Δu{}", i + 1), |r, i| r.du()[i]),
+                        per_joint(rec, &PALETTE, |i| format!("Δu{}", i + 1), |r, i| r.du()[i]),
                         false,
                     ),
                 ],

@@ -1,5 +1,5 @@
-//! The simulated serial robot of a [`PlantSpec`]: M(q) q̈ + h(q, q̇) + D(q̇) = τ + d, integrated by
-//! classical RK4 at a fixed step.
+//! The simulated serial robot of a [`ChainSpec`]: M(q) q̈ + h(q, q̇) + D(q̇) = τ + d, integrated by
+//! the RK4 driver ([`super::rk4`]).
 //!
 //! M is the chain's mass matrix (CRBA, armature on the diagonal), h(q, q̇) = rnea(q, q̇, 0) its
 //! Coriolis, centrifugal and gravity forces ([`tvsmc_core::chain`]), τ the applied input and d
@@ -11,8 +11,8 @@
 //!   does not exceed F_i (static level = Coulomb level); if it would, the joint slips with
 //!   friction F_i sgn(holding torque), opposing the motion that starts.
 //!
-//! The joints are coupled through M, so the stuck set is resolved jointly, as the arm simulator
-//! ([`crate::simulator`]) does for two joints: start with every joint inside the band stuck;
+//! The joints are coupled through M, so the stuck set is resolved jointly, as the arm
+//! ([`super::arm`]) does for two joints: start with every joint inside the band stuck;
 //! solve M_FF q̈_F = (τ + d − h − b q̇ − D_Coulomb)_F for the free joints F (q̈ = 0 on the stuck
 //! ones, by LDLᵀ on the free block of M); the holding torque of a stuck joint i is then
 //! (τ + d − h − b q̇)_i − Σ_{j∈F} M_ij q̈_j. Release the stuck joint whose holding torque exceeds
@@ -21,18 +21,32 @@
 //! stuck joint keeps its (in-band, tiny) velocity, a drift of at most `stick_velocity`.
 //!
 //! **Cost.** When no joint is inside the band (the common case), q̈ is the chain's forward
-//! dynamics at the input less friction, f(x, τ + d − D(q̇)) ([`Plant::f`]: one pass for the body
+//! dynamics at the input less friction, f(x, τ + d − D(q̇)) ([`tvsmc_core::plant::Plant::f`]: one pass for the body
 //! transforms, RNEA for h, CRBA for M, LDLᵀ), one evaluation per RK4 stage. The stick–slip
-//! resolution forms M and h separately and is out of line. The integrator's own buffers are
-//! allocated once ([`Robot::new`]); the chain's dynamics return `Vec`s (they are the generic code
+//! resolution forms M and h separately and is out of line. The plant's own buffers are
+//! allocated once ([`Chain::new`]); the chain's dynamics return `Vec`s (they are the generic code
 //! the gains are traced from): a step allocates inside them, 4 × 11 times for Panda, and costs
 //! about four evaluations of f.
 
-use super::PlantSpec;
+use super::{JointKind, Plant};
 use crate::law::sgn;
-use tvsmc_core::chain::SerialChain;
+use crate::recording::Columns;
+use tvsmc_core::chain::{ChainParams, SerialChain};
 use tvsmc_core::linalg::{ldlt_solve, Mat};
-use tvsmc_core::plant::Plant;
+use tvsmc_core::plant::Plant as _;
+
+/// The simulated robot's parameters: its chain (the URDF's, with the `[plant]` mismatch applied:
+/// payload, mass scale, armature) and its joint friction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChainSpec {
+    pub chain: ChainParams,
+    /// Coulomb friction level per joint (N·m or N), Karnopp stick–slip below `stick_velocity`.
+    pub coulomb: Vec<f64>,
+    /// Viscous friction per joint (N·m·s/rad or N·s/m).
+    pub viscous: Vec<f64>,
+    /// Karnopp zero-velocity band, rad/s or m/s.
+    pub stick_velocity: f64,
+}
 
 /// The robot's dynamics and friction.
 #[derive(Clone, Debug)]
@@ -43,38 +57,33 @@ struct Dynamics {
     stick_velocity: f64,
 }
 
-/// The simulated robot and the buffers of its integrator.
+/// The simulated robot and its buffers.
 #[derive(Clone, Debug)]
-pub struct Robot {
+pub struct Chain {
     dynamics: Dynamics,
-    /// RK4 stage derivatives k1 … k4 and the stage state, 2n each.
-    k: [Vec<f64>; 4],
-    y: Vec<f64>,
-    /// The input at a stage time, the friction, and the input less friction, n each.
-    input: Vec<f64>,
+    kinds: Vec<JointKind>,
+    /// The friction and the input less friction, n each.
     friction: Vec<f64>,
     net: Vec<f64>,
 }
 
-impl Robot {
+impl Chain {
     /// The robot of `spec`.
     ///
     /// # Panics
     /// When `coulomb` or `viscous` does not have one value per joint.
-    pub fn new(spec: &PlantSpec) -> Self {
+    pub fn new(spec: &ChainSpec) -> Self {
         let n = spec.chain.dof();
         assert_eq!(spec.coulomb.len(), n, "plant.coulomb: one value per joint");
         assert_eq!(spec.viscous.len(), n, "plant.viscous: one value per joint");
-        Robot {
+        Chain {
             dynamics: Dynamics {
                 model: spec.chain.model::<f64>(),
                 coulomb: spec.coulomb.clone(),
                 viscous: spec.viscous.clone(),
                 stick_velocity: spec.stick_velocity,
             },
-            k: std::array::from_fn(|_| vec![0.0; 2 * n]),
-            y: vec![0.0; 2 * n],
-            input: vec![0.0; n],
+            kinds: spec.chain.links.iter().map(|l| l.kind).collect(),
             friction: vec![0.0; n],
             net: vec![0.0; n],
         }
@@ -99,51 +108,32 @@ impl Robot {
             .acceleration(x, input, &mut qdd, &mut friction, &mut net);
         (qdd, friction)
     }
+}
 
-    /// One classical RK4 step of length `h` from time `t`, in place on x = (q, q̇); `input(s, u)`
-    /// writes τ + d at time s into u (n values): the held control input plus the disturbance,
-    /// evaluated once at each of the stage times t, t + h/2, t + h.
-    pub fn rk4_step(
-        &mut self,
-        x: &mut [f64],
-        t: f64,
-        h: f64,
-        mut input: impl FnMut(f64, &mut [f64]),
-    ) {
-        let Robot {
-            dynamics,
-            k,
-            y,
-            input: u,
-            friction,
-            net,
-        } = self;
-        let n = dynamics.model.dof();
-        let [k1, k2, k3, k4] = k;
-        // ẋ = (q̇, q̈) at the stage state `s` into `out`.
-        let mut stage = |s: &[f64], u: &[f64], out: &mut [f64]| {
-            let (qd, qdd) = out.split_at_mut(n);
-            qd.copy_from_slice(&s[n..]);
-            dynamics.acceleration(s, u, qdd, friction, net);
-        };
-        let axpy = |y: &mut [f64], x: &[f64], k: &[f64], a: f64| {
-            for ((y, x), k) in y.iter_mut().zip(x).zip(k) {
-                *y = x + a * k;
-            }
-        };
-        input(t, u);
-        stage(x, u, k1);
-        axpy(y, x, k1, h / 2.0);
-        input(t + h / 2.0, u);
-        stage(y, u, k2);
-        axpy(y, x, k2, h / 2.0);
-        stage(y, u, k3);
-        axpy(y, x, k3, h);
-        input(t + h, u);
-        stage(y, u, k4);
-        for i in 0..2 * n {
-            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
+impl Plant for Chain {
+    fn dof(&self) -> usize {
+        self.dynamics.dof()
+    }
+
+    fn kind(&self, i: usize) -> JointKind {
+        self.kinds[i]
+    }
+
+    fn columns(&self) -> Columns {
+        Columns::CHAIN
+    }
+
+    /// The tip link's origin in the root frame.
+    fn point(&self, q: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&self.dynamics.model.tip_position(q));
+    }
+
+    fn stage(&mut self, _start: &[f64], y: &[f64], input: &[f64], out: &mut [f64]) {
+        let n = self.dof();
+        let (qd, qdd) = out.split_at_mut(n);
+        qd.copy_from_slice(&y[n..]);
+        self.dynamics
+            .acceleration(y, input, qdd, &mut self.friction, &mut self.net);
     }
 }
 
