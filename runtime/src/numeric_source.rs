@@ -47,7 +47,7 @@ impl NumericSource {
 }
 
 impl NumericSource {
-    /// [`NumericSource::new`] behind the trait object the run loops take. Made here, so that
+    /// [`NumericSource::new`] behind the trait object the run loop takes. Made here, so that
     /// the trait's methods for the arm are compiled once, in this crate, not again in each
     /// caller that boxes it.
     pub fn boxed(

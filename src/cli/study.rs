@@ -18,7 +18,7 @@ use tvsmc_runtime::config::{Config, GainPath, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::study::draw::Draw;
-use tvsmc_runtime::study::report::{check_out, write_study, ReportError, RunResult, Study};
+use tvsmc_runtime::study::report::{check_out, write_study, ReportError, Study, StudyRun};
 use tvsmc_runtime::study::run::{Base, LAWS};
 
 /// Default `--runs`.
@@ -46,8 +46,8 @@ pub fn study_runs(
     seed: u64,
     stop: &AtomicBool,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<RunResult>, CliError> {
-    let results: Vec<Option<RunResult>> = (0..runs)
+) -> Result<Vec<StudyRun>, CliError> {
+    let results: Vec<Option<StudyRun>> = (0..runs)
         .into_par_iter()
         .map(|i| {
             if stop.load(Ordering::Relaxed) {
@@ -60,7 +60,7 @@ pub fn study_runs(
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|e| CliError::simulation(target.name(), e))?;
             progress();
-            Ok(Some(RunResult { draw, metrics }))
+            Ok(Some(StudyRun { draw, metrics }))
         })
         .collect::<Result<_, CliError>>()?;
     Ok(results.into_iter().flatten().collect())

@@ -165,7 +165,7 @@ impl Plant for Arm {
     }
 
     /// The stages after the first rotate the step's (sin, cos) θ2 by their small increment of θ2.
-    #[inline]
+    #[inline(always)]
     fn stage(&mut self, start: &[f64], y: &[f64], input: &[f64], out: &mut [f64]) {
         let y: &[f64; 4] = y.try_into().expect("the arm's state has 4 entries");
         let sc = rotate(self.sc, y[1] - start[1]);

@@ -7,9 +7,9 @@
 //! # Reproducibility
 //!
 //! [`Draw::for_run`] is a pure function of `(seed, run, n_links, ranges)`: every field is drawn from
-//! its own [`SplitMix64`] stream keyed by the seed, the run index and the field, so a run's sample
+//! its own [`SplitMix64`] stream keyed by the seed, the run index and the field, so a run's draw
 //! does not depend on which runs were drawn before it, on the thread that draws it, or (for the
-//! scalar fields) on the number of links. A parallel study therefore gives the same samples for
+//! scalar fields) on the number of links. A parallel study therefore gives the same draws for
 //! any thread count and any order.
 //!
 
@@ -75,7 +75,7 @@ enum Stream {
     Offset,
 }
 
-/// What goes wrong in one run; every law of the study runs on the same sample.
+/// What goes wrong in one run; every law of the study runs on the same draw.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Draw {
     /// The run index it was drawn for.
@@ -99,9 +99,9 @@ pub struct Draw {
 }
 
 impl Draw {
-    /// The sample of run `run` of the study seeded by `seed`, for an arm of `n_links` links (one
+    /// The draw of run `run` of the study seeded by `seed`, for an arm of `n_links` links (one
     /// joint per link), drawn from `ranges` (assumed [validated](Ranges::validate)). Pure: the
-    /// same arguments give the same sample, whatever was drawn before (module docs).
+    /// same arguments give the same draw, whatever was drawn before (module docs).
     pub fn for_run(seed: u64, run: usize, n_links: usize, ranges: &Ranges) -> Draw {
         let rng = |s: Stream| SplitMix64::for_run(seed, run, s as u64);
         let mut mass = rng(Stream::Mass);

@@ -170,9 +170,9 @@ impl Metric {
     }
 }
 
-/// One run: its sample and the metrics of every law, in the study's law order.
+/// One run of a study: its draw and the metrics of every law, in the study's law order.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RunResult {
+pub struct StudyRun {
     pub draw: Draw,
     pub metrics: Vec<RunMetrics>,
 }
@@ -199,7 +199,7 @@ pub struct Study {
     planned_runs: usize,
     ranges: Ranges,
     laws: Vec<String>,
-    runs: Vec<RunResult>,
+    runs: Vec<StudyRun>,
 }
 
 impl Study {
@@ -207,13 +207,13 @@ impl Study {
     /// runs (more than `runs.len()` if it was interrupted) seeded by `seed`, drawn from `ranges`,
     /// with the laws `laws` in the order of every table and figure. Refuses no law, an empty or
     /// repeated law name, a run with another number of metrics than laws, two runs of one index,
-    /// samples of different numbers of links, or more runs than planned.
+    /// draws of different numbers of links, or more runs than planned.
     pub fn new(
         seed: u64,
         planned_runs: usize,
         ranges: Ranges,
         laws: Vec<String>,
-        mut runs: Vec<RunResult>,
+        mut runs: Vec<StudyRun>,
     ) -> Result<Study, ReportError> {
         let bad = |m: String| Err(ReportError::Invalid(m));
         if laws.is_empty() {
@@ -252,7 +252,7 @@ impl Study {
             let n = r.draw.mass_scale.len();
             if Some(n) != links || r.draw.initial_offset.len() != n {
                 return bad(format!(
-                    "run {} has a sample of another number of links",
+                    "run {} has a draw of another number of links",
                     r.draw.run
                 ));
             }
@@ -272,7 +272,7 @@ impl Study {
     }
 
     /// The runs, by ascending index.
-    pub fn runs(&self) -> &[RunResult] {
+    pub fn runs(&self) -> &[StudyRun] {
         &self.runs
     }
 
@@ -287,7 +287,7 @@ impl Study {
         summarize(&self.values(law, m))
     }
 
-    /// The number of links of the samples (0 for no runs).
+    /// The number of links of the draws (0 for no runs).
     fn links(&self) -> usize {
         self.runs.first().map_or(0, |r| r.draw.mass_scale.len())
     }
@@ -689,7 +689,7 @@ mod tests {
                 } else {
                     metrics(0.1 * x)
                 };
-                RunResult {
+                StudyRun {
                     draw: Draw::for_run(5, k, 2, &r),
                     metrics: vec![fast, metrics(x), RunMetrics::diverged()],
                 }
@@ -805,7 +805,7 @@ mod tests {
             10,
             r.clone(),
             vec!["a".into()],
-            vec![RunResult {
+            vec![StudyRun {
                 draw: Draw::for_run(1, 0, 2, &r),
                 metrics: vec![metrics(1.0)],
             }],
@@ -819,7 +819,7 @@ mod tests {
     #[test]
     fn inconsistent_results_are_refused() {
         let r = Ranges::default();
-        let run = |k, n| RunResult {
+        let run = |k, n| StudyRun {
             draw: Draw::for_run(1, k, 2, &r),
             metrics: vec![metrics(1.0); n],
         };
@@ -888,7 +888,7 @@ mod tests {
             1,
             r.clone(),
             vec!["a".into()],
-            vec![RunResult {
+            vec![StudyRun {
                 draw: Draw::for_run(1, 0, 2, &r),
                 metrics: vec![RunMetrics::diverged()],
             }],

@@ -435,7 +435,7 @@ impl RobotConfig {
         NumericSource::mechanical(self.model(), self.reference().clone(), &self.design(), 0.0)
     }
 
-    /// [`RobotConfig::gain_source`] behind the trait object the run loops take (made here, so
+    /// [`RobotConfig::gain_source`] behind the trait object the run loop takes (made here, so
     /// that the trait's methods are compiled once, in this crate).
     pub fn boxed_gain_source(&self) -> Result<Box<dyn GainSource + Sync>, GainError> {
         Ok(Box::new(self.gain_source()?))
