@@ -10,6 +10,9 @@
 //! - [`ContinuousSmc`]: continuous sliding mode (33)–(41), optional boundary layer;
 //! - [`DiscreteSmc`]: discrete sliding mode (42)–(52) with its zero-order hold and sample clock.
 //!
+//! and the state and disturbance estimate a law can run on instead of a differentiated encoder
+//! ([`Eso`]: an extended-state observer on A(t), B(t), from measured positions only).
+//!
 //! The equations, their units and the paper's errata are in the repository's
 //! `docs/conventions.md`.
 //!
@@ -48,6 +51,7 @@ extern crate alloc;
 
 pub mod continuous;
 pub mod discrete;
+pub mod estimator;
 pub mod float;
 pub mod gains;
 pub mod law;
@@ -55,6 +59,7 @@ pub mod pole_placement;
 
 pub use continuous::{ContinuousChannel, ContinuousSmc};
 pub use discrete::{DiscreteChannel, DiscreteSmc, SampleClock};
+pub use estimator::{Eso, EsoChannel, EstimatorError, ModelView};
 pub use float::Float;
 pub use gains::GainsView;
 pub use law::{sat, sgn, Law, LawError, Output};

@@ -90,14 +90,18 @@ impl<W> Feedback<W> {
                 *r0 = (l11 * rhs[0] - l01 * rhs[1]) / det;
                 *r1 = (l00 * rhs[1] - l10 * rhs[0]) / det;
             }
-            _ => solve_pivoted(g.lambda_values(), self.lu.as_mut(), du),
+            _ => {
+                let lu = self.lu.as_mut();
+                lu.copy_from_slice(g.lambda_values());
+                solve_pivoted(lu, du);
+            }
         }
     }
 }
 
-/// Solves Λ y = r in place (r ← y) by Gaussian elimination with partial pivoting on `lu`, a
-/// copy of the row-major m × m Λ.
-fn solve_pivoted<R: Float>(lambda: &[R], lu: &mut [R], r: &mut [R]) {
+/// Solves X y = r in place (r ← y) by Gaussian elimination with partial pivoting on `lu`, the
+/// row-major m × m X (overwritten by its factors): Λ here, M̂⁻¹ in the estimator.
+pub(crate) fn solve_pivoted<R: Float>(lu: &mut [R], r: &mut [R]) {
     let m = r.len();
     assert_eq!(
         lu.len(),
@@ -105,7 +109,6 @@ fn solve_pivoted<R: Float>(lambda: &[R], lu: &mut [R], r: &mut [R]) {
         "Λ workspace of {} values for m = {m}",
         lu.len()
     );
-    lu.copy_from_slice(lambda);
     for c in 0..m {
         // The largest |entry| of column c on or below the diagonal becomes the pivot.
         let p = (c + 1..m).fold(c, |p, i| {

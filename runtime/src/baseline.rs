@@ -238,6 +238,11 @@ impl<P: Mechanical<f64>, R: JointReference<f64>> Law for Baseline<P, R> {
     fn name(&self) -> &'static str {
         self.kind.name()
     }
+
+    /// A baseline takes the observer's state, not its d̂.
+    fn compensated(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]

@@ -230,6 +230,11 @@ impl Gains {
         &self.d
     }
 
+    /// The lower blocks of A and B as the estimator of `tvsmc-controller` reads them.
+    pub fn model(&self) -> tvsmc_controller::ModelView<'_, f64> {
+        tvsmc_controller::ModelView::new(self.m, &self.a, &self.b)
+    }
+
     /// T, D and Λ as the laws of `tvsmc-controller` read them.
     pub fn view(&self) -> tvsmc_controller::GainsView<'_, f64> {
         tvsmc_controller::GainsView::new(self.n, self.m, &self.t, &self.d, &self.lambda)

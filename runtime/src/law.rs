@@ -84,6 +84,12 @@ pub trait Law {
     fn output(&self) -> LawOutput {
         LawOutput::new(self.channels())
     }
+    /// Whether the run subtracts an observer's disturbance estimate d̂ from this law's Δu
+    /// (`[estimator] compensate`): the tvsmc laws do; a baseline is run as engineers run it, on
+    /// the observer's state but without d̂.
+    fn compensated(&self) -> bool {
+        true
+    }
 }
 
 impl<L: tvsmc_controller::Law<f64>> Law for L {

@@ -1,13 +1,103 @@
-//! The measurement model: what a controller sees of the plant at each control tick, in one place
-//! for every run ([`Measurement`], applied by [`Sensor`] and [`Delay`] in `crate::run`). An
-//! encoder of finitely many counts per revolution on each revolute joint ([`quantize`]; a
-//! prismatic joint is measured exactly), the rate estimated from the quantized angles by a
-//! backward difference ([`backward_difference`]) and a first-order filter ([`low_pass`]), both in
-//! [`VelocityEstimator`], and one control tick of delay between measurement and torque. Its
-//! defaults and why are the `[study]` table's ([`crate::config::study`]).
+//! The measurement chain: what a controller sees of the plant at each control tick, in one place
+//! for every run and every law ([`Measurement`], applied by [`Sensor`], [`Observer`] and
+//! [`Delay`] in `crate::run`).
+//!
+//! - **Sensing** ([`Measurement`], a study's realism): an encoder of finitely many counts per
+//!   revolution on each revolute joint ([`quantize`]; a prismatic joint is measured exactly) and
+//!   one control tick of delay between measurement and torque. Its defaults and why are the
+//!   `[study]` table's ([`crate::config::study`]).
+//! - **Estimation** ([`Estimation`], the config's `[estimator]`): the law sees either the measured
+//!   angles and, with an encoder, the rate estimated from them by a backward difference
+//!   ([`backward_difference`]) and a first-order filter ([`low_pass`]), both in
+//!   [`VelocityEstimator`] ([`Estimation::Direct`]); or the state and the lumped disturbance the
+//!   extended-state observer of `tvsmc_controller::estimator` estimates from the measured angles,
+//!   the gains' A(t), B(t) and the input applied at the previous tick
+//!   ([`Estimation::Observer`]), optionally with τ reduced by d̂.
 
+use crate::gains::Gains;
 use crate::plant::JointKind;
 use std::f64::consts::TAU;
+use tvsmc_controller::{Eso, EsoChannel, EstimatorError};
+
+/// How the law's Δx is formed from what is measured (`[estimator]`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Estimation {
+    /// The measured angles and their filtered backward difference (the exact state without an
+    /// encoder): `kind = "none"`.
+    #[default]
+    Direct,
+    /// The extended-state observer on the measured angles (`kind = "eso"`): bandwidth ω₀ per
+    /// joint, rad/s; `compensate`: the applied input is reduced by the estimated disturbance d̂.
+    Observer {
+        bandwidth: Vec<f64>,
+        compensate: bool,
+    },
+}
+
+/// The observer of a run and its buffers: Δx̂ and d̂ from the measured Δq and the input applied
+/// since the previous tick.
+#[derive(Clone, Debug)]
+pub struct Observer {
+    eso: Eso<Vec<EsoChannel<f64>>, Vec<f64>>,
+    compensate: bool,
+    /// d̂ (N·m or N), the measured Δq, and Δu applied since the previous tick beyond the
+    /// feed-forward u* (+ F̂ sgn q̇*) (n each).
+    d_hat: Vec<f64>,
+    dq: Vec<f64>,
+    applied: Vec<f64>,
+}
+
+impl Observer {
+    /// The observer of `estimation` for n joints ticking every `period` s (`None` for
+    /// [`Estimation::Direct`]), its rate estimate starting at `dqd0` (n values).
+    pub fn new(
+        estimation: &Estimation,
+        dqd0: &[f64],
+        period: f64,
+    ) -> Result<Option<Self>, EstimatorError> {
+        let Estimation::Observer {
+            bandwidth,
+            compensate,
+        } = estimation
+        else {
+            return Ok(None);
+        };
+        let n = bandwidth.len();
+        let mut eso = Eso::from_slice(bandwidth, period)?;
+        eso.reset(dqd0);
+        Ok(Some(Observer {
+            eso,
+            compensate: *compensate,
+            d_hat: vec![0.0; n],
+            dq: vec![0.0; n],
+            applied: vec![0.0; n],
+        }))
+    }
+
+    /// One tick at t: the measured Δq is `measured(i)` for joint i; writes Δx̂ into `dx` (2n).
+    pub fn update(&mut self, t: f64, g: &Gains, measured: impl Fn(usize) -> f64, dx: &mut [f64]) {
+        for (i, dq) in self.dq.iter_mut().enumerate() {
+            *dq = measured(i);
+        }
+        let model = g.model();
+        self.eso
+            .update(t, &model, &self.dq, &self.applied, dx, &mut self.d_hat);
+    }
+
+    /// The compensation subtracted from the law's Δu: d̂ when `compensate`, else `None`.
+    pub fn compensation(&self) -> Option<&[f64]> {
+        self.compensate.then_some(&self.d_hat[..])
+    }
+
+    /// Records Δu_i = `beyond(i)` as applied over the coming period: τ_i (after the limit and the
+    /// delay) less the feed-forward, u*_i and the friction feed-forward F̂_i sgn q̇*_i, so that d̂
+    /// estimates what the feed-forward leaves.
+    pub fn applied(&mut self, beyond: impl Fn(usize) -> f64) {
+        for (i, a) in self.applied.iter_mut().enumerate() {
+            *a = beyond(i);
+        }
+    }
+}
 
 /// How a run's controller sees the plant (a robustness study's realism; `None` in a run: the
 /// exact state, at once).
@@ -61,7 +151,7 @@ impl Sensor {
     }
 
     /// Joint i's position as measured.
-    fn position(&self, i: usize, q: f64) -> f64 {
+    pub fn position(&self, i: usize, q: f64) -> f64 {
         if self.revolute[i] {
             quantize(q, self.counts)
         } else {

@@ -98,6 +98,7 @@ fn baselines_track_the_nominal_panda() {
             max_angle_error: 1.0,
             max_rate: 50.0,
             disturbance: Vec::new(),
+            estimator: Default::default(),
         },
     };
     let model = robot.chain.model::<f64>();

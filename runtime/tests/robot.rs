@@ -95,6 +95,7 @@ fn run(duration: f64) -> RobotRun {
             max_angle_error: 1.0,
             max_rate: 50.0,
             disturbance: Vec::new(),
+            estimator: Default::default(),
         },
     }
 }

@@ -17,6 +17,7 @@
 //! rad, rad/s, N·m).
 
 mod error;
+pub mod estimator;
 mod law;
 pub mod robot;
 pub mod study;
@@ -45,6 +46,8 @@ pub struct Config {
     pub pole_placement: PolePlacementSection,
     pub sliding: SlidingSection,
     pub feedforward: FeedforwardSection,
+    /// How the law sees the state (`[estimator]`; default: as measured).
+    pub estimator: estimator::EstimatorSection,
     pub simulation: SimulationSection,
     /// Input disturbance: the sum of these components, added to τ at the plant.
     pub disturbance: Vec<DisturbanceComponent>,
@@ -302,6 +305,7 @@ impl Default for Config {
             pole_placement: PolePlacementSection::default(),
             sliding: SlidingSection::default(),
             feedforward: FeedforwardSection::default(),
+            estimator: Default::default(),
             simulation: SimulationSection::default(),
             disturbance: Vec::new(),
             study: Default::default(),
@@ -463,7 +467,14 @@ impl Config {
     /// the error names the field. The rules are listed in [`validate`].
     pub fn validate(&self) -> Result<(), ConfigError> {
         validate::config(self, self.horizon())?;
+        self.estimation()?;
         self.study.validate()
+    }
+
+    /// The run's `[estimator]`, resolved against the pole placement and the control period.
+    pub fn estimation(&self) -> Result<crate::measurement::Estimation, ConfigError> {
+        self.estimator
+            .resolve(&self.pole_placement.alpha, self.simulation.control_period)
     }
 
     /// The time span a simulation uses the reference over: [0, min(duration, period)] covers
@@ -530,6 +541,11 @@ sample_period = 0.01        # Ts of the discrete law (zero-order hold on v), s; 
 
 [feedforward]
 friction = false            # add the model's Coulomb friction D(thd*) to the applied torque
+
+[estimator]                 # how the law sees the state from the measured angles
+kind = "none"               # "none": as measured (a study's encoder: rates by backward difference); "eso": extended-state observer on A(t), B(t)
+# bandwidth = [50.0, 50.0]  # eso: observer bandwidth omega0 per joint, rad/s (default 5 x the fastest pole-placement pole); < 0.5 / control_period
+compensate = true           # eso: subtract the estimated disturbance d^ (N m) from tau
 
 [simulation]
 duration = 20.0             # simulated time, s

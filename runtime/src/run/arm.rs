@@ -21,10 +21,10 @@ pub struct Realism {
     pub measurement: Measurement,
 }
 
-/// The run of `config` (assumed validated).
-pub fn spec(config: &Config) -> RunSpec {
+/// The run of `config` (validated first for its `[estimator]`).
+pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
     let sim = &config.simulation;
-    RunSpec {
+    Ok(RunSpec {
         name: config.scenario.name.clone(),
         joints: vec!["joint1".into(), "joint2".into()],
         friction_feedforward: config
@@ -44,7 +44,8 @@ pub fn spec(config: &Config) -> RunSpec {
             .iter()
             .map(JointDisturbance::from)
             .collect(),
-    }
+        estimator: config.estimation()?,
+    })
 }
 
 /// Runs `config` (validated first) with the gains from `gains`; the rows of every tick.
@@ -96,7 +97,7 @@ fn simulate_in(
     let mut arm = Arm::new(config.plant_params(), config.simulation.stick_velocity)
         .with_viscous(realism.map_or([0.0; 2], |r| r.viscous));
     super::simulate(
-        &spec(config),
+        &spec(config)?,
         &mut arm,
         &Target::Circle(config.circle()),
         gains,

@@ -3,13 +3,15 @@
 //!
 //! x(0) = `initial_state`, or x*(0) + `initial_offset`. At every control tick t_k = k·Tc:
 //! 1. the gains at t_k ([`GainSource::gains_into`]): x*(t_k), u*(t_k), …;
-//! 2. Δx = x − x*(t_k), or as measured ([`Sensor`]: quantized angles, estimated rates);
-//! 3. Δu and σ from the law;
+//! 2. Δx = x − x*(t_k), or as measured ([`Sensor`]: quantized angles, estimated rates), or as
+//!    the [`Observer`] estimates it from the measured angles (`[estimator]`);
+//! 3. Δu and σ from the law, less the observer's d̂ when it compensates (a tvsmc law; a
+//!    baseline gets the observer's state only);
 //! 4. the applied input τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction feed-forward),
 //!    clipped to ±`torque_limit`_i if configured (each clipped tick and joint is counted;
 //!    [`applied_input`]), and with a [`Delay`] the previous tick's τ applied instead;
 //! 5. one row recorded ([`Recording`]): the true state, the reference, the task points (the
-//!    plant's at q, the [`Target`]'s), τ as applied, Δu as the law computed it (before
+//!    plant's at q, the [`Target`]'s), τ as applied, Δu as the law computed it less d̂ (before
 //!    clipping), σ and d(t);
 //! 6. `control_period / step` RK4 steps of the plant ([`Rk4`]) with τ held and the disturbance
 //!    d(t) ([`disturbance_into`]) evaluated at every stage time.
@@ -27,7 +29,7 @@ use crate::config::ConfigError;
 use crate::disturbance::{disturbance_into, JointDisturbance};
 use crate::gains::{GainError, GainSource, Gains};
 use crate::law::{sgn, Law, LawError};
-use crate::measurement::{Delay, Measurement, Sensor};
+use crate::measurement::{Delay, Estimation, Measurement, Observer, Sensor};
 use crate::plant::rk4::Rk4;
 use crate::plant::{JointKind, Plant};
 use crate::recording::{Columns, Recording, Row};
@@ -41,6 +43,8 @@ pub enum RunError {
     Config(#[from] ConfigError),
     #[error("{0}")]
     Law(#[from] LawError),
+    #[error("{0}")]
+    Estimator(#[from] tvsmc_controller::EstimatorError),
     #[error("gains failed at t = {t} s: {source}")]
     Gains { t: f64, source: GainError },
     #[error("simulation produced a non-finite {quantity} at t = {t} s")]
@@ -94,6 +98,8 @@ pub struct RunSpec {
     /// Stop when |q̇_i| exceeds this (rad/s or m/s).
     pub max_rate: f64,
     pub disturbance: Vec<JointDisturbance>,
+    /// How the law's Δx is formed from what is measured (`[estimator]`).
+    pub estimator: Estimation,
 }
 
 impl RunSpec {
@@ -160,10 +166,14 @@ pub fn applied_input(
     feedforward: Option<&[f64]>,
     limit: Option<&[f64]>,
 ) -> (f64, bool) {
-    let ff = feedforward.map_or(0.0, |f| f[i] * sgn(qd_ref[i]));
-    let raw = us[i] + du[i] + ff;
+    let raw = us[i] + du[i] + friction_feedforward(i, qd_ref, feedforward);
     let tau = limit.map_or(raw, |l| raw.clamp(-l[i], l[i]));
     (tau, tau != raw)
+}
+
+/// The friction feed-forward of joint i, F̂_i sgn q̇*_i (0 without one).
+pub fn friction_feedforward(i: usize, qd_ref: &[f64], feedforward: Option<&[f64]>) -> f64 {
+    feedforward.map_or(0.0, |f| f[i] * sgn(qd_ref[i]))
 }
 
 /// The first non-finite value of `v`, named `prefix{i}{suffix}` with i from 1.
@@ -257,6 +267,9 @@ pub fn simulate<P: Plant>(
     };
     assert_eq!(x.len(), 2 * n, "initial_state: 2n values");
     let mut sensor = Sensor::new(measurement, &kinds, &x, tc);
+    let dqd0: Vec<f64> = (n..2 * n).map(|i| x[i] - g.xs()[i]).collect();
+    let mut observer = Observer::new(&spec.estimator, &dqd0, tc)?;
+    let mut compensated = vec![0.0; n];
     let mut delay = measurement.is_some_and(|m| m.delay).then(Delay::default);
     for k in 0..=ticks {
         let t = tick_time(k, tc);
@@ -294,17 +307,31 @@ pub fn simulate<P: Plant>(
                 });
             }
         }
-        if let Some(sensor) = &mut sensor {
-            sensor.error(&x, xs, &mut dx);
+        match (&mut observer, &mut sensor) {
+            (Some(o), Some(s)) => o.update(t, &g, |i| s.position(i, x[i]) - xs[i], &mut dx),
+            (Some(o), None) => o.update(t, &g, |i| x[i] - xs[i], &mut dx),
+            (None, Some(s)) => s.error(&x, xs, &mut dx),
+            (None, None) => {}
         }
         law.control(t, &g, &dx, &mut out);
         check_finite(t, &out.du, "du", "")?;
         check_finite(t, &out.sigma, "sigma", "")?;
+        let compensation = observer.as_ref().and_then(Observer::compensation);
+        let du: &[f64] = match compensation.filter(|_| law.compensated()) {
+            Some(d_hat) => {
+                for i in 0..n {
+                    compensated[i] = out.du[i] - d_hat[i];
+                }
+                check_finite(t, &compensated, "du", "")?;
+                &compensated
+            }
+            None => &out.du,
+        };
         for i in 0..n {
             let clipped;
             (tau[i], clipped) = applied_input(
                 i,
-                (us, &out.du),
+                (us, du),
                 &xs[n..],
                 spec.friction_feedforward.as_deref(),
                 spec.torque_limit.as_deref(),
@@ -314,6 +341,10 @@ pub fn simulate<P: Plant>(
         check_finite(t, &tau, "tau", "")?;
         if let Some(delay) = &mut delay {
             delay.apply(&mut tau);
+        }
+        if let Some(o) = &mut observer {
+            let ff = spec.friction_feedforward.as_deref();
+            o.applied(|i| tau[i] - us[i] - friction_feedforward(i, &xs[n..], ff));
         }
         disturbance_into(&spec.disturbance, t, &mut dist);
         let (q, qd) = x.split_at(n);
@@ -329,7 +360,7 @@ pub fn simulate<P: Plant>(
             point: &point,
             point_ref: &point_ref,
             tau: &tau,
-            du: &out.du,
+            du,
             sigma: &out.sigma,
             dist: &dist,
         });

@@ -3,6 +3,8 @@
 //! limits, the torque limits and the initial offset, each with the rule behind it.
 
 use super::*;
+use crate::config::estimator::{EstimatorKind, EstimatorSection};
+use crate::measurement::Estimation;
 
 /// The position range assumed for a joint without both limits, as a half-range: π rad (a turn)
 /// for a revolute joint, 0.5 m for a prismatic one.
@@ -154,6 +156,15 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
     let design_armature: Vec<f64> = run.design.links.iter().map(|l| l.armature).collect();
     let friction: Vec<f64> = joints.iter().map(|j| j.friction).collect();
     let alpha: Vec<String> = c.alpha.iter().map(|a| list(a)).collect();
+    let eso_default = match (EstimatorSection {
+        kind: EstimatorKind::Eso,
+        ..EstimatorSection::default()
+    })
+    .resolve(&c.alpha, run.spec.control_period)
+    {
+        Ok(Estimation::Observer { bandwidth, .. }) => bandwidth,
+        _ => Vec::new(),
+    };
     let limit = run
         .spec
         .torque_limit
@@ -187,7 +198,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             opt(j.effort),
         ));
     }
-    let sections: [(&str, Vec<(String, String)>); 8] = [
+    let sections: [(&str, Vec<(String, String)>); 9] = [
         (
             "[robot]                          # the design model the gains come from",
             vec![
@@ -292,6 +303,23 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                 "friction = false".into(),
                 "add the model's Coulomb friction F sgn(qd*) ([robot] coulomb) to tau".into(),
             )],
+        ),
+        (
+            "[estimator]",
+            vec![
+                (
+                    "kind = \"none\"".into(),
+                    "how the law sees the state: \"none\" = as measured; \"eso\" = extended-state observer on A(t), B(t) from the angles".into(),
+                ),
+                (
+                    format!("# bandwidth = {}", list(&eso_default)),
+                    "eso: observer bandwidth per joint, rad/s (default 5 x the fastest pole-placement pole); < 0.5 / control_period".into(),
+                ),
+                (
+                    "compensate = true".into(),
+                    "eso: subtract the estimated disturbance d^ (N m) from tau".into(),
+                ),
+            ],
         ),
         (
             "[simulation]",

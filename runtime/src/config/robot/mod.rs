@@ -135,6 +135,8 @@ pub struct RobotFile {
     #[serde(default)]
     pub feedforward: FeedforwardSection,
     #[serde(default)]
+    pub estimator: super::estimator::EstimatorSection,
+    #[serde(default)]
     pub simulation: RobotSimulationSection,
     #[serde(default)]
     pub disturbance: Vec<JointDisturbanceComponent>,

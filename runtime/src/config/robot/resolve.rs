@@ -41,6 +41,7 @@ impl RobotFile {
             sliding,
             plant,
             feedforward,
+            estimator,
             simulation: sim,
             disturbance,
             study,
@@ -102,6 +103,7 @@ impl RobotFile {
             sample_period: s.sample_period,
         };
         sliding_gains(&sliding.gains(), &alpha)?;
+        let estimator = estimator.resolve(&alpha, sim.control_period)?;
 
         timing(
             sim.duration,
@@ -213,6 +215,7 @@ impl RobotFile {
                     max_angle_error: sim.max_angle_error,
                     max_rate: sim.max_rate,
                     disturbance,
+                    estimator,
                 },
             },
             joints: robot.joints,
