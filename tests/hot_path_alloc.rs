@@ -113,10 +113,17 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
         let c = Config::default();
         GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap()
     };
-    for name in ["s1-pp-csmc", "s3-pp-dsmc-dist"] {
+    for (name, observer) in [
+        ("s1-pp-csmc", false),
+        ("s3-pp-dsmc-dist", false),
+        ("s3-pp-dsmc-dist", true),
+    ] {
         let run = |duration: f64| {
             let mut c = scenario(name);
             c.simulation.duration = duration;
+            if observer {
+                c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+            }
             // `simulate` validates the config first, and validation samples the trajectory over
             // the run (a list that grows with it): not part of the loop, so not counted.
             let validation = allocations(|| c.validate().unwrap());
@@ -125,7 +132,10 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
             }) - validation
         };
         let (short, long) = (run(0.2), run(1.0));
-        assert_eq!(short, long, "{name}: 0.2 s of simulation vs 1 s");
+        assert_eq!(
+            short, long,
+            "{name} (observer: {observer}): 0.2 s of simulation vs 1 s"
+        );
     }
 }
 
