@@ -113,16 +113,24 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
         let c = Config::default();
         GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap()
     };
-    for (name, observer) in [
-        ("s1-pp-csmc", false),
-        ("s3-pp-dsmc-dist", false),
-        ("s3-pp-dsmc-dist", true),
+    use tvsmc_runtime::config::LawKind;
+    // The super-twisting law with the observer and the saturation-aware window: every part of
+    // the loop issue 21 added.
+    for (name, observer, twisting) in [
+        ("s1-pp-csmc", false, false),
+        ("s3-pp-dsmc-dist", false, false),
+        ("s3-pp-dsmc-dist", true, false),
+        ("s3-pp-dsmc-dist", true, true),
     ] {
         let run = |duration: f64| {
             let mut c = scenario(name);
             c.simulation.duration = duration;
             if observer {
                 c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+            }
+            if twisting {
+                c.sliding.law = LawKind::SuperTwisting;
+                c.sliding.saturation_aware = true;
             }
             // `simulate` validates the config first, and validation samples the trajectory over
             // the run (a list that grows with it): not part of the loop, so not counted.
@@ -134,7 +142,7 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
         let (short, long) = (run(0.2), run(1.0));
         assert_eq!(
             short, long,
-            "{name} (observer: {observer}): 0.2 s of simulation vs 1 s"
+            "{name} (observer: {observer}, super-twisting: {twisting}): 0.2 s of simulation vs 1 s"
         );
     }
 }

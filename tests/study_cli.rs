@@ -78,9 +78,16 @@ fn a_tiny_study_is_reproducible_for_any_thread_count() {
     assert_eq!(a, b, "same seed, 2 threads vs 1: the files differ");
     let runs =
         String::from_utf8(a.iter().find(|(n, _)| n == "runs.csv").unwrap().1.clone()).unwrap();
-    // 4 runs × 6 laws, every law named, no NaN printed.
-    assert_eq!(runs.lines().count(), 1 + 4 * 6, "{runs}");
-    for law in ["pp_discrete_smc", "computed_torque", "slotine_li", "pid"] {
+    // 4 runs × every law, each named, no NaN printed.
+    let laws = tvsmc_runtime::study::run::LAWS.len();
+    assert_eq!(runs.lines().count(), 1 + 4 * laws, "{runs}");
+    for law in [
+        "pp_discrete_smc",
+        "pp_super_twisting",
+        "computed_torque",
+        "slotine_li",
+        "pid",
+    ] {
         assert_eq!(runs.matches(&format!(",{law},")).count(), 4, "{law}");
     }
     assert!(!runs.to_lowercase().contains("nan"), "{runs}");

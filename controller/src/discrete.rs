@@ -19,7 +19,7 @@
 
 use crate::float::Float;
 use crate::gains::GainsView;
-use crate::law::{check_sizes, Law, LawError, Output};
+use crate::law::{check_sizes, Law, LawError, Limits, Output};
 use crate::pole_placement::{a_star, omega_channel, Feedback, Square};
 
 type M3 = [[f64; 3]; 3];
@@ -94,6 +94,8 @@ pub struct DiscreteChannel<R> {
     sg: R,
     /// v_i held since the last sample instant.
     held: R,
+    /// Δu_i of the full reaching step while a sample instant is limited ([`limit_reaching`]).
+    scratch: R,
 }
 
 impl<R: Float> DiscreteChannel<R> {
@@ -125,6 +127,7 @@ impl<R: Float> DiscreteChannel<R> {
             s,
             sg: s[0] * gamma[0] + s[1] * gamma[1],
             held: R::ZERO,
+            scratch: R::ZERO,
         })
     }
 
@@ -136,6 +139,7 @@ impl<R: Float> DiscreteChannel<R> {
         s: [R::ZERO; 2],
         sg: R::ZERO,
         held: R::ZERO,
+        scratch: R::ZERO,
     };
 
     /// σ_i = S_iᵀ ω_i.
@@ -150,13 +154,29 @@ impl<R: Float> DiscreteChannel<R> {
 
     /// [`DiscreteChannel::law`] with σ_i = S_iᵀ ω_i already formed.
     fn law_at(&self, w: [R; 2], sigma: R) -> R {
+        -(self.drift(w) + self.eta * sigma) / self.sg
+    }
+
+    /// S_iᵀ(Φ_i − I)ω_i: how much σ_i moves in one sample period with v_i = 0.
+    fn drift(&self, w: [R; 2]) -> R {
         let (s, f) = (self.s, self.phi);
         let fw = [
             f[0][0] * w[0] + f[0][1] * w[1] - w[0],
             f[1][0] * w[0] + f[1][1] * w[1] - w[1],
         ];
-        let sfw = s[0] * fw[0] + s[1] * fw[1];
-        -(sfw + self.eta * sigma) / self.sg
+        s[0] * fw[0] + s[1] * fw[1]
+    }
+
+    /// The v_i that holds σ_i where it is over the next sample period on the nominal system,
+    /// −(S_iᵀΓ_i)⁻¹ S_iᵀ(Φ_i − I)ω_i (the law with η = 0: no reaching).
+    pub(crate) fn hold(&self, w: [R; 2]) -> R {
+        -self.drift(w) / self.sg
+    }
+
+    /// The v_i that takes σ_i from `sigma` to `next` over the next sample period on the nominal
+    /// system: (S_iᵀΓ_i)⁻¹[next − σ_i − S_iᵀ(Φ_i − I)ω_i].
+    pub(crate) fn toward(&self, w: [R; 2], sigma: R, next: R) -> R {
+        (next - sigma - self.drift(w)) / self.sg
     }
 
     /// The surface S_i in ω coordinates (scaled so that `S_i[1] = 1`).
@@ -303,6 +323,45 @@ impl<R: Float> DiscreteSmc<alloc::vec::Vec<DiscreteChannel<R>>, alloc::vec::Vec<
     }
 }
 
+impl<C, W> DiscreteSmc<C, W> {
+    /// One tick, the reaching step limited at a sample instant when `limits` are given.
+    fn step<R: Float>(
+        &mut self,
+        t: f64,
+        g: &GainsView<'_, R>,
+        dx: &[R],
+        limits: Option<&Limits<'_, R>>,
+        mut out: Output<'_, R>,
+    ) where
+        C: AsMut<[DiscreteChannel<R>]>,
+        W: AsMut<[R]>,
+    {
+        let channels = self.channels.as_mut();
+        check_sizes(channels.len(), g, dx, &out);
+        let sample = self.clock.tick(t);
+        for (i, c) in channels.iter_mut().enumerate() {
+            let w = omega_channel(g, dx, i);
+            let sigma = c.sigma(w);
+            if sample {
+                c.held = c.law_at(w, sigma);
+                if limits.is_some() {
+                    out.v[i] = c.hold(w);
+                }
+            }
+            if !(sample && limits.is_some()) {
+                out.v[i] = c.held;
+            }
+            out.sigma[i] = sigma;
+        }
+        match limits.filter(|_| sample) {
+            Some(l) => {
+                limit_reaching(channels, &mut self.feedback, g, dx, l, &mut out);
+            }
+            None => self.feedback.apply(g, dx, out.v, out.du),
+        }
+    }
+}
+
 impl<R: Float, C, W> Law<R> for DiscreteSmc<C, W>
 where
     C: AsRef<[DiscreteChannel<R>]> + AsMut<[DiscreteChannel<R>]>,
@@ -312,19 +371,17 @@ where
         self.channels.as_ref().len()
     }
     fn control(&mut self, t: f64, g: &GainsView<'_, R>, dx: &[R], out: Output<'_, R>) {
-        let channels = self.channels.as_mut();
-        check_sizes(channels.len(), g, dx, &out);
-        let sample = self.clock.tick(t);
-        for (i, c) in channels.iter_mut().enumerate() {
-            let w = omega_channel(g, dx, i);
-            let sigma = c.sigma(w);
-            if sample {
-                c.held = c.law_at(w, sigma);
-            }
-            out.v[i] = c.held;
-            out.sigma[i] = sigma;
-        }
-        self.feedback.apply(g, dx, out.v, out.du);
+        self.step(t, g, dx, None, out);
+    }
+    fn control_within(
+        &mut self,
+        t: f64,
+        g: &GainsView<'_, R>,
+        dx: &[R],
+        limits: &Limits<'_, R>,
+        out: Output<'_, R>,
+    ) {
+        self.step(t, g, dx, Some(limits), out);
     }
     fn reset(&mut self) {
         self.clock.reset();
@@ -334,5 +391,113 @@ where
     }
     fn name(&self) -> &'static str {
         "discrete sliding mode"
+    }
+}
+
+/// A channel whose v is held between sample instants: the held v_i and a scratch value.
+pub(crate) trait Held<R> {
+    /// (held v_i, scratch).
+    fn held_mut(&mut self) -> (&mut R, &mut R);
+}
+
+impl<R> Held<R> for DiscreteChannel<R> {
+    fn held_mut(&mut self) -> (&mut R, &mut R) {
+        (&mut self.held, &mut self.scratch)
+    }
+}
+
+/// The saturation-aware sample instant: on entry `out.v` holds v0 (no reaching: σ held) and
+/// each channel's held v the full reaching step v1; on exit both hold v0 + κ(v1 − v0) and
+/// `out.du` its Δu, with κ ∈ [0, 1] the largest fraction of the step that keeps every Δu_i
+/// within `limits` ([`Limits::fraction`]; one κ for all channels, so the step keeps its
+/// direction). κ = 1 gives Δu of v1 exactly, as the law without limits. Returns κ.
+pub(crate) fn limit_reaching<R: Float, C: Held<R>, W: AsMut<[R]>>(
+    channels: &mut [C],
+    feedback: &mut Feedback<W>,
+    g: &GainsView<'_, R>,
+    dx: &[R],
+    limits: &Limits<'_, R>,
+    out: &mut Output<'_, R>,
+) -> R {
+    let m = channels.len();
+    assert!(
+        limits.lo.len() == m && limits.hi.len() == m,
+        "limits sized for {m} channels"
+    );
+    feedback.apply(g, dx, out.v, out.du);
+    for (i, c) in channels.iter_mut().enumerate() {
+        let (held, scratch) = c.held_mut();
+        *scratch = out.du[i];
+        core::mem::swap(held, &mut out.v[i]);
+    }
+    // out.v = v1, held = v0, scratch = Δu0.
+    feedback.apply(g, dx, out.v, out.du);
+    let mut kappa = R::ONE;
+    for (i, c) in channels.iter_mut().enumerate() {
+        let f = limits.fraction(i, *c.held_mut().1, out.du[i]);
+        if f < kappa {
+            kappa = f;
+        }
+    }
+    for (i, c) in channels.iter_mut().enumerate() {
+        let (held, scratch) = c.held_mut();
+        if kappa < R::ONE {
+            out.v[i] = *held + kappa * (out.v[i] - *held);
+            out.du[i] = *scratch + kappa * (out.du[i] - *scratch);
+        }
+        *held = out.v[i];
+    }
+    kappa
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type One = DiscreteSmc<[DiscreteChannel<f64>; 1], Square<f64, 1>>;
+
+    /// One tick of the paper's channel design (η = 1, ξ0 = −0.9, Ts = 10 ms) at t on ω = `w`
+    /// (T = I, D = 0, Λ = 1: Δu = v), limited when `bounds` are given: (Δu, the law).
+    fn tick(t: f64, w: [f64; 2], bounds: Option<(f64, f64)>) -> (f64, One) {
+        let mut law = One::new(&[[100.0, 20.0]], &[-0.9], &[1.0], 0.01).unwrap();
+        let g = GainsView::new(2, 1, &[1.0, 0.0, 0.0, 1.0], &[0.0; 2], &[1.0]);
+        let (mut du, mut v, mut sigma) = ([0.0], [0.0], [0.0]);
+        let out = Output {
+            du: &mut du,
+            v: &mut v,
+            sigma: &mut sigma,
+        };
+        match bounds {
+            Some((lo, hi)) => law.control_within(
+                t,
+                &g,
+                &w,
+                &Limits {
+                    lo: &[lo],
+                    hi: &[hi],
+                },
+                out,
+            ),
+            None => law.control(t, &g, &w, out),
+        }
+        (du[0], law)
+    }
+
+    #[test]
+    fn a_saturation_aware_sample_reduces_eta_to_the_bound() {
+        let w = [-0.0946, 1.0];
+        let (free, law) = tick(0.0, w, None);
+        let hold = law.channel_list()[0].hold(w);
+        assert!(hold.abs() < 0.1 * free.abs(), "{hold}, {free}");
+        // Bounds that do not bind: the law's own Δu, bit for bit.
+        assert_eq!(tick(0.0, w, Some((-1e9, 1e9))).0.to_bits(), free.to_bits());
+        // A bound at half of it: Δu at the bound, the held v is what was applied.
+        let b = 0.5 * free.abs();
+        let (du, law) = tick(0.0, w, Some((-b, b)));
+        assert!((du.abs() - b).abs() < 1e-12 * b, "{du} vs {b}");
+        assert_eq!(law.channel_list()[0].held(), du);
+        // Already past the bound with the step adding to it: no reaching at all (κ = 0).
+        let (du, _) = tick(0.0, w, Some((hold.abs() * 2.0 + 1.0, 1e9)));
+        assert_eq!(du.to_bits(), hold.to_bits());
     }
 }

@@ -31,10 +31,12 @@ pub trait Float:
     fn abs(self) -> Self;
     /// `x.clamp(lo, hi)`, as the primitive's (NaN stays NaN).
     fn clamp(self, lo: Self, hi: Self) -> Self;
+    /// √x (NaN for x < 0).
+    fn sqrt(self) -> Self;
 }
 
 macro_rules! float {
-    ($t:ty, $abs:path) => {
+    ($t:ty, $abs:path, $sqrt:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -50,9 +52,13 @@ macro_rules! float {
             fn clamp(self, lo: Self, hi: Self) -> Self {
                 <$t>::clamp(self, lo, hi)
             }
+            #[inline]
+            fn sqrt(self) -> Self {
+                $sqrt(self)
+            }
         }
     };
 }
 
-float!(f32, libm::fabsf);
-float!(f64, libm::fabs);
+float!(f32, libm::fabsf, libm::sqrtf);
+float!(f64, libm::fabs, libm::sqrt);

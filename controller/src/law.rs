@@ -30,10 +30,63 @@ pub trait Law<R: Float> {
     /// # Panics
     /// When `g` is not (2m, m), `dx` not 2m long or `out` not sized for m.
     fn control(&mut self, t: f64, g: &GainsView<'_, R>, dx: &[R], out: Output<'_, R>);
-    /// Forgets any state (held v, sample clock).
+    /// [`Law::control`] with bounds on this tick's Δu ([`Limits`]: the torque limits less the
+    /// rest of the applied torque). A saturation-aware law (the discrete and super-twisting laws)
+    /// shortens its reaching step at a sample instant so that Δu stays within them, and does not
+    /// integrate while it does; the others ignore them (their Δu is clipped downstream). When
+    /// the bounds do not bind, the result is that of [`Law::control`], bit for bit.
+    ///
+    /// # Panics
+    /// As [`Law::control`], and when `limits` is not sized for m.
+    fn control_within(
+        &mut self,
+        t: f64,
+        g: &GainsView<'_, R>,
+        dx: &[R],
+        limits: &Limits<'_, R>,
+        out: Output<'_, R>,
+    ) {
+        let _ = limits;
+        self.control(t, g, dx, out);
+    }
+    /// Forgets any state (held v, sample clock, integrator).
     fn reset(&mut self);
     /// Short name for reports.
     fn name(&self) -> &'static str;
+}
+
+/// Bounds on one tick's Δu, m values each (N·m for a revolute joint): with torque limits ±τ̄_i
+/// and the rest of the applied torque r_i (u*_i, a friction feed-forward, −d̂_i),
+/// `lo_i = −τ̄_i − r_i` and `hi_i = τ̄_i − r_i`.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits<'a, R> {
+    /// Lower bounds.
+    pub lo: &'a [R],
+    /// Upper bounds.
+    pub hi: &'a [R],
+}
+
+impl<R: Float> Limits<'_, R> {
+    /// The largest κ ∈ [0, 1] for which Δu0_i + κ·(Δu1_i − Δu0_i) does not move further past
+    /// bound i than it is at κ = 0 (κ = 0 when Δu0_i is already past it and the step would add
+    /// to the excess), for channel i.
+    pub fn fraction(&self, i: usize, du0: R, du1: R) -> R {
+        let d = du1 - du0;
+        let k = if d > R::ZERO {
+            (self.hi[i] - du0) / d
+        } else if d < R::ZERO {
+            (self.lo[i] - du0) / d
+        } else {
+            R::ONE
+        };
+        if k >= R::ONE {
+            R::ONE
+        } else if k > R::ZERO {
+            k
+        } else {
+            R::ZERO
+        }
+    }
 }
 
 /// Why a law cannot be built.
@@ -41,6 +94,15 @@ pub trait Law<R: Float> {
 pub enum LawError {
     /// The discrete law's sample period is not finite and positive (s).
     SamplePeriod(f64),
+    /// A super-twisting gain (k1, k2) of a channel is not finite and positive.
+    Gain {
+        /// `"k1"` or `"k2"`.
+        name: &'static str,
+        /// The channel (0-based).
+        channel: usize,
+        /// The value.
+        value: f64,
+    },
     /// The sampled channel is not controllable at Ts: its surface is degenerate.
     Degenerate {
         /// The channel (0-based).
@@ -54,6 +116,14 @@ impl fmt::Display for LawError {
             LawError::SamplePeriod(ts) => {
                 write!(f, "sliding.sample_period: {ts} s must be finite and > 0")
             }
+            LawError::Gain {
+                name,
+                channel,
+                value,
+            } => write!(
+                f,
+                "sliding.{name}[{channel}]: {value} must be finite and > 0"
+            ),
             LawError::Degenerate { channel } => write!(
                 f,
                 "discrete sliding surface of channel {channel} is degenerate (the ZOH system is \

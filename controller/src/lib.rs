@@ -8,7 +8,13 @@
 //!
 //! - [`PolePlacement`]: pole placement only, Δu = −Λ⁻¹DΔx (18);
 //! - [`ContinuousSmc`]: continuous sliding mode (33)–(41), optional boundary layer;
-//! - [`DiscreteSmc`]: discrete sliding mode (42)–(52) with its zero-order hold and sample clock.
+//! - [`DiscreteSmc`]: discrete sliding mode (42)–(52) with its zero-order hold and sample clock;
+//! - [`SuperTwisting`]: super-twisting sliding mode (Levant) on the discrete law's sampled
+//!   surface, implicitly discretized (Acary–Brogliato): continuous v, no chattering from Ts.
+//!
+//! The discrete and super-twisting laws are saturation-aware ([`Law::control_within`]): given
+//! the tick's bounds on Δu ([`Limits`]), they shorten the reaching step instead of leaving it to
+//! the clip, and the super-twisting integrator does not wind up.
 //!
 //! and the state and disturbance estimate a law can run on instead of a differentiated encoder
 //! ([`Eso`]: an extended-state observer on A(t), B(t), from measured positions only).
@@ -56,11 +62,13 @@ pub mod float;
 pub mod gains;
 pub mod law;
 pub mod pole_placement;
+pub mod super_twisting;
 
 pub use continuous::{ContinuousChannel, ContinuousSmc};
 pub use discrete::{DiscreteChannel, DiscreteSmc, SampleClock};
 pub use estimator::{Eso, EsoChannel, EstimatorError, ModelView};
 pub use float::Float;
 pub use gains::GainsView;
-pub use law::{sat, sgn, Law, LawError, Output};
+pub use law::{sat, sgn, Law, LawError, Limits, Output};
 pub use pole_placement::{PolePlacement, Square};
+pub use super_twisting::{Discretization, SuperTwisting, SuperTwistingChannel};

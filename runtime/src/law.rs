@@ -6,6 +6,7 @@
 //! - [`PolePlacement`]: pole placement only, v = 0 (18);
 //! - [`ContinuousSmc`]: continuous sliding mode (33)–(41);
 //! - [`DiscreteSmc`]: discrete sliding mode (42)–(52) with its zero-order hold and sample clock;
+//! - [`SuperTwisting`]: super-twisting sliding mode on the discrete law's sampled surface;
 //! - [`SinglePrecision`]: any of them run in f32 on gains rounded to f32 (what a target running
 //!   the f32 generated code computes), inside the f64 simulator.
 //!
@@ -15,13 +16,19 @@
 //! asks for is decided by the config ([`Config::law`](crate::config::Config::law)), not here.
 
 use crate::gains::Gains;
-pub use tvsmc_controller::{continuous, discrete, pole_placement, sat, sgn, LawError};
-use tvsmc_controller::{ContinuousChannel, DiscreteChannel, GainsView, Output};
+pub use tvsmc_controller::{
+    continuous, discrete, pole_placement, sat, sgn, super_twisting, Discretization, LawError,
+};
+use tvsmc_controller::{
+    ContinuousChannel, DiscreteChannel, GainsView, Limits, Output, SuperTwistingChannel,
+};
 
 /// Continuous sliding mode for m channels chosen at run time (built with `from_slices`).
 pub type ContinuousSmc = tvsmc_controller::ContinuousSmc<Vec<ContinuousChannel<f64>>, Vec<f64>>;
 /// Discrete sliding mode for m channels chosen at run time (built with `from_slices`).
 pub type DiscreteSmc = tvsmc_controller::DiscreteSmc<Vec<DiscreteChannel<f64>>, Vec<f64>>;
+/// Super-twisting sliding mode for m channels chosen at run time (built with `from_slices`).
+pub type SuperTwisting = tvsmc_controller::SuperTwisting<Vec<SuperTwistingChannel<f64>>, Vec<f64>>;
 /// Pole placement only for m channels chosen at run time (built with `with_channels`).
 pub type PolePlacement = tvsmc_controller::PolePlacement<Vec<f64>>;
 
@@ -76,7 +83,22 @@ pub trait Law {
     /// # Panics
     /// When `g` is not (2m, m), `dx` not 2m long or `out` not sized for m.
     fn control(&mut self, t: f64, g: &Gains, dx: &[f64], out: &mut LawOutput);
-    /// Forgets any state (held v, sample clock).
+    /// [`Law::control`] with bounds `(lo, hi)` on this tick's Δu (m values each: the torque
+    /// limits less the rest of the applied torque): a saturation-aware law shortens its reaching
+    /// step to stay within them (`tvsmc_controller::Law::control_within`); the others ignore
+    /// them.
+    fn control_within(
+        &mut self,
+        t: f64,
+        g: &Gains,
+        dx: &[f64],
+        limits: (&[f64], &[f64]),
+        out: &mut LawOutput,
+    ) {
+        let _ = limits;
+        self.control(t, g, dx, out);
+    }
+    /// Forgets any state (held v, sample clock, integrator).
     fn reset(&mut self);
     /// Short name for reports.
     fn name(&self) -> &'static str;
@@ -98,6 +120,17 @@ impl<L: tvsmc_controller::Law<f64>> Law for L {
     }
     fn control(&mut self, t: f64, g: &Gains, dx: &[f64], out: &mut LawOutput) {
         tvsmc_controller::Law::control(self, t, &g.view(), dx, out.as_output());
+    }
+    fn control_within(
+        &mut self,
+        t: f64,
+        g: &Gains,
+        dx: &[f64],
+        (lo, hi): (&[f64], &[f64]),
+        out: &mut LawOutput,
+    ) {
+        let limits = Limits { lo, hi };
+        tvsmc_controller::Law::control_within(self, t, &g.view(), dx, &limits, out.as_output());
     }
     fn reset(&mut self) {
         tvsmc_controller::Law::reset(self);
@@ -122,6 +155,8 @@ pub struct SinglePrecision<L> {
     du: Vec<f32>,
     v: Vec<f32>,
     sigma: Vec<f32>,
+    lo: Vec<f32>,
+    hi: Vec<f32>,
 }
 
 impl<L: tvsmc_controller::Law<f32>> SinglePrecision<L> {
@@ -138,6 +173,56 @@ impl<L: tvsmc_controller::Law<f32>> SinglePrecision<L> {
             du: vec![0.0; m],
             v: vec![0.0; m],
             sigma: vec![0.0; m],
+            lo: vec![0.0; m],
+            hi: vec![0.0; m],
+        }
+    }
+
+    /// The f32 law on the rounded gains and Δx, with rounded bounds on Δu when given; Δu, v
+    /// and σ widened into `out`.
+    fn run(
+        &mut self,
+        t: f64,
+        g: &Gains,
+        dx: &[f64],
+        limits: Option<(&[f64], &[f64])>,
+        out: &mut LawOutput,
+    ) {
+        let (n, m) = g.dims();
+        assert_eq!((n, m), (self.dx.len(), self.du.len()), "gains for this law");
+        narrow(&mut self.t, g.t_values());
+        narrow(&mut self.d, g.d_values());
+        narrow(&mut self.lambda, g.lambda_values());
+        for (i, d) in self.dx.iter_mut().enumerate() {
+            let xs = g.xs()[i];
+            *d = ((dx[i] + xs) as f32) - (xs as f32);
+        }
+        let view = GainsView::new(n, m, &self.t, &self.d, &self.lambda);
+        let o = Output {
+            du: &mut self.du,
+            v: &mut self.v,
+            sigma: &mut self.sigma,
+        };
+        match limits {
+            Some((lo, hi)) => {
+                narrow(&mut self.lo, lo);
+                narrow(&mut self.hi, hi);
+                let limits = Limits {
+                    lo: &self.lo,
+                    hi: &self.hi,
+                };
+                self.law.control_within(t, &view, &self.dx, &limits, o);
+            }
+            None => self.law.control(t, &view, &self.dx, o),
+        }
+        for (dst, src) in [
+            (&mut out.du, &self.du),
+            (&mut out.v, &self.v),
+            (&mut out.sigma, &self.sigma),
+        ] {
+            for (d, s) in dst.iter_mut().zip(src.iter()) {
+                *d = f64::from(*s);
+            }
         }
     }
 }
@@ -154,31 +239,17 @@ impl<L: tvsmc_controller::Law<f32>> Law for SinglePrecision<L> {
         self.law.channels()
     }
     fn control(&mut self, t: f64, g: &Gains, dx: &[f64], out: &mut LawOutput) {
-        let (n, m) = g.dims();
-        assert_eq!((n, m), (self.dx.len(), self.du.len()), "gains for this law");
-        narrow(&mut self.t, g.t_values());
-        narrow(&mut self.d, g.d_values());
-        narrow(&mut self.lambda, g.lambda_values());
-        for (i, d) in self.dx.iter_mut().enumerate() {
-            let xs = g.xs()[i];
-            *d = ((dx[i] + xs) as f32) - (xs as f32);
-        }
-        let view = GainsView::new(n, m, &self.t, &self.d, &self.lambda);
-        let o = Output {
-            du: &mut self.du,
-            v: &mut self.v,
-            sigma: &mut self.sigma,
-        };
-        self.law.control(t, &view, &self.dx, o);
-        for (dst, src) in [
-            (&mut out.du, &self.du),
-            (&mut out.v, &self.v),
-            (&mut out.sigma, &self.sigma),
-        ] {
-            for (d, s) in dst.iter_mut().zip(src.iter()) {
-                *d = f64::from(*s);
-            }
-        }
+        self.run(t, g, dx, None, out);
+    }
+    fn control_within(
+        &mut self,
+        t: f64,
+        g: &Gains,
+        dx: &[f64],
+        limits: (&[f64], &[f64]),
+        out: &mut LawOutput,
+    ) {
+        self.run(t, g, dx, Some(limits), out);
     }
     fn reset(&mut self) {
         self.law.reset();

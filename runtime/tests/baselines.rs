@@ -99,6 +99,7 @@ fn baselines_track_the_nominal_panda() {
             max_rate: 50.0,
             disturbance: Vec::new(),
             estimator: Default::default(),
+            saturation_aware: false,
         },
     };
     let model = robot.chain.model::<f64>();

@@ -96,6 +96,7 @@ fn run(duration: f64) -> RobotRun {
             max_rate: 50.0,
             disturbance: Vec::new(),
             estimator: Default::default(),
+            saturation_aware: false,
         },
     }
 }

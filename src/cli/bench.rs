@@ -229,7 +229,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     let done = super::study::study_runs(target, &gsrc, STUDY_RUNS, 1, &stop, &|| {})?.len();
     figs.push(Figure {
         key: "study_runs_per_min",
-        what: "`tvsmc study` runs per minute (paper arm, s3, 20 s, 6 laws, all cores)",
+        what: "`tvsmc study` runs per minute (paper arm, s3, 20 s, every law of the study, all cores)",
         value: done as f64 * 60.0 / start.elapsed().as_secs_f64(),
         unit: "runs/min",
     });

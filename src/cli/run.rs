@@ -235,6 +235,7 @@ pub fn paper(out: &Path, path: Option<PathKind>) -> Result<PaperResult, CliError
                     LawKind::None => "pole placement only",
                     LawKind::Continuous => "PP + continuous SMC",
                     LawKind::Discrete => "PP + discrete SMC",
+                    LawKind::SuperTwisting => "PP + super-twisting SMC",
                     LawKind::ComputedTorque => "computed torque (baseline)",
                     LawKind::SlotineLi => "Slotine-Li (baseline)",
                     LawKind::Pid => "PID + gravity compensation (baseline)",

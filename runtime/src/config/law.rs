@@ -2,10 +2,11 @@
 //! place that knows both the TOML schema and the laws' constructors (for the arm's config and a
 //! robot's alike).
 
-use super::{Config, LawKind};
+use super::{levant_gains, Config, DiscretizationKind, LawKind};
 use crate::baseline::{Baseline, BaselineKind};
 use crate::law::{
     ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement, Precision, SinglePrecision,
+    SuperTwisting,
 };
 use tvsmc_controller as controller;
 
@@ -19,9 +20,24 @@ pub(crate) struct SlidingGains<'a> {
     pub eta: &'a [f64],
     pub xi0: &'a [f64],
     pub sample_period: f64,
+    pub lipschitz: &'a [f64],
+    pub k1: Option<&'a [f64]>,
+    pub k2: Option<&'a [f64]>,
+    pub discretization: DiscretizationKind,
 }
 
 impl SlidingGains<'_> {
+    /// The super-twisting gains (k1, k2) per channel: as given, or Levant's from L.
+    pub(crate) fn twisting_gains(&self) -> (Vec<f64>, Vec<f64>) {
+        let levant: Vec<(f64, f64)> = self.lipschitz.iter().map(|l| levant_gains(*l)).collect();
+        (
+            self.k1
+                .map_or_else(|| levant.iter().map(|g| g.0).collect(), <[f64]>::to_vec),
+            self.k2
+                .map_or_else(|| levant.iter().map(|g| g.1).collect(), <[f64]>::to_vec),
+        )
+    }
+
     /// The law these values ask for, with `alpha` (one pair per channel) for A*; a baseline
     /// is built by `baseline` (it needs the design model and the reference, which the caller
     /// has) and always runs in f64.
@@ -49,6 +65,29 @@ impl SlidingGains<'_> {
                 self.eta,
                 self.sample_period,
             )?),
+            (Precision::F64, LawKind::SuperTwisting) => {
+                let (k1, k2) = self.twisting_gains();
+                Box::new(SuperTwisting::from_slices(
+                    alpha,
+                    self.xi0,
+                    (&k1, &k2),
+                    self.sample_period,
+                    self.discretization.law(),
+                )?)
+            }
+            (Precision::F32, LawKind::SuperTwisting) => {
+                let (k1, k2) = self.twisting_gains();
+                Box::new(SinglePrecision::new(controller::SuperTwisting::<
+                    Vec<_>,
+                    Vec<f32>,
+                >::from_slices(
+                    alpha,
+                    self.xi0,
+                    (&k1, &k2),
+                    self.sample_period,
+                    self.discretization.law(),
+                )?))
+            }
             (Precision::F32, LawKind::None) => Box::new(SinglePrecision::new(
                 controller::PolePlacement::<Vec<f32>>::with_channels(alpha.len()),
             )),
@@ -95,6 +134,10 @@ impl Config {
             eta: &s.eta,
             xi0: &s.xi0,
             sample_period: s.sample_period,
+            lipschitz: &s.lipschitz,
+            k1: s.k1.as_ref().map(|k| k.as_slice()),
+            k2: s.k2.as_ref().map(|k| k.as_slice()),
+            discretization: s.discretization,
         }
     }
 

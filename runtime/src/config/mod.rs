@@ -130,6 +130,9 @@ pub enum LawKind {
     Continuous,
     /// Discrete sliding mode (42)–(52).
     Discrete,
+    /// Super-twisting sliding mode on the discrete law's sampled surface
+    /// ([`crate::law::SuperTwisting`]).
+    SuperTwisting,
     /// Baseline: computed torque with PD, K_p = α0, K_d = α1 ([`crate::baseline`]).
     ComputedTorque,
     /// Baseline: Slotine–Li's passivity-based sliding controller ([`crate::baseline`]).
@@ -143,7 +146,9 @@ impl LawKind {
     pub fn baseline(self) -> Option<crate::baseline::BaselineKind> {
         use crate::baseline::BaselineKind;
         match self {
-            LawKind::None | LawKind::Continuous | LawKind::Discrete => None,
+            LawKind::None | LawKind::Continuous | LawKind::Discrete | LawKind::SuperTwisting => {
+                None
+            }
             LawKind::ComputedTorque => Some(BaselineKind::ComputedTorque),
             LawKind::SlotineLi => Some(BaselineKind::SlotineLi),
             LawKind::Pid => Some(BaselineKind::Pid),
@@ -176,6 +181,54 @@ pub struct SlidingSection {
     pub xi0: [f64; 2],
     /// Sampling period Ts of the discrete law, s.
     pub sample_period: f64,
+    /// Super-twisting: the bound L_i on the disturbance's rate as σ_i sees it, N·m/s.
+    #[serde(deserialize_with = "exact::array")]
+    pub lipschitz: [f64; 2],
+    /// Super-twisting gain k1_i (default Levant's 1.5 √L_i).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact::option", default)]
+    pub k1: Option<[f64; 2]>,
+    /// Super-twisting gain k2_i, N·m/s (default Levant's 1.1 L_i).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "exact::option", default)]
+    pub k2: Option<[f64; 2]>,
+    /// How the super-twisting recursion is discretized.
+    pub discretization: DiscretizationKind,
+    /// The discrete and super-twisting laws shorten their reaching step to the torque limits.
+    pub saturation_aware: bool,
+}
+
+/// `[sliding] discretization` of the super-twisting law
+/// ([`tvsmc_controller::Discretization`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DiscretizationKind {
+    /// Backward Euler with the set-valued sgn (Acary–Brogliato).
+    #[default]
+    Implicit,
+    /// Forward Euler (for comparison: it chatters).
+    Explicit,
+}
+
+impl DiscretizationKind {
+    /// The controller's discretization.
+    pub fn law(self) -> crate::law::Discretization {
+        match self {
+            DiscretizationKind::Implicit => crate::law::Discretization::Implicit,
+            DiscretizationKind::Explicit => crate::law::Discretization::Explicit,
+        }
+    }
+}
+
+/// Levant's super-twisting gains from L: k1 = 1.5 √L, k2 = 1.1 L.
+pub fn levant_gains(l: f64) -> (f64, f64) {
+    (1.5 * l.sqrt(), 1.1 * l)
+}
+
+/// The default L_i of the super-twisting law from the continuous law's switching gain q_i
+/// (N·m): a disturbance of that size changing at 10 rad/s, L = 10 q (N·m/s).
+pub fn default_lipschitz(q: f64) -> f64 {
+    10.0 * q
 }
 
 /// `[feedforward]`.
@@ -384,6 +437,11 @@ impl Default for SlidingSection {
             eta: [1.0, 1.0],
             xi0: [-0.9, -0.9],
             sample_period: 0.01,
+            lipschitz: [default_lipschitz(1.0); 2],
+            k1: None,
+            k2: None,
+            discretization: DiscretizationKind::Implicit,
+            saturation_aware: false,
         }
     }
 }
@@ -530,14 +588,19 @@ lambda = [1.0, 1.0]         # lambda_i, nonzero (dimensionless for this arm: Lam
 alpha = [[100.0, 20.0], [100.0, 20.0]]   # [[alpha0 (1/s^2), alpha1 (1/s)], ...]: double pole at -10 1/s
 
 [sliding]
-law = "discrete"            # "none" (pole placement only), "continuous" (33)-(41), "discrete" (42)-(52); baselines: "computed_torque", "slotine_li", "pid" (README, Baselines)
+law = "discrete"            # "none" (pole placement only), "continuous" (33)-(41), "discrete" (42)-(52), "super_twisting"; baselines: "computed_torque", "slotine_li", "pid" (README, Baselines)
 s0 = [10.0, 10.0]           # continuous surface s(p) = p + s0, 1/s
 q = [1.0, 1.0]              # continuous switching gain q of (35), N m (v has the units of torque)
 k = [10.0, 10.0]            # continuous proportional reaching gain k of (35), f(sigma) = sigma, 1/s
 boundary_layer = [0.0, 0.0] # width phi of sat(sigma/phi) replacing sgn(sigma), units of sigma; 0 = off
 eta = [1.0, 1.0]            # discrete reaching gain of (46), in (0, 2): <= 1 monotone, > 1 alternating
 xi0 = [-0.9, -0.9]          # discrete surface xi(z) = z + xi0, |xi0| < 1 (root at z = -xi0)
-sample_period = 0.01        # Ts of the discrete law (zero-order hold on v), s; a multiple of control_period
+sample_period = 0.01        # Ts of the discrete and super-twisting laws (zero-order hold on v), s; a multiple of control_period
+lipschitz = [10.0, 10.0]    # super-twisting: bound L on the disturbance's rate as sigma sees it, N m/s (default 10 x q)
+# k1 = [4.74, 4.74]         # super-twisting gain, N m / (N m s)^0.5 (default Levant's 1.5 sqrt(L))
+# k2 = [11.0, 11.0]         # super-twisting gain, N m/s (default Levant's 1.1 L)
+discretization = "implicit" # super-twisting: "implicit" (backward Euler, no chattering from Ts) or "explicit"
+saturation_aware = false    # discrete, super-twisting: shorten the reaching step to the torque limit (no windup)
 
 [feedforward]
 friction = false            # add the model's Coulomb friction D(thd*) to the applied torque

@@ -250,8 +250,17 @@ pub(super) fn sliding_gains(s: &SlidingGains, alpha: &[[f64; 2]]) -> Result<(), 
             ));
         }
     }
+    for i in 0..s.lipschitz.len() {
+        positive(&format!("sliding.lipschitz[{i}]"), s.lipschitz[i])
+            .map_err(|e| because(e, "L bounds the disturbance's rate as σ sees it (N·m/s)"))?;
+        for (name, k) in [("k1", s.k1), ("k2", s.k2)] {
+            if let Some(k) = k {
+                positive(&format!("sliding.{name}[{i}]"), k[i])?;
+            }
+        }
+    }
     positive("sliding.sample_period", s.sample_period)?;
-    if s.law == LawKind::Discrete {
+    if matches!(s.law, LawKind::Discrete | LawKind::SuperTwisting) {
         for (i, &a) in alpha.iter().enumerate() {
             let p = fastest_pole(a);
             if (p * s.sample_period).is_nan() || p * s.sample_period > MAX_POLE_TS {
@@ -661,6 +670,9 @@ mod tests {
             ("[sliding]\ns0 = [10.0, -1.0]", "sliding.s0[1]", "Hurwitz"),
             ("[sliding]\nq = [-1.0, 1.0]", "sliding.q[0]", "must be ≥ 0"),
             ("[sliding]\nk = [10.0, -0.5]", "sliding.k[1]", "must be ≥ 0"),
+            ("[sliding]\nlipschitz = [0.0, 1.0]", "sliding.lipschitz[0]", "must be > 0"),
+            ("[sliding]\nk1 = [1.0, -2.0]", "sliding.k1[1]", "must be > 0"),
+            ("[sliding]\nk2 = [0.0, 1.0]", "sliding.k2[0]", "must be > 0"),
             ("[sliding]\nboundary_layer = [-0.1, 0.0]", "sliding.boundary_layer[0]", "≥ 0"),
             ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]", "not in (0, 2)"),
             ("[sliding]\neta = [0.0, 1.0]", "sliding.eta[0]", "not in (0, 2)"),
@@ -738,6 +750,7 @@ mod tests {
             ("[pole_placement]\nlambda = [nan, 1.0]", "pole_placement.lambda[0]"),
             ("[sliding]\nxi0 = [nan, 0.0]", "sliding.xi0[0]"),
             ("[sliding]\nq = [inf, 1.0]", "sliding.q[0]"),
+            ("[sliding]\nlipschitz = [nan, 1.0]", "sliding.lipschitz[0]"),
             ("[simulation]\nduration = inf", "simulation.duration"),
             ("[simulation]\ninitial_state = [0.0, 1.5, nan, 0.0]", "simulation.initial_state[2]"),
             (

@@ -45,6 +45,7 @@ pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
             .map(JointDisturbance::from)
             .collect(),
         estimator: config.estimation()?,
+        saturation_aware: config.sliding.saturation_aware,
     })
 }
 

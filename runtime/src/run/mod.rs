@@ -100,6 +100,10 @@ pub struct RunSpec {
     pub disturbance: Vec<JointDisturbance>,
     /// How the law's Δx is formed from what is measured (`[estimator]`).
     pub estimator: Estimation,
+    /// Give the law the tick's bounds on Δu (the torque limits less u*, the friction
+    /// feed-forward and −d̂) so a saturation-aware law shortens its reaching step
+    /// (`[sliding] saturation_aware`; needs `torque_limit`).
+    pub saturation_aware: bool,
 }
 
 impl RunSpec {
@@ -270,6 +274,11 @@ pub fn simulate<P: Plant>(
     let dqd0: Vec<f64> = (n..2 * n).map(|i| x[i] - g.xs()[i]).collect();
     let mut observer = Observer::new(&spec.estimator, &dqd0, tc)?;
     let mut compensated = vec![0.0; n];
+    let window = spec
+        .torque_limit
+        .as_deref()
+        .filter(|_| spec.saturation_aware);
+    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
     let mut delay = measurement.is_some_and(|m| m.delay).then(Delay::default);
     for k in 0..=ticks {
         let t = tick_time(k, tc);
@@ -313,10 +322,22 @@ pub fn simulate<P: Plant>(
             (None, Some(s)) => s.error(&x, xs, &mut dx),
             (None, None) => {}
         }
-        law.control(t, &g, &dx, &mut out);
+        let compensation = observer.as_ref().and_then(Observer::compensation);
+        match window {
+            Some(limit) => {
+                let ff = spec.friction_feedforward.as_deref();
+                let d_hat = compensation.filter(|_| law.compensated());
+                for i in 0..n {
+                    let rest =
+                        us[i] + friction_feedforward(i, &xs[n..], ff) - d_hat.map_or(0.0, |d| d[i]);
+                    (lo[i], hi[i]) = (-limit[i] - rest, limit[i] - rest);
+                }
+                law.control_within(t, &g, &dx, (&lo, &hi), &mut out);
+            }
+            None => law.control(t, &g, &dx, &mut out),
+        }
         check_finite(t, &out.du, "du", "")?;
         check_finite(t, &out.sigma, "sigma", "")?;
-        let compensation = observer.as_ref().and_then(Observer::compensation);
         let du: &[f64] = match compensation.filter(|_| law.compensated()) {
             Some(d_hat) => {
                 for i in 0..n {

@@ -32,10 +32,11 @@ use crate::run::{RunError, RunResult};
 
 /// The laws a study compares, with their names in the reports: the tvsmc laws on the pole
 /// placement, then the baselines (`crate::baseline`).
-pub const LAWS: [(LawKind, &str); 6] = [
+pub const LAWS: [(LawKind, &str); 7] = [
     (LawKind::None, "pole_placement"),
     (LawKind::Continuous, "pp_continuous_smc"),
     (LawKind::Discrete, "pp_discrete_smc"),
+    (LawKind::SuperTwisting, "pp_super_twisting"),
     (LawKind::ComputedTorque, "computed_torque"),
     (LawKind::SlotineLi, "slotine_li"),
     (LawKind::Pid, "pid"),

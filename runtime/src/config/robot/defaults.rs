@@ -256,7 +256,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             vec![
                 (
                     "law = \"discrete\"".into(),
-                    "\"none\" (pole placement only), \"continuous\" (33)-(41), \"discrete\" (42)-(52)".into(),
+                    "\"none\" (pole placement only), \"continuous\" (33)-(41), \"discrete\" (42)-(52), \"super_twisting\"".into(),
                 ),
                 (format!("s0 = {}", list(&sl.s0)), "continuous surface s(p) = p + s0, 1/s".into()),
                 (
@@ -272,7 +272,19 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                 (format!("xi0 = {}", list(&sl.xi0)), "discrete surface xi(z) = z + xi0, |xi0| < 1".into()),
                 (
                     format!("sample_period = {:?}", sl.sample_period),
-                    "Ts of the discrete law, s; a multiple of control_period".into(),
+                    "Ts of the discrete and super-twisting laws, s; a multiple of control_period".into(),
+                ),
+                (
+                    format!("lipschitz = {}", list(&sl.lipschitz)),
+                    "super-twisting: bound L on the disturbance's rate as sigma sees it, N m/s (10 x q); k1 = 1.5 sqrt(L), k2 = 1.1 L unless k1, k2 are given".into(),
+                ),
+                (
+                    "discretization = \"implicit\"".into(),
+                    "super-twisting: \"implicit\" (backward Euler, no chattering from Ts) or \"explicit\"".into(),
+                ),
+                (
+                    format!("saturation_aware = {}", sl.saturation_aware),
+                    "discrete, super-twisting: shorten the reaching step to the torque limit (no windup)".into(),
                 ),
             ],
         ),

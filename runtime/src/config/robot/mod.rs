@@ -48,8 +48,11 @@ use super::validate::{
     disturbance_component, finite, invalid, lambda_alpha, non_negative, positive, scenario_name,
     sliding_gains, timing,
 };
+use super::{
+    default_lipschitz, DiscretizationKind, GainPath, LawKind, PolePlacementSection,
+    SimulationSection, SlidingSection,
+};
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
-use super::{GainPath, LawKind, PolePlacementSection, SimulationSection, SlidingSection};
 use crate::baseline::Baseline;
 use crate::disturbance::JointDisturbance;
 use crate::gains::{GainError, GainSource};
@@ -231,6 +234,11 @@ pub struct JointSlidingSection {
     pub eta: Option<Vec<f64>>,
     pub xi0: Option<Vec<f64>>,
     pub sample_period: f64,
+    pub lipschitz: Option<Vec<f64>>,
+    pub k1: Option<Vec<f64>>,
+    pub k2: Option<Vec<f64>>,
+    pub discretization: DiscretizationKind,
+    pub saturation_aware: bool,
 }
 
 impl Default for JointSlidingSection {
@@ -244,6 +252,11 @@ impl Default for JointSlidingSection {
             eta: None,
             xi0: None,
             sample_period: SlidingSection::default().sample_period,
+            lipschitz: None,
+            k1: None,
+            k2: None,
+            discretization: DiscretizationKind::Implicit,
+            saturation_aware: false,
         }
     }
 }
@@ -363,6 +376,11 @@ pub struct JointSliding {
     pub eta: Vec<f64>,
     pub xi0: Vec<f64>,
     pub sample_period: f64,
+    pub lipschitz: Vec<f64>,
+    pub k1: Option<Vec<f64>>,
+    pub k2: Option<Vec<f64>>,
+    pub discretization: DiscretizationKind,
+    pub saturation_aware: bool,
 }
 
 impl JointSliding {
@@ -376,6 +394,10 @@ impl JointSliding {
             eta: &self.eta,
             xi0: &self.xi0,
             sample_period: self.sample_period,
+            lipschitz: &self.lipschitz,
+            k1: self.k1.as_deref(),
+            k2: self.k2.as_deref(),
+            discretization: self.discretization,
         }
     }
 }

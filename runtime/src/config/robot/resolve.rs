@@ -90,10 +90,24 @@ impl RobotFile {
 
         let s = sliding;
         let d = SlidingSection::default();
+        let q = per_joint("sliding.q", s.q, n, || default_q(joints))?;
         let sliding = JointSliding {
             law: s.law,
             s0: per_joint("sliding.s0", s.s0, n, || vec![d.s0[0]; n])?,
-            q: per_joint("sliding.q", s.q, n, || default_q(joints))?,
+            lipschitz: per_joint("sliding.lipschitz", s.lipschitz, n, || {
+                q.iter().map(|q| default_lipschitz(*q)).collect()
+            })?,
+            k1: s
+                .k1
+                .map(|k| per_joint("sliding.k1", Some(k), n, Vec::new))
+                .transpose()?,
+            k2: s
+                .k2
+                .map(|k| per_joint("sliding.k2", Some(k), n, Vec::new))
+                .transpose()?,
+            discretization: s.discretization,
+            saturation_aware: s.saturation_aware,
+            q,
             k: per_joint("sliding.k", s.k, n, || vec![d.k[0]; n])?,
             boundary_layer: per_joint("sliding.boundary_layer", s.boundary_layer, n, || {
                 vec![0.0; n]
@@ -216,6 +230,7 @@ impl RobotFile {
                     max_rate: sim.max_rate,
                     disturbance,
                     estimator,
+                    saturation_aware: sliding.saturation_aware,
                 },
             },
             joints: robot.joints,
