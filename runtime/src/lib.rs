@@ -22,6 +22,7 @@ pub mod baseline;
 pub mod check;
 pub mod claims;
 pub mod config;
+pub mod control;
 pub mod disturbance;
 pub mod gains;
 pub mod law;

@@ -3,20 +3,25 @@
 //!
 //! Input lines: `t th1 th2 thd1 thd2` (s, rad, rad/s; separated by whitespace and/or commas) for
 //! the paper's arm, `t q_1 … q_n qd_1 … qd_n` for a URDF robot of n joints ([`serve_robot`]).
-//! Each is answered at once (flushed) with `tau1 tau2 sigma1 sigma2` (N·m, N·m, σ1, σ2), or
-//! `tau_1 … tau_n sigma_1 … sigma_n`, τ as the scenario runner computes it: u*(t) + Δu
-//! (+ the friction feed-forward F̂ sgn q̇*), clipped to `torque_limit` if configured. The
-//! discrete law takes its sample clock from the t values (a new v whenever t enters a new sample
-//! period k = ⌊t/Ts⌋). A malformed line (wrong count, not a number, not finite) or a failure of
+//! With an observer configured (`[estimator] kind = "eso"`) a line may carry the positions
+//! alone, `t th1 th2` or `t q_1 … q_n`; the observer then estimates the rates (and d̂) from the
+//! positions and the torque it answered on the previous line, so lines must come once per
+//! `control_period` (the rates of a full line are not used then). Each line is answered at once
+//! (flushed) with `tau1 tau2 sigma1 sigma2` (N·m, N·m, σ1, σ2), or
+//! `tau_1 … tau_n sigma_1 … sigma_n`, τ as the run loop computes it ([`crate::control`]):
+//! u*(t) + Δu (− d̂, + the friction feed-forward F̂ sgn q̇*), clipped to `torque_limit` if
+//! configured. The discrete and super-twisting laws take their sample clock from the t values
+//! (a new v whenever t enters a new sample period k = ⌊t/Ts⌋). A malformed line (wrong count, not a number, not finite) or a failure of
 //! the gains gets one error line on `errors` and no torque line; blank lines and lines starting
 //! with `#` are ignored.
 
 use std::io::{BufRead, Write};
 
 use crate::config::{Config, RobotConfig};
+use crate::control::{Actuation, ControlTick};
 use crate::gains::{GainSource, Gains};
 use crate::law::Law;
-use crate::run::applied_input;
+use crate::measurement::Estimation;
 use crate::run::RunError;
 
 /// Why serving stopped.
@@ -70,10 +75,12 @@ pub struct Controller<'a> {
     pub law: Box<dyn Law>,
     /// The input fields, `t` then the m positions and the m rates (for messages).
     pub fields: Vec<String>,
-    /// Coulomb levels F̂ of the friction feed-forward F̂_i sgn q̇*_i; `None`: off.
-    pub feedforward: Option<Vec<f64>>,
-    /// Symmetric torque limits (`inf`: none); `None`: no limit.
-    pub torque_limit: Option<Vec<f64>>,
+    /// The friction feed-forward, the torque limits and whether the law sees them.
+    pub actuation: Actuation,
+    /// How the law sees the state: as the line gives it, or through an observer.
+    pub estimation: Estimation,
+    /// The period the lines are expected at (the observer's step), s.
+    pub control_period: f64,
 }
 
 /// Serves until end of input. Returns an error only when the config is invalid or i/o fails.
@@ -97,11 +104,16 @@ pub fn serve(
         gains,
         law: config.law().map_err(RunError::from)?,
         fields: ARM_FIELDS.map(String::from).to_vec(),
-        feedforward: config
-            .feedforward
-            .friction
-            .then(|| config.model.friction.to_vec()),
-        torque_limit: config.simulation.torque_limit.map(|l| l.to_vec()),
+        actuation: Actuation {
+            feedforward: config
+                .feedforward
+                .friction
+                .then(|| config.model.friction.to_vec()),
+            torque_limit: config.simulation.torque_limit.map(|l| l.to_vec()),
+            saturation_aware: config.sliding.saturation_aware,
+        },
+        estimation: config.estimation().map_err(RunError::from)?,
+        control_period: config.simulation.control_period,
     };
     serve_with(controller, input, output, errors)
 }
@@ -116,6 +128,7 @@ pub fn serve_robot(
     errors: impl Write,
 ) -> Result<(), ServeError> {
     let n = config.dof();
+    let spec = &config.run.spec;
     let fields = std::iter::once("t".to_string())
         .chain((1..=n).map(|i| format!("q_{i}")))
         .chain((1..=n).map(|i| format!("qd_{i}")))
@@ -124,13 +137,19 @@ pub fn serve_robot(
         gains,
         law: config.law().map_err(RunError::from)?,
         fields,
-        feedforward: config.run.spec.friction_feedforward.clone(),
-        torque_limit: config.run.spec.torque_limit.clone(),
+        actuation: Actuation {
+            feedforward: spec.friction_feedforward.clone(),
+            torque_limit: spec.torque_limit.clone(),
+            saturation_aware: spec.saturation_aware,
+        },
+        estimation: spec.estimator.clone(),
+        control_period: spec.control_period,
     };
     serve_with(controller, input, output, errors)
 }
 
-/// The protocol for any [`Controller`]: τ_i = u*_i + Δu_i + F̂_i sgn q̇*_i, clipped to the limit.
+/// The protocol for any [`Controller`]: τ_i = u*_i + Δu_i (− d̂_i) + F̂_i sgn q̇*_i, clipped to
+/// the limit.
 ///
 /// # Panics
 /// When the gains, the law and the fields are not sized for one m.
@@ -145,8 +164,15 @@ pub fn serve_with(
         n == 2 * m && c.law.channels() == m && c.fields.len() == 1 + n,
         "a controller of {m} channels"
     );
+    let mut tick = ControlTick::new(
+        c.law.as_ref(),
+        &c.estimation,
+        &vec![0.0; m],
+        c.control_period,
+    )
+    .map_err(RunError::from)?;
+    let positions = &c.fields[..1 + m];
     let mut g = Gains::zeros(n, m);
-    let mut out = c.law.output();
     let mut dx = vec![0.0; n];
     let mut tau = vec![0.0; m];
     for (k, line) in input.lines().enumerate() {
@@ -155,33 +181,44 @@ pub fn serve_with(
         if trimmed.is_empty() || trimmed.starts_with('#') {
             continue;
         }
-        let reply = parse_fields(trimmed, &c.fields).and_then(|v| {
-            let (t, x) = (v[0], &v[1..]);
-            c.gains
-                .gains_into(t, &mut g)
-                .map_err(|e| format!("gains at t = {t} s: {e}"))?;
-            let (xs, us) = (g.xs(), g.us());
-            for i in 0..n {
-                dx[i] = x[i] - xs[i];
-            }
-            c.law.control(t, &g, &dx, &mut out);
-            for (i, tau) in tau.iter_mut().enumerate() {
-                *tau = applied_input(
-                    i,
-                    (us, &out.du),
-                    &xs[m..],
-                    c.feedforward.as_deref(),
-                    c.torque_limit.as_deref(),
-                )
-                .0;
-            }
-            if tau.iter().chain(&out.sigma).all(|v| v.is_finite()) {
-                let words: Vec<String> = tau.iter().chain(&out.sigma).map(f64::to_string).collect();
+        let count = field_count(trimmed);
+        let names = match tick.observes() {
+            true if count == positions.len() => Ok(positions),
+            true if count != c.fields.len() => Err(format!(
+                "expected {} numbers `{}`, or {} `{}` (positions only, with the observer), got \
+                 {count}",
+                c.fields.len(),
+                c.fields.join(" "),
+                positions.len(),
+                positions.join(" ")
+            )),
+            _ => Ok(&c.fields[..]),
+        };
+        let reply = names
+            .and_then(|names| parse_fields(trimmed, names))
+            .and_then(|v| {
+                let (t, x) = (v[0], &v[1..]);
+                c.gains
+                    .gains_into(t, &mut g)
+                    .map_err(|e| format!("gains at t = {t} s: {e}"))?;
+                let xs = g.xs();
+                for i in 0..x.len() {
+                    dx[i] = x[i] - xs[i];
+                }
+                tick.observe(t, &g, |i| x[i] - xs[i], &mut dx);
+                tick.control(t, &g, &dx, c.law.as_mut(), &c.actuation)
+                    .map_err(|e| match e {
+                        RunError::NonFinite { t, quantity } => {
+                            format!("non-finite {quantity} at t = {t} s")
+                        }
+                        e => e.to_string(),
+                    })?;
+                tau.copy_from_slice(tick.tau());
+                tick.applied(&tau, &g, &c.actuation);
+                let words: Vec<String> =
+                    tau.iter().chain(tick.sigma()).map(f64::to_string).collect();
                 Ok(words.join(" "))
-            } else {
-                Err(format!("non-finite torque at t = {t} s"))
-            }
-        });
+            });
         match reply {
             Ok(r) => {
                 writeln!(output, "{r}")?;
@@ -194,4 +231,11 @@ pub fn serve_with(
         }
     }
     Ok(())
+}
+
+/// The number of fields of `line` (separated by whitespace and/or commas).
+fn field_count(line: &str) -> usize {
+    line.split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .count()
 }

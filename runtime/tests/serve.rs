@@ -55,3 +55,41 @@ fn answers_valid_lines_and_reports_bad_ones() {
         assert_eq!(lines[k], vec![tau[0], tau[1], o.sigma[0], o.sigma[1]]);
     }
 }
+
+/// With an observer, lines of positions alone are answered with the τ the run loop applied on
+/// the same positions (the observer in both sees the same Δq and the same previous τ), bit for
+/// bit, for the super-twisting law with saturation awareness and d̂ compensation.
+#[test]
+fn positions_alone_with_an_observer_give_the_run_loops_torque() {
+    let mut c =
+        Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
+            .unwrap();
+    c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+    c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
+    c.sliding.saturation_aware = true;
+    c.simulation.duration = 1.0;
+    c.simulation.initial_offset[2] = 0.0;
+    c.simulation.initial_offset[3] = 0.0;
+    let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
+    let run = tvsmc_runtime::run::arm::simulate(&c, &g).unwrap();
+    let mut input = String::new();
+    for r in run.record.iter() {
+        input.push_str(&format!("{} {} {}\n", r.t(), r.q()[0], r.q()[1]));
+    }
+    // A line of three numbers is still wrong: the message names both forms.
+    input.push_str("1.5 0.1 0.2 0.3\n");
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+    let out = String::from_utf8(out).unwrap();
+    let err = String::from_utf8(err).unwrap();
+    assert_eq!(out.lines().count(), run.record.len(), "{err}");
+    for (line, r) in out.lines().zip(run.record.iter()) {
+        let v: Vec<f64> = line.split(' ').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(&v[..2], r.tau(), "t = {}", r.t());
+        assert_eq!(&v[2..], r.sigma(), "t = {}", r.t());
+    }
+    assert!(
+        err.contains("or 3 `t th1 th2` (positions only, with the observer), got 4"),
+        "{err}"
+    );
+}

@@ -26,10 +26,11 @@ pub mod arm;
 pub mod robot;
 
 use crate::config::ConfigError;
+use crate::control::{Actuation, ControlTick};
 use crate::disturbance::{disturbance_into, JointDisturbance};
 use crate::gains::{GainError, GainSource, Gains};
-use crate::law::{sgn, Law, LawError};
-use crate::measurement::{Delay, Estimation, Measurement, Observer, Sensor};
+use crate::law::{Law, LawError};
+use crate::measurement::{Delay, Estimation, Measurement, Sensor};
 use crate::plant::rk4::Rk4;
 use crate::plant::{JointKind, Plant};
 use crate::recording::{Columns, Recording, Row};
@@ -160,28 +161,10 @@ pub(crate) fn tick_time(k: usize, tc: f64) -> f64 {
     }
 }
 
-/// The input applied to joint i, τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction
-/// feed-forward), clipped to ±limit_i when there is a limit; and whether it was clipped. The
-/// run loop and the controller process (`serve`) both apply this.
-pub fn applied_input(
-    i: usize,
-    (us, du): (&[f64], &[f64]),
-    qd_ref: &[f64],
-    feedforward: Option<&[f64]>,
-    limit: Option<&[f64]>,
-) -> (f64, bool) {
-    let raw = us[i] + du[i] + friction_feedforward(i, qd_ref, feedforward);
-    let tau = limit.map_or(raw, |l| raw.clamp(-l[i], l[i]));
-    (tau, tau != raw)
-}
-
-/// The friction feed-forward of joint i, F̂_i sgn q̇*_i (0 without one).
-pub fn friction_feedforward(i: usize, qd_ref: &[f64], feedforward: Option<&[f64]>) -> f64 {
-    feedforward.map_or(0.0, |f| f[i] * sgn(qd_ref[i]))
-}
+pub use crate::control::{applied_input, friction_feedforward};
 
 /// The first non-finite value of `v`, named `prefix{i}{suffix}` with i from 1.
-fn check_finite(t: f64, v: &[f64], prefix: &str, suffix: &str) -> Result<(), RunError> {
+pub(crate) fn check_finite(t: f64, v: &[f64], prefix: &str, suffix: &str) -> Result<(), RunError> {
     match v.iter().position(|x| !x.is_finite()) {
         Some(i) => Err(RunError::NonFinite {
             t,
@@ -252,7 +235,6 @@ pub fn simulate<P: Plant>(
     // Buffers of the loop, allocated once.
     law.reset();
     let mut g = Gains::zeros(2 * n, n);
-    let mut out = law.output();
     let (mut dx, mut tau, mut dist) = (vec![0.0; 2 * n], vec![0.0; n], vec![0.0; n]);
     let d = columns.point_dim();
     let (mut point, mut point_ref) = (vec![0.0; d], vec![0.0; d]);
@@ -272,13 +254,12 @@ pub fn simulate<P: Plant>(
     assert_eq!(x.len(), 2 * n, "initial_state: 2n values");
     let mut sensor = Sensor::new(measurement, &kinds, &x, tc);
     let dqd0: Vec<f64> = (n..2 * n).map(|i| x[i] - g.xs()[i]).collect();
-    let mut observer = Observer::new(&spec.estimator, &dqd0, tc)?;
-    let mut compensated = vec![0.0; n];
-    let window = spec
-        .torque_limit
-        .as_deref()
-        .filter(|_| spec.saturation_aware);
-    let (mut lo, mut hi) = (vec![0.0; n], vec![0.0; n]);
+    let mut control = ControlTick::new(law, &spec.estimator, &dqd0, tc)?;
+    let act = Actuation {
+        feedforward: spec.friction_feedforward.clone(),
+        torque_limit: spec.torque_limit.clone(),
+        saturation_aware: spec.saturation_aware,
+    };
     let mut delay = measurement.is_some_and(|m| m.delay).then(Delay::default);
     for k in 0..=ticks {
         let t = tick_time(k, tc);
@@ -316,57 +297,21 @@ pub fn simulate<P: Plant>(
                 });
             }
         }
-        match (&mut observer, &mut sensor) {
-            (Some(o), Some(s)) => o.update(t, &g, |i| s.position(i, x[i]) - xs[i], &mut dx),
-            (Some(o), None) => o.update(t, &g, |i| x[i] - xs[i], &mut dx),
-            (None, Some(s)) => s.error(&x, xs, &mut dx),
-            (None, None) => {}
+        match (control.observes(), &mut sensor) {
+            (true, Some(s)) => control.observe(t, &g, |i| s.position(i, x[i]) - xs[i], &mut dx),
+            (true, None) => control.observe(t, &g, |i| x[i] - xs[i], &mut dx),
+            (false, Some(s)) => s.error(&x, xs, &mut dx),
+            (false, None) => {}
         }
-        let compensation = observer.as_ref().and_then(Observer::compensation);
-        match window {
-            Some(limit) => {
-                let ff = spec.friction_feedforward.as_deref();
-                let d_hat = compensation.filter(|_| law.compensated());
-                for i in 0..n {
-                    let rest =
-                        us[i] + friction_feedforward(i, &xs[n..], ff) - d_hat.map_or(0.0, |d| d[i]);
-                    (lo[i], hi[i]) = (-limit[i] - rest, limit[i] - rest);
-                }
-                law.control_within(t, &g, &dx, (&lo, &hi), &mut out);
-            }
-            None => law.control(t, &g, &dx, &mut out),
+        control.control(t, &g, &dx, law, &act)?;
+        tau.copy_from_slice(control.tau());
+        for (s, c) in saturations.iter_mut().zip(control.clipped()) {
+            *s += usize::from(*c);
         }
-        check_finite(t, &out.du, "du", "")?;
-        check_finite(t, &out.sigma, "sigma", "")?;
-        let du: &[f64] = match compensation.filter(|_| law.compensated()) {
-            Some(d_hat) => {
-                for i in 0..n {
-                    compensated[i] = out.du[i] - d_hat[i];
-                }
-                check_finite(t, &compensated, "du", "")?;
-                &compensated
-            }
-            None => &out.du,
-        };
-        for i in 0..n {
-            let clipped;
-            (tau[i], clipped) = applied_input(
-                i,
-                (us, du),
-                &xs[n..],
-                spec.friction_feedforward.as_deref(),
-                spec.torque_limit.as_deref(),
-            );
-            saturations[i] += usize::from(clipped);
-        }
-        check_finite(t, &tau, "tau", "")?;
         if let Some(delay) = &mut delay {
             delay.apply(&mut tau);
         }
-        if let Some(o) = &mut observer {
-            let ff = spec.friction_feedforward.as_deref();
-            o.applied(|i| tau[i] - us[i] - friction_feedforward(i, &xs[n..], ff));
-        }
+        control.applied(&tau, &g, &act);
         disturbance_into(&spec.disturbance, t, &mut dist);
         let (q, qd) = x.split_at(n);
         let (q_ref, qd_ref) = xs.split_at(n);
@@ -381,8 +326,8 @@ pub fn simulate<P: Plant>(
             point: &point,
             point_ref: &point_ref,
             tau: &tau,
-            du,
-            sigma: &out.sigma,
+            du: control.du(),
+            sigma: control.sigma(),
             dist: &dist,
         });
         if k == ticks {
