@@ -94,9 +94,9 @@ impl<R: Float> Limits<'_, R> {
 pub enum LawError {
     /// The discrete law's sample period is not finite and positive (s).
     SamplePeriod(f64),
-    /// A super-twisting gain (k1, k2) of a channel is not finite and positive.
+    /// A super-twisting gain (k1, k2 of a channel, the residual gain β) is out of its range.
     Gain {
-        /// `"k1"` or `"k2"`.
+        /// `"k1"`, `"k2"` or `"residual_gain"`.
         name: &'static str,
         /// The channel (0-based).
         channel: usize,
@@ -116,6 +116,11 @@ impl fmt::Display for LawError {
             LawError::SamplePeriod(ts) => {
                 write!(f, "sliding.sample_period: {ts} s must be finite and > 0")
             }
+            LawError::Gain {
+                name: "residual_gain",
+                value,
+                ..
+            } => write!(f, "sliding.residual_gain: {value} must be in (0, 1]"),
             LawError::Gain {
                 name,
                 channel,

@@ -160,6 +160,8 @@ pub struct SuperTwisting<C, W> {
     channels: C,
     feedback: Feedback<W>,
     discretization: Discretization,
+    /// β ∈ (0, 1]: the residual cancelled is e(k) ← e(k−1) + β[σ(k) − σ̂(k) − e(k−1)].
+    residual_gain: f64,
 }
 
 impl<C, W> SuperTwisting<C, W> {
@@ -170,7 +172,28 @@ impl<C, W> SuperTwisting<C, W> {
             channels,
             feedback: Feedback::new(lu),
             discretization: d,
+            residual_gain: 1.0,
         }
+    }
+
+    /// With the residual filtered by β ∈ (0, 1] (default 1: the whole last residual is
+    /// cancelled, the L·Ts² bound): e(k) = e(k−1) + β[σ(k) − σ̂(k) − e(k−1)], a first-order
+    /// low pass of time constant ≈ Ts/β on the disturbance estimate. A β < 1 passes less of the
+    /// measurement noise in σ(k) into v (the residual is a difference over one period) at the
+    /// price of a slower cancellation.
+    ///
+    /// # Errors
+    /// [`LawError::Gain`] when β is not in (0, 1].
+    pub fn with_residual_gain(mut self, beta: f64) -> Result<Self, LawError> {
+        if !(beta > 0.0 && beta <= 1.0) {
+            return Err(LawError::Gain {
+                name: "residual_gain",
+                channel: 0,
+                value: beta,
+            });
+        }
+        self.residual_gain = beta;
+        Ok(self)
     }
 
     /// The channels.
@@ -276,10 +299,13 @@ impl<C, W> SuperTwisting<C, W> {
             let sigma = c.sigma(w);
             out.sigma[i] = sigma;
             if sample {
-                c.residual = if c.primed {
-                    sigma - c.predicted
-                } else {
+                let raw = sigma - c.predicted;
+                c.residual = if !c.primed {
                     R::ZERO
+                } else if self.residual_gain == 1.0 {
+                    raw
+                } else {
+                    c.residual + R::from_f64(self.residual_gain) * (raw - c.residual)
                 };
                 let (next, z) = c.next(sigma, self.discretization);
                 // The target less what the disturbance will add again over the period; the
@@ -503,6 +529,24 @@ mod tests {
         assert!((du.abs() - bound).abs() < 1e-12 * bound, "{du} vs {bound}");
         assert_eq!(tight.channel_list()[0].integrator(), 0.0);
         assert_eq!(tight.channel_list()[0].held(), v);
+    }
+
+    #[test]
+    fn a_filtered_residual_still_cancels_the_disturbance() {
+        let mut l = law(1.0, Discretization::Implicit)
+            .with_residual_gain(0.25)
+            .unwrap();
+        let b = band(&run(&mut l, [0.05, -0.2], sine));
+        let mut full = law(1.0, Discretization::Implicit);
+        let b_full = band(&run(&mut full, [0.05, -0.2], sine));
+        // Slower cancellation: a wider band than β = 1's, still far inside the k2-limited one
+        // of no cancellation (~Ts·|δ| = 0.02).
+        assert!(b > b_full && b < 4e-3, "{b} vs {b_full}");
+        for beta in [0.0, 1.5, f64::NAN] {
+            assert!(law(1.0, Discretization::Implicit)
+                .with_residual_gain(beta)
+                .is_err());
+        }
     }
 
     #[test]

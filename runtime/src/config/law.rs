@@ -24,6 +24,7 @@ pub(crate) struct SlidingGains<'a> {
     pub k1: Option<&'a [f64]>,
     pub k2: Option<&'a [f64]>,
     pub discretization: DiscretizationKind,
+    pub residual_gain: f64,
 }
 
 impl SlidingGains<'_> {
@@ -67,26 +68,29 @@ impl SlidingGains<'_> {
             )?),
             (Precision::F64, LawKind::SuperTwisting) => {
                 let (k1, k2) = self.twisting_gains();
-                Box::new(SuperTwisting::from_slices(
-                    alpha,
-                    self.xi0,
-                    (&k1, &k2),
-                    self.sample_period,
-                    self.discretization.law(),
-                )?)
+                Box::new(
+                    SuperTwisting::from_slices(
+                        alpha,
+                        self.xi0,
+                        (&k1, &k2),
+                        self.sample_period,
+                        self.discretization.law(),
+                    )?
+                    .with_residual_gain(self.residual_gain)?,
+                )
             }
             (Precision::F32, LawKind::SuperTwisting) => {
                 let (k1, k2) = self.twisting_gains();
-                Box::new(SinglePrecision::new(controller::SuperTwisting::<
-                    Vec<_>,
-                    Vec<f32>,
-                >::from_slices(
-                    alpha,
-                    self.xi0,
-                    (&k1, &k2),
-                    self.sample_period,
-                    self.discretization.law(),
-                )?))
+                Box::new(SinglePrecision::new(
+                    controller::SuperTwisting::<Vec<_>, Vec<f32>>::from_slices(
+                        alpha,
+                        self.xi0,
+                        (&k1, &k2),
+                        self.sample_period,
+                        self.discretization.law(),
+                    )?
+                    .with_residual_gain(self.residual_gain)?,
+                ))
             }
             (Precision::F32, LawKind::None) => Box::new(SinglePrecision::new(
                 controller::PolePlacement::<Vec<f32>>::with_channels(alpha.len()),
@@ -138,6 +142,7 @@ impl Config {
             k1: s.k1.as_ref().map(|k| k.as_slice()),
             k2: s.k2.as_ref().map(|k| k.as_slice()),
             discretization: s.discretization,
+            residual_gain: s.residual_gain,
         }
     }
 

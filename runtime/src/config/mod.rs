@@ -194,6 +194,8 @@ pub struct SlidingSection {
     pub k2: Option<[f64; 2]>,
     /// How the super-twisting recursion is discretized.
     pub discretization: DiscretizationKind,
+    /// Super-twisting: β ∈ (0, 1] of the filtered prediction residual it cancels.
+    pub residual_gain: f64,
     /// The discrete and super-twisting laws shorten their reaching step to the torque limits.
     pub saturation_aware: bool,
 }
@@ -441,10 +443,16 @@ impl Default for SlidingSection {
             k1: None,
             k2: None,
             discretization: DiscretizationKind::Implicit,
+            residual_gain: DEFAULT_RESIDUAL_GAIN,
             saturation_aware: false,
         }
     }
 }
+
+/// The default β of `[sliding] residual_gain`: on the arm's study (N = 100, ESO) β = 1 gives
+/// 0.327 mm RMS at 36.4 N·m/s of chattering, 0.25 gives 0.366 mm at 23.0, 0.1 0.394 mm at 21.2
+/// (docs/robustness.md).
+pub const DEFAULT_RESIDUAL_GAIN: f64 = 0.25;
 
 impl Default for SimulationSection {
     fn default() -> Self {
@@ -600,6 +608,7 @@ lipschitz = [10.0, 10.0]    # super-twisting: bound L on the disturbance's rate 
 # k1 = [4.74, 4.74]         # super-twisting gain, N m / (N m s)^0.5 (default Levant's 1.5 sqrt(L))
 # k2 = [11.0, 11.0]         # super-twisting gain, N m/s (default Levant's 1.1 L)
 discretization = "implicit" # super-twisting: "implicit" (backward Euler, no chattering from Ts) or "explicit"
+residual_gain = 0.25        # super-twisting: beta in (0, 1] filtering the disturbance it cancels (1: all of the last period's, |sigma| <= L Ts^2)
 saturation_aware = false    # discrete, super-twisting: shorten the reaching step to the torque limit (no windup)
 
 [feedforward]

@@ -259,6 +259,18 @@ pub(super) fn sliding_gains(s: &SlidingGains, alpha: &[[f64; 2]]) -> Result<(), 
             }
         }
     }
+    let f = "sliding.residual_gain";
+    finite(f, s.residual_gain)?;
+    if !(s.residual_gain > 0.0 && s.residual_gain <= 1.0) {
+        return Err(invalid(
+            f,
+            format!(
+                "{} is not in (0, 1]: the share of the last residual the super-twisting law \
+                 cancels",
+                s.residual_gain
+            ),
+        ));
+    }
     positive("sliding.sample_period", s.sample_period)?;
     if matches!(s.law, LawKind::Discrete | LawKind::SuperTwisting) {
         for (i, &a) in alpha.iter().enumerate() {
@@ -673,6 +685,7 @@ mod tests {
             ("[sliding]\nlipschitz = [0.0, 1.0]", "sliding.lipschitz[0]", "must be > 0"),
             ("[sliding]\nk1 = [1.0, -2.0]", "sliding.k1[1]", "must be > 0"),
             ("[sliding]\nk2 = [0.0, 1.0]", "sliding.k2[0]", "must be > 0"),
+            ("[sliding]\nresidual_gain = 1.5", "sliding.residual_gain", "not in (0, 1]"),
             ("[sliding]\nboundary_layer = [-0.1, 0.0]", "sliding.boundary_layer[0]", "≥ 0"),
             ("[sliding]\neta = [1.0, 2.0]", "sliding.eta[1]", "not in (0, 2)"),
             ("[sliding]\neta = [0.0, 1.0]", "sliding.eta[0]", "not in (0, 2)"),

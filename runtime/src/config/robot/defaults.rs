@@ -283,6 +283,10 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                     "super-twisting: \"implicit\" (backward Euler, no chattering from Ts) or \"explicit\"".into(),
                 ),
                 (
+                    format!("residual_gain = {:?}", sl.residual_gain),
+                    "super-twisting: beta in (0, 1] filtering the disturbance it cancels (1: all of the last period's)".into(),
+                ),
+                (
                     format!("saturation_aware = {}", sl.saturation_aware),
                     "discrete, super-twisting: shorten the reaching step to the torque limit (no windup)".into(),
                 ),

@@ -238,6 +238,7 @@ pub struct JointSlidingSection {
     pub k1: Option<Vec<f64>>,
     pub k2: Option<Vec<f64>>,
     pub discretization: DiscretizationKind,
+    pub residual_gain: f64,
     pub saturation_aware: bool,
 }
 
@@ -256,6 +257,7 @@ impl Default for JointSlidingSection {
             k1: None,
             k2: None,
             discretization: DiscretizationKind::Implicit,
+            residual_gain: SlidingSection::default().residual_gain,
             saturation_aware: false,
         }
     }
@@ -380,6 +382,7 @@ pub struct JointSliding {
     pub k1: Option<Vec<f64>>,
     pub k2: Option<Vec<f64>>,
     pub discretization: DiscretizationKind,
+    pub residual_gain: f64,
     pub saturation_aware: bool,
 }
 
@@ -398,6 +401,7 @@ impl JointSliding {
             k1: self.k1.as_deref(),
             k2: self.k2.as_deref(),
             discretization: self.discretization,
+            residual_gain: self.residual_gain,
         }
     }
 }

@@ -106,6 +106,7 @@ impl RobotFile {
                 .map(|k| per_joint("sliding.k2", Some(k), n, Vec::new))
                 .transpose()?,
             discretization: s.discretization,
+            residual_gain: s.residual_gain,
             saturation_aware: s.saturation_aware,
             q,
             k: per_joint("sliding.k", s.k, n, || vec![d.k[0]; n])?,
