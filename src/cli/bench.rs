@@ -10,10 +10,12 @@
 //! The robot figures (issues 11, 12) use the shipped `configs/panda-joint-sine.toml` and
 //! `configs/ur5-joint-sine.toml`: ns per `gains_into` along their joint sines on both paths,
 //! ns per call of Panda's generated controller map, ns per RK4 step of the simulated Panda, and
-//! the real-time factor of a 2 s Panda run on the numeric path.
+//! the real-time factor of a 2 s Panda run on the numeric path. The observer's and the
+//! super-twisting law's tick on Panda (issue 21) need no generated code.
 
 use super::CliError;
 
+mod observer;
 #[cfg(feature = "shipped-robots")]
 mod robots;
 use crate::generated::{arm, GeneratedSource};
@@ -209,11 +211,13 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
         unit: "×",
     });
 
+    figs.extend(observer::figures()?);
     #[cfg(feature = "shipped-robots")]
     figs.extend(robots::robots()?);
     #[cfg(not(feature = "shipped-robots"))]
     eprintln!(
-        "note: the robot keys (`*_panda`, `*_ur5`) need Panda's and UR5's generated code: \
+        "note: the robot keys of the gains and the simulator (`gains_*_panda`, `*_ur5`, …) need \
+         Panda's and UR5's generated code: \
          `cargo run --release --features shipped-robots -- bench`"
     );
 
