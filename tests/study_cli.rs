@@ -134,3 +134,24 @@ fn bad_study_input_is_refused_and_writes_nothing() {
     assert!(!out.exists(), "a refused study created --out");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Every shipped config (the paper's scenarios, the robots' runs and their study bases) loads
+/// and validates, and builds its law.
+#[test]
+fn every_shipped_config_loads() {
+    use tvsmc_runtime::config::RunConfig;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    let mut names: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 9, "{names:?}");
+    for path in names {
+        match RunConfig::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display())) {
+            RunConfig::Robot(c) => assert!(c.law().is_ok(), "{}", path.display()),
+            RunConfig::Arm(c) => assert!(c.law().is_ok(), "{}", path.display()),
+        }
+    }
+}

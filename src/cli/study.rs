@@ -1,7 +1,7 @@
 //! `tvsmc study --config C [--runs N] [--seed S] [--out DIR]`: the Monte Carlo robustness study
 //! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Draw`] (seeded by
 //! `--seed` and the run index, so the results do not depend on the thread count) and simulates
-//! every law of [`LAWS`] on it ([`Base::run`]); the runs are spread over the cores (rayon), a progress bar
+//! every law of [`entries`] on it ([`Base::run`]); the runs are spread over the cores (rayon), a progress bar
 //! shows on a terminal, and Ctrl-C stops starting new runs: the finished ones are written.
 //! DIR gets `runs.csv`, `summary.csv`, `winners.csv`, `summary.md` and the box plots
 //! (`tvsmc_runtime::study::report`), all at once or not at all.
@@ -19,7 +19,7 @@ use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::study::draw::Draw;
 use tvsmc_runtime::study::report::{check_out, write_study, ReportError, Study, StudyRun};
-use tvsmc_runtime::study::run::{Base, LAWS};
+use tvsmc_runtime::study::run::{entries, Base};
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;
@@ -47,6 +47,7 @@ pub fn study_runs(
     stop: &AtomicBool,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<StudyRun>, CliError> {
+    let entries = entries(target);
     let results: Vec<Option<StudyRun>> = (0..runs)
         .into_par_iter()
         .map(|i| {
@@ -54,9 +55,9 @@ pub fn study_runs(
                 return Ok(None);
             }
             let draw = Draw::for_run(seed, i, target.links(), target.ranges());
-            let metrics = LAWS
+            let metrics = entries
                 .iter()
-                .map(|&(law, _)| target.run(&draw, law, gains))
+                .map(|&(law, sensing, _)| target.run(&draw, (law, sensing), gains))
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|e| CliError::simulation(target.name(), e))?;
             progress();
@@ -81,7 +82,10 @@ pub fn study(
     };
     let finished = study_runs(target, gains, runs, seed, stop, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let laws = LAWS.iter().map(|(_, name)| name.to_string()).collect();
+    let laws = entries(target)
+        .into_iter()
+        .map(|(_, _, name)| name)
+        .collect();
     Ok(Study::new(
         seed,
         runs,
@@ -142,7 +146,7 @@ pub fn run(config_path: &Path, runs: usize, seed: u64, out: &Path) -> Result<(),
     }
     println!(
         "{done} runs × {} laws in {:.1} s; wrote {} files to {}",
-        LAWS.len(),
+        entries(target).len(),
         start.elapsed().as_secs_f64(),
         files.len(),
         out.display()

@@ -111,7 +111,7 @@ pub(crate) const FONT: &str = "sans-serif";
 pub(crate) const TITLE_PX: u32 = 24;
 pub(crate) const CAPTION_PX: u32 = 18;
 const AXIS_PX: u32 = 17;
-const TICK_PX: u32 = 14;
+pub(crate) const TICK_PX: u32 = 14;
 const LEGEND_PX: u32 = 15;
 
 pub(crate) const MARGIN: u32 = 14;

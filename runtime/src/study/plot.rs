@@ -28,9 +28,15 @@ use super::stats::quantile;
 use crate::atomic::OutputError;
 use crate::plot::{
     fmt_num, log_range, padded_range, style_mesh, tick_formatter, with_ext, DrawResult, Drawable,
-    PlotError, CAPTION_PX, FONT, MARGIN, PALETTE, SIZE_SINGLE, TITLE_PX, X_LABEL_AREA,
+    PlotError, CAPTION_PX, FONT, MARGIN, PALETTE, SIZE_SINGLE, TICK_PX, TITLE_PX, X_LABEL_AREA,
     Y_LABEL_AREA, Y_TICKS,
 };
+
+/// Up to this many laws their names are written level under the boxes; more (a study of both
+/// sensings) are written upright, in a taller label area.
+const LEVEL_LABELS: usize = 7;
+/// The label area for upright names, px.
+const UPRIGHT_LABEL_AREA: u32 = 180;
 
 /// Half the width of a box, in x units (laws are 1 apart).
 const HALF_BOX: f64 = 0.3;
@@ -236,10 +242,14 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &BoxFigure) -> D
             })
     };
     let labels: Vec<String> = fig.boxes.iter().map(|b| b.label.clone()).collect();
+    let upright = n > LEVEL_LABELS;
+    let axis_labels = labels.clone();
     let x_fmt = move |v: &f64| {
         let i = v.round();
-        if (v - i).abs() < 1e-9 && i >= 0.0 {
-            labels.get(i as usize).cloned().unwrap_or_default()
+        if upright {
+            String::new() // written by `upright_names`
+        } else if (v - i).abs() < 1e-9 && i >= 0.0 {
+            axis_labels.get(i as usize).cloned().unwrap_or_default()
         } else {
             String::new()
         }
@@ -248,7 +258,11 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &BoxFigure) -> D
     builder
         .margin(MARGIN)
         .margin_right(2 * MARGIN)
-        .x_label_area_size(X_LABEL_AREA)
+        .x_label_area_size(if upright {
+            UPRIGHT_LABEL_AREA
+        } else {
+            X_LABEL_AREA
+        })
         .y_label_area_size(Y_LABEL_AREA)
         .caption(&fig.subtitle, (FONT, CAPTION_PX).into_font().color(&BLACK));
     if fig.log_y {
@@ -259,18 +273,46 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &BoxFigure) -> D
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&|v| fmt_num(*v))
             .draw()?;
+        if upright {
+            upright_names(&body, &labels, |i| chart.backend_coord(&(i as f64, lo)))?;
+        }
         draw_boxes(&mut chart, &fig.boxes, |y| y.max(lo))
     } else {
         let y = padded_range(all());
         let y_fmt = tick_formatter(y.start, y.end, Y_TICKS);
+        let bottom = y.start;
         let mut chart = builder.build_cartesian_2d(x, y)?;
         style_mesh(&mut chart.configure_mesh(), "law", &fig.y_label)
             .disable_x_mesh()
             .x_label_formatter(&x_fmt)
             .y_label_formatter(&y_fmt)
             .draw()?;
+        if upright {
+            upright_names(&body, &labels, |i| chart.backend_coord(&(i as f64, bottom)))?;
+        }
         draw_boxes(&mut chart, &fig.boxes, |y| y)
     }
+}
+
+/// The law names written upright (reading upwards) below the plot, each ending just under its
+/// box: `at(i)` is the pixel of box i's x on the plot's bottom edge.
+fn upright_names<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    labels: &[String],
+    at: impl Fn(usize) -> (i32, i32),
+) -> DrawResult<DB> {
+    let style = (FONT, TICK_PX)
+        .into_font()
+        .transform(FontTransform::Rotate270)
+        .color(&BLACK);
+    let (ox, oy) = area.get_base_pixel();
+    for (i, label) in labels.iter().enumerate() {
+        let (w, _) = area.estimate_text_size(label, &style)?;
+        let (x, y) = at(i);
+        let pos = (x - ox - TICK_PX as i32 / 2, y - oy + 8 + w as i32);
+        area.draw(&Text::new(label.as_str(), pos, style.clone()))?;
+    }
+    Ok(())
 }
 
 /// Draws each box at x = its index; `clamp` keeps values drawable (the bottom of a log axis).

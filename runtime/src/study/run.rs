@@ -17,14 +17,18 @@
 //!   them, one tick late when `delay` ([`Measurement`]);
 //! - x(0) = x*(0) + (offsets, 0).
 //!
-//! Every law of [`LAWS`] runs on the same perturbed plant (a paired comparison).
+//! Every law of [`LAWS`] runs on the same perturbed plant (a paired comparison), on the same
+//! sensing ([`Sensing`]): the measured angles and their filtered backward difference; and, when
+//! the base config has an observer (`[estimator] kind = "eso"`), every law once more through it
+//! (named `<law>+eso` in the reports), so the study reports both sensings ([`entries`]).
 
 use super::draw::Draw;
 use super::report::RunMetrics;
+use crate::config::estimator::{EstimatorKind, EstimatorSection};
 use crate::config::study::Ranges;
 use crate::config::{Config, LawKind, RobotConfig};
 use crate::gains::GainSource;
-use crate::measurement::Measurement;
+use crate::measurement::{Estimation, Measurement};
 use crate::metrics::{compute, TRANSIENT_S};
 use crate::run::arm::{simulate_realistic, Realism};
 use crate::run::robot::{simulate_measured, RobotRun};
@@ -41,6 +45,30 @@ pub const LAWS: [(LawKind, &str); 7] = [
     (LawKind::SlotineLi, "slotine_li"),
     (LawKind::Pid, "pid"),
 ];
+
+/// How a study's law sees the plant.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sensing {
+    /// The measured angles and their filtered backward difference (`[estimator] kind = "none"`).
+    Measured,
+    /// The base config's observer on the measured angles (tvsmc laws subtract its d̂ when the
+    /// config compensates; the baselines get its state only).
+    Observer,
+}
+
+/// What a study runs per draw, in report order, with the names of the reports: every law of
+/// [`LAWS`] as measured, then, when the base config has an observer, every law through it
+/// (`pid+eso`, …).
+pub fn entries(base: Base<'_>) -> Vec<(LawKind, Sensing, String)> {
+    let measured = LAWS
+        .iter()
+        .map(|&(law, name)| (law, Sensing::Measured, name.to_string()));
+    let observer = LAWS
+        .iter()
+        .filter(|_| base.observes())
+        .map(|&(law, name)| (law, Sensing::Observer, format!("{name}+eso")));
+    measured.chain(observer).collect()
+}
 
 /// What a study runs on: the paper's arm or a URDF robot, from its config.
 #[derive(Clone, Copy, Debug)]
@@ -66,6 +94,14 @@ impl<'a> Base<'a> {
         }
     }
 
+    /// Whether the config has an observer (`[estimator] kind = "eso"`).
+    pub fn observes(self) -> bool {
+        match self {
+            Base::Arm(c) => c.estimator.kind != EstimatorKind::None,
+            Base::Robot(c) => c.run.spec.estimator != Estimation::Direct,
+        }
+    }
+
     /// The run's name, for errors.
     pub fn name(self) -> &'a str {
         match self {
@@ -85,18 +121,24 @@ impl<'a> Base<'a> {
     pub fn run(
         self,
         draw: &Draw,
-        law: LawKind,
+        (law, sensing): (LawKind, Sensing),
         gains: &dyn GainSource,
     ) -> Result<RunMetrics, RunError> {
         let result = match self {
             Base::Arm(base) => {
                 let (mut c, realism) = perturbed(base, draw);
                 c.sliding.law = law;
+                if sensing == Sensing::Measured {
+                    c.estimator = EstimatorSection::default();
+                }
                 let mut l = c.law()?;
                 simulate_realistic(&c, gains, l.as_mut(), &realism)
             }
             Base::Robot(base) => {
-                let (run, measurement) = perturbed_robot(base, draw);
+                let (mut run, measurement) = perturbed_robot(base, draw);
+                if sensing == Sensing::Measured {
+                    run.spec.estimator = Estimation::Direct;
+                }
                 let mut config = base.clone();
                 config.sliding.law = law;
                 let mut l = config.law()?;
