@@ -1,12 +1,19 @@
 //! A firmware-style controller for the paper's 2-link arm: the generated single-precision gains
-//! (`generated/arm_f32.rs`, included as it is checked in) and the discrete sliding-mode law of
-//! [`tvsmc_controller`] on `f32`, in a `#![no_std]`, `#![forbid(unsafe_code)]` crate that needs no
-//! allocator and does not panic on any input.
+//! (`generated/arm_f32.rs`, included as it is checked in) and the discrete or super-twisting
+//! sliding-mode law of [`tvsmc_controller`] on `f32`, in a `#![no_std]`,
+//! `#![forbid(unsafe_code)]` crate that needs no allocator and does not panic on any input.
 //!
-//! One control tick ([`Controller::step`]) evaluates the generated `gains` at t (x*, u*, T, D, Λ
-//! of the reference circle (60)–(61)), forms Δx = x − x*(t), runs the discrete law (42)–(52)
+//! One control tick ([`Controller::step`]) evaluates the generated `gains` at t (x*, u*, A, B, T,
+//! D, Λ of the reference circle (60)–(61)), forms Δx = x − x*(t), runs the discrete law (42)–(52)
 //! (v sampled every Ts and held, −Λ⁻¹DΔx every tick) and returns τ = u* + Δu
 //! (+ F̂ sgn θ̇* when [`Params::friction_feedforward`] is set).
+//!
+//! With an observer in the [`Params`] ([`OBSERVED_ST`]: the super-twisting law of
+//! [`Sliding::SuperTwisting`] on the extended-state observer), [`Controller::step_positions`]
+//! takes the measured angles alone: the observer estimates Δx̂ and the disturbance d̂ from them,
+//! the generated A(t), B(t) and the input it applied at the previous tick, and τ = u* + Δu − d̂
+//! (+ F̂ sgn θ̇*), as `tvsmc simulate` and `tvsmc serve` compute it with `[estimator] kind =
+//! "eso"`.
 //!
 //! # Inputs and units
 //!
@@ -60,7 +67,8 @@
 #![warn(missing_docs)]
 
 use tvsmc_controller::{
-    sgn, DiscreteChannel, DiscreteSmc, GainsView, Law, LawError, Output, Square,
+    sgn, DiscreteChannel, DiscreteSmc, Discretization, Eso, EsoChannel, EstimatorError, GainsView,
+    Law, LawError, ModelView, Output, Square, SuperTwisting, SuperTwistingChannel,
 };
 
 /// The paper's arm's generated controller in single precision, `generated/arm_f32.rs` as checked
@@ -90,6 +98,68 @@ pub struct Params {
     /// F̂_i (N·m): adds F̂_i sgn θ̇*_i to τ_i (the friction feed-forward of `[feedforward]`);
     /// zero for τ = u* + Δu.
     pub friction_feedforward: [f32; 2],
+    /// The sliding law on the pole placement (`[sliding] law`).
+    pub sliding: Sliding,
+    /// The extended-state observer of [`Controller::step_positions`] (`[estimator] kind =
+    /// "eso"`); `None`: the controller takes the whole state ([`Controller::step`]) only.
+    pub observer: Option<ObserverParams>,
+}
+
+/// Which sliding law runs on the pole placement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Sliding {
+    /// Discrete sliding mode (42)–(52) with [`Params::eta`] and [`Params::xi0`].
+    Discrete,
+    /// Super-twisting on the discrete law's surface ([`Params::xi0`]) and sample period, implicit,
+    /// with Levant's gains k1 = 1.5 √L_i, k2 = 1.1 L_i from `lipschitz` = L_i (N·m/s), and the
+    /// cancelled residual filtered by `residual_gain` β ∈ (0, 1] (`tvsmc_controller`'s
+    /// `SuperTwisting::with_residual_gain`).
+    SuperTwisting {
+        /// L_i, N·m/s.
+        lipschitz: [f64; 2],
+        /// β ∈ (0, 1].
+        residual_gain: f64,
+    },
+}
+
+/// The observer: per joint Δθ̂, Δθ̂̇ and the disturbance d̂ (N·m) from the measured angles, the
+/// generated A(t), B(t) and the input applied at the previous tick; d̂ is subtracted from τ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObserverParams {
+    /// ω₀ per joint, rad/s (gains 3ω₀, 3ω₀², ω₀³); ω₀ · `control_period` < 0.5.
+    pub bandwidth: [f64; 2],
+    /// The period the ticks come at, s.
+    pub control_period: f64,
+}
+
+/// Why a [`Controller`] cannot be built from its [`Params`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamsError {
+    /// The sliding law (Ts, a degenerate channel, a super-twisting gain).
+    Law(LawError),
+    /// The observer's bandwidth against its period.
+    Observer(EstimatorError),
+}
+
+impl From<LawError> for ParamsError {
+    fn from(e: LawError) -> Self {
+        ParamsError::Law(e)
+    }
+}
+
+impl From<EstimatorError> for ParamsError {
+    fn from(e: EstimatorError) -> Self {
+        ParamsError::Observer(e)
+    }
+}
+
+impl core::fmt::Display for ParamsError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ParamsError::Law(e) => e.fmt(f),
+            ParamsError::Observer(e) => e.fmt(f),
+        }
+    }
 }
 
 /// The paper's arm, circle and default design (`tvsmc config`), with scenario s2's discrete law
@@ -105,6 +175,23 @@ pub const PAPER_S2: Params = Params {
     eta: [1.0, 1.0],
     sample_period: 0.01,
     friction_feedforward: [0.0, 0.0],
+    sliding: Sliding::Discrete,
+    observer: None,
+};
+
+/// [`PAPER_S2`] with what issue 21's study recommends: the super-twisting law (L = 10 N·m/s,
+/// β = 0.25) on the observer (ω₀ = 50 rad/s, 5 × the pole placement's poles, at 1 kHz), fed
+/// the measured angles alone ([`Controller::step_positions`]).
+pub const OBSERVED_ST: Params = Params {
+    sliding: Sliding::SuperTwisting {
+        lipschitz: [10.0, 10.0],
+        residual_gain: 0.25,
+    },
+    observer: Some(ObserverParams {
+        bandwidth: [50.0, 50.0],
+        control_period: 1e-3,
+    }),
+    ..PAPER_S2
 };
 
 /// Why a tick gave no torque.
@@ -120,6 +207,8 @@ pub enum Fault {
     /// τ, Δu or σ is not finite (a state so far off that f32 overflows, a singular Λ). The law's
     /// held v is reset.
     Output,
+    /// [`Controller::step_positions`] without an observer in the [`Params`].
+    NoObserver,
 }
 
 /// What one tick computed (all f32; zeros before the first tick).
@@ -129,7 +218,7 @@ pub struct Tick {
     pub tau: [f32; 2],
     /// u*(t), N·m.
     pub us: [f32; 2],
-    /// Δu = Λ⁻¹(−DΔx + v), N·m.
+    /// Δu = Λ⁻¹(−DΔx + v) (less d̂ with the observer), N·m.
     pub du: [f32; 2],
     /// σ_i of the discrete law (N·m·s for λ = 1).
     pub sigma: [f32; 2],
@@ -139,27 +228,79 @@ pub struct Tick {
 
 /// The discrete law on f32 for the arm's two channels.
 type Dsmc = DiscreteSmc<[DiscreteChannel<f32>; 2], Square<f32, 2>>;
+/// The super-twisting law on f32 for the arm's two channels.
+type Stsmc = SuperTwisting<[SuperTwistingChannel<f32>; 2], Square<f32, 2>>;
+/// The observer on f32 for the arm's two joints.
+type Observer = Eso<[EsoChannel<f32>; 2], Square<f32, 2>>;
 
-/// The arm's controller: the constant inputs, the discrete law with its held v and sample clock,
-/// the last tick and the latched fault: under 320 bytes (a test), no heap.
+/// The law a [`Controller`] runs.
+#[derive(Clone, Debug)]
+enum SlidingLaw {
+    Discrete(Dsmc),
+    SuperTwisting(Stsmc),
+}
+
+impl SlidingLaw {
+    fn law(&mut self) -> &mut dyn Law<f32> {
+        match self {
+            SlidingLaw::Discrete(l) => l,
+            SlidingLaw::SuperTwisting(l) => l,
+        }
+    }
+}
+
+/// The arm's controller: the constant inputs, the law with its held v and sample clock (and
+/// integrator), the observer, the last tick and the latched fault: under 640 bytes (a test), no
+/// heap.
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
-    law: Dsmc,
+    law: SlidingLaw,
+    observer: Option<Observer>,
+    /// Δu applied over the period since the last [`Controller::step_positions`] (τ − u* − F̂ sgn θ̇*).
+    applied: [f32; 2],
     last: Tick,
     fault: Option<Fault>,
 }
 
 impl Controller {
-    /// The controller for `params`; an error when the discrete law cannot be built (Ts not
-    /// finite and positive, or a channel not controllable at Ts).
-    pub fn new(params: Params) -> Result<Self, LawError> {
+    /// The controller for `params`; an error when the law cannot be built (Ts not finite and
+    /// positive, a channel not controllable at Ts, a super-twisting gain out of range) or the
+    /// observer's bandwidth is out of range for its period.
+    pub fn new(params: Params) -> Result<Self, ParamsError> {
         let d = params.design.map(f64::from);
         let alpha = [[d[2], d[3]], [d[4], d[5]]];
-        let law = Dsmc::new(&alpha, &params.xi0, &params.eta, params.sample_period)?;
+        let ts = params.sample_period;
+        let law = match params.sliding {
+            Sliding::Discrete => {
+                SlidingLaw::Discrete(Dsmc::new(&alpha, &params.xi0, &params.eta, ts)?)
+            }
+            Sliding::SuperTwisting {
+                lipschitz,
+                residual_gain,
+            } => {
+                let k1 = lipschitz.map(|l| 1.5 * libm::sqrt(l));
+                let k2 = lipschitz.map(|l| 1.1 * l);
+                let d = Discretization::Implicit;
+                SlidingLaw::SuperTwisting(
+                    Stsmc::new(&alpha, &params.xi0, &k1, &k2, ts, d)?
+                        .with_residual_gain(residual_gain)?,
+                )
+            }
+        };
+        let observer = match params.observer {
+            Some(o) => {
+                let mut eso = Observer::new(&o.bandwidth, o.control_period)?;
+                eso.reset(&[0.0f32; 2]);
+                Some(eso)
+            }
+            None => None,
+        };
         Ok(Controller {
             params,
             law,
+            observer,
+            applied: [0.0; 2],
             last: Tick::default(),
             fault: None,
         })
@@ -192,11 +333,68 @@ impl Controller {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Fault::State);
         }
-        let g = self.gains(t);
-        if !finite(&[&g.xs, &g.us, &g.t, &g.d, &g.lambda]) {
-            return Err(Fault::Gains);
-        }
+        let g = self.checked_gains(t)?;
         let dx: [f32; 4] = core::array::from_fn(|i| x[i] - g.xs[i]);
+        self.control(t, &g, &dx, [0.0; 2])
+    }
+
+    /// One control tick from the measured angles `q` alone (rad), through the observer of
+    /// [`Params::observer`]: Δx̂ and d̂ from Δθ = q − θ*(t) and the input applied since the
+    /// previous call, the law on Δx̂, τ = u* + Δu − d̂ (+ F̂ sgn θ̇*). Call it once per
+    /// `control_period`. Zero torque, and the fault latched, when it fails
+    /// ([`Controller::try_step_positions`]).
+    pub fn step_positions(&mut self, t: f64, q: [f32; 2]) -> [f32; 2] {
+        match self.try_step_positions(t, q) {
+            Ok(tick) => tick.tau,
+            Err(fault) => {
+                self.fault.get_or_insert(fault);
+                [0.0; 2]
+            }
+        }
+    }
+
+    /// [`Controller::step_positions`] returning what failed: [`Fault::NoObserver`] without an
+    /// observer, else as [`Controller::try_step`].
+    pub fn try_step_positions(&mut self, t: f64, q: [f32; 2]) -> Result<Tick, Fault> {
+        if self.observer.is_none() {
+            return Err(Fault::NoObserver);
+        }
+        if !t.is_finite() {
+            return Err(Fault::Time);
+        }
+        if !q.iter().all(|v| v.is_finite()) {
+            return Err(Fault::State);
+        }
+        let g = self.checked_gains(t)?;
+        let dq = [q[0] - g.xs[0], q[1] - g.xs[1]];
+        let (mut dx, mut d_hat) = ([0.0f32; 4], [0.0f32; 2]);
+        if let Some(eso) = &mut self.observer {
+            let model = ModelView::new(2, &g.a, &g.b);
+            eso.update(t, &model, &dq, &self.applied, &mut dx, &mut d_hat);
+        }
+        let tick = self.control(t, &g, &dx, d_hat)?;
+        self.applied = tick.du;
+        Ok(tick)
+    }
+
+    /// The gains at t, or [`Fault::Gains`].
+    fn checked_gains(&self, t: f64) -> Result<arm_f32::Gains, Fault> {
+        let g = self.gains(t);
+        if finite(&[&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda]) {
+            Ok(g)
+        } else {
+            Err(Fault::Gains)
+        }
+    }
+
+    /// The law on `dx`, less `d_hat`, and τ; the tick recorded.
+    fn control(
+        &mut self,
+        t: f64,
+        g: &arm_f32::Gains,
+        dx: &[f32; 4],
+        d_hat: [f32; 2],
+    ) -> Result<Tick, Fault> {
         let view = GainsView::new(4, 2, &g.t, &g.d, &g.lambda);
         let (mut du, mut v, mut sigma) = ([0.0f32; 2], [0.0f32; 2], [0.0f32; 2]);
         let out = Output {
@@ -204,11 +402,12 @@ impl Controller {
             v: &mut v,
             sigma: &mut sigma,
         };
-        self.law.control(t, &view, &dx, out);
+        self.law.law().control(t, &view, dx, out);
+        let du = [du[0] - d_hat[0], du[1] - d_hat[1]];
         let ff = self.params.friction_feedforward;
         let tau = [0, 1].map(|i| g.us[i] + du[i] + ff[i] * sgn(g.xs[2 + i]));
         if !finite(&[&tau, &du, &sigma]) {
-            self.law.reset();
+            self.law.law().reset();
             return Err(Fault::Output);
         }
         self.last = Tick {
@@ -245,10 +444,15 @@ impl Controller {
         self.fault = None;
     }
 
-    /// Forgets the law's held v and sample clock (the next tick samples), the last tick and the
-    /// fault.
+    /// Forgets the law's held v, sample clock and integrator (the next tick samples), the
+    /// observer's state (its next tick takes the measurement as it is, at rest relative to the
+    /// reference), the last tick and the fault.
     pub fn reset(&mut self) {
-        self.law.reset();
+        self.law.law().reset();
+        if let Some(eso) = &mut self.observer {
+            eso.reset(&[0.0f32; 2]);
+        }
+        self.applied = [0.0; 2];
         self.last = Tick::default();
         self.fault = None;
     }

@@ -2,7 +2,7 @@
 //! the next valid tick computes torque again.
 
 use tvsmc_controller::LawError;
-use tvsmc_embedded_example::{Controller, Fault, Params, PAPER_S2};
+use tvsmc_embedded_example::{Controller, Fault, Params, ParamsError, PAPER_S2};
 
 fn on_reference(ctl: &Controller, t: f64) -> [f32; 4] {
     ctl.reference_at(t).expect("finite")
@@ -67,7 +67,7 @@ fn bad_params_fail_at_construction_or_as_a_gains_fault() {
     };
     assert_eq!(
         Controller::new(bad_ts).err(),
-        Some(LawError::SamplePeriod(0.0))
+        Some(ParamsError::Law(LawError::SamplePeriod(0.0)))
     );
     // A circle out of reach: the inverse kinematics' acos is NaN.
     let mut reference = PAPER_S2.reference;

@@ -54,11 +54,11 @@ fn law_parameters_are_scenario_s2() {
     assert_eq!(PAPER_S2.friction_feedforward, [0.0, 0.0]);
 }
 
-/// The whole controller state (constants, the law with its held v and clock, the last tick)
-/// lives in the struct: no heap, and small enough for any RAM budget.
+/// The whole controller state (constants, the law with its held v, clock and integrator, the
+/// observer, the last tick) lives in the struct: no heap, and small enough for any RAM budget.
 #[test]
 fn controller_state_is_small() {
     let size = std::mem::size_of::<tvsmc_embedded_example::Controller>();
     eprintln!("size_of::<Controller>() = {size} bytes");
-    assert!(size <= 320, "{size} bytes");
+    assert!(size <= 640, "{size} bytes");
 }

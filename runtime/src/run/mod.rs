@@ -4,7 +4,8 @@
 //! x(0) = `initial_state`, or x*(0) + `initial_offset`. At every control tick t_k = k·Tc:
 //! 1. the gains at t_k ([`GainSource::gains_into`]): x*(t_k), u*(t_k), …;
 //! 2. Δx = x − x*(t_k), or as measured ([`Sensor`]: quantized angles, estimated rates), or as
-//!    the [`Observer`] estimates it from the measured angles (`[estimator]`);
+//!    the observer estimates it from the measured angles (`[estimator]`; steps 2–4 are
+//!    [`ControlTick`]'s, shared with `serve`);
 //! 3. Δu and σ from the law, less the observer's d̂ when it compensates (a tvsmc law; a
 //!    baseline gets the observer's state only);
 //! 4. the applied input τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction feed-forward),
