@@ -93,3 +93,65 @@ fn positions_alone_with_an_observer_give_the_run_loops_torque() {
         "{err}"
     );
 }
+
+/// An encoder glitch (one line's angle 0.1 rad off) through the observer: the torque stays
+/// within the limit except on at most one line, and a second later the answers are within 5 %
+/// of the limit of the clean lines'. (The lines replay a clean run, so the plant never felt the
+/// glitch's torque: the observer reads the difference as a disturbance and keeps a small offset
+/// that a closed loop would not; `examples/embedded/tests/observer.rs` closes the loop.)
+#[test]
+fn an_encoder_glitch_saturates_at_most_one_tick() {
+    let mut c =
+        Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
+            .unwrap();
+    c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+    c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
+    c.sliding.saturation_aware = true;
+    c.simulation.duration = 3.0;
+    c.simulation.initial_offset = [0.0; 4];
+    let limit = c.simulation.torque_limit.expect("s3 has a limit");
+    let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
+    let run = tvsmc_runtime::run::arm::simulate(&c, &g).unwrap();
+    let lines = |glitch: bool| {
+        let mut input = String::new();
+        for (k, r) in run.record.iter().enumerate() {
+            let q0 = r.q()[0] + if glitch && k == 1500 { 0.1 } else { 0.0 };
+            input.push_str(&format!("{} {} {}\n", r.t(), q0, r.q()[1]));
+        }
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+        assert!(err.is_empty(), "{}", String::from_utf8_lossy(&err));
+        String::from_utf8(out)
+            .unwrap()
+            .lines()
+            .map(|l| {
+                l.split(' ')
+                    .map(|v| v.parse().unwrap())
+                    .collect::<Vec<f64>>()
+            })
+            .collect::<Vec<_>>()
+    };
+    let (clean, glitched) = (lines(false), lines(true));
+    let at_limit = |a: &[Vec<f64>]| {
+        a.iter()
+            .filter(|v| (0..2).any(|i| v[i].abs() >= limit[i]))
+            .count()
+    };
+    assert_eq!(at_limit(&clean), 0);
+    assert!(
+        at_limit(&glitched) <= 1,
+        "{} ticks at the limit",
+        at_limit(&glitched)
+    );
+    let gap = |k: usize| {
+        (0..2)
+            .map(|i| (glitched[k][i] - clean[k][i]).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(gap(1500) > 0.0);
+    assert!(
+        gap(2500) < 0.05 * limit[0],
+        "{} N m a second later",
+        gap(2500)
+    );
+}

@@ -13,9 +13,17 @@ use tvsmc_runtime::plant::Plant;
 
 const COUNTS: u64 = 4096;
 const TC: f64 = 1e-3;
+/// The paper's torque limit, N·m.
+const LIMIT: f64 = 20.0;
 
 /// (max end-point error over 2–3 s (mm), τ's total variation over 2–3 s per second (N·m/s)).
 fn run(params: Params, observe: bool) -> (f64, f64) {
+    run_with(params, observe, None).0
+}
+
+/// [`run`], with joint 1's angle read `glitch` rad off at tick 1500 if given; also the number
+/// of ticks from the glitch on with |τ_i| above the paper's 20 N·m limit.
+fn run_with(params: Params, observe: bool, glitch: Option<f64>) -> ((f64, f64), usize) {
     let plant = ArmParams::paper();
     let mut arm = Arm::new(plant, TC);
     let mut rk4 = Rk4::new(2);
@@ -24,10 +32,13 @@ fn run(params: Params, observe: bool) -> (f64, f64) {
     let mut x = [x0[0] - 0.05, x0[1] + 0.1, x0[2], x0[3]];
     let measure = |x: &[f64; 4]| [0, 1].map(|i| quantize(x[i], COUNTS));
     let mut q_prev = measure(&x);
-    let (mut err, mut tv, mut tau_prev) = (0.0f64, 0.0f64, [0.0f64; 2]);
+    let (mut err, mut tv, mut tau_prev, mut over) = (0.0f64, 0.0f64, [0.0f64; 2], 0usize);
     for k in 0..3000 {
         let t = k as f64 * TC;
-        let q = measure(&x);
+        let mut q = measure(&x);
+        if k == 1500 {
+            q[0] += glitch.unwrap_or(0.0);
+        }
         let tau = if observe {
             ctl.step_positions(t, q.map(|v| v as f32))
         } else {
@@ -37,6 +48,9 @@ fn run(params: Params, observe: bool) -> (f64, f64) {
         q_prev = q;
         assert_eq!(ctl.fault(), None, "t = {t}");
         let tau = tau.map(f64::from);
+        if k >= 1500 && tau.iter().any(|v| v.abs() > LIMIT) {
+            over += 1;
+        }
         if k >= 2000 {
             let xs = ctl.last().x_ref.map(f64::from);
             let (p, p_ref) = (
@@ -57,7 +71,7 @@ fn run(params: Params, observe: bool) -> (f64, f64) {
             });
         }
     }
-    (err, tv)
+    ((err, tv), over)
 }
 
 #[test]
@@ -100,4 +114,24 @@ fn positions_need_an_observer_and_bad_ones_fault() {
     let mut bad = OBSERVED_ST;
     bad.observer.as_mut().unwrap().bandwidth = [600.0, 50.0];
     assert!(Controller::new(bad).is_err());
+}
+
+/// One angle read 0.1 rad off (an encoder glitch) at 1.5 s: the closed loop through the observer
+/// neither diverges nor stays off (back within 1 mm from 2 s on), and the glitch's torque
+/// passes the paper's 20 N·m limit on one tick at most.
+#[test]
+fn an_encoder_glitch_passes() {
+    let params = Params {
+        friction_feedforward: [2.0, 0.25],
+        ..OBSERVED_ST
+    };
+    let ((clean, _), over_clean) = run_with(params, true, None);
+    let ((err, _), over) = run_with(params, true, Some(0.1));
+    eprintln!(
+        "glitch: {err:.3} mm over 2–3 s (clean {clean:.3}), {over} ticks above {LIMIT} N·m \
+         (clean {over_clean})"
+    );
+    assert_eq!(over_clean, 0);
+    assert!(err < 1.0, "{err} mm");
+    assert!(over <= 1, "{over} ticks");
 }
