@@ -23,7 +23,11 @@
 //!   (per joint) and `sample_period`. Defaults are the arm's (s0 = 10, k = 10, no boundary
 //!   layer, η = 1, ξ0 = −0.9, Ts = 0.01 s) except q, sized from the URDF effort limits
 //!   ([`default_q`]): q_i = 5 % of effort_i, as the paper's q = 1 N·m against 20 N·m motors
-//!   (1 where the URDF gives no effort limit).
+//!   (1 where the URDF gives no effort limit). The super-twisting law's `lipschitz` (per joint,
+//!   default 10 q_i N·m/s), `k1`, `k2` (per joint, default Levant's from L), `discretization`
+//!   (`"implicit"`), `residual_gain` (0.25); `saturation_aware` (default false).
+//! - `[estimator]`: `kind` (`"none"`, default, or `"eso"`), `bandwidth` (per joint, rad/s,
+//!   default 5 × the fastest pole-placement pole), `compensate` (default true).
 //! - `[plant]`, the simulated robot: `urdf` (another URDF of the robot, same tip and number of
 //!   joints; default `[robot] urdf`), `payload` (a point mass at the tip frame's origin, kg,
 //!   default 0), `mass_scale` (on every link's mass and inertia, default 1), `coulomb` and
