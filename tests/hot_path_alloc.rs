@@ -126,7 +126,7 @@ fn a_simulated_run_allocates_the_same_for_any_length() {
             let mut c = scenario(name);
             c.simulation.duration = duration;
             if observer {
-                c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+                c.estimator.kind = Some(tvsmc_runtime::config::estimator::EstimatorKind::Eso);
             }
             if twisting {
                 c.sliding.law = LawKind::SuperTwisting;

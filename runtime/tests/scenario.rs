@@ -173,7 +173,7 @@ fn ff(c: &Config, i: usize, qd_ref: &[f64]) -> f64 {
 
 fn eso(bandwidth: Option<Vec<f64>>, compensate: bool) -> EstimatorSection {
     EstimatorSection {
-        kind: EstimatorKind::Eso,
+        kind: Some(EstimatorKind::Eso),
         bandwidth,
         compensate,
     }
@@ -199,7 +199,7 @@ fn the_observer_rate_beats_the_backward_difference_fivefold_on_a_4096_count_enco
     let mut lp: [VelocityEstimator; 2] =
         std::array::from_fn(|i| VelocityEstimator::new(tc, 0.002, q0(i), r0.qd()[i]));
     let estimation = eso(None, true)
-        .resolve(&c.pole_placement.alpha, tc)
+        .resolve(EstimatorKind::None, &c.pole_placement.alpha, tc)
         .unwrap();
     assert_eq!(
         estimation,
@@ -287,7 +287,10 @@ fn compensating_the_estimated_disturbance_removes_most_of_the_error() {
 #[test]
 fn off_by_default_and_a_bad_bandwidth_is_refused_with_its_key() {
     let c = Config::default();
-    assert_eq!(c.estimator.kind, EstimatorKind::None);
+    assert_eq!(
+        c.estimator.kind_or(EstimatorKind::None),
+        EstimatorKind::None
+    );
     assert_eq!(c.estimation().unwrap(), Estimation::Direct);
     let mut bad = c.clone();
     bad.estimator = eso(Some(vec![50.0, 600.0]), true);

@@ -64,7 +64,7 @@ fn positions_alone_with_an_observer_give_the_run_loops_torque() {
     let mut c =
         Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
             .unwrap();
-    c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+    c.estimator.kind = Some(tvsmc_runtime::config::estimator::EstimatorKind::Eso);
     c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
     c.sliding.saturation_aware = true;
     c.simulation.duration = 1.0;
@@ -104,7 +104,7 @@ fn an_encoder_glitch_saturates_at_most_one_tick() {
     let mut c =
         Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
             .unwrap();
-    c.estimator.kind = tvsmc_runtime::config::estimator::EstimatorKind::Eso;
+    c.estimator.kind = Some(tvsmc_runtime::config::estimator::EstimatorKind::Eso);
     c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
     c.sliding.saturation_aware = true;
     c.simulation.duration = 3.0;

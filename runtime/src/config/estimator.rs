@@ -22,7 +22,9 @@ pub const DEFAULT_BANDWIDTH_FACTOR: f64 = 5.0;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EstimatorSection {
-    pub kind: EstimatorKind,
+    /// `None`: the kind of the config's type (the arm's `"none"`, a robot's `"eso"`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<EstimatorKind>,
     /// Observer bandwidth ω₀ per joint, rad/s (`eso`; default from the pole placement).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bandwidth: Option<Vec<f64>>,
@@ -38,7 +40,7 @@ fn yes() -> bool {
 impl Default for EstimatorSection {
     fn default() -> Self {
         EstimatorSection {
-            kind: EstimatorKind::None,
+            kind: None,
             bandwidth: None,
             compensate: true,
         }
@@ -67,10 +69,29 @@ fn fastest_pole([a0, a1]: [f64; 2]) -> f64 {
 }
 
 impl EstimatorSection {
+    /// The section with `kind` set.
+    pub fn of_kind(kind: EstimatorKind) -> Self {
+        EstimatorSection {
+            kind: Some(kind),
+            ..EstimatorSection::default()
+        }
+    }
+
+    /// The kind, `default` when the config does not say.
+    pub fn kind_or(&self, default: EstimatorKind) -> EstimatorKind {
+        self.kind.unwrap_or(default)
+    }
+
     /// The run's estimation for the joints' pole placement `alpha` (one per joint) and the
-    /// control period (s); the error names the key.
-    pub fn resolve(&self, alpha: &[[f64; 2]], period: f64) -> Result<Estimation, ConfigError> {
-        if self.kind == EstimatorKind::None {
+    /// control period (s), with `default` the kind when the config does not say; the error
+    /// names the key.
+    pub fn resolve(
+        &self,
+        default: EstimatorKind,
+        alpha: &[[f64; 2]],
+        period: f64,
+    ) -> Result<Estimation, ConfigError> {
+        if self.kind_or(default) == EstimatorKind::None {
             return Ok(Estimation::Direct);
         }
         let n = alpha.len();
@@ -113,20 +134,23 @@ mod tests {
     #[test]
     fn defaults_from_the_pole_placement_and_errors_name_the_key() {
         let eso = EstimatorSection {
-            kind: EstimatorKind::Eso,
+            kind: Some(EstimatorKind::Eso),
             bandwidth: None,
             compensate: true,
         };
         // A double pole at −10 1/s (α = 100, 20); poles at −2, −50 (α = 100, 52).
         assert_eq!(
-            eso.resolve(&[[100.0, 20.0], [100.0, 52.0]], 1e-3).unwrap(),
+            eso.resolve(EstimatorKind::None, &[[100.0, 20.0], [100.0, 52.0]], 1e-3)
+                .unwrap(),
             Estimation::Observer {
                 bandwidth: vec![50.0, 250.0],
                 compensate: true
             }
         );
         // Capped at 0.25 / control_period.
-        let Estimation::Observer { bandwidth, .. } = eso.resolve(&[[1e4, 200.0]], 1e-2).unwrap()
+        let Estimation::Observer { bandwidth, .. } = eso
+            .resolve(EstimatorKind::None, &[[1e4, 200.0]], 1e-2)
+            .unwrap()
         else {
             panic!()
         };
@@ -136,7 +160,7 @@ mod tests {
                 bandwidth: Some(b),
                 ..eso.clone()
             }
-            .resolve(&[[100.0, 20.0]; 2], 1e-3)
+            .resolve(EstimatorKind::None, &[[100.0, 20.0]; 2], 1e-3)
             .unwrap_err()
             .to_string()
         };
@@ -146,7 +170,7 @@ mod tests {
         assert!(bad(vec![50.0, 500.0]).contains("below 0.5 / control_period = 500 rad/s"));
         assert_eq!(
             EstimatorSection::default()
-                .resolve(&[[1.0, 1.0]], 1e-3)
+                .resolve(EstimatorKind::None, &[[1.0, 1.0]], 1e-3)
                 .unwrap(),
             Estimation::Direct
         );

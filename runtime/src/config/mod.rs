@@ -360,7 +360,7 @@ impl Default for Config {
             pole_placement: PolePlacementSection::default(),
             sliding: SlidingSection::default(),
             feedforward: FeedforwardSection::default(),
-            estimator: Default::default(),
+            estimator: estimator::EstimatorSection::of_kind(estimator::EstimatorKind::None),
             simulation: SimulationSection::default(),
             disturbance: Vec::new(),
             study: Default::default(),
@@ -539,8 +539,11 @@ impl Config {
 
     /// The run's `[estimator]`, resolved against the pole placement and the control period.
     pub fn estimation(&self) -> Result<crate::measurement::Estimation, ConfigError> {
-        self.estimator
-            .resolve(&self.pole_placement.alpha, self.simulation.control_period)
+        self.estimator.resolve(
+            estimator::EstimatorKind::None,
+            &self.pole_placement.alpha,
+            self.simulation.control_period,
+        )
     }
 
     /// The time span a simulation uses the reference over: [0, min(duration, period)] covers

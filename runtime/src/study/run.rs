@@ -97,7 +97,7 @@ impl<'a> Base<'a> {
     /// Whether the config has an observer (`[estimator] kind = "eso"`).
     pub fn observes(self) -> bool {
         match self {
-            Base::Arm(c) => c.estimator.kind != EstimatorKind::None,
+            Base::Arm(c) => c.estimator.kind_or(EstimatorKind::None) != EstimatorKind::None,
             Base::Robot(c) => c.run.spec.estimator != Estimation::Direct,
         }
     }

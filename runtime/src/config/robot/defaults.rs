@@ -157,10 +157,10 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
     let friction: Vec<f64> = joints.iter().map(|j| j.friction).collect();
     let alpha: Vec<String> = c.alpha.iter().map(|a| list(a)).collect();
     let eso_default = match (EstimatorSection {
-        kind: EstimatorKind::Eso,
+        kind: Some(EstimatorKind::Eso),
         ..EstimatorSection::default()
     })
-    .resolve(&c.alpha, run.spec.control_period)
+    .resolve(EstimatorKind::Eso, &c.alpha, run.spec.control_period)
     {
         Ok(Estimation::Observer { bandwidth, .. }) => bandwidth,
         _ => Vec::new(),
@@ -255,7 +255,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             "[sliding]",
             vec![
                 (
-                    "law = \"discrete\"".into(),
+                    "law = \"super_twisting\"".into(),
                     "\"none\" (pole placement only), \"continuous\" (33)-(41), \"discrete\" (42)-(52), \"super_twisting\"".into(),
                 ),
                 (format!("s0 = {}", list(&sl.s0)), "continuous surface s(p) = p + s0, 1/s".into()),
@@ -324,8 +324,8 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             "[estimator]",
             vec![
                 (
-                    "kind = \"none\"".into(),
-                    "how the law sees the state: \"none\" = as measured; \"eso\" = extended-state observer on A(t), B(t) from the angles".into(),
+                    "kind = \"eso\"".into(),
+                    "how the law sees the state: \"eso\" = extended-state observer on A(t), B(t) from the angles (the study's best: docs/robustness.md); \"none\" = as measured".into(),
                 ),
                 (
                     format!("# bandwidth = {}", list(&eso_default)),

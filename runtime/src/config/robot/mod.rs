@@ -19,14 +19,15 @@
 //!   limit, periods from 8 s at the base to 4 s at the tip, phase 0.
 //! - `[pole_placement]`: `lambda` (per joint, default 1), `alpha` (per joint a pair [α0, α1],
 //!   default [100, 20]: a double pole at −10 1/s).
-//! - `[sliding]`: `law` (default `"discrete"`), `s0`, `q`, `k`, `boundary_layer`, `eta`, `xi0`
+//! - `[sliding]`: `law` (default `"super_twisting"`, the study's recommendation), `s0`, `q`, `k`, `boundary_layer`, `eta`, `xi0`
 //!   (per joint) and `sample_period`. Defaults are the arm's (s0 = 10, k = 10, no boundary
 //!   layer, η = 1, ξ0 = −0.9, Ts = 0.01 s) except q, sized from the URDF effort limits
 //!   ([`default_q`]): q_i = 5 % of effort_i, as the paper's q = 1 N·m against 20 N·m motors
 //!   (1 where the URDF gives no effort limit). The super-twisting law's `lipschitz` (per joint,
 //!   default 10 q_i N·m/s), `k1`, `k2` (per joint, default Levant's from L), `discretization`
-//!   (`"implicit"`), `residual_gain` (0.25); `saturation_aware` (default false).
-//! - `[estimator]`: `kind` (`"none"`, default, or `"eso"`), `bandwidth` (per joint, rad/s,
+//!   (`"implicit"`), `residual_gain` (0.25); `saturation_aware` (default true: the arm's
+//!   configs default to false, so the paper's scenarios are unchanged).
+//! - `[estimator]`: `kind` (`"eso"`, default for a robot, or `"none"`), `bandwidth` (per joint, rad/s,
 //!   default 5 × the fastest pole-placement pole), `compensate` (default true).
 //! - `[plant]`, the simulated robot: `urdf` (another URDF of the robot, same tip and number of
 //!   joints; default `[robot] urdf`), `payload` (a point mass at the tip frame's origin, kg,
@@ -226,6 +227,10 @@ pub struct JointPolePlacementSection {
     pub alpha: Option<Vec<Pair>>,
 }
 
+/// A robot config's `[estimator] kind` when it does not say: the extended-state observer, with
+/// which the study measured the recommended law best (docs/robustness.md).
+pub const ROBOT_ESTIMATOR: super::estimator::EstimatorKind = super::estimator::EstimatorKind::Eso;
+
 /// `[sliding]`, per joint.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -249,7 +254,7 @@ pub struct JointSlidingSection {
 impl Default for JointSlidingSection {
     fn default() -> Self {
         Self {
-            law: LawKind::Discrete,
+            law: LawKind::SuperTwisting,
             s0: None,
             q: None,
             k: None,
@@ -262,7 +267,7 @@ impl Default for JointSlidingSection {
             k2: None,
             discretization: DiscretizationKind::Implicit,
             residual_gain: SlidingSection::default().residual_gain,
-            saturation_aware: false,
+            saturation_aware: true,
         }
     }
 }

@@ -118,7 +118,7 @@ impl RobotFile {
             sample_period: s.sample_period,
         };
         sliding_gains(&sliding.gains(), &alpha)?;
-        let estimator = estimator.resolve(&alpha, sim.control_period)?;
+        let estimator = estimator.resolve(ROBOT_ESTIMATOR, &alpha, sim.control_period)?;
 
         timing(
             sim.duration,
