@@ -86,6 +86,9 @@ enum Command {
         /// TOML config (default: the embedded paper setup).
         #[arg(long)]
         config: Option<PathBuf>,
+        /// Sample times (default 1000 over the arm's period, 101 over a robot's horizon).
+        #[arg(long)]
+        samples: Option<usize>,
     },
     /// Measure ns per evaluation (generated and numeric), simulator speed, `paper` wall time.
     #[command(after_help = "Example: tvsmc bench --kv")]
@@ -211,7 +214,7 @@ fn run(args: Cli) -> Result<(), CliError> {
             to,
             step,
         } => cli::gains::run(config.as_deref(), path, from, to, step),
-        Command::Check { config } => cli::check::run(config.as_deref()),
+        Command::Check { config, samples } => cli::check::run(config.as_deref(), samples),
         Command::Bench { kv } => cli::bench::run(kv),
         Command::Study {
             config,

@@ -86,9 +86,12 @@ fn refused(o: &Out, words: &[&str]) {
     assert!(o.stdout.is_empty(), "stdout:\n{}", o.stdout);
 }
 
-/// `check --config FILE` passes; returns the identity (26) residual it printed.
+/// `check --config FILE --samples 21` passes (21 times over the horizon, the ends and every
+/// 5 % of it: the default 101 costs 34 s on Panda in the test build); returns the identity (26)
+/// residual it printed.
 fn check_passes(config: &Path) -> f64 {
-    let o = tvsmc(&["check", "--config", s(config)]);
+    let o = tvsmc(&["check", "--config", s(config), "--samples", "21"]);
+    assert!(o.stdout.contains("samples            21 "), "{}", o.stdout);
     assert_eq!(o.code, 0, "{}\n{}", o.stdout, o.stderr);
     assert!(o.stdout.ends_with("ok\n"), "{}", o.stdout);
     let line = o
@@ -119,6 +122,16 @@ fn check_passes_identity_26_on_panda_and_ur5() {
         println!("{config}: identity (26) residual {residual:.3e}");
         assert!(residual <= 1e-9, "{config}: {residual}");
     }
+    // A robot's horizon needs both ends.
+    let o = tvsmc(&[
+        "check",
+        "--config",
+        s(&repo("configs/ur5-joint-sine.toml")),
+        "--samples",
+        "1",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--samples: 1 is too few"), "{}", o.stderr);
 }
 
 #[test]

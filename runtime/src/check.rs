@@ -70,22 +70,34 @@ pub struct Report {
     pub samples: usize,
 }
 
-/// Runs the checks on the numeric path (which carries R and Ṫ) over one period.
+/// Runs the checks on the numeric path (which carries R and Ṫ) over one period, at
+/// [`SAMPLES`] times.
 pub fn measure(config: &Config) -> Result<Report, CheckError> {
+    measure_at(config, SAMPLES)
+}
+
+/// [`measure`] at `samples` times (≥ 1) over the period.
+pub fn measure_at(config: &Config, samples: usize) -> Result<Report, CheckError> {
     let (model, circle, design) = (config.model_params(), config.circle(), config.design());
     // The config is validated (design included): what fails here is STEP 1 at t = 0, i.e.
     // controllability, which is what `check` reports (exit 1).
     let source = NumericSource::new(&model, &circle, &design)?;
-    let times = (0..SAMPLES).map(|k| circle.period * k as f64 / SAMPLES as f64);
+    let times = (0..samples).map(|k| circle.period * k as f64 / samples as f64);
     measure_source(&source, &design.alpha, times)
 }
 
 /// The checks on a robot config over [0, duration], at [`ROBOT_SAMPLES`] times (both ends
 /// included).
 pub fn measure_robot(config: &RobotConfig) -> Result<Report, CheckError> {
+    measure_robot_at(config, ROBOT_SAMPLES)
+}
+
+/// [`measure_robot`] at `samples` times (≥ 2, both ends included).
+pub fn measure_robot_at(config: &RobotConfig, samples: usize) -> Result<Report, CheckError> {
     let source = config.gain_source()?;
     let d = config.horizon();
-    let times = (0..ROBOT_SAMPLES).map(|k| d * k as f64 / (ROBOT_SAMPLES - 1) as f64);
+    let last = samples.max(2) - 1;
+    let times = (0..=last).map(|k| d * k as f64 / last as f64);
     measure_source(&source, &config.design().alpha, times)
 }
 

@@ -5,7 +5,10 @@
 use super::setup::load_any;
 use super::CliError;
 use std::path::Path;
-use tvsmc_runtime::check::{measure, measure_robot, CheckError, Report, COND_LIMIT, IDENTITY_TOL};
+use tvsmc_runtime::check::{
+    measure_at, measure_robot_at, CheckError, Report, COND_LIMIT, IDENTITY_TOL, ROBOT_SAMPLES,
+    SAMPLES,
+};
 use tvsmc_runtime::config::RunConfig;
 
 impl From<CheckError> for CliError {
@@ -18,14 +21,27 @@ impl From<CheckError> for CliError {
     }
 }
 
-pub fn run(config: Option<&Path>) -> Result<(), CliError> {
-    let (r, over) = match load_any(config)? {
+/// `tvsmc check [--config C] [--samples N]` (default N: [`SAMPLES`] over the arm's period,
+/// [`ROBOT_SAMPLES`] over a robot's horizon).
+pub fn run(config: Option<&Path>, samples: Option<usize>) -> Result<(), CliError> {
+    let config = load_any(config)?;
+    let least = if matches!(config, RunConfig::Robot(_)) {
+        2
+    } else {
+        1
+    };
+    if let Some(n) = samples.filter(|n| *n < least) {
+        return Err(CliError::Usage(format!(
+            "--samples: {n} is too few, at least {least} (a robot's horizon is sampled at both ends)"
+        )));
+    }
+    let (r, over) = match config {
         RunConfig::Arm(c) => (
-            measure(&c)?,
+            measure_at(&c, samples.unwrap_or(SAMPLES))?,
             format!("over one period ({} s)", c.trajectory.period),
         ),
         RunConfig::Robot(c) => (
-            measure_robot(&c)?,
+            measure_robot_at(&c, samples.unwrap_or(ROBOT_SAMPLES))?,
             format!(
                 "over the horizon [0, {} s] (simulation.duration), both ends included",
                 c.horizon()
