@@ -71,4 +71,4 @@ pub use float::Float;
 pub use gains::GainsView;
 pub use law::{sat, sgn, Law, LawError, Limits, Output};
 pub use pole_placement::{PolePlacement, Square};
-pub use super_twisting::{Discretization, SuperTwisting, SuperTwistingChannel};
+pub use super_twisting::{levant_gains, Discretization, SuperTwisting, SuperTwistingChannel};

@@ -45,6 +45,12 @@ use crate::gains::GainsView;
 use crate::law::{check_sizes, sgn, Law, LawError, Limits, Output};
 use crate::pole_placement::{omega_channel, Feedback, Square};
 
+/// Levant's gains from the bound L on the disturbance's rate as σ sees it: k1 = 1.5 √L,
+/// k2 = 1.1 L.
+pub fn levant_gains(l: f64) -> (f64, f64) {
+    (1.5 * libm::sqrt(l), 1.1 * l)
+}
+
 /// How the super-twisting recursion is discretized (module doc).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Discretization {
@@ -392,8 +398,8 @@ mod tests {
 
     /// Levant's gains for L = 10 N·m/s; `k2_sign` < 0 flips k2's sign (a mutation).
     fn law(k2_sign: f64, d: Discretization) -> One {
-        let l: f64 = 10.0;
-        let mut law = One::new(&[ALPHA], &[-0.9], &[1.5 * l.sqrt()], &[1.1 * l], TS, d).unwrap();
+        let (k1, k2) = levant_gains(10.0);
+        let mut law = One::new(&[ALPHA], &[-0.9], &[k1], &[k2], TS, d).unwrap();
         law.channels[0].k2 *= k2_sign;
         law
     }

@@ -6,7 +6,8 @@
 //! 2. Δu and σ from the law, given the tick's bounds on Δu when `[sliding] saturation_aware`
 //!    ([`Actuation::saturation_aware`]: ±torque_limit less u*, the friction feed-forward and −d̂);
 //! 3. less the observer's d̂ when it compensates (a tvsmc law; a baseline gets the state only);
-//! 4. τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i), clipped to ±torque_limit_i ([`applied_input`]);
+//! 4. τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i), clipped to ±torque_limit_i (each clipped joint
+//!    counted, [`ControlTick::clipped`]);
 //! 5. the observer told the input that was applied (after any delay the caller adds,
 //!    [`ControlTick::applied`]).
 //!
@@ -29,20 +30,6 @@ pub struct Actuation {
     pub saturation_aware: bool,
 }
 
-/// The input applied to joint i, τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction
-/// feed-forward), clipped to ±limit_i when there is a limit; and whether it was clipped.
-pub fn applied_input(
-    i: usize,
-    (us, du): (&[f64], &[f64]),
-    qd_ref: &[f64],
-    feedforward: Option<&[f64]>,
-    limit: Option<&[f64]>,
-) -> (f64, bool) {
-    let raw = us[i] + du[i] + friction_feedforward(i, qd_ref, feedforward);
-    let tau = limit.map_or(raw, |l| raw.clamp(-l[i], l[i]));
-    (tau, tau != raw)
-}
-
 /// The friction feed-forward of joint i, F̂_i sgn q̇*_i (0 without one).
 pub fn friction_feedforward(i: usize, qd_ref: &[f64], feedforward: Option<&[f64]>) -> f64 {
     feedforward.map_or(0.0, |f| f[i] * sgn(qd_ref[i]))
@@ -58,6 +45,8 @@ pub struct ControlTick {
     compensated: Vec<f64>,
     /// Whether `du` is `compensated` (else the law's own Δu).
     uses_compensated: bool,
+    /// F̂_i sgn q̇*_i of the tick (0 without the feed-forward), formed once per tick.
+    ff: Vec<f64>,
     lo: Vec<f64>,
     hi: Vec<f64>,
     /// τ of the tick (before any delay) and whether each joint's was clipped.
@@ -80,6 +69,7 @@ impl ControlTick {
             out: law.output(),
             compensated: vec![0.0; n],
             uses_compensated: false,
+            ff: vec![0.0; n],
             lo: vec![0.0; n],
             hi: vec![0.0; n],
             tau: vec![0.0; n],
@@ -114,7 +104,9 @@ impl ControlTick {
     ) -> Result<(), RunError> {
         let n = self.tau.len();
         let (xs, us) = (g.xs(), g.us());
-        let ff = act.feedforward.as_deref();
+        for (i, f) in self.ff.iter_mut().enumerate() {
+            *f = friction_feedforward(i, &xs[n..], act.feedforward.as_deref());
+        }
         let d_hat = self
             .observer
             .as_ref()
@@ -123,8 +115,7 @@ impl ControlTick {
         match act.torque_limit.as_deref().filter(|_| act.saturation_aware) {
             Some(limit) => {
                 for i in 0..n {
-                    let rest =
-                        us[i] + friction_feedforward(i, &xs[n..], ff) - d_hat.map_or(0.0, |d| d[i]);
+                    let rest = us[i] + self.ff[i] - d_hat.map_or(0.0, |d| d[i]);
                     (self.lo[i], self.hi[i]) = (-limit[i] - rest, limit[i] - rest);
                 }
                 law.control_within(t, g, dx, (&self.lo, &self.hi), &mut self.out);
@@ -140,14 +131,18 @@ impl ControlTick {
             }
             check_finite(t, &self.compensated, "du", "")?;
         }
+        let du = if self.uses_compensated {
+            &self.compensated
+        } else {
+            &self.out.du
+        };
         for i in 0..n {
-            let du = if self.uses_compensated {
-                &self.compensated
-            } else {
-                &self.out.du
-            };
-            (self.tau[i], self.clipped[i]) =
-                applied_input(i, (us, du), &xs[n..], ff, act.torque_limit.as_deref());
+            let raw = us[i] + du[i] + self.ff[i];
+            let tau = act
+                .torque_limit
+                .as_deref()
+                .map_or(raw, |l| raw.clamp(-l[i], l[i]));
+            (self.tau[i], self.clipped[i]) = (tau, tau != raw);
         }
         check_finite(t, &self.tau, "tau", "")
     }
@@ -177,13 +172,12 @@ impl ControlTick {
     }
 
     /// Step 5: the observer told that `tau` (n values, after any delay) is applied over the
-    /// coming period, less the feed-forward u* and F̂ sgn q̇* of `g`.
-    pub fn applied(&mut self, tau: &[f64], g: &Gains, act: &Actuation) {
+    /// coming period, less the feed-forward of the last [`ControlTick::control`] (u* of `g`, its
+    /// tick's gains, and F̂ sgn q̇*).
+    pub fn applied(&mut self, tau: &[f64], g: &Gains) {
         if let Some(o) = &mut self.observer {
-            let (xs, us) = (g.xs(), g.us());
-            let n = us.len();
-            let ff = act.feedforward.as_deref();
-            o.applied(|i| tau[i] - us[i] - friction_feedforward(i, &xs[n..], ff));
+            let (us, ff) = (g.us(), &self.ff);
+            o.applied(|i| tau[i] - us[i] - ff[i]);
         }
     }
 }

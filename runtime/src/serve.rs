@@ -100,20 +100,15 @@ pub fn serve(
         (4, 2),
         "the line protocol is the 2-link arm's"
     );
+    // What the run loop would apply: the same actuation and estimation.
+    let spec = crate::run::arm::spec(config)?;
     let controller = Controller {
         gains,
         law: config.law().map_err(RunError::from)?,
         fields: ARM_FIELDS.map(String::from).to_vec(),
-        actuation: Actuation {
-            feedforward: config
-                .feedforward
-                .friction
-                .then(|| config.model.friction.to_vec()),
-            torque_limit: config.simulation.torque_limit.map(|l| l.to_vec()),
-            saturation_aware: config.sliding.saturation_aware,
-        },
-        estimation: config.estimation().map_err(RunError::from)?,
-        control_period: config.simulation.control_period,
+        actuation: spec.actuation,
+        estimation: spec.estimator,
+        control_period: spec.control_period,
     };
     serve_with(controller, input, output, errors)
 }
@@ -137,11 +132,7 @@ pub fn serve_robot(
         gains,
         law: config.law().map_err(RunError::from)?,
         fields,
-        actuation: Actuation {
-            feedforward: spec.friction_feedforward.clone(),
-            torque_limit: spec.torque_limit.clone(),
-            saturation_aware: spec.saturation_aware,
-        },
+        actuation: spec.actuation.clone(),
         estimation: spec.estimator.clone(),
         control_period: spec.control_period,
     };
@@ -214,7 +205,7 @@ pub fn serve_with(
                         e => e.to_string(),
                     })?;
                 tau.copy_from_slice(tick.tau());
-                tick.applied(&tau, &g, &c.actuation);
+                tick.applied(&tau, &g);
                 let words: Vec<String> =
                     tau.iter().chain(tick.sigma()).map(f64::to_string).collect();
                 Ok(words.join(" "))

@@ -7,6 +7,7 @@ use tvsmc_core::placement::Design;
 use tvsmc_core::reference::JointSine;
 use tvsmc_runtime::baseline::{Baseline, BaselineKind};
 use tvsmc_runtime::config::{Config, LawKind};
+use tvsmc_runtime::control::Actuation;
 use tvsmc_runtime::metrics::compute;
 use tvsmc_runtime::metrics::compute as robot_metrics;
 use tvsmc_runtime::numeric_source::NumericSource;
@@ -80,8 +81,11 @@ fn baselines_track_the_nominal_panda() {
         spec: RunSpec {
             name: "panda".into(),
             joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
-            friction_feedforward: None,
-            torque_limit: None,
+            actuation: Actuation {
+                feedforward: None,
+                torque_limit: None,
+                saturation_aware: false,
+            },
             duration: 2.0,
             step: 1e-4,
             control_period: 1e-3,
@@ -99,7 +103,6 @@ fn baselines_track_the_nominal_panda() {
             max_rate: 50.0,
             disturbance: Vec::new(),
             estimator: Default::default(),
-            saturation_aware: false,
         },
     };
     let model = robot.chain.model::<f64>();

@@ -24,6 +24,7 @@ use tvsmc_core::placement::Design;
 use tvsmc_core::plant::Plant;
 use tvsmc_core::reference::JointSine;
 use tvsmc_runtime::config::DisturbanceKind;
+use tvsmc_runtime::control::Actuation;
 use tvsmc_runtime::disturbance::JointDisturbance;
 use tvsmc_runtime::gains::Gains;
 use tvsmc_runtime::law::{DiscreteSmc, Law, LawOutput};
@@ -77,8 +78,11 @@ fn run(duration: f64) -> RobotRun {
         spec: RunSpec {
             name: "panda".into(),
             joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
-            friction_feedforward: Some(COULOMB.to_vec()),
-            torque_limit: Some(robot.joints.iter().map(|j| j.effort.unwrap()).collect()),
+            actuation: Actuation {
+                feedforward: Some(COULOMB.to_vec()),
+                torque_limit: Some(robot.joints.iter().map(|j| j.effort.unwrap()).collect()),
+                saturation_aware: false,
+            },
             duration,
             step: 1e-4,
             control_period: 1e-3,
@@ -96,7 +100,6 @@ fn run(duration: f64) -> RobotRun {
             max_rate: 50.0,
             disturbance: Vec::new(),
             estimator: Default::default(),
-            saturation_aware: false,
         },
     }
 }

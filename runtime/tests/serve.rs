@@ -56,18 +56,25 @@ fn answers_valid_lines_and_reports_bad_ones() {
     }
 }
 
-/// With an observer, lines of positions alone are answered with the τ the run loop applied on
-/// the same positions (the observer in both sees the same Δq and the same previous τ), bit for
-/// bit, for the super-twisting law with saturation awareness and d̂ compensation.
-#[test]
-fn positions_alone_with_an_observer_give_the_run_loops_torque() {
+/// Scenario s3 (disturbance, 20 N·m limit) for `duration` s with the super-twisting law,
+/// saturation-aware, on the observer.
+fn observed_s3(duration: f64) -> Config {
     let mut c =
         Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
             .unwrap();
     c.estimator.kind = Some(tvsmc_runtime::config::estimator::EstimatorKind::Eso);
     c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
     c.sliding.saturation_aware = true;
-    c.simulation.duration = 1.0;
+    c.simulation.duration = duration;
+    c
+}
+
+/// With an observer, lines of positions alone are answered with the τ the run loop applied on
+/// the same positions (the observer in both sees the same Δq and the same previous τ), bit for
+/// bit, for the super-twisting law with saturation awareness and d̂ compensation.
+#[test]
+fn positions_alone_with_an_observer_give_the_run_loops_torque() {
+    let mut c = observed_s3(1.0);
     c.simulation.initial_offset[2] = 0.0;
     c.simulation.initial_offset[3] = 0.0;
     let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
@@ -101,13 +108,7 @@ fn positions_alone_with_an_observer_give_the_run_loops_torque() {
 /// that a closed loop would not; `examples/embedded/tests/observer.rs` closes the loop.)
 #[test]
 fn an_encoder_glitch_saturates_at_most_one_tick() {
-    let mut c =
-        Config::parse_and_validate(tvsmc_runtime::scenarios::scenario("s3-pp-dsmc-dist").unwrap())
-            .unwrap();
-    c.estimator.kind = Some(tvsmc_runtime::config::estimator::EstimatorKind::Eso);
-    c.sliding.law = tvsmc_runtime::config::LawKind::SuperTwisting;
-    c.sliding.saturation_aware = true;
-    c.simulation.duration = 3.0;
+    let mut c = observed_s3(3.0);
     c.simulation.initial_offset = [0.0; 4];
     let limit = c.simulation.torque_limit.expect("s3 has a limit");
     let g = NumericSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();

@@ -67,8 +67,9 @@
 #![warn(missing_docs)]
 
 use tvsmc_controller::{
-    sgn, DiscreteChannel, DiscreteSmc, Discretization, Eso, EsoChannel, EstimatorError, GainsView,
-    Law, LawError, ModelView, Output, Square, SuperTwisting, SuperTwistingChannel,
+    levant_gains, sgn, DiscreteChannel, DiscreteSmc, Discretization, Eso, EsoChannel,
+    EstimatorError, GainsView, Law, LawError, ModelView, Output, Square, SuperTwisting,
+    SuperTwistingChannel,
 };
 
 /// The paper's arm's generated controller in single precision, `generated/arm_f32.rs` as checked
@@ -279,8 +280,8 @@ impl Controller {
                 lipschitz,
                 residual_gain,
             } => {
-                let k1 = lipschitz.map(|l| 1.5 * libm::sqrt(l));
-                let k2 = lipschitz.map(|l| 1.1 * l);
+                let k1 = lipschitz.map(|l| levant_gains(l).0);
+                let k2 = lipschitz.map(|l| levant_gains(l).1);
                 let d = Discretization::Implicit;
                 SlidingLaw::SuperTwisting(
                     Stsmc::new(&alpha, &params.xi0, &k1, &k2, ts, d)?
@@ -314,7 +315,13 @@ impl Controller {
     /// One control tick at time `t` (s) for the measured state `x` (rad, rad/s): τ (N·m).
     /// Zero torque, and the fault latched, when [`Controller::try_step`] fails.
     pub fn step(&mut self, t: f64, x: [f32; 4]) -> [f32; 2] {
-        match self.try_step(t, x) {
+        let tick = self.try_step(t, x);
+        self.latch(tick)
+    }
+
+    /// τ of a tick, or zero torque with the fault latched (the first one stays).
+    fn latch(&mut self, tick: Result<Tick, Fault>) -> [f32; 2] {
+        match tick {
             Ok(tick) => tick.tau,
             Err(fault) => {
                 self.fault.get_or_insert(fault);
@@ -344,13 +351,8 @@ impl Controller {
     /// `control_period`. Zero torque, and the fault latched, when it fails
     /// ([`Controller::try_step_positions`]).
     pub fn step_positions(&mut self, t: f64, q: [f32; 2]) -> [f32; 2] {
-        match self.try_step_positions(t, q) {
-            Ok(tick) => tick.tau,
-            Err(fault) => {
-                self.fault.get_or_insert(fault);
-                [0.0; 2]
-            }
-        }
+        let tick = self.try_step_positions(t, q);
+        self.latch(tick)
     }
 
     /// [`Controller::step_positions`] returning what failed: [`Fault::NoObserver`] without an

@@ -222,10 +222,7 @@ impl DiscretizationKind {
     }
 }
 
-/// Levant's super-twisting gains from L: k1 = 1.5 √L, k2 = 1.1 L.
-pub fn levant_gains(l: f64) -> (f64, f64) {
-    (1.5 * l.sqrt(), 1.1 * l)
-}
+pub use tvsmc_controller::levant_gains;
 
 /// The default L_i of the super-twisting law from the continuous law's switching gain q_i
 /// (N·m): a disturbance of that size changing at 10 rad/s, L = 10 q (N·m/s).

@@ -4,6 +4,7 @@
 
 use super::{RunError, RunResult, RunSpec, Target};
 use crate::config::Config;
+use crate::control::Actuation;
 use crate::disturbance::JointDisturbance;
 use crate::gains::GainSource;
 use crate::law::Law;
@@ -27,11 +28,14 @@ pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
     Ok(RunSpec {
         name: config.scenario.name.clone(),
         joints: vec!["joint1".into(), "joint2".into()],
-        friction_feedforward: config
-            .feedforward
-            .friction
-            .then(|| config.model.friction.to_vec()),
-        torque_limit: sim.torque_limit.map(|l| l.to_vec()),
+        actuation: Actuation {
+            feedforward: config
+                .feedforward
+                .friction
+                .then(|| config.model.friction.to_vec()),
+            torque_limit: sim.torque_limit.map(|l| l.to_vec()),
+            saturation_aware: config.sliding.saturation_aware,
+        },
         duration: sim.duration,
         step: sim.step,
         control_period: sim.control_period,
@@ -45,7 +49,6 @@ pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
             .map(JointDisturbance::from)
             .collect(),
         estimator: config.estimation()?,
-        saturation_aware: config.sliding.saturation_aware,
     })
 }
 

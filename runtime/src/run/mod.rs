@@ -9,8 +9,8 @@
 //! 3. Δu and σ from the law, less the observer's d̂ when it compensates (a tvsmc law; a
 //!    baseline gets the observer's state only);
 //! 4. the applied input τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i with the friction feed-forward),
-//!    clipped to ±`torque_limit`_i if configured (each clipped tick and joint is counted;
-//!    [`applied_input`]), and with a [`Delay`] the previous tick's τ applied instead;
+//!    clipped to ±`torque_limit`_i if configured (each clipped tick and joint is counted), and
+//!    with a [`Delay`] the previous tick's τ applied instead;
 //! 5. one row recorded ([`Recording`]): the true state, the reference, the task points (the
 //!    plant's at q, the [`Target`]'s), τ as applied, Δu as the law computed it less d̂ (before
 //!    clipping), σ and d(t);
@@ -80,11 +80,10 @@ pub struct RunSpec {
     pub name: String,
     /// Joint names, chain order.
     pub joints: Vec<String>,
-    /// Coulomb levels of the design model added to τ as F̂ sgn q̇* (`[feedforward] friction`);
-    /// `None`: no feed-forward.
-    pub friction_feedforward: Option<Vec<f64>>,
-    /// Symmetric torque (force) limits applied and counted; `None`: no limit.
-    pub torque_limit: Option<Vec<f64>>,
+    /// What is added to the law's Δu and how τ is bounded: the design model's Coulomb levels as
+    /// F̂ sgn q̇* (`[feedforward] friction`), the symmetric torque (force) limits applied and
+    /// counted, and whether the law sees them (`[sliding] saturation_aware`).
+    pub actuation: Actuation,
     /// Simulated time, s.
     pub duration: f64,
     /// RK4 step, s.
@@ -102,10 +101,6 @@ pub struct RunSpec {
     pub disturbance: Vec<JointDisturbance>,
     /// How the law's Δx is formed from what is measured (`[estimator]`).
     pub estimator: Estimation,
-    /// Give the law the tick's bounds on Δu (the torque limits less u*, the friction
-    /// feed-forward and −d̂) so a saturation-aware law shortens its reaching step
-    /// (`[sliding] saturation_aware`; needs `torque_limit`).
-    pub saturation_aware: bool,
 }
 
 impl RunSpec {
@@ -162,7 +157,7 @@ pub(crate) fn tick_time(k: usize, tc: f64) -> f64 {
     }
 }
 
-pub use crate::control::{applied_input, friction_feedforward};
+pub use crate::control::friction_feedforward;
 
 /// The first non-finite value of `v`, named `prefix{i}{suffix}` with i from 1.
 pub(crate) fn check_finite(t: f64, v: &[f64], prefix: &str, suffix: &str) -> Result<(), RunError> {
@@ -256,11 +251,6 @@ pub fn simulate<P: Plant>(
     let mut sensor = Sensor::new(measurement, &kinds, &x, tc);
     let dqd0: Vec<f64> = (n..2 * n).map(|i| x[i] - g.xs()[i]).collect();
     let mut control = ControlTick::new(law, &spec.estimator, &dqd0, tc)?;
-    let act = Actuation {
-        feedforward: spec.friction_feedforward.clone(),
-        torque_limit: spec.torque_limit.clone(),
-        saturation_aware: spec.saturation_aware,
-    };
     let mut delay = measurement.is_some_and(|m| m.delay).then(Delay::default);
     for k in 0..=ticks {
         let t = tick_time(k, tc);
@@ -304,7 +294,7 @@ pub fn simulate<P: Plant>(
             (false, Some(s)) => s.error(&x, xs, &mut dx),
             (false, None) => {}
         }
-        control.control(t, &g, &dx, law, &act)?;
+        control.control(t, &g, &dx, law, &spec.actuation)?;
         tau.copy_from_slice(control.tau());
         for (s, c) in saturations.iter_mut().zip(control.clipped()) {
             *s += usize::from(*c);
@@ -312,7 +302,7 @@ pub fn simulate<P: Plant>(
         if let Some(delay) = &mut delay {
             delay.apply(&mut tau);
         }
-        control.applied(&tau, &g, &act);
+        control.applied(&tau, &g);
         disturbance_into(&spec.disturbance, t, &mut dist);
         let (q, qd) = x.split_at(n);
         let (q_ref, qd_ref) = xs.split_at(n);

@@ -8,9 +8,10 @@ use crate::cli::setup::{load_run, robot_gain_source};
 use crate::cli::{CliError, PathKind};
 use std::hint::black_box;
 use tvsmc_controller::{
-    Discretization, Eso, EsoChannel, Law, Output, Square, SuperTwisting, SuperTwistingChannel,
+    levant_gains, Discretization, Eso, EsoChannel, Law, Output, Square, SuperTwisting,
+    SuperTwistingChannel,
 };
-use tvsmc_runtime::config::{levant_gains, RunConfig};
+use tvsmc_runtime::config::RunConfig;
 use tvsmc_runtime::gains::Gains;
 use tvsmc_runtime::run::RunError;
 
@@ -66,16 +67,11 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
     let s = &config.sliding;
     let arr = |v: &[f64]| -> [f64; N] { std::array::from_fn(|i| v[i]) };
     let alpha: [[f64; 2]; N] = std::array::from_fn(|i| config.alpha[i]);
-    let k1 = arr(&s
-        .lipschitz
-        .iter()
-        .map(|l| levant_gains(*l).0)
-        .collect::<Vec<_>>());
-    let k2 = arr(&s
-        .lipschitz
-        .iter()
-        .map(|l| levant_gains(*l).1)
-        .collect::<Vec<_>>());
+    let gains_of = |i: usize| levant_gains(s.lipschitz[i]);
+    let (k1, k2): ([f64; N], [f64; N]) = (
+        std::array::from_fn(|i| gains_of(i).0),
+        std::array::from_fn(|i| gains_of(i).1),
+    );
     let mut law = SuperTwisting::<[SuperTwistingChannel<f64>; N], Square<f64, N>>::new(
         &alpha,
         &arr(&s.xi0),

@@ -167,6 +167,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
     };
     let limit = run
         .spec
+        .actuation
         .torque_limit
         .clone()
         .unwrap_or_else(|| vec![f64::INFINITY; n]);
@@ -475,14 +476,14 @@ mod tests {
         assert_eq!(s.period, [8.0, 7.3, 6.7, 6.0, 5.3, 4.7, 4.0]);
         assert_eq!(c.sliding.q, [4.35, 4.35, 4.35, 4.35, 0.6, 0.6, 0.6]);
         assert_eq!(
-            c.run.spec.torque_limit.as_deref(),
+            c.run.spec.actuation.torque_limit.as_deref(),
             Some(&[87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0][..])
         );
         assert_eq!(c.run.plant.viscous, [0.003; 7]);
         assert_eq!(c.run.plant.chain, c.run.design);
         assert_eq!(c.run.spec.name, "panda");
         assert_eq!(c.run.spec.joints[0], "panda_joint1");
-        assert_eq!(c.run.spec.friction_feedforward, None);
+        assert_eq!(c.run.spec.actuation.feedforward, None);
         // The velocity cap: a continuous joint (no position limits, half-range π) with a slow
         // velocity limit, 0.5 · 0.5 rad/s · 8 s / 2π = 0.3183 < 0.2 π.
         let j = |velocity| JointInfo {

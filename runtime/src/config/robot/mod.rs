@@ -59,6 +59,7 @@ use super::{
 };
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
 use crate::baseline::Baseline;
+use crate::control::Actuation;
 use crate::disturbance::JointDisturbance;
 use crate::gains::{GainError, GainSource};
 use crate::law::{Law, LawError, Precision};

@@ -220,8 +220,11 @@ impl RobotFile {
                 spec: RunSpec {
                     name,
                     joints: joints.iter().map(|j| j.name.clone()).collect(),
-                    friction_feedforward: feedforward.friction.then_some(coulomb),
-                    torque_limit,
+                    actuation: Actuation {
+                        feedforward: feedforward.friction.then_some(coulomb),
+                        torque_limit,
+                        saturation_aware: sliding.saturation_aware,
+                    },
                     duration: sim.duration,
                     step: sim.step,
                     control_period: sim.control_period,
@@ -231,7 +234,6 @@ impl RobotFile {
                     max_rate: sim.max_rate,
                     disturbance,
                     estimator,
-                    saturation_aware: sliding.saturation_aware,
                 },
             },
             joints: robot.joints,
@@ -469,7 +471,7 @@ mod tests {
         }
         assert_eq!(c.run.plant.coulomb[4], 0.1);
         // The feed-forward uses the design model's friction (the URDF's: 0 for Panda).
-        assert_eq!(c.run.spec.friction_feedforward, Some(vec![0.0; 7]));
+        assert_eq!(c.run.spec.actuation.feedforward, Some(vec![0.0; 7]));
         // The point mass adds m |d|² − m d dᵀ about the new centre: the tensor stays symmetric
         // and its trace grows.
         let tr = |i: &[[f64; 3]; 3]| i[0][0] + i[1][1] + i[2][2];
