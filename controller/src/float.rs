@@ -33,6 +33,8 @@ pub trait Float:
     fn clamp(self, lo: Self, hi: Self) -> Self;
     /// √x (NaN for x < 0).
     fn sqrt(self) -> Self;
+    /// Neither infinite nor NaN.
+    fn is_finite(self) -> bool;
 }
 
 macro_rules! float {
@@ -55,6 +57,10 @@ macro_rules! float {
             #[inline]
             fn sqrt(self) -> Self {
                 $sqrt(self)
+            }
+            #[inline]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
             }
         }
     };

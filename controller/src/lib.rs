@@ -19,6 +19,10 @@
 //! and the state and disturbance estimate a law can run on instead of a differentiated encoder
 //! ([`Eso`]: an extended-state observer on A(t), B(t), from measured positions only).
 //!
+//! [`Tracker`] puts them together as a whole controller tick, from a measurement to a clipped
+//! torque (law, observer, friction feed-forward, torque limits, a latched [`Fault`]): what a
+//! generated controller crate and a firmware wrap around their generated gains.
+//!
 //! The equations, their units and the paper's errata are in the repository's
 //! `docs/conventions.md`.
 //!
@@ -63,6 +67,7 @@ pub mod gains;
 pub mod law;
 pub mod pole_placement;
 pub mod super_twisting;
+pub mod tracker;
 
 pub use continuous::{ContinuousChannel, ContinuousSmc};
 pub use discrete::{DiscreteChannel, DiscreteSmc, SampleClock};
@@ -72,3 +77,6 @@ pub use gains::GainsView;
 pub use law::{sat, sgn, Law, LawError, Limits, Output};
 pub use pole_placement::{PolePlacement, Square};
 pub use super_twisting::{levant_gains, Discretization, SuperTwisting, SuperTwistingChannel};
+pub use tracker::{
+    Actuation, AnyLaw, At, Fault, LawParams, ObserverParams, Tick, Tracker, TrackerError,
+};

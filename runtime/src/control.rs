@@ -17,7 +17,7 @@ use crate::gains::Gains;
 use crate::law::{sgn, Law, LawOutput};
 use crate::measurement::{Estimation, Observer};
 use crate::run::{check_finite, RunError};
-use tvsmc_controller::EstimatorError;
+use tvsmc_controller::{EstimatorError, Float};
 
 /// What is added to a law's Δu and how τ is bounded (per joint).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -28,6 +28,24 @@ pub struct Actuation {
     pub torque_limit: Option<Vec<f64>>,
     /// Give the law the tick's bounds on Δu (needs `torque_limit`).
     pub saturation_aware: bool,
+}
+
+impl Actuation {
+    /// The controller crate's [`tvsmc_controller::Actuation`] of M joints in precision R (each
+    /// value rounded to R; an entry not given is taken as 0, a limit as infinite).
+    pub fn for_tracker<R: Float, const M: usize>(&self) -> tvsmc_controller::Actuation<R, M> {
+        let array = |v: &[f64], missing: f64| -> [R; M] {
+            core::array::from_fn(|i| R::from_f64(v.get(i).copied().unwrap_or(missing)))
+        };
+        tvsmc_controller::Actuation {
+            feedforward: self.feedforward.as_deref().map(|f| array(f, 0.0)),
+            torque_limit: self
+                .torque_limit
+                .as_deref()
+                .map(|l| array(l, f64::INFINITY)),
+            saturation_aware: self.saturation_aware,
+        }
+    }
 }
 
 /// The friction feed-forward of joint i, F̂_i sgn q̇*_i (0 without one).

@@ -34,6 +34,27 @@ pub enum Estimation {
     },
 }
 
+impl Estimation {
+    /// The controller crate's [`tvsmc_controller::ObserverParams`] of M joints ticking every
+    /// `period` s; `None` for [`Estimation::Direct`] or when the bandwidths are not M.
+    pub fn observer_params<const M: usize>(
+        &self,
+        period: f64,
+    ) -> Option<tvsmc_controller::ObserverParams<M>> {
+        match self {
+            Estimation::Direct => None,
+            Estimation::Observer {
+                bandwidth,
+                compensate,
+            } => Some(tvsmc_controller::ObserverParams {
+                bandwidth: bandwidth.as_slice().try_into().ok()?,
+                period,
+                compensate: *compensate,
+            }),
+        }
+    }
+}
+
 /// The observer of a run and its buffers: Δx̂ and d̂ from the measured Δq and the input applied
 /// since the previous tick.
 #[derive(Clone, Debug)]

@@ -28,6 +28,38 @@ pub(crate) struct SlidingGains<'a> {
 }
 
 impl SlidingGains<'_> {
+    /// These values as the controller crate's [`controller::LawParams`] of M channels, `None`
+    /// for a baseline or when the config does not have M channels.
+    pub(crate) fn law_params<const M: usize>(&self) -> Option<controller::LawParams<M>> {
+        let a = |v: &[f64]| <[f64; M]>::try_from(v).ok();
+        Some(match self.law {
+            LawKind::None => controller::LawParams::PolePlacement,
+            LawKind::Continuous => controller::LawParams::Continuous {
+                s0: a(self.s0)?,
+                q: a(self.q)?,
+                k: a(self.k)?,
+                boundary_layer: a(self.boundary_layer)?,
+            },
+            LawKind::Discrete => controller::LawParams::Discrete {
+                xi0: a(self.xi0)?,
+                eta: a(self.eta)?,
+                sample_period: self.sample_period,
+            },
+            LawKind::SuperTwisting => {
+                let (k1, k2) = self.twisting_gains();
+                controller::LawParams::SuperTwisting {
+                    xi0: a(self.xi0)?,
+                    k1: a(&k1)?,
+                    k2: a(&k2)?,
+                    sample_period: self.sample_period,
+                    residual_gain: self.residual_gain,
+                    discretization: self.discretization.law(),
+                }
+            }
+            LawKind::ComputedTorque | LawKind::SlotineLi | LawKind::Pid => return None,
+        })
+    }
+
     /// The super-twisting gains (k1, k2) per channel: as given, or Levant's from L.
     pub(crate) fn twisting_gains(&self) -> (Vec<f64>, Vec<f64>) {
         let levant: Vec<(f64, f64)> = self.lipschitz.iter().map(|l| levant_gains(*l)).collect();

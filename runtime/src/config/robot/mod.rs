@@ -69,6 +69,7 @@ use crate::run::robot::{JointTrajectory, RobotRun};
 use crate::run::RunSpec;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use tvsmc_controller::{AnyLaw, Float, Tracker, TrackerError};
 use tvsmc_core::chain::{JointKind, Link, SerialChain};
 use tvsmc_core::limits::{first_violation, Bound, JointLimits};
 use tvsmc_core::placement::Design;
@@ -451,6 +452,30 @@ impl RobotConfig {
                     &self.alpha,
                 ))
             })
+    }
+
+    /// The whole controller of this config as the controller crate's [`Tracker`] of M joints
+    /// in precision R (law, observer, feed-forward, torque limits): what a generated crate or a
+    /// firmware runs on its generated gains, the same steps as the simulator's tick.
+    /// `Ok(None)` for a baseline law or when the robot does not have M joints.
+    ///
+    /// # Errors
+    /// What the law's or the observer's constructor refuses.
+    pub fn tracker<R: Float, const M: usize>(
+        &self,
+    ) -> Result<Option<Tracker<R, AnyLaw<R, M>, M>>, TrackerError> {
+        let (Some(law), true) = (self.sliding.gains().law_params::<M>(), self.dof() == M) else {
+            return Ok(None);
+        };
+        let alpha: [[f64; 2]; M] = core::array::from_fn(|i| self.alpha[i]);
+        let spec = &self.run.spec;
+        let observer = spec.estimator.observer_params::<M>(spec.control_period);
+        let tracker = Tracker::new(
+            AnyLaw::new(&law, &alpha)?,
+            observer,
+            spec.actuation.for_tracker(),
+        )?;
+        Ok(Some(tracker))
     }
 
     /// The design model's dynamics.
