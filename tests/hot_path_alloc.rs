@@ -168,3 +168,78 @@ fn generated_robot_functions_do_not_allocate() {
     });
     assert_eq!(n, 0, "Panda's generated functions allocated");
 }
+
+/// The controller crate's `Tracker` (what generated crates and firmware run: law, observer,
+/// feed-forward, limits) allocates nothing per tick, on the arm's generated gains (computed in
+/// the count too), with every law and with and without the observer.
+#[test]
+fn the_tracker_does_not_allocate_per_tick() {
+    use tvsmc_controller::{
+        Actuation, AnyLaw, At, Discretization, LawParams, ObserverParams, Tracker,
+    };
+    let c = Config::default();
+    let source = GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
+    let mut g = Gains::zeros(4, 2);
+    let alpha = [[100.0, 20.0]; 2];
+    let laws = [
+        LawParams::PolePlacement,
+        LawParams::Continuous {
+            s0: [10.0; 2],
+            q: [0.5; 2],
+            k: [5.0; 2],
+            boundary_layer: [0.0; 2],
+        },
+        LawParams::Discrete {
+            xi0: [-0.9; 2],
+            eta: [1.0; 2],
+            sample_period: 0.01,
+        },
+        LawParams::SuperTwisting {
+            xi0: [-0.9; 2],
+            k1: [4.7; 2],
+            k2: [11.0; 2],
+            sample_period: 0.01,
+            residual_gain: 0.25,
+            discretization: Discretization::Implicit,
+        },
+    ];
+    let actuation = Actuation {
+        feedforward: Some([2.0, 0.25]),
+        torque_limit: Some([10.0, 5.0]),
+        saturation_aware: true,
+    };
+    for law in laws {
+        for observer in [
+            None,
+            Some(ObserverParams {
+                bandwidth: [50.0; 2],
+                period: 1e-3,
+                compensate: true,
+            }),
+        ] {
+            let mut tracker = Tracker::new(
+                AnyLaw::<f64, 2>::new(&law, &alpha).unwrap(),
+                observer,
+                actuation,
+            )
+            .unwrap();
+            let n = allocations(|| {
+                for k in 0..200 {
+                    let t = k as f64 * 1e-3;
+                    source.gains_into(t, &mut g).unwrap();
+                    let at = At {
+                        xs: g.xs(),
+                        us: g.us(),
+                        gains: g.view(),
+                        model: g.model(),
+                    };
+                    let q = [g.xs()[0] + 0.01, g.xs()[1] - 0.02];
+                    let qd = [g.xs()[2], g.xs()[3] + 0.1];
+                    tracker.step(t, &at, &q, Some(&qd));
+                }
+            });
+            assert_eq!(n, 0, "{law:?}, observer {observer:?}");
+            assert_eq!(tracker.fault(), None);
+        }
+    }
+}

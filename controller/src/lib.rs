@@ -21,7 +21,8 @@
 //!
 //! [`Tracker`] puts them together as a whole controller tick, from a measurement to a clipped
 //! torque (law, observer, friction feed-forward, torque limits, a latched [`Fault`]): what a
-//! generated controller crate and a firmware wrap around their generated gains.
+//! generated controller crate and a firmware wrap around their generated gains; [`reference`](mod@reference)
+//! evaluates a robot config's joint reference for them.
 //!
 //! The equations, their units and the paper's errata are in the repository's
 //! `docs/conventions.md`.
@@ -66,6 +67,7 @@ pub mod float;
 pub mod gains;
 pub mod law;
 pub mod pole_placement;
+pub mod reference;
 pub mod super_twisting;
 pub mod tracker;
 

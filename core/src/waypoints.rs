@@ -124,6 +124,11 @@ impl Waypoints {
         &self.times
     }
 
+    /// The joint positions at the waypoints, one row per time.
+    pub fn positions(&self) -> &[Vec<f64>] {
+        &self.positions
+    }
+
     /// The joint velocities at the waypoints chosen by the rule of the module doc.
     pub fn velocities(&self) -> &[Vec<f64>] {
         &self.velocities

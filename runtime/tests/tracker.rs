@@ -141,3 +141,56 @@ fn a_baseline_or_another_size_has_no_tracker() {
     assert!(c.tracker::<f64, N>().unwrap().is_none());
     assert!(panda(|t| t).tracker::<f64, 6>().unwrap().is_none());
 }
+
+/// The controller crate's references against tvsmc-core's on jets (what the numeric path
+/// uses), over a joint sine and waypoints, inside, between and outside the segments.
+#[test]
+fn the_references_on_the_target_are_the_runtimes() {
+    use tvsmc_controller::reference;
+    use tvsmc_core::jet::Jet;
+    use tvsmc_core::layout::{joint_jets, CHAIN_JET_LEN};
+    use tvsmc_core::reference::{JointReference, JointSine};
+    use tvsmc_core::waypoints::Waypoints;
+    let sine = JointSine {
+        center: vec![0.1, -2.0],
+        amplitude: vec![0.3, 0.05],
+        period: vec![3.0, 0.7],
+        phase: vec![0.0, 1.2],
+    };
+    let target = reference::JointSine {
+        center: [0.1, -2.0],
+        amplitude: [0.3, 0.05],
+        period: [3.0, 0.7],
+        phase: [0.0, 1.2],
+    };
+    let times = [0.0, 1.0, 2.5, 4.0];
+    let positions = [[0.0, 1.0], [0.5, 0.2], [1.5, -0.3], [1.0, 0.4]];
+    let wp = Waypoints::new(
+        times.to_vec(),
+        positions.iter().map(|p| p.to_vec()).collect(),
+    )
+    .unwrap();
+    let velocities: Vec<[f64; 2]> = wp.velocities().iter().map(|v| [v[0], v[1]]).collect();
+    let target_wp = reference::Waypoints {
+        times: &times,
+        positions: &positions,
+        velocities: &velocities,
+    };
+    for k in -5..50 {
+        let t = 0.1 * k as f64 + 0.013;
+        let jets = |r: &dyn Fn(Jet<f64, CHAIN_JET_LEN>) -> Vec<Jet<f64, CHAIN_JET_LEN>>| {
+            joint_jets(&r(Jet::variable(t)))
+        };
+        for (core, target) in [
+            (jets(&|t| sine.joints(t)), target.jets(t)),
+            (jets(&|t| wp.joints(t)), target_wp.jets(t)),
+        ] {
+            for (i, (c, g)) in core.iter().zip(target.as_flattened()).enumerate() {
+                assert!(
+                    (c - g).abs() <= 1e-12 * c.abs().max(1.0),
+                    "t = {t}, entry {i}: {c} vs {g}"
+                );
+            }
+        }
+    }
+}

@@ -41,6 +41,7 @@
 //! [`REPORT_MARK`]), which is replaced whole; anything else is refused (exit 2, naming `--out`).
 
 pub mod arm;
+pub mod controller;
 mod selfcheck;
 
 pub(crate) use selfcheck::{
@@ -165,6 +166,9 @@ pub const FILES: [&str; 4] = [
     "tests/selfcheck.rs",
 ];
 
+/// The stateful controller of a robot crate (unless its law is a baseline), relative to DIR.
+pub const CONTROLLER_FILE: &str = "src/controller.rs";
+
 /// `tvsmc generate`: writes the crate and prints one line per file.
 pub fn run(
     config: &Path,
@@ -187,7 +191,7 @@ pub fn generate(
     inertials: Option<InertialsArg>,
     precision: PrecisionArg,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let texts = match load_run(config_path)? {
+    let files = match load_run(config_path)? {
         RunConfig::Robot(c) => {
             check_out(out)?;
             robot_crate(
@@ -208,28 +212,24 @@ pub fn generate(
                 )));
             }
             check_out(out)?;
-            arm::texts(config_path, out, &c, precision)?
+            let texts = arm::texts(config_path, out, &c, precision)?;
+            FILES.map(String::from).into_iter().zip(texts).collect()
         }
     };
-    write_crate(
-        out,
-        &FILES
-            .map(|f| f.to_string())
-            .into_iter()
-            .zip(texts)
-            .collect::<Vec<_>>(),
-    )?;
-    Ok(FILES.iter().map(|f| out.join(f)).collect())
+    write_crate(out, &files)?;
+    Ok(files.iter().map(|(f, _)| out.join(f)).collect())
 }
 
-/// The four texts of a robot config's crate, in the order of [`FILES`].
+/// The files of a robot config's crate (paths relative to DIR): those of [`FILES`], then, unless
+/// the law is a baseline, [`CONTROLLER_FILE`] and the vendored tvsmc-controller
+/// ([`controller::vendored`]).
 fn robot_crate(
     config_path: &Path,
     out: &Path,
     config: &RobotConfig,
     inertials: InertialsArg,
     precision: PrecisionArg,
-) -> Result<[String; 4], CliError> {
+) -> Result<Vec<(String, String)>, CliError> {
     // STEP 1 at t = 0 on the design model: the code is specialized to μ = (2, …, 2).
     config.gain_source().map_err(CliError::Design)?;
     let mode = Inertials::from(inertials);
@@ -260,7 +260,16 @@ fn robot_crate(
     let package = package_name(&info.robot_name);
     let points = record(config, &info, prec)?;
     let ty = prec.type_name();
-    Ok([
+    let stateful = controller::controller_rs(config, &info, prec);
+    let extra_tests = match &stateful {
+        Some(_) => controller::ticks_test(
+            &package.replace('-', "_"),
+            prec,
+            &controller::record_ticks(config, prec)?,
+        ),
+        None => String::new(),
+    };
+    let texts = [
         cargo_toml(
             &package,
             &format!(
@@ -268,8 +277,17 @@ fn robot_crate(
                  straight-line, no_std",
                 info.robot_name.replace(['"', '\\'], "")
             ),
+            stateful.is_some(),
         ),
-        lib_rs(&package, config, &info, &emitted, &command, prec),
+        lib_rs(
+            &package,
+            config,
+            &info,
+            &emitted,
+            &command,
+            prec,
+            stateful.is_some(),
+        ),
         report_md(&package, config, &info, &emitted, &command, prec),
         selfcheck_rs(&SelfCheck {
             package: &package,
@@ -284,9 +302,17 @@ fn robot_crate(
             ),
             checks: robot_checks(info.inertials),
             points: &points,
-            extra_tests: "",
+            extra_tests: &extra_tests,
         }),
-    ])
+    ];
+    let mut files: Vec<(String, String)> = FILES.map(String::from).into_iter().zip(texts).collect();
+    if let Some(text) = stateful {
+        let text = tvsmc_codegen::emit::format_file(&text)
+            .map_err(|e| CliError::Check(format!("{CONTROLLER_FILE} does not parse: {e}")))?;
+        files.push((CONTROLLER_FILE.into(), text));
+        files.extend(controller::vendored());
+    }
+    Ok(files)
 }
 /// `tvsmc-<robot name, lowercased, non-alphanumerics → '-'>-controller` (runs of '-' merged).
 pub fn package_name(robot: &str) -> String {
@@ -463,7 +489,15 @@ fn doc_comment(prefix: &str, text: &str) -> String {
     s
 }
 
-fn cargo_toml(package: &str, description: &str) -> String {
+fn cargo_toml(package: &str, description: &str, vendored: bool) -> String {
+    let controller = match vendored {
+        true => format!(
+            "# The laws, the observer and the controller tick (src/controller.rs runs them), \
+             copied from tvsmc.\ntvsmc-controller = {{ path = \"{}\" }}\n",
+            controller::VENDOR_DIR
+        ),
+        false => String::new(),
+    };
     format!(
         "# {REPORT_MARK}\n\
          [package]\n\
@@ -475,6 +509,7 @@ fn cargo_toml(package: &str, description: &str) -> String {
          \n\
          [dependencies]\n\
          libm = \"0.2\"\n\
+         {controller}\
          \n\
          # Its own workspace: the crate builds standalone even inside another workspace's tree.\n\
          [workspace]\n"
@@ -541,6 +576,7 @@ fn lib_rs(
     emitted: &Emitted,
     command: &str,
     precision: Precision,
+    stateful: bool,
 ) -> String {
     let joints: Vec<String> = config.joints.iter().map(|j| j.name.clone()).collect();
     let args = match info.inertials {
@@ -554,9 +590,10 @@ fn lib_rs(
          The trajectory-tracking controller of the robot `{robot}` ({file}: the chain from \
          `{root}` to `{tip}`, {n} joints, gravity {g} m/s² in the root frame), generated by \
          tvsmc: time-varying pole placement (Mutoh) with a continuous sliding-mode law, as \
-         straight-line Rust. `#![no_std]`, no allocator, no `unsafe`, one dependency (`libm`); \
+         straight-line Rust. `#![no_std]`, no allocator, no `unsafe`, {deps}; \
          the only value-dependent operation is sgn σ (`libm::copysign`). {note}\n\
          \n\
+         {stateful}\
          - [`gains_from_jets`]`({args})` → [`Gains`]: x*, u*, A, B, T, D, Λ of the linearization \
          along the reference and the pole placement, from the reference's joint jets (any \
          trajectory: the trajectory is an input);\n\
@@ -593,9 +630,25 @@ fn lib_rs(
         arm = tuple(&info.armature),
         points = TRAJECTORY_POINTS + RANDOM_POINTS,
         tol = tolerance_text(precision),
+        deps = match stateful {
+            true => "two dependencies (`libm`, and `tvsmc-controller`, copied into `vendor/`)",
+            false => "one dependency (`libm`)",
+        },
+        stateful = match stateful {
+            true =>
+                "[`controller::Controller`] is the config's whole controller: its law, \
+                     estimator, friction feed-forward and torque limits ([`controller::\
+                     DEFAULT_PARAMS`]) on [`gains_from_jets`] along the config's reference, one \
+                     tick from measured positions (and rates) to a clipped torque, as `tvsmc \
+                     serve` answers. The stateless maps:\n\n",
+            false => "",
+        },
     );
     let mut s = doc_comment("//!", &doc);
     s.push_str("#![no_std]\n#![forbid(unsafe_code)]\n\n");
+    if stateful {
+        s.push_str("pub mod controller;\n\n");
+    }
     s.push_str(&emitted.code);
     if !s.ends_with('\n') {
         s.push('\n');

@@ -348,6 +348,42 @@ fn assemble(
     Emitted { code, report, fns }
 }
 
+/// `source` (a whole Rust file whose comments are all doc comments: `//` comments do not survive)
+/// formatted by prettyplease, as the emitted code is, one blank line between items; the error
+/// is syn's.
+pub fn format_file(source: &str) -> Result<String, String> {
+    let file = syn::parse_file(source).map_err(|e| e.to_string())?;
+    let part = |attrs: Vec<syn::Attribute>, items: Vec<syn::Item>| {
+        prettyplease::unparse(&syn::File {
+            shebang: None,
+            attrs,
+            items,
+        })
+    };
+    let mut parts = Vec::with_capacity(file.items.len() + 1);
+    if !file.attrs.is_empty() {
+        parts.push(part(file.attrs, Vec::new()));
+    }
+    parts.extend(
+        file.items
+            .into_iter()
+            .map(|item| part(Vec::new(), vec![item])),
+    );
+    // A blank line between the items of an impl or a module, too: before a doc comment that
+    // follows a closing brace.
+    let mut out = String::new();
+    let mut prev = "";
+    for line in parts.join("\n").lines() {
+        if line.trim_start().starts_with("///") && prev.trim() == "}" {
+            out.push('\n');
+        }
+        out.push_str(line);
+        out.push('\n');
+        prev = line;
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -160,6 +160,7 @@ pub(super) fn texts(
                 "The trajectory-tracking controller of the paper's 2-link arm (tvsmc generate, \
                  {ty}): straight-line, no_std"
             ),
+            false,
         ),
         lib_rs(config_path, config, &emitted, &command, prec),
         report_md(config_path, config, &s, &emitted, &command, prec),

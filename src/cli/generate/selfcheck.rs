@@ -346,6 +346,7 @@ pub(crate) fn selfcheck_rs(c: &SelfCheck) -> String {
         "// {REPORT_MARK}\n{}\
          #![allow(clippy::approx_constant)] // recorded values, not approximations of π\n\
          #![allow(clippy::excessive_precision, clippy::unreadable_literal)]\n\
+         #![allow(clippy::useless_conversion)] // f64::from(got) in the f64 crate too\n\
          \n\
          use {krate}::{{{}}};\n\
          \n\

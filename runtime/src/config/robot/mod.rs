@@ -398,6 +398,11 @@ pub struct JointSliding {
 }
 
 impl JointSliding {
+    /// The super-twisting gains (k1, k2) per joint: as given, or Levant's from `lipschitz`.
+    pub fn twisting_gains(&self) -> (Vec<f64>, Vec<f64>) {
+        self.gains().twisting_gains()
+    }
+
     fn gains(&self) -> SlidingGains<'_> {
         SlidingGains {
             law: self.law,

@@ -1,0 +1,588 @@
+//! The whole controller of a robot crate: `src/controller.rs` (the config's reference, design,
+//! law, estimator and actuation as constants, and a `Controller` that runs
+//! [`tvsmc_controller::Tracker`] on the crate's `gains_from_jets`), the copy of tvsmc-controller
+//! it runs on (`vendor/tvsmc-controller/`, the files of this repository's `controller/` as they
+//! are: one implementation of the laws for the simulator, `serve`, firmware and generated crates),
+//! and the self-check's ticks: `tvsmc serve`'s answers to a sequence of measurements, which the
+//! crate's `Controller` must reproduce.
+//!
+//! A config whose law is a baseline (computed torque, Slotine–Li, PID) gets no controller
+//! module: those laws need the model, not the gains, and are not part of tvsmc-controller.
+
+use super::{literal, literals_in, round_to, CliError, REPORT_MARK};
+use std::fmt::Write as _;
+use tvsmc_codegen::builder::GenerationInfo;
+use tvsmc_codegen::chain::Inertials;
+use tvsmc_codegen::Precision;
+use tvsmc_core::layout;
+use tvsmc_runtime::config::{DiscretizationKind, LawKind, RobotConfig};
+use tvsmc_runtime::gains::{GainSource, Gains};
+use tvsmc_runtime::measurement::Estimation;
+use tvsmc_runtime::run::robot::JointTrajectory;
+
+/// The vendored crate's directory, relative to the generated crate.
+pub const VENDOR_DIR: &str = "vendor/tvsmc-controller";
+
+/// tvsmc-controller's sources, as `controller/src/` holds them (a test checks the list is the
+/// directory's).
+pub const CONTROLLER_SOURCES: [(&str, &str); 11] = [
+    (
+        "continuous.rs",
+        include_str!("../../../controller/src/continuous.rs"),
+    ),
+    (
+        "discrete.rs",
+        include_str!("../../../controller/src/discrete.rs"),
+    ),
+    (
+        "estimator.rs",
+        include_str!("../../../controller/src/estimator.rs"),
+    ),
+    ("float.rs", include_str!("../../../controller/src/float.rs")),
+    ("gains.rs", include_str!("../../../controller/src/gains.rs")),
+    ("law.rs", include_str!("../../../controller/src/law.rs")),
+    ("lib.rs", include_str!("../../../controller/src/lib.rs")),
+    (
+        "pole_placement.rs",
+        include_str!("../../../controller/src/pole_placement.rs"),
+    ),
+    (
+        "reference.rs",
+        include_str!("../../../controller/src/reference.rs"),
+    ),
+    (
+        "super_twisting.rs",
+        include_str!("../../../controller/src/super_twisting.rs"),
+    ),
+    (
+        "tracker.rs",
+        include_str!("../../../controller/src/tracker.rs"),
+    ),
+];
+
+/// The workspace values controller/Cargo.toml inherits, written out for a standalone copy.
+const INHERITED: [(&str, &str); 4] = [
+    ("version.workspace = true", "version = \"0.1.0\""),
+    ("edition.workspace = true", "edition = \"2021\""),
+    (
+        "license.workspace = true",
+        "license = \"MIT OR Apache-2.0\"\npublish = false",
+    ),
+    ("libm.workspace = true", "libm = \"0.2\""),
+];
+
+/// The vendored crate's files (paths relative to the generated crate): its Cargo.toml (this
+/// repository's, with the workspace values written out) and its sources.
+pub fn vendored() -> Vec<(String, String)> {
+    let mut toml = format!(
+        "# {REPORT_MARK}\n# A copy of tvsmc-controller {}, the laws the generated controller runs.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    for line in include_str!("../../../controller/Cargo.toml").lines() {
+        let line = INHERITED
+            .iter()
+            .find(|(from, _)| line == *from)
+            .map_or(line, |(_, to)| to);
+        toml.push_str(line);
+        toml.push('\n');
+    }
+    let mut files = vec![(format!("{VENDOR_DIR}/Cargo.toml"), toml)];
+    for (name, text) in CONTROLLER_SOURCES {
+        files.push((format!("{VENDOR_DIR}/src/{name}"), text.to_string()));
+    }
+    files
+}
+
+/// `[a, b, c]` in `precision` (f64 design values stay f64 when `precision` is f64 only).
+fn array(precision: Precision, v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|&x| literal(precision, x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// An f64 array literal.
+fn f64s(v: &[f64]) -> String {
+    array(Precision::F64, v)
+}
+
+/// The `LawParams` literal of the config's law; `None` for a baseline.
+fn law_params(config: &RobotConfig) -> Option<String> {
+    let s = &config.sliding;
+    Some(match s.law {
+        LawKind::None => "LawParams::PolePlacement".into(),
+        LawKind::Continuous => format!(
+            "LawParams::Continuous {{\n        s0: {},\n        q: {},\n        k: {},\n        \
+             boundary_layer: {},\n    }}",
+            f64s(&s.s0),
+            f64s(&s.q),
+            f64s(&s.k),
+            f64s(&s.boundary_layer)
+        ),
+        LawKind::Discrete => format!(
+            "LawParams::Discrete {{\n        xi0: {},\n        eta: {},\n        sample_period: \
+             {:?},\n    }}",
+            f64s(&s.xi0),
+            f64s(&s.eta),
+            s.sample_period
+        ),
+        LawKind::SuperTwisting => {
+            let (k1, k2) = s.twisting_gains();
+            format!(
+                "LawParams::SuperTwisting {{\n        xi0: {},\n        k1: {},\n        k2: {},\n        \
+                 sample_period: {:?},\n        residual_gain: {:?},\n        discretization: \
+                 Discretization::{},\n    }}",
+                f64s(&s.xi0),
+                f64s(&k1),
+                f64s(&k2),
+                s.sample_period,
+                s.residual_gain,
+                match s.discretization {
+                    DiscretizationKind::Implicit => "Implicit",
+                    DiscretizationKind::Explicit => "Explicit",
+                }
+            )
+        }
+        LawKind::ComputedTorque | LawKind::SlotineLi | LawKind::Pid => return None,
+    })
+}
+
+/// `[sliding] law` as the config writes it.
+fn law_name(law: LawKind) -> &'static str {
+    match law {
+        LawKind::None => "none",
+        LawKind::Continuous => "continuous",
+        LawKind::Discrete => "discrete",
+        LawKind::SuperTwisting => "super_twisting",
+        LawKind::ComputedTorque => "computed_torque",
+        LawKind::SlotineLi => "slotine_li",
+        LawKind::Pid => "pid",
+    }
+}
+
+/// Whether the config's law runs on tvsmc-controller (not a baseline).
+pub fn has_controller(config: &RobotConfig) -> bool {
+    config.sliding.law.baseline().is_none()
+}
+
+/// The config's reference as constants and `reference_jets`.
+fn reference(config: &RobotConfig) -> String {
+    match config.reference() {
+        JointTrajectory::Sine(s) => format!(
+            "/// The config's reference, `[trajectory] kind = \"joint_sine\"`: q*_i(t) = c_i + a_i \
+             sin(2πt/P_i + φ_i)\n/// (rad or m, s, rad).\n\
+             pub const REFERENCE: JointSine<N> = JointSine {{\n    center: {},\n    amplitude: \
+             {},\n    period: {},\n    phase: {},\n}};\n\n\
+             /// (q*_i, q̇*_i, q̈*_i) of the config's reference at t (s), in f64.\n\
+             pub fn reference_jets(t: f64) -> [[f64; 3]; N] {{\n    REFERENCE.jets(t)\n}}\n",
+            f64s(&s.center),
+            f64s(&s.amplitude),
+            f64s(&s.period),
+            f64s(&s.phase)
+        ),
+        JointTrajectory::Waypoints(w) => {
+            let rows = |v: &[Vec<f64>]| -> String {
+                v.iter()
+                    .map(|r| format!("    {},\n", f64s(r)))
+                    .collect::<String>()
+            };
+            let k = w.times().len();
+            format!(
+                "/// The config's waypoint times, `[trajectory] kind = \"waypoints\"` (s).\n\
+                 pub const WAYPOINT_TIMES: [f64; {k}] = {};\n\
+                 /// The positions at [`WAYPOINT_TIMES`], one row per time (rad or m).\n\
+                 pub const WAYPOINT_POSITIONS: [[f64; N]; {k}] = [\n{}];\n\
+                 /// The rates the quintics pass the waypoints with (rad/s or m/s).\n\
+                 pub const WAYPOINT_VELOCITIES: [[f64; N]; {k}] = [\n{}];\n\n\
+                 /// (q*_i, q̇*_i, q̈*_i) of the config's reference at t (s), in f64.\n\
+                 pub fn reference_jets(t: f64) -> [[f64; 3]; N] {{\n    Waypoints {{\n        \
+                 times: &WAYPOINT_TIMES,\n        positions: &WAYPOINT_POSITIONS,\n        \
+                 velocities: &WAYPOINT_VELOCITIES,\n    }}\n    .jets(t)\n}}\n",
+                f64s(w.times()),
+                rows(w.positions()),
+                rows(w.velocities()),
+            )
+        }
+    }
+}
+
+/// The text of the robot crate's `src/controller.rs`; `None` for a baseline law.
+pub fn controller_rs(
+    config: &RobotConfig,
+    info: &GenerationInfo,
+    precision: Precision,
+) -> Option<String> {
+    let law = law_params(config)?;
+    let n = info.n;
+    let ty = precision.type_name();
+    let spec = &config.run.spec;
+    let model = info.chain.model::<f64>();
+    let design = layout::design(&config.design());
+    let observer = match &spec.estimator {
+        Estimation::Direct => "None".to_string(),
+        Estimation::Observer {
+            bandwidth,
+            compensate,
+        } => format!(
+            "Some(ObserverParams {{\n        bandwidth: {},\n        period: {:?},\n        \
+             compensate: {compensate},\n    }})",
+            f64s(bandwidth),
+            spec.control_period
+        ),
+    };
+    let act = &spec.actuation;
+    let option = |v: &Option<Vec<f64>>| match v {
+        Some(v) => format!("Some({})", array(precision, v)),
+        None => "None".into(),
+    };
+    let (inertia_field, inertia_value, gains_args) = match info.inertials {
+        Inertials::Input => (
+            format!(
+                "    /// The `inertia` input of [`gains_from_jets`] ({} values: ten per link, then \
+                 the armatures;\n    /// the crate doc gives the layout).\n    pub inertia: \
+                 [{ty}; {}],\n",
+                11 * n,
+                11 * n
+            ),
+            format!(
+                "    inertia: [\n{}    ],\n",
+                literals_in(precision, &layout::chain_inertia(&model), "        ")
+            ),
+            "reference, &self.params.inertia, &self.params.design",
+        ),
+        Inertials::Baked => (
+            String::new(),
+            String::new(),
+            "reference, &self.params.design",
+        ),
+    };
+    let names: Vec<String> = config
+        .joints
+        .iter()
+        .map(|j| format!("{:?}", j.name))
+        .collect();
+    let estimator = match &spec.estimator {
+        Estimation::Direct => "none (the measured rates)",
+        Estimation::Observer { .. } => "the extended-state observer (positions alone suffice)",
+    };
+    let round = match precision {
+        Precision::F64 => "jets[k / 3][k % 3]",
+        Precision::F32 => "jets[k / 3][k % 3] as f32",
+    };
+    let alpha = match precision {
+        Precision::F64 => "[d[N + 2 * i], d[N + 2 * i + 1]]",
+        Precision::F32 => "[f64::from(d[N + 2 * i]), f64::from(d[N + 2 * i + 1])]",
+    };
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{doc}\
+         #![allow(clippy::approx_constant)] // the config's values, not approximations of π\n\
+         \n\
+         use crate::{{gains_from_jets, Gains}};\n\
+         use tvsmc_controller::reference::{reference_type};\n\
+         pub use tvsmc_controller::{{\n    \
+         Actuation, AnyLaw, At, Discretization, Fault, GainsView, LawParams, ModelView, \
+         ObserverParams,\n    Tick, Tracker, TrackerError,\n}};\n\
+         \n\
+         /// Number of joints.\n\
+         pub const N: usize = {n};\n\
+         \n\
+         /// The joints, root → tip.\n\
+         pub const JOINT_NAMES: [&str; N] = [{names}];\n\
+         \n\
+         {reference}\
+         \n\
+         /// The constant inputs of a [`Controller`] (SI units; the law's constants in f64, \
+         rounded once).\n\
+         #[derive(Clone, Copy, Debug, PartialEq)]\n\
+         pub struct Params {{\n\
+         {inertia_field}\
+         \x20   /// The `design` input: λ_1 … λ_N, then α^i_0, α^i_1 per joint (1/s², 1/s).\n\
+         \x20   pub design: [{ty}; {nd}],\n\
+         \x20   /// `[sliding]`: the law on the pole placement.\n\
+         \x20   pub law: LawParams<N>,\n\
+         \x20   /// `[estimator]`: the extended-state observer, or `None` (rates measured).\n\
+         \x20   pub observer: Option<ObserverParams<N>>,\n\
+         \x20   /// `[feedforward]` and `[simulation] torque_limit` / `[sliding] saturation_aware` \
+         (N·m, N).\n\
+         \x20   pub actuation: Actuation<{ty}, N>,\n\
+         }}\n\
+         \n\
+         /// The config's values.\n\
+         pub const DEFAULT_PARAMS: Params = Params {{\n\
+         {inertia_value}\
+         \x20   design: {design},\n\
+         \x20   law: {law},\n\
+         \x20   observer: {observer},\n\
+         \x20   actuation: Actuation {{\n\
+         \x20       feedforward: {feedforward},\n\
+         \x20       torque_limit: {torque_limit},\n\
+         \x20       saturation_aware: {aware},\n\
+         \x20   }},\n\
+         }};\n\
+         \n\
+         /// The controller: its [`Params`] and the [`Tracker`] (the law's held v, sample clock \
+         and\n\
+         /// integrator, the observer, the last tick, the latched fault).\n\
+         #[derive(Clone, Debug)]\n\
+         pub struct Controller {{\n\
+         \x20   params: Params,\n\
+         \x20   tracker: Tracker<{ty}, AnyLaw<{ty}, N>, N>,\n\
+         }}\n\
+         \n\
+         impl Controller {{\n\
+         \x20   /// The controller of `params`; an error names what the law or the observer \
+         refuses.\n\
+         \x20   pub fn new(params: Params) -> Result<Self, TrackerError> {{\n\
+         \x20       let d = &params.design;\n\
+         \x20       let alpha: [[f64; 2]; N] = core::array::from_fn(|i| {alpha});\n\
+         \x20       let law = AnyLaw::new(&params.law, &alpha)?;\n\
+         \x20       let tracker = Tracker::new(law, params.observer, params.actuation)?;\n\
+         \x20       Ok(Controller {{ params, tracker }})\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// One tick at `t` (s, since the start of the reference) for the measured \
+         positions `q` and\n\
+         \x20   /// rates `qd` (`None` with an observer): τ (N·m, N), or zero torque with the \
+         fault latched.\n\
+         \x20   pub fn step(&mut self, t: f64, q: &[{ty}; N], qd: Option<&[{ty}; N]>) -> [{ty}; N] \
+         {{\n\
+         \x20       let g = self.gains_at(&reference_at(t));\n\
+         \x20       self.tracker.step(t, &at(&g), q, qd)\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// [`Controller::step`] returning the whole tick, or why there is none (not \
+         latched).\n\
+         \x20   pub fn try_step(\n\
+         \x20       &mut self,\n\
+         \x20       t: f64,\n\
+         \x20       q: &[{ty}; N],\n\
+         \x20       qd: Option<&[{ty}; N]>,\n\
+         \x20   ) -> Result<&Tick<{ty}, N>, Fault> {{\n\
+         \x20       self.try_step_on(t, &reference_at(t), q, qd)\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// [`Controller::try_step`] along another reference: its joint jets `reference` in \
+         the layout\n\
+         \x20   /// of [`gains_from_jets`]'s `q` (q*, q̇*, q̈* per joint).\n\
+         \x20   pub fn try_step_on(\n\
+         \x20       &mut self,\n\
+         \x20       t: f64,\n\
+         \x20       reference: &[{ty}; {nq}],\n\
+         \x20       q: &[{ty}; N],\n\
+         \x20       qd: Option<&[{ty}; N]>,\n\
+         \x20   ) -> Result<&Tick<{ty}, N>, Fault> {{\n\
+         \x20       let g = self.gains_at(reference);\n\
+         \x20       self.tracker.try_step(t, &at(&g), q, qd)\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// The gains along the joint jets `reference`.\n\
+         \x20   pub fn gains_at(&self, reference: &[{ty}; {nq}]) -> Gains {{\n\
+         \x20       gains_from_jets({gains_args})\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// The constant inputs.\n\
+         \x20   pub fn params(&self) -> &Params {{\n\
+         \x20       &self.params\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// The last successful tick.\n\
+         \x20   pub fn last(&self) -> &Tick<{ty}, N> {{\n\
+         \x20       self.tracker.last()\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// The first fault since the controller was built, reset or cleared.\n\
+         \x20   pub fn fault(&self) -> Option<Fault> {{\n\
+         \x20       self.tracker.fault()\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// Forgets the latched fault.\n\
+         \x20   pub fn clear_fault(&mut self) {{\n\
+         \x20       self.tracker.clear_fault();\n\
+         \x20   }}\n\
+         \n\
+         \x20   /// Starts over: the law's and the observer's state (the observer's rate error \
+         from 0), the\n\
+         \x20   /// last tick and the fault.\n\
+         \x20   pub fn reset(&mut self) {{\n\
+         \x20       self.tracker.reset(&[0.0; N]);\n\
+         \x20   }}\n\
+         }}\n\
+         \n\
+         /// The reference's joint jets at t, in {ty}.\n\
+         fn reference_at(t: f64) -> [{ty}; {nq}] {{\n\
+         \x20   let jets = reference_jets(t);\n\
+         \x20   core::array::from_fn(|k| {round})\n\
+         }}\n\
+         \n\
+         /// The tick's view of the gains.\n\
+         fn at(g: &Gains) -> At<'_, {ty}> {{\n\
+         \x20   At {{\n\
+         \x20       xs: &g.xs,\n\
+         \x20       us: &g.us,\n\
+         \x20       gains: GainsView::new(2 * N, N, &g.t, &g.d, &g.lambda),\n\
+         \x20       model: ModelView::new(N, &g.a, &g.b),\n\
+         \x20   }}\n\
+         }}\n",
+        doc = super::doc_comment(
+            "//!",
+            &format!(
+                "The config's whole controller: [`Controller`] runs tvsmc-controller's \
+                 [`Tracker`] (the law, the estimator, the friction feed-forward and the torque \
+                 limits of [`DEFAULT_PARAMS`]) on this crate's [`gains_from_jets`] along the \
+                 config's reference ([`reference_jets`]): one tick from measured positions (and \
+                 rates) to a clipped torque, the same numbers as `tvsmc serve` for the same lines \
+                 (`tests/selfcheck.rs`). `[sliding] law = \"{}\"`, estimator: {estimator}. No \
+                 heap, no panic: bad input gives zero torque and a latched [`Fault`].",
+                law_name(config.sliding.law)
+            )
+        ),
+        reference_type = match config.reference() {
+            JointTrajectory::Sine(_) => "JointSine",
+            JointTrajectory::Waypoints(_) => "Waypoints",
+        },
+        names = names.join(", "),
+        reference = reference(config),
+        nd = design.len(),
+        nq = 3 * n,
+        design = array(precision, &design),
+        feedforward = option(&act.feedforward),
+        torque_limit = option(&act.torque_limit),
+        aware = act.saturation_aware,
+    );
+    Some(s)
+}
+
+/// Ticks of the self-check: 1 ms apart from t = 0, across several of the law's sample instants.
+pub const TICKS: usize = 40;
+
+/// One recorded tick: its time, the measured q (and q̇ without an observer), in the crate's
+/// precision, and `tvsmc serve`'s τ and σ for them.
+pub struct RecordedTick {
+    pub t: f64,
+    pub q: Vec<f64>,
+    pub qd: Option<Vec<f64>>,
+    pub tau: Vec<f64>,
+    pub sigma: Vec<f64>,
+}
+
+/// `tvsmc serve`'s answers to [`TICKS`] lines on the config's controller: the reference offset
+/// by 10–30 mrad per joint (a slow wave, never through 0, so no sgn flips between precisions)
+/// and its rate, the values rounded to `precision` first.
+pub fn record_ticks(
+    config: &RobotConfig,
+    precision: Precision,
+) -> Result<Vec<RecordedTick>, CliError> {
+    let n = config.dof();
+    let source = config.gain_source().map_err(CliError::Design)?;
+    let mut g = Gains::zeros(2 * n, n);
+    let observes = !matches!(config.run.spec.estimator, Estimation::Direct);
+    let mut input = String::new();
+    let mut ticks = Vec::with_capacity(TICKS);
+    for k in 0..TICKS {
+        let t = k as f64 * 1e-3;
+        source
+            .gains_into(t, &mut g)
+            .map_err(|e| CliError::Check(format!("gains at t = {t} s: {e}")))?;
+        let phase = |i: usize| 7.0 * t + i as f64;
+        let q: Vec<f64> = (0..n)
+            .map(|i| round_to(precision, g.xs()[i] + 0.02 * (1.0 + 0.5 * phase(i).sin())))
+            .collect();
+        let qd: Option<Vec<f64>> = (!observes).then(|| {
+            (0..n)
+                .map(|i| round_to(precision, g.xs()[n + i] + 0.07 * phase(i).cos()))
+                .collect()
+        });
+        let words: Vec<String> = std::iter::once(t)
+            .chain(q.iter().copied())
+            .chain(qd.iter().flatten().copied())
+            .map(|v| v.to_string())
+            .collect();
+        input.push_str(&words.join(" "));
+        input.push('\n');
+        ticks.push(RecordedTick {
+            t,
+            q,
+            qd,
+            tau: Vec::new(),
+            sigma: Vec::new(),
+        });
+    }
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    tvsmc_runtime::serve::serve_robot(config, &source, input.as_bytes(), &mut out, &mut err)
+        .map_err(|e| CliError::Check(format!("recording the controller's ticks: {e}")))?;
+    let answers = String::from_utf8_lossy(&out);
+    let answers: Vec<&str> = answers.lines().collect();
+    if !err.is_empty() || answers.len() != TICKS {
+        return Err(CliError::Check(format!(
+            "recording the controller's ticks: tvsmc serve answered {} of {TICKS} lines: {}",
+            answers.len(),
+            String::from_utf8_lossy(&err).trim()
+        )));
+    }
+    for (tick, line) in ticks.iter_mut().zip(answers) {
+        let v: Vec<f64> = line
+            .split(' ')
+            .map(|w| w.parse().expect("serve prints numbers"))
+            .collect();
+        tick.tau = v[..n].to_vec();
+        tick.sigma = v[n..].to_vec();
+    }
+    Ok(ticks)
+}
+
+/// The self-check's test of the `Controller` against the recorded ticks.
+pub fn ticks_test(krate: &str, precision: Precision, ticks: &[RecordedTick]) -> String {
+    let ty = precision.type_name();
+    let n = ticks[0].q.len();
+    let mut s = format!(
+        "\n/// One tick: time, measured q (and q̇ without an observer), `tvsmc serve`'s τ and σ.\n\
+         struct Recorded {{\n    t: f64,\n    q: [{ty}; {n}],\n    qd: Option<[{ty}; {n}]>,\n    \
+         tau: [f64; {n}],\n    sigma: [f64; {n}],\n}}\n\n\
+         /// `tvsmc serve`'s answers to {TICKS} lines 1 ms apart on the config's controller.\n\
+         static TICKS: [Recorded; {}] = [\n",
+        ticks.len()
+    );
+    for k in ticks {
+        let _ = write!(
+            s,
+            "    Recorded {{\n        t: {:?},\n        q: {},\n        qd: {},\n        tau: {},\n        \
+             sigma: {},\n    }},\n",
+            k.t,
+            array(precision, &k.q),
+            k.qd
+                .as_ref()
+                .map_or("None".into(), |qd| format!("Some({})", array(precision, qd))),
+            f64s(&k.tau),
+            f64s(&k.sigma),
+        );
+    }
+    let _ = write!(
+        s,
+        r#"];
+
+/// The crate's `Controller` on the config's values answers as `tvsmc serve` did, tick after
+/// tick (its law's sample clock, held v, integrator and observer evolving the same way).
+#[test]
+fn the_controller_answers_as_tvsmc_serve() {{
+    use {krate}::controller::{{Controller, DEFAULT_PARAMS}};
+    let mut ctl = Controller::new(DEFAULT_PARAMS).expect("the config's values are valid");
+    let (mut worst, mut failures) = ([0.0f64; 2], Vec::new());
+    for k in &TICKS {{
+        let at = format!("t = {{}} s", k.t);
+        let tick = *ctl.try_step(k.t, &k.q, k.qd.as_ref()).expect("a tick");
+        let (f, w, e) = ("Controller::try_step", &mut worst, &mut failures);
+        compare(f, "tau", &at, &tick.tau, &k.tau, &mut w[0], e);
+        compare(f, "sigma", &at, &tick.sigma, &k.sigma, &mut w[1], e);
+    }}
+    conclude("Controller::try_step", &["tau", "sigma"], &worst, &failures);
+    // Bad input: zero torque, the fault latched until reset.
+    let q = TICKS[1].q;
+    assert_eq!(ctl.step(f64::NAN, &q, TICKS[1].qd.as_ref()), [0.0; {n}]);
+    assert!(ctl.fault().is_some());
+    ctl.reset();
+    assert!(ctl.fault().is_none());
+}}
+"#
+    );
+    s
+}
