@@ -12,6 +12,7 @@ use tvsmc_runtime::config::RobotConfig;
 use tvsmc_runtime::gains::{GainError, GainSource, Gains};
 use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::numeric_source::arm_structure;
+use tvsmc_runtime::plant::chain::{CompiledDynamics, ForwardDynamics};
 use tvsmc_runtime::run::robot::JointTrajectory;
 
 /// The elementary functions the emitted code calls as `libm::…`, here backed by std (the
@@ -191,6 +192,8 @@ pub struct CompiledRobot {
     pub robot: &'static Shipped,
     /// `gains_from_jets(q, inertia, design)` into `out`.
     gains: fn(&[f64], &[f64], &[f64], &mut Gains),
+    /// `forward_dynamics(x, u, inertia)` into `qdd`.
+    dynamics: ForwardDynamics,
 }
 
 /// The entry of `COMPILED_ROBOTS` for the module `$m`, target `$i` of `TARGETS`.
@@ -210,6 +213,15 @@ macro_rules! compiled_robot {
                     design.try_into().expect(len),
                 );
                 out.copy_from_row_major(&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda);
+            },
+            dynamics: |x, u, inertia, qdd| {
+                let len = "the plant's lengths are the robot's";
+                let d = $m::forward_dynamics(
+                    x.try_into().expect(len),
+                    u.try_into().expect(len),
+                    inertia.try_into().expect(len),
+                );
+                qdd.copy_from_slice(&d.qdd);
             },
         }
     };
@@ -242,6 +254,8 @@ pub struct NotCompiled {
 #[derive(Clone)]
 pub struct GeneratedRobotSource {
     compiled: &'static CompiledRobot,
+    /// The robot's generated forward dynamics, for a simulated plant of its kinematics.
+    dynamics: CompiledDynamics,
     reference: JointTrajectory,
     inertia: Vec<f64>,
     design: Vec<f64>,
@@ -288,6 +302,10 @@ impl GeneratedRobotSource {
         let numeric = config.boxed_gain_source()?;
         let source = Self {
             compiled,
+            dynamics: CompiledDynamics {
+                f: compiled.dynamics,
+                chain: compiled.robot.chain(),
+            },
             reference: config.reference().clone(),
             inertia: layout::chain_inertia(&config.model()),
             design: layout::design(&config.design()),
@@ -345,5 +363,9 @@ impl GainSource for GeneratedRobotSource {
 
     fn name(&self) -> &'static str {
         "generated"
+    }
+
+    fn compiled_dynamics(&self) -> Option<&CompiledDynamics> {
+        Some(&self.dynamics)
     }
 }

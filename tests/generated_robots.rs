@@ -253,3 +253,72 @@ fn generated_robot_source_agrees_with_numeric() {
         }
     }
 }
+
+/// The shipped robots' generated `forward_dynamics` (the study's plant on the generated path)
+/// against the chain's generic forward dynamics, at random states and inputs with perturbed
+/// inertial parameters (a payload, scaled links, armatures: the study's plants); and the
+/// generated gain source offers it for a plant of its kinematics only.
+#[test]
+fn generated_forward_dynamics_equals_the_chains() {
+    use tvsmc_core::plant::Plant as _;
+    use tvsmc_runtime::plant::chain::{Chain, ChainSpec};
+    for (file, f) in [
+        (
+            "panda-joint-sine.toml",
+            panda_dynamics as fn(&[f64], &[f64], &[f64]) -> Vec<f64>,
+        ),
+        ("ur5-joint-sine.toml", ur5_dynamics),
+    ] {
+        let c = config(file);
+        let n = c.dof();
+        let mut rng = Rng(0x5eed ^ n as u64);
+        for k in 0..20 {
+            let chain = perturbed_chain(&c.run.design, &mut rng);
+            let model = chain.model::<f64>();
+            let inertia = layout::chain_inertia(&model);
+            let x: Vec<f64> = (0..2 * n).map(|_| 2.0 * rng.next()).collect();
+            let u: Vec<f64> = (0..n).map(|_| 20.0 * rng.next()).collect();
+            let numeric = model.f(&x, &u)[n..].to_vec();
+            let generated = f(&x, &u, &inertia);
+            let scale = numeric.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (i, (g, e)) in generated.iter().zip(&numeric).enumerate() {
+                assert!(
+                    (g - e).abs() <= 1e-11 * scale,
+                    "{file}, draw {k}, q̈_{i}: {g} vs {e}"
+                );
+            }
+        }
+        let source = GeneratedRobotSource::new(&c).unwrap();
+        let compiled = source.compiled_dynamics();
+        let spec = |chain: ChainParams| ChainSpec {
+            chain,
+            coulomb: vec![0.0; n],
+            viscous: vec![0.0; n],
+            stick_velocity: 1e-4,
+        };
+        assert!(Chain::with_compiled(&spec(c.run.plant.chain.clone()), compiled).is_compiled());
+        let mut moved = c.run.plant.chain.clone();
+        moved.links[1].placement.translation[0] += 0.01;
+        assert!(!Chain::with_compiled(&spec(moved), compiled).is_compiled());
+    }
+}
+
+fn panda_dynamics(x: &[f64], u: &[f64], inertia: &[f64]) -> Vec<f64> {
+    panda::forward_dynamics(
+        x.try_into().unwrap(),
+        u.try_into().unwrap(),
+        inertia.try_into().unwrap(),
+    )
+    .qdd
+    .to_vec()
+}
+
+fn ur5_dynamics(x: &[f64], u: &[f64], inertia: &[f64]) -> Vec<f64> {
+    ur5::forward_dynamics(
+        x.try_into().unwrap(),
+        u.try_into().unwrap(),
+        inertia.try_into().unwrap(),
+    )
+    .qdd
+    .to_vec()
+}

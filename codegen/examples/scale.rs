@@ -632,6 +632,7 @@ fn robot_study(shipped: &Shipped, args: &Args) -> RobotRow {
             chain: &chain,
             description: format!("{}, the chain to `{}`.", shipped.source, shipped.tip),
             inertials: Inertials::Input,
+            forward_dynamics: false,
         };
         robot(&target, opts)
     };

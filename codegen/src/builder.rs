@@ -391,6 +391,7 @@ impl Builder {
                         tuple(&self.gravity)
                     ),
                     inertials: mode,
+                    forward_dynamics: false,
                 },
                 &opts,
             )

@@ -17,7 +17,7 @@
 //! `design = [λ_1 … λ_n, α^1_0, α^1_1, …, α^n_0, α^n_1]`; `x = (q, q̇)`;
 //! `sliding = [s0_1 … s0_n, q_1 … q_n, k_1 … k_n]`.
 
-use crate::emit::{emit_module, EmitOptions, Emitted, FnSpec};
+use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec};
 use crate::graph;
 use crate::sym::Sym;
 use crate::trace::{default_sliding, design_inputs, jets_input, sample_state, traced_law};
@@ -27,6 +27,7 @@ use tvsmc_core::jet::Jet;
 use tvsmc_core::layout::{chain_inertia, CHAIN_JET_LEN, CHAIN_LINK_PARAMETERS};
 use tvsmc_core::linalg::Mat;
 use tvsmc_core::placement::Design;
+use tvsmc_core::plant::Plant;
 use tvsmc_core::spatial::Inertia;
 
 /// Where the inertial parameters (ten per link, and the armatures) live in the generated code.
@@ -48,6 +49,9 @@ pub struct RobotTarget<'a> {
     /// One paragraph for the module doc (the robot's name, its source, the tip).
     pub description: String,
     pub inertials: Inertials,
+    /// Also emit `forward_dynamics(x, u, inertia)`: the chain's q̈ = M⁻¹(u − h(q, q̇)), for a
+    /// simulator of the robot (the shipped robots' plants in `tvsmc study`).
+    pub forward_dynamics: bool,
 }
 
 /// The sample point of the trace (only sample values depend on it; nothing branches on them).
@@ -93,6 +97,10 @@ const CONTROL_DOC: &str = "The controller map x → (τ, σ) of the continuous s
 v_i = −(S_iᵀA_i*ω_i + q_i sgn σ_i + k_i σ_i), ω = T Δx, Δx = x − x*; no boundary layer, no \
 friction feed-forward, sgn as `signum` (sgn(±0) = ±1). `x` = (q, q̇); `sliding` = [s0_1 … s0_n, \
 q_1 … q_n, k_1 … k_n].";
+const DYNAMICS_DOC: &str = "The chain's forward dynamics q̈ = M(q)⁻¹(u − h(q, q̇)) at the state \
+`x` = (q, q̇) under the joint input `u` (N·m, N): M by CRBA with the armatures on its diagonal, \
+h = RNEA(q, q̇, 0) (Coriolis, centrifugal and gravity forces), M⁻¹ by LDLᵀ \
+(`tvsmc_core::plant::Plant::f` of `SerialChain`, traced). No friction: the simulator adds it.";
 const RATE_DOC: &str = "Ṫ(t), the time derivative of T(t) of (25), row-major, for checking \
 identity (26): Ṫ + T(A − BΛ⁻¹D) − A*T = 0. Inputs as for [`gains_from_jets`].";
 
@@ -149,6 +157,15 @@ pub fn robot(target: &RobotTarget, opts: &EmitOptions) -> Emitted {
             outputs: vec![("t_dot".into(), flat(&g.t_dot))],
         },
     ];
+    // The forward dynamics' inputs take the positions of the gains' (x first): its own arena.
+    let groups = match target.forward_dynamics {
+        true => {
+            let gains = graph::take();
+            let dynamics = forward_dynamics(target, &q_sample);
+            vec![(gains, fns), (graph::take(), vec![dynamics])]
+        }
+        false => vec![(graph::take(), fns)],
+    };
     let inertia_doc = match target.inertials {
         Inertials::Input => format!(
             "inertia = [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] per link (joint frame, I about its origin; kg, kg·m, kg·m²), then the {n} armatures (kg·m²)."
@@ -163,7 +180,31 @@ pub fn robot(target: &RobotTarget, opts: &EmitOptions) -> Emitted {
          design = [λ_1..{n}, then α^i_0, α^i_1 per joint].",
         target.description
     );
-    emit_module(&doc, &fns, opts)
+    emit_groups(&doc, &groups, opts)
+}
+
+/// `forward_dynamics(x, u, inertia)`: the chain's `f` traced at a sample state (x = the sample
+/// jets' values and rates, u = gravity-ish torques; nothing branches on them).
+fn forward_dynamics(target: &RobotTarget, q_sample: &[Jet<f64, CHAIN_JET_LEN>]) -> FnSpec {
+    let n = q_sample.len();
+    let x_sample: Vec<f64> = (0..2 * n)
+        .map(|i| q_sample[i % n].derivative(i / n))
+        .collect();
+    let x: Vec<Sym> = (0..2 * n).map(|k| Sym::input(0, k, x_sample[k])).collect();
+    let u: Vec<Sym> = (0..n).map(|k| Sym::input(1, k, 1.0 + k as f64)).collect();
+    let plant = traced_chain(target.chain, target.inertials, 2);
+    let qdd = plant.f(&x, &u)[n..].to_vec();
+    let mut inputs = vec![("x".to_string(), 2 * n), ("u".to_string(), n)];
+    if target.inertials == Inertials::Input {
+        inputs.push(("inertia".into(), (CHAIN_LINK_PARAMETERS + 1) * n));
+    }
+    FnSpec {
+        name: "forward_dynamics".into(),
+        doc: DYNAMICS_DOC.into(),
+        inputs,
+        out_struct: "Dynamics".into(),
+        outputs: vec![("qdd".into(), qdd)],
+    }
 }
 
 /// (τ, σ) of the continuous law on the traced gains: x and sliding are the two arguments after

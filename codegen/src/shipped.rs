@@ -64,6 +64,7 @@ pub(crate) fn shipped(shipped: &Shipped, precision: Precision) -> Emitted {
                 }
             ),
             inertials: chain::Inertials::Input,
+            forward_dynamics: true,
         },
         &EmitOptions {
             precision,

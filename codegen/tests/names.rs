@@ -169,6 +169,7 @@ fn a_split_robot_is_the_same_up_to_names() {
                 chain: &chain,
                 description: "UR5".into(),
                 inertials: Inertials::Input,
+                forward_dynamics: false,
             },
             &with_names(names),
         )

@@ -20,6 +20,7 @@ fn emit(chain: &ChainParams, inertials: Inertials) -> Emitted {
             chain,
             description: "test".into(),
             inertials,
+            forward_dynamics: false,
         },
         &EmitOptions::default(),
     )

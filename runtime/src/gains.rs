@@ -297,6 +297,13 @@ pub trait GainSource {
 
     /// Short name for reports: "generated" or "numeric".
     fn name(&self) -> &'static str;
+
+    /// The compiled forward dynamics of the robot this source was generated for, if any: the
+    /// simulator evaluates a plant of the same kinematics with it
+    /// ([`crate::plant::chain::Chain::with_compiled`]).
+    fn compiled_dynamics(&self) -> Option<&crate::plant::chain::CompiledDynamics> {
+        None
+    }
 }
 
 #[cfg(test)]

@@ -23,7 +23,9 @@
 //! **Cost.** When no joint is inside the band (the common case), q̈ is the chain's forward
 //! dynamics at the input less friction, f(x, τ + d − D(q̇)) ([`tvsmc_core::plant::Plant::f`]: one pass for the body
 //! transforms, RNEA for h, CRBA for M, LDLᵀ), one evaluation per RK4 stage. The stick–slip
-//! resolution forms M and h separately and is out of line. The plant's own buffers are
+//! resolution forms M and h separately and is out of line. A shipped robot compiled in gives its
+//! generated `forward_dynamics` instead ([`Chain::with_compiled`]: about a third of the cost,
+//! no allocation). The plant's own buffers are
 //! allocated once ([`Chain::new`]); the chain's dynamics return `Vec`s (they are the generic code
 //! the gains are traced from): a step allocates inside them, 4 × 11 times for Panda, and costs
 //! about four evaluations of f.
@@ -32,6 +34,7 @@ use super::{JointKind, Plant};
 use crate::law::sgn;
 use crate::recording::Columns;
 use tvsmc_core::chain::{ChainParams, SerialChain};
+use tvsmc_core::layout::chain_inertia;
 use tvsmc_core::linalg::{ldlt_solve, Mat};
 use tvsmc_core::plant::Plant as _;
 
@@ -48,10 +51,26 @@ pub struct ChainSpec {
     pub stick_velocity: f64,
 }
 
+/// A compiled forward dynamics `qdd = f(x, u, inertia)` (the generated `forward_dynamics` of a
+/// shipped robot behind slices: x = (q, q̇), u the joint input, `inertia` in the layout of
+/// [`tvsmc_core::layout::chain_inertia`]).
+pub type ForwardDynamics = fn(x: &[f64], u: &[f64], inertia: &[f64], qdd: &mut [f64]);
+
+/// A compiled forward dynamics and the chain it was generated for (its kinematics; the
+/// inertials are the input).
+#[derive(Clone, Debug)]
+pub struct CompiledDynamics {
+    pub f: ForwardDynamics,
+    pub chain: ChainParams,
+}
+
 /// The robot's dynamics and friction.
 #[derive(Clone, Debug)]
 struct Dynamics {
     model: SerialChain<f64>,
+    /// The compiled forward dynamics with this model's inertial parameters, when one for its
+    /// kinematics is at hand ([`Chain::with_compiled`]).
+    compiled: Option<(ForwardDynamics, Vec<f64>)>,
     coulomb: Vec<f64>,
     viscous: Vec<f64>,
     stick_velocity: f64,
@@ -79,6 +98,7 @@ impl Chain {
         Chain {
             dynamics: Dynamics {
                 model: spec.chain.model::<f64>(),
+                compiled: None,
                 coulomb: spec.coulomb.clone(),
                 viscous: spec.viscous.clone(),
                 stick_velocity: spec.stick_velocity,
@@ -87,6 +107,23 @@ impl Chain {
             friction: vec![0.0; n],
             net: vec![0.0; n],
         }
+    }
+
+    /// [`Chain::new`] evaluating the forward dynamics (when no joint is in the stick band) by
+    /// `compiled` instead of the generic code, when `compiled` was generated for the same
+    /// kinematics (joint kinds, placements, axes, gravity); else as [`Chain::new`]. The two agree
+    /// to rounding (`tests/generated_robots.rs`); the compiled one has the kinematics folded in.
+    pub fn with_compiled(spec: &ChainSpec, compiled: Option<&CompiledDynamics>) -> Self {
+        let mut chain = Self::new(spec);
+        if let Some(c) = compiled.filter(|c| c.chain.kinematic_difference(&spec.chain).is_none()) {
+            chain.dynamics.compiled = Some((c.f, chain_inertia(&chain.dynamics.model)));
+        }
+        chain
+    }
+
+    /// Whether [`Chain::with_compiled`] took the compiled forward dynamics.
+    pub fn is_compiled(&self) -> bool {
+        self.dynamics.compiled.is_some()
     }
 
     /// Number of joints n.
@@ -160,7 +197,10 @@ impl Dynamics {
             friction[i] = self.viscous[i] * qd[i] + self.coulomb[i] * sgn(qd[i]);
             net[i] = input[i] - friction[i];
         }
-        qdd.copy_from_slice(&self.model.f(x, net)[n..]);
+        match &self.compiled {
+            Some((f, inertia)) => f(x, net, inertia, qdd),
+            None => qdd.copy_from_slice(&self.model.f(x, net)[n..]),
+        }
     }
 
     /// Karnopp's stick–slip resolution when a joint is inside the band (see the module docs).

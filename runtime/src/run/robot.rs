@@ -87,7 +87,7 @@ pub fn simulate_measured(
     );
     super::simulate(
         &run.spec,
-        &mut Chain::new(&run.plant),
+        &mut Chain::with_compiled(&run.plant, gains.compiled_dynamics()),
         &Target::Tip(run.design.model::<f64>()),
         gains,
         law,
