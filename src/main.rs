@@ -156,6 +156,9 @@ enum Command {
         /// Which implementation computes the gains (default: the config's, generated).
         #[arg(long, value_enum)]
         path: Option<PathKind>,
+        /// End every answer with a status word: `ok`, or the fault's name (`[limits]`).
+        #[arg(long)]
+        status: bool,
     },
 }
 
@@ -222,7 +225,11 @@ fn run(args: Cli) -> Result<(), CliError> {
             seed,
             out,
         } => cli::study::run(&config, runs, seed, &out),
-        Command::Serve { config, path } => cli::serve::run(config.as_deref(), path),
+        Command::Serve {
+            config,
+            path,
+            status,
+        } => cli::serve::run(config.as_deref(), path, status),
         Command::Generate {
             config,
             out,

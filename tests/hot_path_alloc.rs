@@ -207,6 +207,7 @@ fn the_tracker_does_not_allocate_per_tick() {
         feedforward: Some([2.0, 0.25]),
         torque_limit: Some([10.0, 5.0]),
         saturation_aware: true,
+        max_torque_rate: Some([1000.0, 1000.0]),
     };
     for law in laws {
         for observer in [

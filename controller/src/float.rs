@@ -35,6 +35,8 @@ pub trait Float:
     fn sqrt(self) -> Self;
     /// Neither infinite nor NaN.
     fn is_finite(self) -> bool;
+    /// The value as f64 (exact).
+    fn to_f64(self) -> f64;
 }
 
 macro_rules! float {
@@ -61,6 +63,10 @@ macro_rules! float {
             #[inline]
             fn is_finite(self) -> bool {
                 <$t>::is_finite(self)
+            }
+            #[inline]
+            fn to_f64(self) -> f64 {
+                f64::from(self)
             }
         }
     };

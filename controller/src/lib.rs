@@ -20,7 +20,8 @@
 //! ([`Eso`]: an extended-state observer on A(t), B(t), from measured positions only).
 //!
 //! [`Tracker`] puts them together as a whole controller tick, from a measurement to a clipped
-//! torque (law, observer, friction feed-forward, torque limits, a latched [`Fault`]): what a
+//! torque (law, observer, friction feed-forward, torque limits, the [`Supervisor`]'s checks and
+//! a latched [`Fault`]): what a
 //! generated controller crate and a firmware wrap around their generated gains; [`reference`](mod@reference)
 //! evaluates a robot config's joint reference for them.
 //!
@@ -69,6 +70,7 @@ pub mod law;
 pub mod pole_placement;
 pub mod reference;
 pub mod super_twisting;
+pub mod supervisor;
 pub mod tracker;
 
 pub use continuous::{ContinuousChannel, ContinuousSmc};
@@ -79,6 +81,5 @@ pub use gains::GainsView;
 pub use law::{sat, sgn, Law, LawError, Limits, Output};
 pub use pole_placement::{PolePlacement, Square};
 pub use super_twisting::{levant_gains, Discretization, SuperTwisting, SuperTwistingChannel};
-pub use tracker::{
-    Actuation, AnyLaw, At, Fault, LawParams, ObserverParams, Tick, Tracker, TrackerError,
-};
+pub use supervisor::{Bounds, Fault, FaultKind, OnFault, Quantity, Supervisor};
+pub use tracker::{Actuation, AnyLaw, At, LawParams, ObserverParams, Tick, Tracker, TrackerError};

@@ -9,8 +9,8 @@
 //! the steps of the simulator's and `tvsmc serve`'s control tick (tvsmc-runtime's `control`
 //! module), in the same order, so that the same inputs give the same τ:
 //!
-//! 1. t, the measurement and the gains must be finite ([`Fault::Time`], [`Fault::Measurement`],
-//!    [`Fault::Gains`]);
+//! 1. the [`Supervisor`]'s checks: t finite and after the last accepted tick by at most
+//!    `max_gap` periods, the measurement finite and plausible (|q − q*|, |q̇|), the gains finite;
 //! 2. with an observer, Δx̂ and d̂ from the measured Δq = q − q*(t) alone (the rates, if given,
 //!    are not read); without one, Δx = x − x*(t) from the measured q and q̇;
 //! 3. the law's Δu, v and σ (27), given bounds on Δu when [`Actuation::saturation_aware`]
@@ -20,10 +20,12 @@
 //! 6. the observer told the input applied over the coming period beyond the feed-forward,
 //!    τ − u* − F̂ sgn q̇* (the clipped τ).
 //!
-//! A tick that fails returns its [`Fault`] ([`Tracker::try_step`]) or zero torque
-//! ([`Tracker::step`]); the first fault is latched ([`Tracker::fault`]) until
-//! [`Tracker::clear_fault`] or [`Tracker::reset`]. A failed tick changes no state, except a
-//! non-finite output, which resets the law (its held v and integrator).
+//! A tick that fails returns its [`Fault`] ([`Tracker::try_step`]), or [`Tracker::step`] answers
+//! as [`Bounds::on_fault`] says (zero torque, or the last good τ for at most `max_gap` ticks);
+//! the first fault is latched ([`Tracker::fault`]) until [`Tracker::reset`], and while latched
+//! no torque is computed. A failed tick changes no state, except a non-finite output, which
+//! resets the law (its held v and integrator). With `max_torque_rate`, τ_i moves by at most
+//! that rate times the time since the last accepted tick.
 
 use crate::continuous::{ContinuousChannel, ContinuousSmc};
 use crate::discrete::{DiscreteChannel, DiscreteSmc};
@@ -33,6 +35,8 @@ use crate::gains::GainsView;
 use crate::law::{sgn, Law, LawError, Limits, Output};
 use crate::pole_placement::{PolePlacement, Square};
 use crate::super_twisting::{Discretization, SuperTwisting, SuperTwistingChannel};
+use crate::supervisor::{limit_torque_rate, Answer};
+pub use crate::supervisor::{Bounds, Fault, FaultKind, OnFault, Supervisor};
 
 /// The law of a [`Tracker`] and its parameters, M channels (`[sliding]` of a config).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -185,6 +189,9 @@ pub struct Actuation<R, const M: usize> {
     pub torque_limit: Option<[R; M]>,
     /// Give the law the tick's bounds on Δu (needs `torque_limit`).
     pub saturation_aware: bool,
+    /// |τ_i − τ_i(previous tick)| at most this times the time between them (N·m/s or N/s);
+    /// `None`: no rate limit (`[limits] max_torque_rate`).
+    pub max_torque_rate: Option<[R; M]>,
 }
 
 impl<R, const M: usize> Default for Actuation<R, M> {
@@ -193,6 +200,7 @@ impl<R, const M: usize> Default for Actuation<R, M> {
             feedforward: None,
             torque_limit: None,
             saturation_aware: false,
+            max_torque_rate: None,
         }
     }
 }
@@ -209,47 +217,6 @@ pub struct At<'a, R> {
     pub gains: GainsView<'a, R>,
     /// The lower blocks of A(t), B(t).
     pub model: ModelView<'a, R>,
-}
-
-/// Why a tick gave no torque.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fault {
-    /// t is not finite.
-    Time,
-    /// A measured position or rate is not finite.
-    Measurement,
-    /// The gains at t are not finite (a reference through a singularity, bad parameters).
-    Gains,
-    /// Δu, σ or τ is not finite (a state so far off that the precision overflows, a singular
-    /// Λ). The law's state is reset.
-    Output,
-    /// No rates were given and no observer is configured.
-    NoRates,
-}
-
-impl Fault {
-    /// A short name (`time`, `measurement`, `gains`, `output`, `no_rates`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Fault::Time => "time",
-            Fault::Measurement => "measurement",
-            Fault::Gains => "gains",
-            Fault::Output => "output",
-            Fault::NoRates => "no_rates",
-        }
-    }
-}
-
-impl core::fmt::Display for Fault {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.write_str(match self {
-            Fault::Time => "t is not finite",
-            Fault::Measurement => "a measured position or rate is not finite",
-            Fault::Gains => "the gains at t are not finite",
-            Fault::Output => "Δu, σ or τ is not finite",
-            Fault::NoRates => "no rates given and no observer configured",
-        })
-    }
 }
 
 /// Why a [`Tracker`] cannot be built.
@@ -322,20 +289,21 @@ struct Observer<R, const M: usize> {
     applied: [R; M],
 }
 
-/// The controller of M joints: law, observer, actuation, the last tick and the latched fault
-/// (module docs). No heap; its size is fixed by M and R.
+/// The controller of M joints: law, observer, actuation, the supervisor with the latched fault
+/// and the last good tick (module docs). No heap; its size is fixed by M and R.
 #[derive(Clone, Debug)]
 pub struct Tracker<R, L, const M: usize> {
     law: L,
     observer: Option<Observer<R, M>>,
     actuation: Actuation<R, M>,
+    supervisor: Supervisor,
     last: Tick<R, M>,
-    fault: Option<Fault>,
 }
 
 impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
     /// The controller running `law`, with the observer of `observer` (its rate estimate
-    /// starting at 0), and `actuation`.
+    /// starting at 0), `actuation`, and the supervisor's default [`Bounds`] (see
+    /// [`Tracker::with_bounds`]).
     ///
     /// # Errors
     /// The observer's bandwidth out of range for its period.
@@ -364,9 +332,20 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
             law,
             observer,
             actuation,
+            supervisor: Supervisor::new(Bounds::default()),
             last: Tick::default(),
-            fault: None,
         })
+    }
+
+    /// The tracker with the supervisor's `bounds` (`[limits]`).
+    pub fn with_bounds(mut self, bounds: Bounds) -> Self {
+        self.supervisor = Supervisor::new(bounds);
+        self
+    }
+
+    /// The supervisor (its bounds, the latched fault).
+    pub fn supervisor(&self) -> &Supervisor {
+        &self.supervisor
     }
 
     /// Whether an observer forms Δx (then positions alone are enough).
@@ -385,19 +364,22 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
     }
 
     /// One tick at `t` (s) for the measured positions `q` and rates `qd` (rad, rad/s or m,
-    /// m/s; `qd` may be `None` with an observer, and is not read then): τ, or zero torque with
-    /// the fault latched when [`Tracker::try_step`] fails.
+    /// m/s; `qd` may be `None` with an observer, and is not read then): τ, or, when
+    /// [`Tracker::try_step`] fails or a fault is latched, the answer of [`Bounds::on_fault`]:
+    /// zero torque (`reject`, `zero`) or the last good τ (`hold`, for at most `max_gap` ticks).
     pub fn step(&mut self, t: f64, at: &At<'_, R>, q: &[R; M], qd: Option<&[R; M]>) -> [R; M] {
         match self.try_step(t, at, q, qd) {
             Ok(tick) => tick.tau,
-            Err(fault) => {
-                self.fault.get_or_insert(fault);
-                [R::ZERO; M]
-            }
+            Err(_) => match self.supervisor.answer() {
+                Answer::Hold => self.last.tau,
+                Answer::Reject | Answer::Zero => [R::ZERO; M],
+            },
         }
     }
 
-    /// One tick (module docs), returning what it computed or why it could not.
+    /// One tick (module docs), returning what it computed or why it could not: a fault found
+    /// at this tick (then latched) or the latched one (then nothing is computed). The tick
+    /// answered by [`Tracker::step`] is counted there, not here.
     ///
     /// # Panics
     /// When `at` is not sized for M joints.
@@ -412,14 +394,33 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
             at.xs.len() == 2 * M && at.us.len() == M && at.gains.dims() == (2 * M, M),
             "gains sized for {M} joints"
         );
-        if !t.is_finite() {
-            return Err(Fault::Time);
+        if let Some(f) = self.supervisor.latched() {
+            return Err(*f);
         }
-        if !(finite(q) && qd.is_none_or(|qd| finite(qd))) {
-            return Err(Fault::Measurement);
+        match self.tick(t, at, q, qd) {
+            Ok(()) => {
+                self.supervisor.accept(t);
+                Ok(&self.last)
+            }
+            Err(f) => {
+                self.supervisor.latch(f);
+                Err(f)
+            }
         }
+    }
+
+    /// The tick of [`Tracker::try_step`] without the latch.
+    fn tick(
+        &mut self,
+        t: f64,
+        at: &At<'_, R>,
+        q: &[R; M],
+        qd: Option<&[R; M]>,
+    ) -> Result<(), Fault> {
+        let qd = qd.map(|qd| &qd[..]);
+        self.supervisor.check_input(t, q, qd)?;
         if self.observer.is_none() && qd.is_none() {
-            return Err(Fault::NoRates);
+            return Err(Fault::of(FaultKind::NoRates));
         }
         let g = &at.gains;
         let rows = (0..2 * M).all(|i| finite(g.t_row(i)))
@@ -429,9 +430,10 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
             && finite(at.us);
         let model = (0..M).all(|i| finite(at.model.a_row(i)) && finite(at.model.b_row(i)));
         if !(rows && (self.observer.is_none() || model)) {
-            return Err(Fault::Gains);
+            return Err(Fault::of(FaultKind::Gains));
         }
         let (xs, us) = (at.xs, at.us);
+        self.supervisor.check_measurement(q, qd, &xs[..M])?;
         // Step 2: Δx, measured or estimated.
         let mut dx = [[R::ZERO; M]; 2];
         let mut d_hat = [R::ZERO; M];
@@ -503,14 +505,19 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
         }
         if !(finite(&tick.du) && finite(&tick.sigma) && finite(&tick.tau)) {
             self.law.reset();
-            return Err(Fault::Output);
+            return Err(Fault::of(FaultKind::Output));
+        }
+        // The torque rate limit, from the last accepted tick's τ.
+        if let (Some(rate), Some(last)) = (act.max_torque_rate, self.supervisor.last()) {
+            let h = R::from_f64(t - last);
+            limit_torque_rate(&mut tick.tau, &self.last.tau, &rate, h);
         }
         // Step 6: what the observer is told was applied.
         if let Some(o) = &mut self.observer {
             o.applied = core::array::from_fn(|i| tick.tau[i] - us[i] - ff[i]);
         }
         self.last = tick;
-        Ok(&self.last)
+        Ok(())
     }
 
     /// The last successful tick.
@@ -518,27 +525,23 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
         &self.last
     }
 
-    /// The first fault since the tracker was built, reset or cleared.
+    /// The latched fault: the first since the tracker was built or reset.
     pub fn fault(&self) -> Option<Fault> {
-        self.fault
-    }
-
-    /// Forgets the latched fault.
-    pub fn clear_fault(&mut self) {
-        self.fault = None;
+        self.supervisor.latched().copied()
     }
 
     /// Starts over: the law's held v, sample clock and integrator, the observer (its next tick
     /// takes the measurement as it is, its rate estimate from `dqd0`, the rate error to start
-    /// from, e.g. zeros), the last tick and the fault.
+    /// from, e.g. zeros), the supervisor (the latched fault, the last accepted time) and the
+    /// last tick.
     pub fn reset(&mut self, dqd0: &[R; M]) {
         self.law.reset();
         if let Some(o) = &mut self.observer {
             o.eso.reset(dqd0);
             o.applied = [R::ZERO; M];
         }
+        self.supervisor.reset();
         self.last = Tick::default();
-        self.fault = None;
     }
 }
 
@@ -682,39 +685,93 @@ mod tests {
     #[test]
     fn faults_give_zero_torque_latch_and_change_nothing() {
         let g = gains();
-        let mut tr = tracker(ST, None, Actuation::default());
         let x = ([0.12, -0.2], [0.3, 0.0]);
-        let ok = *tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap();
-        type Case = (f64, [f64; 2], Option<[f64; 2]>, Fault);
-        let cases: [Case; 4] = [
-            (f64::NAN, x.0, Some(x.1), Fault::Time),
-            (0.001, [f64::NAN, 0.0], Some(x.1), Fault::Measurement),
-            (0.001, x.0, Some([0.0, f64::INFINITY]), Fault::Measurement),
-            (0.001, x.0, None, Fault::NoRates),
+        type Case = (f64, [f64; 2], Option<[f64; 2]>, FaultKind);
+        let cases: [Case; 8] = [
+            (f64::NAN, x.0, Some(x.1), FaultKind::NotFinite),
+            (0.001, [f64::NAN, 0.0], Some(x.1), FaultKind::NotFinite),
+            (0.001, x.0, Some([0.0, f64::INFINITY]), FaultKind::NotFinite),
+            (0.001, x.0, None, FaultKind::NoRates),
+            (-5.0, x.0, Some(x.1), FaultKind::TimeBackwards),
+            (0.0, x.0, Some(x.1), FaultKind::TimeRepeated),
+            (0.5, x.0, Some(x.1), FaultKind::Gap),
+            (0.001, [1e308, -0.2], Some(x.1), FaultKind::AngleError),
         ];
-        for (t, q, qd, fault) in cases {
-            assert_eq!(tr.try_step(t, &g.at(), &q, qd.as_ref()).unwrap_err(), fault);
-            assert_eq!(tr.step(t, &g.at(), &q, qd.as_ref()), [0.0; 2]);
-            assert_eq!(tr.last(), &ok);
+        for (t, q, qd, kind) in cases {
+            let mut tr = tracker(ST, None, Actuation::default());
+            let ok = *tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap();
+            assert_eq!(
+                tr.try_step(t, &g.at(), &q, qd.as_ref()).unwrap_err().kind,
+                kind
+            );
+            assert_eq!(tr.last(), &ok, "{kind:?}: a failed tick changes nothing");
+            // Latched: valid input computes nothing until reset.
+            assert_eq!(tr.fault().map(|f| f.kind), Some(kind));
+            assert_eq!(
+                tr.try_step(0.001, &g.at(), &x.0, Some(&x.1))
+                    .unwrap_err()
+                    .kind,
+                kind
+            );
+            assert_eq!(tr.step(0.001, &g.at(), &x.0, Some(&x.1)), [0.0; 2]);
+            tr.reset(&[0.0; 2]);
+            assert_eq!(tr.fault(), None);
+            assert_eq!(*tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap(), ok);
         }
-        // The first fault stays latched; valid input computes torque again.
-        assert_eq!(tr.fault(), Some(Fault::Time));
-        assert_ne!(tr.step(0.001, &g.at(), &x.0, Some(&x.1)), [0.0; 2]);
-        assert_eq!(tr.fault(), Some(Fault::Time));
-        tr.clear_fault();
-        assert_eq!(tr.fault(), None);
+        let mut tr = tracker(ST, None, Actuation::default());
         let mut bad = gains();
         bad.lambda[3] = f64::NAN;
-        assert_eq!(
-            tr.try_step(0.002, &bad.at(), &x.0, Some(&x.1)).unwrap_err(),
-            Fault::Gains
-        );
+        let e = tr.try_step(0.0, &bad.at(), &x.0, Some(&x.1)).unwrap_err();
+        assert_eq!(e.kind, FaultKind::Gains);
         // A singular Λ: Δu is not finite.
+        let mut tr = tracker(ST, None, Actuation::default());
         bad.lambda = [0.0; 4];
-        assert_eq!(
-            tr.try_step(0.002, &bad.at(), &x.0, Some(&x.1)).unwrap_err(),
-            Fault::Output
+        let e = tr.try_step(0.0, &bad.at(), &x.0, Some(&x.1)).unwrap_err();
+        assert_eq!(e.kind, FaultKind::Output);
+    }
+
+    #[test]
+    fn on_fault_zero_and_hold_answer_until_reset() {
+        let g = gains();
+        let x = ([0.12, -0.2], [0.3, 0.0]);
+        for on_fault in [OnFault::Reject, OnFault::Zero, OnFault::Hold] {
+            let bounds = Bounds {
+                on_fault,
+                ..Bounds::default()
+            };
+            let mut tr = tracker(ST, None, Actuation::default()).with_bounds(bounds);
+            let good = tr.step(0.0, &g.at(), &x.0, Some(&x.1));
+            assert_ne!(good, [0.0; 2]);
+            let answers: [[f64; 2]; 7] = core::array::from_fn(|k| {
+                let q = if k == 0 { [f64::NAN, 0.0] } else { x.0 };
+                tr.step(0.001 * (k + 1) as f64, &g.at(), &q, Some(&x.1))
+            });
+            for (k, a) in answers.iter().enumerate() {
+                let expected = match on_fault {
+                    OnFault::Hold if k < 5 => good,
+                    _ => [0.0; 2],
+                };
+                assert_eq!(*a, expected, "{on_fault:?}, tick {k} after the fault");
+            }
+        }
+    }
+
+    #[test]
+    fn the_torque_rate_limit_bounds_each_step() {
+        let g = gains();
+        let rate = Actuation {
+            max_torque_rate: Some([100.0, 100.0]),
+            ..Actuation::default()
+        };
+        let mut tr = tracker(LawParams::PolePlacement, None, rate);
+        let first = tr.step(0.0, &g.at(), &[0.1, -0.2], Some(&[0.3, 0.0]));
+        // A 0.05 rad step of joint 1 asks for 5 N·m more; 1 ms at 100 N·m/s allows 0.1.
+        let next = tr.step(0.001, &g.at(), &[0.05, -0.2], Some(&[0.3, 0.0]));
+        assert!(
+            (next[0] - (first[0] + 0.1)).abs() < 1e-12,
+            "{first:?} → {next:?}"
         );
+        assert_eq!(next[1], first[1]);
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //!    ([`Actuation::saturation_aware`]: ±torque_limit less u*, the friction feed-forward and −d̂);
 //! 3. less the observer's d̂ when it compensates (a tvsmc law; a baseline gets the state only);
 //! 4. τ_i = u*_i + Δu_i (+ F̂_i sgn q̇*_i), clipped to ±torque_limit_i (each clipped joint
-//!    counted, [`ControlTick::clipped`]);
+//!    counted, [`ControlTick::clipped`]), then moved by at most `max_torque_rate_i` times the
+//!    time since the last tick when `[limits] max_torque_rate` is set;
 //! 5. the observer told the input that was applied (after any delay the caller adds,
 //!    [`ControlTick::applied`]).
 //!
@@ -28,6 +29,9 @@ pub struct Actuation {
     pub torque_limit: Option<Vec<f64>>,
     /// Give the law the tick's bounds on Δu (needs `torque_limit`).
     pub saturation_aware: bool,
+    /// |τ_i − τ_i(previous tick)| at most this times the time between them (N·m/s or N/s,
+    /// `[limits] max_torque_rate`); `None`: no rate limit.
+    pub max_torque_rate: Option<Vec<f64>>,
 }
 
 impl Actuation {
@@ -44,6 +48,10 @@ impl Actuation {
                 .as_deref()
                 .map(|l| array(l, f64::INFINITY)),
             saturation_aware: self.saturation_aware,
+            max_torque_rate: self
+                .max_torque_rate
+                .as_deref()
+                .map(|r| array(r, f64::INFINITY)),
         }
     }
 }
@@ -70,6 +78,8 @@ pub struct ControlTick {
     /// τ of the tick (before any delay) and whether each joint's was clipped.
     tau: Vec<f64>,
     clipped: Vec<bool>,
+    /// The time of the last tick (for the torque rate limit).
+    last_t: Option<f64>,
 }
 
 impl ControlTick {
@@ -92,6 +102,7 @@ impl ControlTick {
             hi: vec![0.0; n],
             tau: vec![0.0; n],
             clipped: vec![false; n],
+            last_t: None,
         })
     }
 
@@ -154,15 +165,33 @@ impl ControlTick {
         } else {
             &self.out.du
         };
+        let rate = act.max_torque_rate.as_deref().zip(self.last_t);
         for i in 0..n {
             let raw = us[i] + du[i] + self.ff[i];
-            let tau = act
+            let mut tau = act
                 .torque_limit
                 .as_deref()
                 .map_or(raw, |l| raw.clamp(-l[i], l[i]));
-            (self.tau[i], self.clipped[i]) = (tau, tau != raw);
+            let clipped = tau != raw;
+            if let Some((r, last)) = rate {
+                let step = r[i] * (t - last);
+                tau = tau.clamp(self.tau[i] - step, self.tau[i] + step);
+            }
+            (self.tau[i], self.clipped[i]) = (tau, clipped);
         }
-        check_finite(t, &self.tau, "tau", "")
+        check_finite(t, &self.tau, "tau", "")?;
+        self.last_t = Some(t);
+        Ok(())
+    }
+
+    /// Starts over (`serve`'s `reset`): the observer's state (its rate estimate from `dqd0`), the
+    /// last τ and tick time. The law is the caller's to reset.
+    pub fn reset(&mut self, dqd0: &[f64]) {
+        if let Some(o) = &mut self.observer {
+            o.reset(dqd0);
+        }
+        self.tau.fill(0.0);
+        self.last_t = None;
     }
 
     /// τ of the last [`ControlTick::control`] (before any delay).

@@ -105,6 +105,14 @@ impl Observer {
             .update(t, &model, &self.dq, &self.applied, dx, &mut self.d_hat);
     }
 
+    /// Starts over: the next update takes the measurement as it is, the rate estimate from
+    /// `dqd0`, ŵ = 0, and nothing applied.
+    pub fn reset(&mut self, dqd0: &[f64]) {
+        self.eso.reset(dqd0);
+        self.applied.fill(0.0);
+        self.d_hat.fill(0.0);
+    }
+
     /// The compensation subtracted from the law's Δu: d̂ when `compensate`, else `None`.
     pub fn compensation(&self) -> Option<&[f64]> {
         self.compensate.then_some(&self.d_hat[..])

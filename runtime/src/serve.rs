@@ -11,9 +11,22 @@
 //! `tau_1 … tau_n sigma_1 … sigma_n`, τ as the run loop computes it ([`crate::control`]):
 //! u*(t) + Δu (− d̂, + the friction feed-forward F̂ sgn q̇*), clipped to `torque_limit` if
 //! configured. The discrete and super-twisting laws take their sample clock from the t values
-//! (a new v whenever t enters a new sample period k = ⌊t/Ts⌋). A malformed line (wrong count, not a number, not finite) or a failure of
-//! the gains gets one error line on `errors` and no torque line; blank lines and lines starting
-//! with `#` are ignored.
+//! (a new v whenever t enters a new sample period k = ⌊t/Ts⌋). A malformed line (wrong count,
+//! not a number) gets one error line on `errors` and no torque line; blank lines and lines
+//! starting with `#` are ignored.
+//!
+//! **Faults** (`tvsmc_controller::supervisor`, bounds of `[limits]`): a value that is NaN or
+//! infinite, t not after the last accepted line's or more than `max_gap` control periods after
+//! it, |q_i − q*_i(t)| > `max_angle_error`, a rate |q̇_i| > `max_rate`, gains or a torque that are
+//! not finite. A fault gets an error line naming the check, the joint and the values
+//! (`line 7: fault angle_error: |q_2 − q*| = 1e308 exceeds max_angle_error = 1`) and latches: no
+//! torque is computed until a line `reset`, which starts the controller over (law, observer,
+//! clock; no answer). Meanwhile (and on the faulty line itself) `[limits] on_fault` answers:
+//! `"reject"` (the default) no torque line, only the error line (`line 8: latched fault …`);
+//! `"zero"` a line of zeros; `"hold"` the last good τ (σ = 0) for at most `max_gap` lines,
+//! then zeros. With `status` ([`Options`]; `tvsmc serve --status`) every answer ends with a
+//! status word: `ok`, or the fault's name (`not_finite`, `time_backwards`, `time_repeated`,
+//! `gap`, `angle_error`, `rate`, `gains`, `output`).
 
 use std::io::{BufRead, Write};
 
@@ -23,6 +36,7 @@ use crate::gains::{GainSource, Gains};
 use crate::law::Law;
 use crate::measurement::Estimation;
 use crate::run::RunError;
+use tvsmc_controller::supervisor::{Answer, Bounds, Fault, FaultKind, Supervisor};
 
 /// Why serving stopped.
 #[derive(Debug, thiserror::Error)]
@@ -36,7 +50,15 @@ pub enum ServeError {
 /// The input fields of the arm's protocol.
 const ARM_FIELDS: [&str; 5] = ["t", "th1", "th2", "thd1", "thd2"];
 
-/// Parses one number per name in `names` (separated by whitespace and/or commas), each finite.
+/// How `serve` answers.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// End every answer with a status word (`ok` or the fault's name).
+    pub status: bool,
+}
+
+/// Parses one number per name in `names` (separated by whitespace and/or commas); NaN and
+/// infinities are numbers here (the supervisor refuses them, as a fault).
 pub fn parse_fields<S: AsRef<str>>(line: &str, names: &[S]) -> Result<Vec<f64>, String> {
     let fields: Vec<&str> = line
         .split(|c: char| c.is_whitespace() || c == ',')
@@ -56,14 +78,8 @@ pub fn parse_fields<S: AsRef<str>>(line: &str, names: &[S]) -> Result<Vec<f64>, 
         .zip(names)
         .map(|(f, name)| {
             let name = name.as_ref();
-            let x: f64 = f
-                .parse()
-                .map_err(|_| format!("{name}: `{f}` is not a number"))?;
-            if x.is_finite() {
-                Ok(x)
-            } else {
-                Err(format!("{name}: `{f}` is not finite"))
-            }
+            f.parse::<f64>()
+                .map_err(|_| format!("{name}: `{f}` is not a number"))
         })
         .collect()
 }
@@ -81,6 +97,8 @@ pub struct Controller<'a> {
     pub estimation: Estimation,
     /// The period the lines are expected at (the observer's step), s.
     pub control_period: f64,
+    /// The supervisor's bounds and what a fault answers (`[limits]`).
+    pub bounds: Bounds,
 }
 
 /// Serves until end of input. Returns an error only when the config is invalid or i/o fails.
@@ -90,6 +108,7 @@ pub struct Controller<'a> {
 pub fn serve(
     config: &Config,
     gains: &dyn GainSource,
+    options: Options,
     input: impl BufRead,
     output: impl Write,
     errors: impl Write,
@@ -106,11 +125,12 @@ pub fn serve(
         gains,
         law: config.law().map_err(RunError::from)?,
         fields: ARM_FIELDS.map(String::from).to_vec(),
+        bounds: spec.bounds(),
         actuation: spec.actuation,
         estimation: spec.estimator,
         control_period: spec.control_period,
     };
-    serve_with(controller, input, output, errors)
+    serve_with(controller, options, input, output, errors)
 }
 
 /// [`serve`] for a URDF robot: lines `t q_1 … q_n qd_1 … qd_n`, answers
@@ -118,6 +138,7 @@ pub fn serve(
 pub fn serve_robot(
     config: &RobotConfig,
     gains: &dyn GainSource,
+    options: Options,
     input: impl BufRead,
     output: impl Write,
     errors: impl Write,
@@ -135,8 +156,9 @@ pub fn serve_robot(
         actuation: spec.actuation.clone(),
         estimation: spec.estimator.clone(),
         control_period: spec.control_period,
+        bounds: spec.bounds(),
     };
-    serve_with(controller, input, output, errors)
+    serve_with(controller, options, input, output, errors)
 }
 
 /// The protocol for any [`Controller`]: τ_i = u*_i + Δu_i (− d̂_i) + F̂_i sgn q̇*_i, clipped to
@@ -146,6 +168,7 @@ pub fn serve_robot(
 /// When the gains, the law and the fields are not sized for one m.
 pub fn serve_with(
     mut c: Controller,
+    options: Options,
     input: impl BufRead,
     mut output: impl Write,
     mut errors: impl Write,
@@ -155,73 +178,123 @@ pub fn serve_with(
         n == 2 * m && c.law.channels() == m && c.fields.len() == 1 + n,
         "a controller of {m} channels"
     );
-    let mut tick = ControlTick::new(
-        c.law.as_ref(),
-        &c.estimation,
-        &vec![0.0; m],
-        c.control_period,
-    )
-    .map_err(RunError::from)?;
-    let positions = &c.fields[..1 + m];
+    let zeros = vec![0.0; m];
+    let mut tick = ControlTick::new(c.law.as_ref(), &c.estimation, &zeros, c.control_period)
+        .map_err(RunError::from)?;
+    let mut supervisor = Supervisor::new(c.bounds);
+    let fields = c.fields.clone();
+    let positions = &fields[..1 + m];
     let mut g = Gains::zeros(n, m);
     let mut dx = vec![0.0; n];
     let mut tau = vec![0.0; m];
+    // τ of the last accepted line (what `hold` answers).
+    let mut good = vec![0.0; m];
     for (k, line) in input.lines().enumerate() {
         let line = line?;
         let trimmed = line.trim();
         if trimmed.is_empty() || trimmed.starts_with('#') {
             continue;
         }
+        if trimmed == "reset" {
+            c.law.reset();
+            tick.reset(&zeros);
+            supervisor.reset();
+            good.fill(0.0);
+            continue;
+        }
         let count = field_count(trimmed);
         let names = match tick.observes() {
             true if count == positions.len() => Ok(positions),
-            true if count != c.fields.len() => Err(format!(
+            true if count != fields.len() => Err(format!(
                 "expected {} numbers `{}`, or {} `{}` (positions only, with the observer), got \
                  {count}",
-                c.fields.len(),
-                c.fields.join(" "),
+                fields.len(),
+                fields.join(" "),
                 positions.len(),
                 positions.join(" ")
             )),
-            _ => Ok(&c.fields[..]),
+            _ => Ok(&fields[..]),
         };
-        let reply = names
-            .and_then(|names| parse_fields(trimmed, names))
-            .and_then(|v| {
-                let (t, x) = (v[0], &v[1..]);
-                c.gains
-                    .gains_into(t, &mut g)
-                    .map_err(|e| format!("gains at t = {t} s: {e}"))?;
-                let xs = g.xs();
-                for i in 0..x.len() {
-                    dx[i] = x[i] - xs[i];
-                }
-                tick.observe(t, &g, |i| x[i] - xs[i], &mut dx);
-                tick.control(t, &g, &dx, c.law.as_mut(), &c.actuation)
-                    .map_err(|e| match e {
-                        RunError::NonFinite { t, quantity } => {
-                            format!("non-finite {quantity} at t = {t} s")
-                        }
-                        e => e.to_string(),
-                    })?;
-                tau.copy_from_slice(tick.tau());
-                tick.applied(&tau, &g);
-                let words: Vec<String> =
-                    tau.iter().chain(tick.sigma()).map(f64::to_string).collect();
-                Ok(words.join(" "))
-            });
-        match reply {
-            Ok(r) => {
-                writeln!(output, "{r}")?;
-                output.flush()?;
-            }
+        let values = match names.and_then(|names| parse_fields(trimmed, names)) {
+            Ok(v) => v,
             Err(e) => {
                 writeln!(errors, "line {}: {e}", k + 1)?;
                 errors.flush()?;
+                continue;
             }
+        };
+        let (t, q) = (values[0], &values[1..1 + m]);
+        let qd = (values.len() == 1 + n).then(|| &values[1 + m..]);
+        let fault = match supervisor.latched() {
+            Some(f) => {
+                writeln!(errors, "line {}: latched fault {f}; send `reset`", k + 1)?;
+                Some(*f)
+            }
+            None => {
+                let line = (t, q, qd);
+                match serve_tick(&mut c, &mut tick, &supervisor, &mut g, &mut dx, line) {
+                    Ok(()) => None,
+                    Err(f) => {
+                        if f.kind == FaultKind::Output {
+                            c.law.reset();
+                        }
+                        supervisor.latch(f);
+                        writeln!(errors, "line {}: fault {f}", k + 1)?;
+                        Some(f)
+                    }
+                }
+            }
+        };
+        errors.flush()?;
+        let (answer, sigma, status): (&[f64], &[f64], &str) = match fault {
+            None => {
+                supervisor.accept(t);
+                tau.copy_from_slice(tick.tau());
+                tick.applied(&tau, &g);
+                good.copy_from_slice(&tau);
+                (&tau, tick.sigma(), "ok")
+            }
+            Some(f) => match supervisor.answer() {
+                Answer::Reject => continue,
+                Answer::Zero => (&zeros, &zeros, f.kind.name()),
+                Answer::Hold => (&good, &zeros, f.kind.name()),
+            },
+        };
+        let mut words: Vec<String> = answer.iter().chain(sigma).map(f64::to_string).collect();
+        if options.status {
+            words.push(status.into());
         }
+        writeln!(output, "{}", words.join(" "))?;
+        output.flush()?;
     }
     Ok(())
+}
+
+/// One line's tick: the supervisor's checks, the gains, the observer, the law and τ; the fault
+/// found, if any (nothing recorded then).
+fn serve_tick(
+    c: &mut Controller,
+    tick: &mut ControlTick,
+    supervisor: &Supervisor,
+    g: &mut Gains,
+    dx: &mut [f64],
+    (t, q, qd): (f64, &[f64], Option<&[f64]>),
+) -> Result<(), Fault> {
+    supervisor.check_input(t, q, qd)?;
+    c.gains
+        .gains_into(t, g)
+        .map_err(|_| Fault::of(FaultKind::Gains))?;
+    let xs = g.xs();
+    let m = q.len();
+    supervisor.check_measurement(q, qd, &xs[..m])?;
+    for i in 0..m {
+        dx[i] = q[i] - xs[i];
+        // Positions only: the observer writes the rates (a full line's rates are not used).
+        dx[m + i] = qd.map_or(0.0, |qd| qd[i] - xs[m + i]);
+    }
+    tick.observe(t, g, |i| q[i] - xs[i], dx);
+    tick.control(t, g, dx, c.law.as_mut(), &c.actuation)
+        .map_err(|_| Fault::of(FaultKind::Output))
 }
 
 /// The number of fields of `line` (separated by whitespace and/or commas).

@@ -4,7 +4,7 @@
 use tvsmc_runtime::config::Config;
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::serve::serve;
+use tvsmc_runtime::serve::{serve, Options};
 
 #[test]
 fn answers_valid_lines_and_reports_bad_ones() {
@@ -19,7 +19,15 @@ fn answers_valid_lines_and_reports_bad_ones() {
         x0[0] - 0.03, x0[1] + 0.08, x0[2], x0[3],
     );
     let (mut out, mut err) = (Vec::new(), Vec::new());
-    serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+    serve(
+        &c,
+        &g,
+        Options::default(),
+        input.as_bytes(),
+        &mut out,
+        &mut err,
+    )
+    .unwrap();
     let out = String::from_utf8(out).unwrap();
     let err = String::from_utf8(err).unwrap();
     let lines: Vec<Vec<f64>> = out
@@ -86,7 +94,15 @@ fn positions_alone_with_an_observer_give_the_run_loops_torque() {
     // A line of three numbers is still wrong: the message names both forms.
     input.push_str("1.5 0.1 0.2 0.3\n");
     let (mut out, mut err) = (Vec::new(), Vec::new());
-    serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+    serve(
+        &c,
+        &g,
+        Options::default(),
+        input.as_bytes(),
+        &mut out,
+        &mut err,
+    )
+    .unwrap();
     let out = String::from_utf8(out).unwrap();
     let err = String::from_utf8(err).unwrap();
     assert_eq!(out.lines().count(), run.record.len(), "{err}");
@@ -120,7 +136,15 @@ fn an_encoder_glitch_saturates_at_most_one_tick() {
             input.push_str(&format!("{} {} {}\n", r.t(), q0, r.q()[1]));
         }
         let (mut out, mut err) = (Vec::new(), Vec::new());
-        serve(&c, &g, input.as_bytes(), &mut out, &mut err).unwrap();
+        serve(
+            &c,
+            &g,
+            Options::default(),
+            input.as_bytes(),
+            &mut out,
+            &mut err,
+        )
+        .unwrap();
         assert!(err.is_empty(), "{}", String::from_utf8_lossy(&err));
         String::from_utf8(out)
             .unwrap()

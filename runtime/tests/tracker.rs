@@ -9,7 +9,7 @@ use tvsmc_controller::{AnyLaw, At, Tracker};
 use tvsmc_runtime::config::robot::robot_config_text;
 use tvsmc_runtime::config::RobotConfig;
 use tvsmc_runtime::gains::{GainSource, Gains};
-use tvsmc_runtime::serve::serve_robot;
+use tvsmc_runtime::serve::{self, serve_robot};
 use tvsmc_urdf::{parse_file, Options};
 
 const N: usize = 7;
@@ -61,7 +61,15 @@ fn served(c: &RobotConfig, input: &[(f64, [f64; N], [f64; N])]) -> Vec<String> {
         .collect();
     let source = c.gain_source().unwrap();
     let (mut out, mut err) = (Vec::new(), Vec::new());
-    serve_robot(c, &source, text.as_bytes(), &mut out, &mut err).unwrap();
+    serve_robot(
+        c,
+        &source,
+        serve::Options::default(),
+        text.as_bytes(),
+        &mut out,
+        &mut err,
+    )
+    .unwrap();
     assert!(err.is_empty(), "{}", String::from_utf8_lossy(&err));
     String::from_utf8(out)
         .unwrap()

@@ -19,6 +19,7 @@
 mod error;
 pub mod estimator;
 mod law;
+pub mod limits;
 pub mod robot;
 pub mod study;
 pub mod validate;
@@ -49,6 +50,9 @@ pub struct Config {
     /// How the law sees the state (`[estimator]`; default: as measured).
     pub estimator: estimator::EstimatorSection,
     pub simulation: SimulationSection,
+    /// `[limits]`: the supervisor's bounds and what a fault answers ([`limits`]).
+    #[serde(skip_serializing_if = "limits::LimitsSection::is_empty")]
+    pub limits: limits::LimitsSection,
     /// Input disturbance: the sum of these components, added to τ at the plant.
     pub disturbance: Vec<DisturbanceComponent>,
     /// `[study]`: the perturbation ranges of `tvsmc study` (ignored by every other command).
@@ -359,6 +363,7 @@ impl Default for Config {
             feedforward: FeedforwardSection::default(),
             estimator: estimator::EstimatorSection::of_kind(estimator::EstimatorKind::None),
             simulation: SimulationSection::default(),
+            limits: limits::LimitsSection::default(),
             disturbance: Vec::new(),
             study: Default::default(),
         }
@@ -468,6 +473,13 @@ impl Default for SimulationSection {
 }
 
 impl Config {
+    /// `[limits]` resolved, with `[simulation]`'s `max_angle_error` and `max_rate` where it
+    /// does not set them.
+    pub fn limits(&self) -> Result<limits::Limits, ConfigError> {
+        let sim = &self.simulation;
+        self.limits.resolve((sim.max_angle_error, sim.max_rate), 2)
+    }
+
     /// Parses a config (all keys optional, unknown keys refused), tracking the key path of the
     /// value being read for the error. Does not [`validate`](Self::validate).
     pub fn from_toml_str(text: &str) -> Result<Config, ConfigError> {
@@ -627,8 +639,15 @@ initial_offset = [-0.05, 0.1, 0.0, 0.0]    # x(0) - x*(0): rad, rad, rad/s, rad/
 # initial_state = [0.0, 1.5, 0.0, 0.0]     # absolute x(0), rad and rad/s (overrides initial_offset)
 # torque_limit = [20.0, 20.0]              # |tau_i| limit, N m: applied and counted (default: none)
 stick_velocity = 0.001      # Karnopp zero-velocity band, rad/s
-max_angle_error = 1.0       # stop the run when |th_i - th*_i| exceeds this, rad
-max_rate = 50.0             # stop the run when |thd_i| exceeds this, rad/s
+max_angle_error = 1.0       # stop the run when |th_i - th*_i| exceeds this, rad ([limits] wins)
+max_rate = 50.0             # stop the run when |thd_i| exceeds this, rad/s ([limits] wins)
+
+# [limits]                  # the controller's supervisor, for serve and every interface (docs/robots.md)
+# max_angle_error = 1.0     # a measurement with |th_i - th*_i| above this is a fault, rad (the run stops)
+# max_rate = 50.0           # a measured |thd_i| above this is a fault, rad/s (the run stops)
+# max_gap = 5               # more control periods than this between two ticks is a fault
+# max_torque_rate = [1000.0, 1000.0]   # |d tau_i / dt| limit, N m/s (default: none)
+# on_fault = "reject"       # "reject": no torque, an error line; "zero": tau = 0; "hold": the last tau for max_gap ticks, then 0
 
 # Input disturbance, N m, added to tau at the plant: the sum of any number of components.
 # [[disturbance]]

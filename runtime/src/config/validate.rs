@@ -330,14 +330,15 @@ fn simulation(c: &Config) -> Result<(), ConfigError> {
     positive("simulation.stick_velocity", sim.stick_velocity)?;
     positive("simulation.max_angle_error", sim.max_angle_error)?;
     positive("simulation.max_rate", sim.max_rate)?;
+    let limits = c.limits()?;
     if sim.initial_state.is_none() {
         for i in 0..2 {
-            if sim.initial_offset[i].abs() > sim.max_angle_error {
+            if sim.initial_offset[i].abs() > limits.max_angle_error {
                 return Err(invalid(
                     format!("simulation.initial_offset[{i}]"),
                     format!(
-                        "|{}| rad exceeds simulation.max_angle_error = {} rad: the run would stop at t = 0",
-                        sim.initial_offset[i], sim.max_angle_error
+                        "|{}| rad exceeds max_angle_error = {} rad: the run would stop at t = 0",
+                        sim.initial_offset[i], limits.max_angle_error
                     ),
                 ));
             }

@@ -25,6 +25,7 @@ pub struct Realism {
 /// The run of `config` (validated first for its `[estimator]`).
 pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
     let sim = &config.simulation;
+    let limits = config.limits()?;
     Ok(RunSpec {
         name: config.scenario.name.clone(),
         joints: vec!["joint1".into(), "joint2".into()],
@@ -35,14 +36,17 @@ pub fn spec(config: &Config) -> Result<RunSpec, RunError> {
                 .then(|| config.model.friction.to_vec()),
             torque_limit: sim.torque_limit.map(|l| l.to_vec()),
             saturation_aware: config.sliding.saturation_aware,
+            max_torque_rate: limits.max_torque_rate,
         },
         duration: sim.duration,
         step: sim.step,
         control_period: sim.control_period,
         initial_state: sim.initial_state.map(|x| x.to_vec()),
         initial_offset: sim.initial_offset.to_vec(),
-        max_angle_error: sim.max_angle_error,
-        max_rate: sim.max_rate,
+        max_angle_error: limits.max_angle_error,
+        max_rate: limits.max_rate,
+        max_gap: limits.max_gap,
+        on_fault: limits.on_fault,
         disturbance: config
             .disturbance
             .iter()

@@ -94,16 +94,31 @@ pub struct RunSpec {
     pub initial_state: Option<Vec<f64>>,
     /// x(0) − x*(0), 2n values.
     pub initial_offset: Vec<f64>,
-    /// Stop when |q_i − q*_i| exceeds this (rad or m).
+    /// Stop when |q_i − q*_i| exceeds this (rad or m); a fault for `serve` (`[limits]`).
     pub max_angle_error: f64,
-    /// Stop when |q̇_i| exceeds this (rad/s or m/s).
+    /// Stop when |q̇_i| exceeds this (rad/s or m/s); a fault for `serve` (`[limits]`).
     pub max_rate: f64,
+    /// The most control periods between two accepted ticks of `serve` (`[limits] max_gap`).
+    pub max_gap: u32,
+    /// What a fault answers (`[limits] on_fault`).
+    pub on_fault: tvsmc_controller::OnFault,
     pub disturbance: Vec<JointDisturbance>,
     /// How the law's Δx is formed from what is measured (`[estimator]`).
     pub estimator: Estimation,
 }
 
 impl RunSpec {
+    /// The supervisor's bounds of this run (`[limits]`).
+    pub fn bounds(&self) -> tvsmc_controller::Bounds {
+        tvsmc_controller::Bounds {
+            max_angle_error: self.max_angle_error,
+            max_rate: self.max_rate,
+            max_gap: self.max_gap,
+            control_period: self.control_period,
+            on_fault: self.on_fault,
+        }
+    }
+
     /// RK4 steps per control period, ≥ 1.
     pub fn substeps(&self) -> usize {
         ((self.control_period / self.step).round() as usize).max(1)

@@ -1,6 +1,6 @@
 //! `tvsmc bench`'s figures of issue 21 on Panda (`configs/panda-joint-sine.toml`, 7 joints,
-//! numeric gains precomputed along its joint sine): ns per tick of the extended-state observer
-//! and of the super-twisting law, each as firmware runs it (`tvsmc-controller` with M = 7 in
+//! numeric gains precomputed along its joint sine): ns per tick of the measurement supervisor
+//! (issue 22), the extended-state observer and the super-twisting law, each as firmware runs it (`tvsmc-controller` with M = 7 in
 //! arrays, f64, allocation-free).
 
 use super::{ns_per_call, Figure};
@@ -8,8 +8,8 @@ use crate::cli::setup::{load_run, robot_gain_source};
 use crate::cli::{CliError, PathKind};
 use std::hint::black_box;
 use tvsmc_controller::{
-    levant_gains, Discretization, Eso, EsoChannel, Law, Output, Square, SuperTwisting,
-    SuperTwistingChannel,
+    levant_gains, Bounds, Discretization, Eso, EsoChannel, Law, Output, Square, SuperTwisting,
+    SuperTwistingChannel, Supervisor,
 };
 use tvsmc_runtime::config::RunConfig;
 use tvsmc_runtime::gains::Gains;
@@ -22,7 +22,7 @@ const N: usize = 7;
 /// Gains precomputed along the trajectory, cycled through by the calls.
 const POINTS: usize = 64;
 
-/// `eso_tick_ns_panda` and `super_twisting_tick_ns_panda`.
+/// `supervisor_tick_ns_panda`, `eso_tick_ns_panda` and `super_twisting_tick_ns_panda`.
 pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/panda-joint-sine.toml");
@@ -96,7 +96,35 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
         law.control(k as f64 * tc, &g.view(), black_box(&dx), out);
         black_box(&out_du);
     });
+    // The supervisor's checks of one tick: t, the 7 positions and rates finite, the time since
+    // the last tick, |q − q*| and |q̇| against their bounds.
+    let mut supervisor = Supervisor::new(Bounds {
+        control_period: tc,
+        ..Bounds::default()
+    });
+    let sup_ns = ns_per_call(31, 2000, |k| {
+        let (_, g) = &gains[k % POINTS];
+        let t = k as f64 * tc;
+        let xs = g.xs();
+        let e = dq(k);
+        let q: [f64; N] = std::array::from_fn(|i| xs[i] + e[i]);
+        let qd: [f64; N] = std::array::from_fn(|i| xs[N + i] - e[i]);
+        let checked = supervisor
+            .check_input(t, black_box(&q), Some(&qd))
+            .and_then(|()| supervisor.check_measurement(&q, Some(&qd), &xs[..N]));
+        match black_box(checked) {
+            Ok(()) => supervisor.accept(t),
+            // k restarts with each repetition: t steps back once per 2000 calls.
+            Err(_) => supervisor.reset(),
+        }
+    });
     Ok(vec![
+        Figure {
+            key: "supervisor_tick_ns_panda",
+            what: "measurement supervisor, one tick (Panda, 7 joints)",
+            value: sup_ns,
+            unit: "ns",
+        },
         Figure {
             key: "eso_tick_ns_panda",
             what: "extended-state observer, one tick (Panda, 7 joints)",

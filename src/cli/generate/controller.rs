@@ -25,7 +25,7 @@ pub const VENDOR_DIR: &str = "vendor/tvsmc-controller";
 
 /// tvsmc-controller's sources, as `controller/src/` holds them (a test checks the list is the
 /// directory's).
-pub const CONTROLLER_SOURCES: [(&str, &str); 11] = [
+pub const CONTROLLER_SOURCES: [(&str, &str); 12] = [
     (
         "continuous.rs",
         include_str!("../../../controller/src/continuous.rs"),
@@ -53,6 +53,10 @@ pub const CONTROLLER_SOURCES: [(&str, &str); 11] = [
     (
         "super_twisting.rs",
         include_str!("../../../controller/src/super_twisting.rs"),
+    ),
+    (
+        "supervisor.rs",
+        include_str!("../../../controller/src/supervisor.rs"),
     ),
     (
         "tracker.rs",
@@ -280,8 +284,8 @@ pub fn controller_rs(
          use crate::{{gains_from_jets, Gains}};\n\
          use tvsmc_controller::reference::{reference_type};\n\
          pub use tvsmc_controller::{{\n    \
-         Actuation, AnyLaw, At, Discretization, Fault, GainsView, LawParams, ModelView, \
-         ObserverParams,\n    Tick, Tracker, TrackerError,\n}};\n\
+         Actuation, AnyLaw, At, Bounds, Discretization, Fault, GainsView, LawParams, ModelView, \
+         ObserverParams,\n    OnFault, Tick, Tracker, TrackerError,\n}};\n\
          \n\
          /// Number of joints.\n\
          pub const N: usize = {n};\n\
@@ -302,9 +306,11 @@ pub fn controller_rs(
          \x20   pub law: LawParams<N>,\n\
          \x20   /// `[estimator]`: the extended-state observer, or `None` (rates measured).\n\
          \x20   pub observer: Option<ObserverParams<N>>,\n\
-         \x20   /// `[feedforward]` and `[simulation] torque_limit` / `[sliding] saturation_aware` \
-         (N·m, N).\n\
+         \x20   /// `[feedforward]`, `[simulation] torque_limit`, `[sliding] saturation_aware` and \
+         `[limits] max_torque_rate` (N·m, N).\n\
          \x20   pub actuation: Actuation<{ty}, N>,\n\
+         \x20   /// `[limits]`: the supervisor's bounds and what a fault answers.\n\
+         \x20   pub bounds: Bounds,\n\
          }}\n\
          \n\
          /// The config's values.\n\
@@ -317,6 +323,14 @@ pub fn controller_rs(
          \x20       feedforward: {feedforward},\n\
          \x20       torque_limit: {torque_limit},\n\
          \x20       saturation_aware: {aware},\n\
+         \x20       max_torque_rate: {torque_rate},\n\
+         \x20   }},\n\
+         \x20   bounds: Bounds {{\n\
+         \x20       max_angle_error: {max_angle:?},\n\
+         \x20       max_rate: {max_rate:?},\n\
+         \x20       max_gap: {max_gap},\n\
+         \x20       control_period: {period:?},\n\
+         \x20       on_fault: OnFault::{on_fault},\n\
          \x20   }},\n\
          }};\n\
          \n\
@@ -336,21 +350,23 @@ pub fn controller_rs(
          \x20       let d = &params.design;\n\
          \x20       let alpha: [[f64; 2]; N] = core::array::from_fn(|i| {alpha});\n\
          \x20       let law = AnyLaw::new(&params.law, &alpha)?;\n\
-         \x20       let tracker = Tracker::new(law, params.observer, params.actuation)?;\n\
+         \x20       let tracker =\n\
+         \x20           Tracker::new(law, params.observer, params.actuation)?.with_bounds(params.bounds);\n\
          \x20       Ok(Controller {{ params, tracker }})\n\
          \x20   }}\n\
          \n\
          \x20   /// One tick at `t` (s, since the start of the reference) for the measured \
          positions `q` and\n\
-         \x20   /// rates `qd` (`None` with an observer): τ (N·m, N), or zero torque with the \
-         fault latched.\n\
+         \x20   /// rates `qd` (`None` with an observer): τ (N·m, N); on a fault (latched until \
+         [`Controller::reset`])\n\
+         \x20   /// zero torque, or the last good τ with `on_fault = Hold`.\n\
          \x20   pub fn step(&mut self, t: f64, q: &[{ty}; N], qd: Option<&[{ty}; N]>) -> [{ty}; N] \
          {{\n\
          \x20       let g = self.gains_at(&reference_at(t));\n\
          \x20       self.tracker.step(t, &at(&g), q, qd)\n\
          \x20   }}\n\
          \n\
-         \x20   /// [`Controller::step`] returning the whole tick, or why there is none (not \
+         \x20   /// [`Controller::step`] returning the whole tick, or the fault (found now, or \
          latched).\n\
          \x20   pub fn try_step(\n\
          \x20       &mut self,\n\
@@ -390,19 +406,14 @@ pub fn controller_rs(
          \x20       self.tracker.last()\n\
          \x20   }}\n\
          \n\
-         \x20   /// The first fault since the controller was built, reset or cleared.\n\
+         \x20   /// The latched fault: the first since the controller was built or reset.\n\
          \x20   pub fn fault(&self) -> Option<Fault> {{\n\
          \x20       self.tracker.fault()\n\
          \x20   }}\n\
          \n\
-         \x20   /// Forgets the latched fault.\n\
-         \x20   pub fn clear_fault(&mut self) {{\n\
-         \x20       self.tracker.clear_fault();\n\
-         \x20   }}\n\
-         \n\
          \x20   /// Starts over: the law's and the observer's state (the observer's rate error \
          from 0), the\n\
-         \x20   /// last tick and the fault.\n\
+         \x20   /// supervisor (the latched fault, the last accepted time) and the last tick.\n\
          \x20   pub fn reset(&mut self) {{\n\
          \x20       self.tracker.reset(&[0.0; N]);\n\
          \x20   }}\n\
@@ -448,6 +459,16 @@ pub fn controller_rs(
         feedforward = option(&act.feedforward),
         torque_limit = option(&act.torque_limit),
         aware = act.saturation_aware,
+        torque_rate = option(&act.max_torque_rate),
+        max_angle = spec.max_angle_error,
+        max_rate = spec.max_rate,
+        max_gap = spec.max_gap,
+        period = spec.control_period,
+        on_fault = match spec.on_fault {
+            tvsmc_controller::OnFault::Reject => "Reject",
+            tvsmc_controller::OnFault::Zero => "Zero",
+            tvsmc_controller::OnFault::Hold => "Hold",
+        },
     );
     Some(s)
 }
@@ -508,8 +529,15 @@ pub fn record_ticks(
         });
     }
     let (mut out, mut err) = (Vec::new(), Vec::new());
-    tvsmc_runtime::serve::serve_robot(config, &source, input.as_bytes(), &mut out, &mut err)
-        .map_err(|e| CliError::Check(format!("recording the controller's ticks: {e}")))?;
+    tvsmc_runtime::serve::serve_robot(
+        config,
+        &source,
+        tvsmc_runtime::serve::Options::default(),
+        input.as_bytes(),
+        &mut out,
+        &mut err,
+    )
+    .map_err(|e| CliError::Check(format!("recording the controller's ticks: {e}")))?;
     let answers = String::from_utf8_lossy(&out);
     let answers: Vec<&str> = answers.lines().collect();
     if !err.is_empty() || answers.len() != TICKS {

@@ -148,6 +148,9 @@ pub struct RobotFile {
     pub estimator: super::estimator::EstimatorSection,
     #[serde(default)]
     pub simulation: RobotSimulationSection,
+    /// `[limits]`: the supervisor's bounds ([`super::limits`]).
+    #[serde(default)]
+    pub limits: super::limits::LimitsSection,
     #[serde(default)]
     pub disturbance: Vec<JointDisturbanceComponent>,
     /// `[study]`: the perturbation ranges of `tvsmc study`.

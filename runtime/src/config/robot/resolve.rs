@@ -43,6 +43,7 @@ impl RobotFile {
             feedforward,
             estimator,
             simulation: sim,
+            limits,
             disturbance,
             study,
         } = self;
@@ -160,16 +161,17 @@ impl RobotFile {
         };
         positive("simulation.max_angle_error", sim.max_angle_error)?;
         positive("simulation.max_rate", sim.max_rate)?;
+        let limits = limits.resolve((sim.max_angle_error, sim.max_rate), n)?;
         for (i, j) in joints.iter().enumerate() {
             let x = initial_offset[i];
-            if x.abs() > sim.max_angle_error {
+            if x.abs() > limits.max_angle_error {
                 let unit = units(j.kind)[0];
                 return Err(invalid(
                     format!("simulation.initial_offset[{i}]"),
                     format!(
-                        "|{x}| {unit} exceeds simulation.max_angle_error = {} {unit}: the run \
-                         would stop at t = 0",
-                        sim.max_angle_error
+                        "|{x}| {unit} exceeds max_angle_error = {} {unit}: the run would stop at \
+                         t = 0",
+                        limits.max_angle_error
                     ),
                 ));
             }
@@ -224,14 +226,17 @@ impl RobotFile {
                         feedforward: feedforward.friction.then_some(coulomb),
                         torque_limit,
                         saturation_aware: sliding.saturation_aware,
+                        max_torque_rate: limits.max_torque_rate,
                     },
                     duration: sim.duration,
                     step: sim.step,
                     control_period: sim.control_period,
                     initial_state: None,
                     initial_offset,
-                    max_angle_error: sim.max_angle_error,
-                    max_rate: sim.max_rate,
+                    max_angle_error: limits.max_angle_error,
+                    max_rate: limits.max_rate,
+                    max_gap: limits.max_gap,
+                    on_fault: limits.on_fault,
                     disturbance,
                     estimator,
                 },
