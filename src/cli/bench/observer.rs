@@ -41,10 +41,12 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
             source.gains_into(t, &mut g).map(|()| (t, g))
         })
         .collect::<Result<_, _>>()?;
-    // Small errors that vary from call to call, so nothing is hoisted.
+    // Small errors that vary from call to call, so nothing is hoisted; formed outside the timed
+    // calls (their sines would cost more than a supervisor tick).
     let dq = |k: usize| -> [f64; N] {
         std::array::from_fn(|i| 1e-3 * ((k * 7 + i) as f64 * 0.37).sin())
     };
+    let errors: Vec<[f64; N]> = (0..POINTS).map(dq).collect();
 
     let mut eso = Eso::<[EsoChannel<f64>; N], Square<f64, N>>::new(&[50.0; N], tc)
         .map_err(|e| CliError::simulation(BENCH, RunError::from(e)))?;
@@ -56,7 +58,7 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
         eso.update(
             *t,
             &g.model(),
-            black_box(&dq(k)),
+            black_box(&errors[k % POINTS]),
             &du,
             &mut dx_hat,
             &mut d_hat,
@@ -86,7 +88,7 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
     // Ticks 1 ms apart: one in ten is a sample instant of the 10 ms law.
     let st_ns = ns_per_call(31, 2000, |k| {
         let (_, g) = &gains[k % POINTS];
-        let e = dq(k);
+        let e = &errors[k % POINTS];
         let dx: [f64; 2 * N] = std::array::from_fn(|i| e[i % N]);
         let out = Output {
             du: &mut out_du,
@@ -102,16 +104,23 @@ pub(super) fn figures() -> Result<Vec<Figure>, CliError> {
         control_period: tc,
         ..Bounds::default()
     });
+    // The measurements, formed outside the timed calls.
+    let measured: Vec<([f64; N], [f64; N])> = (0..POINTS)
+        .map(|k| {
+            let (xs, e) = (gains[k].1.xs(), dq(k));
+            (
+                std::array::from_fn(|i| xs[i] + e[i]),
+                std::array::from_fn(|i| xs[N + i] - e[i]),
+            )
+        })
+        .collect();
     let sup_ns = ns_per_call(31, 2000, |k| {
         let (_, g) = &gains[k % POINTS];
+        let (q, qd) = &measured[k % POINTS];
         let t = k as f64 * tc;
-        let xs = g.xs();
-        let e = dq(k);
-        let q: [f64; N] = std::array::from_fn(|i| xs[i] + e[i]);
-        let qd: [f64; N] = std::array::from_fn(|i| xs[N + i] - e[i]);
         let checked = supervisor
-            .check_input(t, black_box(&q), Some(&qd))
-            .and_then(|()| supervisor.check_measurement(&q, Some(&qd), &xs[..N]));
+            .check_input(t, black_box(q), Some(qd))
+            .and_then(|()| supervisor.check_measurement(q, Some(qd), &g.xs()[..N]));
         match black_box(checked) {
             Ok(()) => supervisor.accept(t),
             // k restarts with each repetition: t steps back once per 2000 calls.
