@@ -697,26 +697,34 @@ mod tests {
             (0.5, x.0, Some(x.1), FaultKind::Gap),
             (0.001, [1e308, -0.2], Some(x.1), FaultKind::AngleError),
         ];
-        for (t, q, qd, kind) in cases {
-            let mut tr = tracker(ST, None, Actuation::default());
-            let ok = *tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap();
-            assert_eq!(
-                tr.try_step(t, &g.at(), &q, qd.as_ref()).unwrap_err().kind,
-                kind
-            );
-            assert_eq!(tr.last(), &ok, "{kind:?}: a failed tick changes nothing");
-            // Latched: valid input computes nothing until reset.
-            assert_eq!(tr.fault().map(|f| f.kind), Some(kind));
-            assert_eq!(
-                tr.try_step(0.001, &g.at(), &x.0, Some(&x.1))
-                    .unwrap_err()
-                    .kind,
-                kind
-            );
-            assert_eq!(tr.step(0.001, &g.at(), &x.0, Some(&x.1)), [0.0; 2]);
-            tr.reset(&[0.0; 2]);
-            assert_eq!(tr.fault(), None);
-            assert_eq!(*tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap(), ok);
+        for on_fault in [OnFault::Reject, OnFault::Zero, OnFault::Hold] {
+            let bounds = Bounds {
+                on_fault,
+                ..Bounds::default()
+            };
+            for (t, q, qd, kind) in cases {
+                let mut tr = tracker(ST, None, Actuation::default()).with_bounds(bounds);
+                let ok = *tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap();
+                let at = (kind, on_fault);
+                assert_eq!(
+                    tr.try_step(t, &g.at(), &q, qd.as_ref()).unwrap_err().kind,
+                    kind
+                );
+                assert_eq!(tr.last(), &ok, "{at:?}: a failed tick changes nothing");
+                // Latched: valid input computes nothing until reset; step answers by on_fault.
+                assert_eq!(tr.fault().map(|f| f.kind), Some(kind));
+                let e = tr.try_step(0.001, &g.at(), &x.0, Some(&x.1)).unwrap_err();
+                assert_eq!(e.kind, kind, "{at:?}");
+                let answer = tr.step(0.001, &g.at(), &x.0, Some(&x.1));
+                let expected = match on_fault {
+                    OnFault::Hold => ok.tau,
+                    OnFault::Reject | OnFault::Zero => [0.0; 2],
+                };
+                assert_eq!(answer, expected, "{at:?}");
+                tr.reset(&[0.0; 2]);
+                assert_eq!(tr.fault(), None);
+                assert_eq!(*tr.try_step(0.0, &g.at(), &x.0, Some(&x.1)).unwrap(), ok);
+            }
         }
         let mut tr = tracker(ST, None, Actuation::default());
         let mut bad = gains();

@@ -199,7 +199,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             opt(j.effort),
         ));
     }
-    let sections: [(&str, Vec<(String, String)>); 9] = [
+    let sections: [(&str, Vec<(String, String)>); 10] = [
         (
             "[robot]                          # the design model the gains come from",
             vec![
@@ -358,11 +358,31 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                     format!("torque_limit = {}", list(&limit)),
                     "|tau_i| limit, applied and counted: the URDF effort limits (inf: none)".into(),
                 ),
+            ],
+        ),
+        (
+            "[limits]                         # the controller's supervisor: serve, generated crates (docs/robots.md)",
+            vec![
                 (
                     format!("max_angle_error = {:?}", run.spec.max_angle_error),
-                    "stop the run when |q_i - q*_i| exceeds this".into(),
+                    "a line with |q_i - q*_i| above this is a fault; a run stops".into(),
                 ),
-                (format!("max_rate = {:?}", run.spec.max_rate), "stop the run when |qd_i| exceeds this".into()),
+                (
+                    format!("max_rate = {:?}", run.spec.max_rate),
+                    "a measured |qd_i| above this is a fault; a run stops".into(),
+                ),
+                (
+                    format!("max_gap = {}", run.spec.max_gap),
+                    "more control periods than this between two lines is a fault".into(),
+                ),
+                (
+                    format!("on_fault = \"{}\"", run.spec.on_fault.name()),
+                    "\"reject\": no torque; \"zero\": tau = 0; \"hold\": the last tau for max_gap lines".into(),
+                ),
+                (
+                    format!("# max_torque_rate = {}", list(&vec![1000.0; n])),
+                    "|d tau_i / dt| limit per joint, N m/s (default: none)".into(),
+                ),
             ],
         ),
     ];
