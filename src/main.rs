@@ -4,7 +4,7 @@
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use tvsmc::cli::{self, CliError, PathKind};
+use tvsmc::cli::{self, CliError, InertiaArg, PathKind};
 
 #[derive(Parser)]
 #[command(
@@ -60,6 +60,10 @@ enum Command {
         /// The link the robot's chain ends at (with --robot).
         #[arg(long, requires = "robot")]
         tip: Option<String>,
+        /// With --robot: refuse a moving body whose merged inertia is not physical (`strict`,
+        /// the default) or repair it with a warning (`balance`; the config says so).
+        #[arg(long, value_enum, requires = "robot", default_value = "strict")]
+        inertia: InertiaArg,
     },
     /// Print x*, u*, A, B, T, D, Λ along the reference as CSV.
     #[command(after_help = "Example: tvsmc gains --from 0 --to 1 --step 0.1 > gains.csv")]
@@ -202,9 +206,13 @@ fn run(args: Cli) -> Result<(), CliError> {
             path,
             precision,
         } => cli::run::simulate_cmd(&config, &out, path, precision.into()),
-        Command::Config { robot, tip } => {
+        Command::Config {
+            robot,
+            tip,
+            inertia,
+        } => {
             let text = match (robot, tip) {
-                (Some(urdf), Some(tip)) => cli::setup::robot_config(&urdf, &tip)?,
+                (Some(urdf), Some(tip)) => cli::setup::robot_config(&urdf, &tip, inertia.into())?,
                 _ => tvsmc_runtime::config::default_config_text().to_string(),
             };
             print!("{text}");

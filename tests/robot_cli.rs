@@ -475,3 +475,58 @@ fn path_generated_runs_the_shipped_robots_and_refuses_others() {
         }
     }
 }
+
+/// Vendor inertials (issue 25, `tests/data/vendor_inertials.urdf`): a placeholder on the root
+/// link is ignored and listed, a massless foot frame merges into its link, and a real triangle
+/// violation is refused under `strict` naming the link, the moments and the option; with
+/// `--inertia balance` it is repaired, said on stderr and in the header, and the config says
+/// `inertia = "balance"`; `check` on that config warns again and passes.
+#[test]
+fn vendor_inertials_strict_and_balance() {
+    let urdf = repo("tests/data/vendor_inertials.urdf");
+    let args = ["config", "--robot", urdf.to_str().unwrap(), "--tip", "foot"];
+    let o = tvsmc(&args);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    for word in [
+        "link \"upper\"",
+        "triangle inequality",
+        "1e-3, 1e-3, 1e-2",
+        "--inertia balance",
+    ] {
+        assert!(o.stderr.contains(word), "lacks {word:?}: {}", o.stderr);
+    }
+    let o = tvsmc(&[&args[..], &["--inertia", "balance"]].concat());
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let repaired = "robot.inertia = \"balance\": link \"upper\": principal moments (1e-3, 1e-3, \
+                    1e-2) -> (5e-3, 5e-3, 1e-2) kg m^2";
+    assert!(
+        o.stderr
+            .contains(&format!("warning: {}: {repaired}", urdf.display())),
+        "{}",
+        o.stderr
+    );
+    assert!(
+        o.stdout.contains(&format!("# Repaired: {repaired}\n")),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("or used): base\n"), "{}", o.stdout);
+    assert!(
+        o.stdout.contains("\ninertia = \"balance\" "),
+        "{}",
+        o.stdout
+    );
+    let tmp = temp("vendor-inertials");
+    let config = tmp.0.join("vi.toml");
+    // The URDF path is absolute as given: the config works from anywhere.
+    std::fs::write(&config, &o.stdout).unwrap();
+    let o = tvsmc(&[
+        "check",
+        "--config",
+        config.to_str().unwrap(),
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.stderr.contains(repaired), "{}", o.stderr);
+}

@@ -216,6 +216,7 @@ pub struct Builder {
     module: Option<String>,
     generated_by: &'static str,
     precision: Precision,
+    inertia: tvsmc_urdf::InertiaRule,
 }
 
 impl Builder {
@@ -232,6 +233,7 @@ impl Builder {
             module: None,
             generated_by: "tvsmc-codegen Builder",
             precision: Precision::F64,
+            inertia: tvsmc_urdf::InertiaRule::Strict,
         }
     }
 
@@ -259,6 +261,13 @@ impl Builder {
     /// `-`). Default: the URDF file's stem, other characters replaced by `_`.
     pub fn module(mut self, module: impl Into<String>) -> Self {
         self.module = Some(module.into());
+        self
+    }
+
+    /// How a moving body whose merged inertia is not physical is handled: refused
+    /// ([`tvsmc_urdf::InertiaRule::Strict`], the default) or repaired (`Balance`).
+    pub fn inertia(mut self, rule: tvsmc_urdf::InertiaRule) -> Self {
+        self.inertia = rule;
         self
     }
 
@@ -352,6 +361,7 @@ impl Builder {
         let options = tvsmc_urdf::Options {
             gravity: self.gravity,
             armature: self.armature.clone(),
+            inertia: self.inertia,
         };
         let parsed = tvsmc_urdf::parse(&text, &self.tip, &options).map_err(|e| {
             BuildError::Urdf(UrdfError::File {

@@ -238,6 +238,7 @@ fn robot_crate(
     let (emitted, info) = Builder::new(&config.urdf, &config.tip)
         .gravity(config.run.design.gravity)
         .armature(armature)
+        .inertia(config.inertia)
         .inertials(mode)
         .precision(prec)
         .generated_by("tvsmc generate")

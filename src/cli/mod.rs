@@ -39,6 +39,26 @@ impl From<GainPath> for PathKind {
     }
 }
 
+/// `tvsmc config --inertia`: what a moving body whose merged inertia is not physical gets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum InertiaArg {
+    /// Refused, naming the link and the moments.
+    #[default]
+    Strict,
+    /// Repaired (the two smaller principal moments raised to the triangle inequality), with a
+    /// warning and a line in the config's header.
+    Balance,
+}
+
+impl From<InertiaArg> for tvsmc_urdf::InertiaRule {
+    fn from(a: InertiaArg) -> Self {
+        match a {
+            InertiaArg::Strict => tvsmc_urdf::InertiaRule::Strict,
+            InertiaArg::Balance => tvsmc_urdf::InertiaRule::Balance,
+        }
+    }
+}
+
 /// `--precision`: the precision of the controller (gains and law; the simulator stays f64), or
 /// of the code `tvsmc generate` writes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]

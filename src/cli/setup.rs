@@ -62,7 +62,7 @@ pub fn gain_source(config: &Config, path: PathKind) -> Result<Box<dyn GainSource
 /// A validated config of either kind from `path` (a robot config has a `[robot]` table; its
 /// relative paths are from the file's directory). Errors are bad input (exit 2).
 pub fn load_run(path: &Path) -> Result<RunConfig, CliError> {
-    RunConfig::load(path).map_err(|e| match e {
+    let config = RunConfig::load(path).map_err(|e| match e {
         LoadError::Read(source) => CliError::ReadConfig {
             path: path.to_path_buf(),
             source,
@@ -71,8 +71,16 @@ pub fn load_run(path: &Path) -> Result<RunConfig, CliError> {
             path: Some(path.to_path_buf()),
             source: Box::new(source),
         },
-    })
+    })?;
+    if let RunConfig::Robot(c) = &config {
+        for r in &c.repaired {
+            eprintln!("warning: {}: {}", path.display(), repair_line(r));
+        }
+    }
+    Ok(config)
 }
+
+use tvsmc_runtime::config::robot::repair_line;
 
 /// For the commands that evaluate the reference at any time (`gains`, `check`, `serve`): the
 /// config of either kind from `path`, or the embedded default (the arm). An arm's trajectory is
@@ -108,16 +116,36 @@ pub fn robot_gain_source(
 }
 
 /// `tvsmc config --robot URDF --tip LINK`: the default config of that robot, commented.
-pub fn robot_config(urdf: &Path, tip: &str) -> Result<String, CliError> {
-    let robot = tvsmc_urdf::parse_file(urdf, tip, &Default::default()).map_err(|e| {
+pub fn robot_config(
+    urdf: &Path,
+    tip: &str,
+    inertia: tvsmc_urdf::InertiaRule,
+) -> Result<String, CliError> {
+    let options = tvsmc_urdf::Options {
+        inertia,
+        ..Default::default()
+    };
+    let robot = tvsmc_urdf::parse_file(urdf, tip, &options).map_err(|e| {
         let flag = match &e {
             UrdfError::File { error, .. } if matches!(**error, UrdfError::TipNotFound { .. }) => {
                 format!("--tip {tip}")
             }
             _ => "--robot".to_string(),
         };
-        CliError::Usage(format!("{flag}: {e}"))
+        let hint = match &e {
+            UrdfError::File { error, .. }
+                if matches!(**error, UrdfError::Inertia { .. })
+                    && e.to_string().contains("balance") =>
+            {
+                " (here: `tvsmc config --robot … --inertia balance`)"
+            }
+            _ => "",
+        };
+        CliError::Usage(format!("{flag}: {e}{hint}"))
     })?;
+    for r in &robot.repaired {
+        eprintln!("warning: {}: {}", urdf.display(), repair_line(r));
+    }
     robot_config_text(&urdf.to_string_lossy(), &robot).map_err(|e| {
         CliError::Usage(format!(
             "--robot {}: the default config of this robot does not validate: {e}",

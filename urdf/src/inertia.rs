@@ -125,6 +125,35 @@ pub(crate) fn check(mass: f64, tensor: &Matrix3<f64>) -> Result<(), String> {
     Ok(())
 }
 
+/// The least change of a tensor (finite, symmetric, of a body with mass) that makes it pass
+/// [`check`]: about its principal axes, moments below 0 set to 0, then the two smaller raised
+/// by the same amount until they sum to the largest. Returns the tensor and the principal
+/// moments (ascending) before and after; `None` when it already passes or its moments cannot
+/// be computed.
+pub(crate) fn balance(tensor: &Matrix3<f64>) -> Option<(Matrix3<f64>, [f64; 3], [f64; 3])> {
+    let scale = tensor.abs().max();
+    if scale == 0.0 {
+        return None;
+    }
+    let eigen = SymmetricEigen::try_new(tensor / scale, f64::EPSILON, 1000)?;
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+    let before: [f64; 3] = order.map(|k| eigen.eigenvalues[k] * scale);
+    let mut after = before.map(|l| l.max(0.0));
+    let short = after[2] - after[0] - after[1];
+    if short > 0.0 {
+        after[0] += short / 2.0;
+        after[1] += short / 2.0;
+    }
+    let mut d = Matrix3::zeros();
+    for (i, &k) in order.iter().enumerate() {
+        d[(k, k)] = after[i];
+    }
+    let v = &eigen.eigenvectors;
+    let repaired = v * d * v.transpose();
+    Some((repaired, before, after))
+}
+
 fn entries(t: &Matrix3<f64>) -> String {
     format!(
         "(ixx {}, ixy {}, ixz {}, iyy {}, iyz {}, izz {})",

@@ -19,11 +19,16 @@
 //! malformed XML, no `<robot>`, an unknown tip, a link with two parents, a cycle, several roots,
 //! a joint naming a missing link, duplicate names, `floating` and `planar` joints anywhere (even
 //! off the chain: locked, they would weld a free body to the arm), `mimic` joints on the chain,
-//! unparsable or non-finite numbers, a zero axis on a movable joint, a negative mass, a massless
-//! link with a nonzero inertia (massless frames with a zero tensor are fine), an inertia tensor
-//! that is not positive semi-definite or violates the triangle inequality of the principal
-//! moments (relative tolerance 1e-9), `<limit lower>` above `upper`, negative effort, velocity,
-//! damping or friction, no movable joint, an `armature` of the wrong length or negative.
+//! unparsable or non-finite numbers, a zero axis on a movable joint, `<limit lower>` above
+//! `upper`, negative effort, velocity, damping or friction, no movable joint, an `armature` of
+//! the wrong length or negative; and, **for the bodies the dynamics use** (a movable joint's
+//! child link with every link fixed to it, side branches locked at 0 included, merged), a
+//! negative mass of any of its links, a massless body with a nonzero inertia (massless frames
+//! with a zero tensor are fine, and a massless frame with a tiny tensor merged into a massive
+//! link is part of a valid body), a merged inertia tensor that is not positive semi-definite or
+//! violates the triangle inequality of the principal moments (tolerance 1e-9 of the largest
+//! moment, for rounding). Links welded to the root carry no joint torque: their inertials are
+//! parsed but neither validated nor used ([`Robot::welded`] lists them).
 //!
 //! **URDF rules honoured**: `<origin xyz rpy>` (each 0 when omitted), with rpy the fixed-axis
 //! roll about x, then pitch about y, then yaw about z, R = Rz(yaw)·Ry(pitch)·Rx(roll); `<axis xyz>`
@@ -88,6 +93,9 @@ pub struct Options {
     /// Reflected rotor inertia per movable joint, root → tip (kg·m², kg for prismatic), each
     /// finite and ≥ 0; `None`: all 0.
     pub armature: Option<Vec<f64>>,
+    /// What a moving body whose merged inertia is not physical gets: refused (the default) or
+    /// repaired ([`InertiaRule::Balance`], listed in [`Robot::repaired`]).
+    pub inertia: InertiaRule,
 }
 
 impl Default for Options {
@@ -95,8 +103,34 @@ impl Default for Options {
         Options {
             gravity: [0.0, 0.0, -9.81],
             armature: None,
+            inertia: InertiaRule::Strict,
         }
     }
+}
+
+/// How a moving body's inertia that violates the rules is handled (a tvsmc config's `[robot]
+/// inertia`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum InertiaRule {
+    /// Refused, naming the link, the moments and this option.
+    #[default]
+    Strict,
+    /// Repaired, never silently: principal moments below 0 set to 0, then the two smaller
+    /// raised by the same amount until they sum to the largest (the triangle inequality, the
+    /// rule of MuJoCo's `balanceinertia` in spirit: the least change that makes it physical),
+    /// about the same principal axes. A massless body with a nonzero tensor, or a negative mass,
+    /// is still refused.
+    Balance,
+}
+
+/// A moving body whose inertia [`InertiaRule::Balance`] repaired.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Repair {
+    /// The links of the body (the movable joint's child first).
+    pub links: Vec<String>,
+    /// Its principal moments before and after, ascending, kg·m².
+    pub before: [f64; 3],
+    pub after: [f64; 3],
 }
 
 /// A movable joint's URDF data that the dynamics do not use: `<limit>` and `<dynamics>`.
@@ -129,6 +163,12 @@ pub struct Robot {
     pub chain: ChainParams,
     /// One per movable joint, in chain order (as `chain.links`).
     pub joints: Vec<JointInfo>,
+    /// The links with an `<inertial>` that are welded to the root (no movable joint between
+    /// them and it): they carry no joint torque, so their inertials are parsed (a bad number is
+    /// still an error) but neither validated nor used.
+    pub welded: Vec<String>,
+    /// The moving bodies [`InertiaRule::Balance`] repaired (empty with `Strict`).
+    pub repaired: Vec<Repair>,
 }
 
 /// Parses URDF text into the chain from its root link to the link `tip`.

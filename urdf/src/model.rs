@@ -4,11 +4,11 @@
 use tvsmc_core::chain::{ChainParams, JointKind, Link};
 
 use crate::error::{At, UrdfError};
-use crate::inertia::Inertia;
+use crate::inertia::{self, Inertia};
 use crate::transform::Frame;
 use crate::tree::Tree;
 use crate::xml::{Description, JointType};
-use crate::{JointInfo, Options, Robot};
+use crate::{InertiaRule, JointInfo, Options, Repair, Robot};
 
 pub(crate) fn build(
     d: &Description,
@@ -97,9 +97,19 @@ pub(crate) fn build(
         }
     }
     let mut parts = vec![Vec::new(); n];
+    // Which links each body is made of (those with an `<inertial>`), and the links welded to
+    // the root whose inertials the dynamics do not use.
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut welded = Vec::new();
+    let mut repaired = Vec::new();
     for (l, link) in d.links.iter().enumerate() {
-        if let (Some(k), Some(inertial)) = (body[l], &link.inertial) {
-            parts[k].push(inertial.in_parent_of(&frame[l]));
+        match (body[l], &link.inertial) {
+            (Some(k), Some(inertial)) => {
+                parts[k].push(inertial.in_parent_of(&frame[l]));
+                members[k].push(l);
+            }
+            (None, Some(_)) => welded.push(link.name.clone()),
+            _ => {}
         }
     }
 
@@ -107,7 +117,7 @@ pub(crate) fn build(
     let mut joints = Vec::with_capacity(n);
     for (k, &j) in movable.iter().enumerate() {
         let joint = &d.joints[j];
-        let body = Inertia::merge(&parts[k]);
+        let body = checked_body(d, &members[k], &parts[k], options.inertia, &mut repaired)?;
         if !body.is_finite() || !is_finite(&placement[k]) {
             return Err(UrdfError::Invalid {
                 at: At {
@@ -164,6 +174,86 @@ pub(crate) fn build(
             tip: frame[tip].to_placement(),
         },
         joints,
+        welded,
+        repaired,
+    })
+}
+
+/// A moving body, merged from the links `members` (`parts`, in one frame), checked by the
+/// inertial rules (`crate::inertia::check`): no link with a negative mass, and the merged body
+/// physical; under [`InertiaRule::Balance`] a tensor that fails is repaired
+/// ([`inertia::balance`]) and recorded. A body of one link is named by it; a merged one by every
+/// link in it.
+fn checked_body(
+    d: &Description,
+    members: &[usize],
+    parts: &[Inertia],
+    rule: InertiaRule,
+    repaired: &mut Vec<Repair>,
+) -> Result<Inertia, UrdfError> {
+    let at = |l: usize| {
+        d.links[l].inertial_at.clone().unwrap_or(At {
+            element: format!("link \"{}\"", d.links[l].name),
+            line: d.links[l].line,
+        })
+    };
+    for (&l, p) in members.iter().zip(parts) {
+        if p.mass < 0.0 {
+            return Err(UrdfError::Inertia {
+                at: at(l),
+                reason: format!("negative mass {} kg", p.mass),
+            });
+        }
+    }
+    let mut merged = Inertia::merge(parts);
+    let Some(&first) = members.first() else {
+        return Ok(merged);
+    };
+    if !merged.is_finite() {
+        return Ok(merged); // reported with the joint's frame by the caller
+    }
+    let names = || {
+        members
+            .iter()
+            .map(|&l| d.links[l].name.clone())
+            .collect::<Vec<_>>()
+    };
+    let Err(reason) = inertia::check(merged.mass, &merged.about_com) else {
+        return Ok(merged);
+    };
+    let repair = match rule {
+        InertiaRule::Balance if merged.mass > 0.0 => inertia::balance(&merged.about_com),
+        _ => None,
+    };
+    if let Some((tensor, before, after)) = repair {
+        merged.about_com = tensor;
+        repaired.push(Repair {
+            links: names(),
+            before,
+            after,
+        });
+        return Ok(merged);
+    }
+    let option = match (rule, merged.mass > 0.0) {
+        (InertiaRule::Strict, true) => {
+            "; `[robot] inertia = \"balance\"` repairs it (the least change that makes it \
+             physical), with a warning"
+        }
+        _ => "",
+    };
+    Err(UrdfError::Inertia {
+        at: at(first),
+        reason: match members.len() {
+            1 => format!("{reason}{option}"),
+            _ => format!(
+                "the body of links {} merged by fixed joints: {reason}{option}",
+                names()
+                    .iter()
+                    .map(|n| format!("\"{n}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        },
     })
 }
 

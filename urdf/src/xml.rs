@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 use roxmltree::{Document, Node, ParsingOptions};
 
 use crate::error::{At, UrdfError};
-use crate::inertia::{self, Inertia};
+use crate::inertia::Inertia;
 use crate::transform::Frame;
 
 /// The `<robot>` element.
@@ -22,6 +22,8 @@ pub(crate) struct LinkElement {
     pub line: u32,
     /// In the link frame; `None` without `<inertial>` (massless).
     pub inertial: Option<Inertia>,
+    /// Where its `<inertial>` is, for messages.
+    pub inertial_at: Option<At>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -111,19 +113,21 @@ impl Reader {
     fn link(&self, node: Node) -> Result<LinkElement, UrdfError> {
         let name = self.name_of(node)?;
         let element = format!("link \"{name}\"");
-        let inertial = self
-            .child(node, "inertial", &element)?
+        let inertial_node = self.child(node, "inertial", &element)?;
+        let inertial = inertial_node
             .map(|n| self.inertial(n, &element))
             .transpose()?;
         Ok(LinkElement {
             name,
             line: self.line(node),
             inertial,
+            inertial_at: inertial_node.map(|n| self.at(&element, n)),
         })
     }
 
+    /// The `<inertial>`'s numbers (finite); whether they are physical is checked on the bodies
+    /// the dynamics use, merged ([`crate::model`]).
     fn inertial(&self, node: Node, element: &str) -> Result<Inertia, UrdfError> {
-        let at = self.at(element, node);
         let origin = self.origin(node, element)?;
         let mass = self.required_child(node, "mass", element)?;
         let mass = self.required_number(mass, "value", element)?;
@@ -132,7 +136,6 @@ impl Reader {
         let (xx, xy, xz) = (value("ixx")?, value("ixy")?, value("ixz")?);
         let (yy, yz, zz) = (value("iyy")?, value("iyz")?, value("izz")?);
         let tensor = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
-        inertia::check(mass, &tensor).map_err(|reason| UrdfError::Inertia { at, reason })?;
         Ok(Inertia {
             mass,
             com: Vector3::zeros(),

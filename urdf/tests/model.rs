@@ -345,6 +345,7 @@ fn options_give_gravity_and_armature() {
     let options = Options {
         gravity: [0.0, -9.81, 0.0],
         armature: Some(vec![0.5, 0.25]),
+        ..Options::default()
     };
     let robot = parse(&two_links(), "tip", &options).unwrap();
     assert_eq!(robot.chain.gravity, [0.0, -9.81, 0.0]);
@@ -428,4 +429,130 @@ fn parse_file_names_the_file() {
         panic!("{err:?}")
     };
     assert!(matches!(*error, UrdfError::TipNotFound { .. }));
+}
+
+/// The inertial rules apply to the bodies the dynamics use, merged (issue 25): a placeholder
+/// inertial welded to the root (ANYmal's, HyQ's: mass 1e-6, every entry 1e-6, which violates the
+/// triangle inequality) is listed and ignored; a massless frame with a tiny tensor fixed to a
+/// massive link (Bolt's foot) is part of a valid body; a real violation in a merged body is
+/// refused naming every link in it.
+#[test]
+fn inertials_are_checked_on_the_bodies_the_dynamics_use() {
+    let placeholder = [1e-6; 6];
+    let text = robot(&[
+        body("base", "0 0 0", "0 0 0", 1e-6, placeholder),
+        body(
+            "antenna",
+            "0 0 0",
+            "0 0 0",
+            1e-6,
+            [-3.5e-8, 0.0, 0.0, 3.5e-8, 0.0, 9.1e-8],
+        ),
+        joint("weld", "fixed", "base", "antenna", "0 0 0.1", "0 0 0", ""),
+        body(
+            "lower",
+            "0.1 0 0",
+            "0 0 0",
+            1.0,
+            [0.01, 0.0, 0.0, 0.01, 0.0, 0.01],
+        ),
+        hinge("j", "base", "lower"),
+        body(
+            "foot",
+            "0 0 0",
+            "0 0 0",
+            0.0,
+            [1e-9, 0.0, 0.0, 1e-9, 0.0, 1e-9],
+        ),
+        joint("ankle", "fixed", "lower", "foot", "0.2 0 0", "0 0 0", ""),
+    ]);
+    let r = parse_ok(&text, "foot");
+    assert_eq!(r.welded, ["base", "antenna"]);
+    assert_eq!(r.chain.links.len(), 1);
+    assert!((r.chain.links[0].mass - 1.0).abs() < 1e-15);
+
+    // The placeholder on a moving body is refused, naming it.
+    let moving = robot(&[
+        link("base"),
+        body("arm", "0 0 0", "0 0 0", 1e-6, placeholder),
+        hinge("j", "base", "arm"),
+    ]);
+    let e = parse(&moving, "arm", &Options::default()).unwrap_err();
+    assert!(
+        e.to_string().starts_with("link \"arm\" (line 3): <inertial>: the inertia tensor violates the triangle inequality"),
+        "{e}"
+    );
+
+    // A violation in a merged body names every link of it.
+    let merged = robot(&[
+        link("base"),
+        body("arm", "0 0 0", "0 0 0", 1.0, [1.0, 0.0, 0.0, 1.0, 0.0, 2.5]),
+        hinge("j", "base", "arm"),
+        body("flange", "0 0 0", "0 0 0", 0.0, [0.0; 6]),
+        joint("f", "fixed", "arm", "flange", "0 0 0", "0 0 0", ""),
+    ]);
+    let e = parse(&merged, "flange", &Options::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, UrdfError::Inertia { .. }), "{e:?}");
+    assert!(
+        msg.contains("the body of links \"arm\", \"flange\" merged by fixed joints: the inertia tensor violates the triangle inequality"),
+        "{msg}"
+    );
+}
+
+/// `InertiaRule::Balance` repairs a body that violates the triangle inequality (the two smaller
+/// principal moments raised to sum to the largest, clamped negatives to 0), lists it, and the
+/// repaired tensor passes; `Strict` refuses it naming the option; a negative mass is refused
+/// under either rule.
+#[test]
+fn balance_repairs_and_strict_names_the_option() {
+    use tvsmc_urdf::InertiaRule;
+    let text = |mass: f64, i: [f64; 6]| {
+        robot(&[
+            link("base"),
+            body("arm", "0 0 0", "0 0 0", mass, i),
+            hinge("j", "base", "arm"),
+        ])
+    };
+    let balance = Options {
+        inertia: InertiaRule::Balance,
+        ..Options::default()
+    };
+    let bad = text(1.0, [1e-3, 0.0, 0.0, 1e-3, 0.0, 1e-2]);
+    let e = parse(&bad, "arm", &Options::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("`[robot] inertia = \"balance\"` repairs it"),
+        "{e}"
+    );
+    let r = parse(&bad, "arm", &balance).unwrap();
+    assert_eq!(r.repaired.len(), 1);
+    let fix = &r.repaired[0];
+    assert_eq!(fix.links, ["arm"]);
+    assert_close(&fix.before, &[1e-3, 1e-3, 1e-2], 1e-15, "before");
+    assert_close(&fix.after, &[5e-3, 5e-3, 1e-2], 1e-15, "after");
+    assert_close(
+        &flat(&r.chain.links[0].inertia),
+        &[5e-3, 0.0, 0.0, 0.0, 5e-3, 0.0, 0.0, 0.0, 1e-2],
+        1e-15,
+        "the repaired tensor",
+    );
+    // Rounding-level moments (iCub's head: −2.4e-35, 0, 2.4e-35): the negative one clamped to 0,
+    // then both raised to the triangle inequality.
+    let r = parse(
+        &text(0.5, [-2.4e-35, 0.0, 0.0, 0.0, 0.0, 2.4e-35]),
+        "arm",
+        &balance,
+    )
+    .unwrap();
+    let fix = &r.repaired[0];
+    assert!(fix.before[0] < 0.0, "{fix:?}");
+    assert_close(&fix.after, &[1.2e-35, 1.2e-35, 2.4e-35], 1e-50, "after");
+    // A valid body is not touched, and a negative mass is refused either way.
+    assert!(parse(&two_links(), "tip", &balance)
+        .unwrap()
+        .repaired
+        .is_empty());
+    let e = parse(&text(-1.0, [1.0, 0.0, 0.0, 1.0, 0.0, 1.0]), "arm", &balance).unwrap_err();
+    assert!(e.to_string().contains("negative mass"), "{e}");
 }

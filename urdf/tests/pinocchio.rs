@@ -45,6 +45,7 @@ fn compare(robot: &str) {
     let options = Options {
         gravity: numbers(&fixture["gravity"]).try_into().unwrap(),
         armature: Some(numbers(&fixture["armature"])),
+        ..Options::default()
     };
     let parsed = parse_file(format!("{root}/robots/{robot}.urdf"), tip, &options).unwrap();
     assert_eq!(parsed.name, fixture["robot"].as_str().unwrap());

@@ -132,15 +132,44 @@ fn quoted(s: &str) -> String {
     q
 }
 
+/// One body `[robot] inertia = "balance"` repaired, for a warning and `tvsmc config`'s header:
+/// `robot.inertia = "balance": link "a" (merged with "b"): principal moments (…) -> (…) kg m^2`.
+pub fn repair_line(r: &tvsmc_urdf::Repair) -> String {
+    let moments = |m: &[f64; 3]| format!("({:e}, {:e}, {:e})", m[0], m[1], m[2]);
+    let with = match &r.links[1..] {
+        [] => String::new(),
+        rest => format!(
+            " (merged with {})",
+            rest.iter()
+                .map(|n| format!("\"{n}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    format!(
+        "robot.inertia = \"balance\": link \"{}\"{with}: principal moments {} -> {} kg m^2",
+        r.links[0],
+        moments(&r.before),
+        moments(&r.after)
+    )
+}
+
 /// The full default config of a run on `robot` (parsed from the file `urdf`, as the config is to
 /// name it), commented with units and the rule behind every default: what `tvsmc config --robot`
 /// prints. It resolves to the same run as a config holding only `[robot] urdf` and `tip`
 /// (tested); an error is a default that does not validate for this robot.
 pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigError> {
+    // A robot parsed with repairs was parsed with `inertia = "balance"`: the config says so.
+    let balance = !robot.repaired.is_empty();
     let minimal = format!(
-        "[robot]\nurdf = {}\ntip = {}\n",
+        "[robot]\nurdf = {}\ntip = {}\n{}",
         quoted(urdf),
-        quoted(&robot.tip)
+        quoted(&robot.tip),
+        if balance {
+            "inertia = \"balance\"\n"
+        } else {
+            ""
+        }
     );
     let c = parse_toml::<RobotFile>(&minimal)?.resolve_robot(
         robot.clone(),
@@ -199,12 +228,26 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
             opt(j.effort),
         ));
     }
+    for r in &robot.repaired {
+        o.push_str(&format!("# Repaired: {}\n", repair_line(r)));
+    }
+    if !robot.welded.is_empty() {
+        o.push_str(&format!(
+            "# Links welded to the root (no joint torque: their inertials are parsed, not validated\n\
+             # or used): {}\n",
+            robot.welded.join(", ")
+        ));
+    }
     let sections: [(&str, Vec<(String, String)>); 10] = [
         (
             "[robot]                          # the design model the gains come from",
             vec![
                 (format!("urdf = {}", quoted(urdf)), "the URDF, relative to this file's directory (as given to tvsmc config --robot)".into()),
                 (format!("tip = {}", quoted(&c.tip)), "the chain runs from the root link to this link".into()),
+                (
+                    format!("inertia = \"{}\"", if balance { "balance" } else { "strict" }),
+                    "\"strict\": refuse a moving body whose inertia is not physical; \"balance\": repair it (header)".into(),
+                ),
                 (format!("gravity = {}", list(&run.design.gravity)), "m/s^2, in the root frame".into()),
                 (
                     format!("armature = {}", list(&design_armature)),

@@ -82,7 +82,7 @@ mod resolve;
 
 pub use defaults::{
     default_amplitude, default_initial_offset, default_q, default_sine, default_torque_limit,
-    robot_config_text,
+    repair_line, robot_config_text,
 };
 
 /// A config of either kind: the paper's arm or a URDF robot (a `[robot]` table).
@@ -176,6 +176,30 @@ pub struct RobotSection {
     /// only; default the URDF `<dynamics friction>`.
     #[serde(default)]
     pub coulomb: Option<Vec<f64>>,
+    /// `"strict"` (the default: a moving body whose merged inertia is not physical is refused)
+    /// or `"balance"` (repaired, with a warning: `tvsmc_urdf::InertiaRule`).
+    #[serde(default)]
+    pub inertia: InertiaKind,
+}
+
+/// `[robot] inertia`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaKind {
+    /// Refuse.
+    #[default]
+    Strict,
+    /// Repair, with a warning.
+    Balance,
+}
+
+impl From<InertiaKind> for tvsmc_urdf::InertiaRule {
+    fn from(k: InertiaKind) -> Self {
+        match k {
+            InertiaKind::Strict => tvsmc_urdf::InertiaRule::Strict,
+            InertiaKind::Balance => tvsmc_urdf::InertiaRule::Balance,
+        }
+    }
 }
 
 fn default_gravity() -> [f64; 3] {
@@ -379,6 +403,11 @@ pub struct RobotConfig {
     pub path: GainPath,
     /// `[study]`: the perturbation ranges of `tvsmc study`.
     pub study: super::study::Ranges,
+    /// `[robot] inertia`, as the URDF was read with.
+    pub inertia: tvsmc_urdf::InertiaRule,
+    /// The moving bodies `[robot] inertia = "balance"` repaired in the design model (the
+    /// commands warn of each on stderr).
+    pub repaired: Vec<tvsmc_urdf::Repair>,
 }
 
 /// `[sliding]` resolved: one value per joint.

@@ -21,6 +21,7 @@ impl RobotFile {
         Options {
             gravity: self.robot.gravity,
             armature: None,
+            inertia: self.robot.inertia.into(),
         }
     }
 
@@ -247,6 +248,8 @@ impl RobotFile {
             sliding,
             path: scenario.path.unwrap_or(GainPath::Numeric),
             study,
+            inertia: options.inertia,
+            repaired: robot.repaired,
         })
     }
 }
