@@ -62,11 +62,14 @@ def run(args, timeout=300):
         return -1, "", "timeout"
 
 
+BASE = ""
+
+
 def reason(stderr):
     lines = [l for l in stderr.splitlines() if l.startswith("error")]
     text = (lines[0] if lines else stderr.strip().splitlines()[-1] if stderr.strip() else "")
-    text = text.replace("|", "\\|")
-    return text[:160] + ("…" if len(text) > 160 else "")
+    text = text.replace(BASE + os.sep, "").replace("|", "\\|")
+    return text[:240] + ("…" if len(text) > 240 else "")
 
 
 def main():
@@ -74,7 +77,8 @@ def main():
     ap.add_argument("--tvsmc", default="target/release/tvsmc")
     ap.add_argument("--out", default="docs/urdf_sweep.md")
     a = ap.parse_args()
-    base = robots_dir()
+    global BASE
+    base = BASE = robots_dir()
     files = sorted(glob.glob(os.path.join(base, "**", "*.urdf"), recursive=True))
     rows = []
     tmp = tempfile.mkdtemp(prefix="urdf-sweep-")
@@ -82,6 +86,10 @@ def main():
         rel = os.path.relpath(f, base)
         tip, depth = deepest_tip(f)
         row = {"file": rel, "tip": tip, "n": depth}
+        if tip is None:
+            row["strict"] = "refused: no <link>"
+            rows.append(row)
+            continue
         config = os.path.join(tmp, "c.toml")
         for rule in ["strict", "balance"]:
             code, out, err = run([a.tvsmc, "config", "--robot", f, "--tip", tip, "--inertia", rule])

@@ -73,13 +73,16 @@ pub enum UrdfError {
     #[error("tip link \"{tip}\" is not defined; the links are: {}", links.join(", "))]
     TipNotFound { tip: String, links: Vec<String> },
     /// A floating or planar joint anywhere, or a mimic joint on the root → tip chain.
-    #[error("{at}: {what} joints are not supported {scope}")]
+    #[error("{at}: {what} joints are not supported {scope}{hint}")]
     Unsupported {
         at: At,
         /// `floating`, `planar` or `mimic`.
         what: &'static str,
         /// "on the chain root → tip", or why not even off it.
         scope: &'static str,
+        /// For a mimic joint on the chain: the tip that ends the chain before the first one
+        /// (`; the chain to link "x" has none: --tip x`), when that chain has a movable joint.
+        hint: String,
     },
     /// An `<inertial>` that is not physical.
     #[error("{at}: <inertial>: {reason}")]

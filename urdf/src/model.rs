@@ -25,6 +25,13 @@ pub(crate) fn build(
     for &j in &path {
         on_chain[j] = true;
     }
+    // The link before the first mimic joint of the chain: a tip that works, if the chain to it
+    // has a movable joint.
+    let before_mimic = path
+        .iter()
+        .position(|&j| d.joints[j].mimic_line.is_some())
+        .filter(|&p| path[..p].iter().any(|&j| d.joints[j].kind.is_movable()))
+        .map(|p| d.links[tree.ends[path[p]].0].name.clone());
     for (j, joint) in d.joints.iter().enumerate() {
         let (what, line) = match (joint.kind, joint.mimic_line) {
             (JointType::Floating, _) => ("floating", joint.line),
@@ -42,6 +49,13 @@ pub(crate) fn build(
                 "on the chain root → tip"
             } else {
                 "anywhere, not even off the chain (locked at 0, it would weld a free body to the arm)"
+            },
+            hint: match (&before_mimic, what) {
+                (Some(link), "mimic") => format!(
+                    "; the chain to link \"{link}\", before the first mimic joint, has none \
+                     (tip \"{link}\")"
+                ),
+                _ => String::new(),
             },
         });
     }

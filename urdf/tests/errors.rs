@@ -189,6 +189,8 @@ fn floating_planar_and_mimic_joints_on_the_chain_are_refused() {
         &[
             "joint \"j2\" (line 6)",
             "mimic joints are not supported on the chain",
+            // The tip that ends the chain before it (j1 is movable).
+            "the chain to link \"b\", before the first mimic joint, has none (tip \"b\")",
         ],
     );
     // Off the chain a mimic joint is locked like any other.
