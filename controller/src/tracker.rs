@@ -419,9 +419,6 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
     ) -> Result<(), Fault> {
         let qd = qd.map(|qd| &qd[..]);
         self.supervisor.check_input(t, q, qd)?;
-        if self.observer.is_none() && qd.is_none() {
-            return Err(Fault::of(FaultKind::NoRates));
-        }
         let g = &at.gains;
         let rows = (0..2 * M).all(|i| finite(g.t_row(i)))
             && (0..M).all(|i| finite(g.d_row(i)))
@@ -454,7 +451,7 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
                     (dx[0][i], dx[1][i]) = (q[i] - xs[i], qd[i] - xs[M + i]);
                 }
             }
-            (None, None) => unreachable!("refused above"),
+            (None, None) => return Err(Fault::of(FaultKind::NoRates)),
         }
         let compensation = self
             .observer
