@@ -302,9 +302,10 @@ impl GeneratedRobotSource {
         let numeric = config.boxed_gain_source()?;
         let source = Self {
             compiled,
+            // The design model has the compiled robot's kinematics (found above): no second parse.
             dynamics: CompiledDynamics {
                 f: compiled.dynamics,
-                chain: compiled.robot.chain(),
+                chain: model.clone(),
             },
             reference: config.reference().clone(),
             inertia: layout::chain_inertia(&config.model()),

@@ -228,17 +228,6 @@ pub struct Supervisor {
     since_fault: u32,
 }
 
-/// What to answer on a tick that gives no computed torque (module docs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Answer {
-    /// No torque.
-    Reject,
-    /// τ = 0.
-    Zero,
-    /// The last good τ.
-    Hold,
-}
-
 impl Supervisor {
     /// A supervisor of `bounds`, with no tick accepted yet.
     pub fn new(bounds: Bounds) -> Self {
@@ -268,15 +257,13 @@ impl Supervisor {
         }
     }
 
-    /// What to answer on a tick with a latched fault, counting the tick: per [`OnFault`]
-    /// (`Hold` for at most `max_gap` ticks, then `Zero`).
-    pub fn answer(&mut self) -> Answer {
+    /// What to answer on a tick with a latched fault, counting the tick: [`Bounds::on_fault`],
+    /// except that `Hold` turns into `Zero` after `max_gap` ticks.
+    pub fn answer(&mut self) -> OnFault {
         self.since_fault = self.since_fault.saturating_add(1);
         match self.bounds.on_fault {
-            OnFault::Reject => Answer::Reject,
-            OnFault::Zero => Answer::Zero,
-            OnFault::Hold if self.since_fault <= self.bounds.max_gap => Answer::Hold,
-            OnFault::Hold => Answer::Zero,
+            OnFault::Hold if self.since_fault > self.bounds.max_gap => OnFault::Zero,
+            on_fault => on_fault,
         }
     }
 
@@ -381,12 +368,17 @@ impl Supervisor {
 pub fn limit_torque_rate<R: Float>(tau: &mut [R], previous: &[R], max_rate: &[R], h: R) -> bool {
     let mut limited = false;
     for ((t, &p), &r) in tau.iter_mut().zip(previous).zip(max_rate) {
-        let step = r * h;
-        let bounded = t.clamp(p - step, p + step);
+        let bounded = rate_limited(*t, p, r, h);
         limited |= bounded != *t;
         *t = bounded;
     }
     limited
+}
+
+/// One joint of [`limit_torque_rate`]: `tau` within `max_rate` · h of `previous`.
+pub fn rate_limited<R: Float>(tau: R, previous: R, max_rate: R, h: R) -> R {
+    let step = max_rate * h;
+    tau.clamp(previous - step, previous + step)
 }
 
 #[cfg(test)]
@@ -465,18 +457,18 @@ mod tests {
     #[test]
     fn a_latched_fault_answers_by_on_fault_until_reset() {
         for (on_fault, answers) in [
-            (OnFault::Reject, [Answer::Reject; 7]),
-            (OnFault::Zero, [Answer::Zero; 7]),
+            (OnFault::Reject, [OnFault::Reject; 7]),
+            (OnFault::Zero, [OnFault::Zero; 7]),
             (
                 OnFault::Hold,
                 [
-                    Answer::Hold,
-                    Answer::Hold,
-                    Answer::Hold,
-                    Answer::Hold,
-                    Answer::Hold,
-                    Answer::Zero,
-                    Answer::Zero,
+                    OnFault::Hold,
+                    OnFault::Hold,
+                    OnFault::Hold,
+                    OnFault::Hold,
+                    OnFault::Hold,
+                    OnFault::Zero,
+                    OnFault::Zero,
                 ],
             ),
         ] {
@@ -490,7 +482,7 @@ mod tests {
                 Some(first.kind),
                 "the first fault stays"
             );
-            let got: [Answer; 7] = core::array::from_fn(|_| s.answer());
+            let got: [OnFault; 7] = core::array::from_fn(|_| s.answer());
             assert_eq!(got, answers, "{on_fault:?}");
             s.reset();
             assert_eq!((s.latched(), s.last()), (None, None));

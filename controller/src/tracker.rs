@@ -35,7 +35,7 @@ use crate::gains::GainsView;
 use crate::law::{sgn, Law, LawError, Limits, Output};
 use crate::pole_placement::{PolePlacement, Square};
 use crate::super_twisting::{Discretization, SuperTwisting, SuperTwistingChannel};
-use crate::supervisor::{limit_torque_rate, Answer};
+use crate::supervisor::limit_torque_rate;
 pub use crate::supervisor::{Bounds, Fault, FaultKind, OnFault, Supervisor};
 
 /// The law of a [`Tracker`] and its parameters, M channels (`[sliding]` of a config).
@@ -371,8 +371,8 @@ impl<R: Float, L: Law<R>, const M: usize> Tracker<R, L, M> {
         match self.try_step(t, at, q, qd) {
             Ok(tick) => tick.tau,
             Err(_) => match self.supervisor.answer() {
-                Answer::Hold => self.last.tau,
-                Answer::Reject | Answer::Zero => [R::ZERO; M],
+                OnFault::Hold => self.last.tau,
+                OnFault::Reject | OnFault::Zero => [R::ZERO; M],
             },
         }
     }

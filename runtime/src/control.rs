@@ -18,6 +18,7 @@ use crate::gains::Gains;
 use crate::law::{sgn, Law, LawOutput};
 use crate::measurement::{Estimation, Observer};
 use crate::run::{check_finite, RunError};
+use tvsmc_controller::supervisor::rate_limited;
 use tvsmc_controller::{EstimatorError, Float};
 
 /// What is added to a law's Δu and how τ is bounded (per joint).
@@ -174,8 +175,7 @@ impl ControlTick {
                 .map_or(raw, |l| raw.clamp(-l[i], l[i]));
             let clipped = tau != raw;
             if let Some((r, last)) = rate {
-                let step = r[i] * (t - last);
-                tau = tau.clamp(self.tau[i] - step, self.tau[i] + step);
+                tau = rate_limited(tau, self.tau[i], r[i], t - last);
             }
             (self.tau[i], self.clipped[i]) = (tau, clipped);
         }

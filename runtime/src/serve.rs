@@ -36,7 +36,7 @@ use crate::gains::{GainSource, Gains};
 use crate::law::Law;
 use crate::measurement::Estimation;
 use crate::run::RunError;
-use tvsmc_controller::supervisor::{Answer, Bounds, Fault, FaultKind, Supervisor};
+use tvsmc_controller::supervisor::{Bounds, Fault, FaultKind, OnFault, Supervisor};
 
 /// Why serving stopped.
 #[derive(Debug, thiserror::Error)]
@@ -186,9 +186,8 @@ pub fn serve_with(
     let positions = &fields[..1 + m];
     let mut g = Gains::zeros(n, m);
     let mut dx = vec![0.0; n];
-    let mut tau = vec![0.0; m];
     // τ of the last accepted line (what `hold` answers).
-    let mut good = vec![0.0; m];
+    let mut tau = vec![0.0; m];
     for (k, line) in input.lines().enumerate() {
         let line = line?;
         let trimmed = line.trim();
@@ -199,7 +198,7 @@ pub fn serve_with(
             c.law.reset();
             tick.reset(&zeros);
             supervisor.reset();
-            good.fill(0.0);
+            tau.fill(0.0);
             continue;
         }
         let count = field_count(trimmed);
@@ -251,13 +250,12 @@ pub fn serve_with(
                 supervisor.accept(t);
                 tau.copy_from_slice(tick.tau());
                 tick.applied(&tau, &g);
-                good.copy_from_slice(&tau);
                 (&tau, tick.sigma(), "ok")
             }
             Some(f) => match supervisor.answer() {
-                Answer::Reject => continue,
-                Answer::Zero => (&zeros, &zeros, f.kind.name()),
-                Answer::Hold => (&good, &zeros, f.kind.name()),
+                OnFault::Reject => continue,
+                OnFault::Zero => (&zeros, &zeros, f.kind.name()),
+                OnFault::Hold => (&tau, &zeros, f.kind.name()),
             },
         };
         let mut words: Vec<String> = answer.iter().chain(sigma).map(f64::to_string).collect();

@@ -134,8 +134,13 @@ pub fn robot_config(
         };
         let hint = match &e {
             UrdfError::File { error, .. }
-                if matches!(**error, UrdfError::Inertia { .. })
-                    && e.to_string().contains("balance") =>
+                if matches!(
+                    **error,
+                    UrdfError::Inertia {
+                        repairable: true,
+                        ..
+                    }
+                ) =>
             {
                 " (here: `tvsmc config --robot … --inertia balance`)"
             }

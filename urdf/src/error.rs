@@ -86,7 +86,12 @@ pub enum UrdfError {
     },
     /// An `<inertial>` that is not physical.
     #[error("{at}: <inertial>: {reason}")]
-    Inertia { at: At, reason: String },
+    Inertia {
+        at: At,
+        reason: String,
+        /// Whether [`crate::InertiaRule::Balance`] would repair it (the reason then says so).
+        repairable: bool,
+    },
     /// A movable joint's axis is zero.
     #[error("{at}: <axis xyz>: the axis ({}, {}, {}) is zero, it cannot be normalized", axis[0], axis[1], axis[2])]
     ZeroAxis { at: At, axis: [f64; 3] },

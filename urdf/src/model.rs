@@ -216,6 +216,7 @@ fn checked_body(
             return Err(UrdfError::Inertia {
                 at: at(l),
                 reason: format!("negative mass {} kg", p.mass),
+                repairable: false,
             });
         }
     }
@@ -248,15 +249,17 @@ fn checked_body(
         });
         return Ok(merged);
     }
-    let option = match (rule, merged.mass > 0.0) {
-        (InertiaRule::Strict, true) => {
+    let repairable = rule == InertiaRule::Strict && merged.mass > 0.0;
+    let option = match repairable {
+        true => {
             "; `[robot] inertia = \"balance\"` repairs it (the least change that makes it \
              physical), with a warning"
         }
-        _ => "",
+        false => "",
     };
     Err(UrdfError::Inertia {
         at: at(first),
+        repairable,
         reason: match members.len() {
             1 => format!("{reason}{option}"),
             _ => format!(

@@ -67,9 +67,8 @@
 #![warn(missing_docs)]
 
 use tvsmc_controller::{
-    levant_gains, sgn, DiscreteChannel, DiscreteSmc, Discretization, Eso, EsoChannel,
-    EstimatorError, GainsView, Law, LawError, ModelView, Output, Square, SuperTwisting,
-    SuperTwistingChannel,
+    levant_gains, sgn, AnyLaw, Discretization, Eso, EsoChannel, GainsView, Law, LawParams,
+    ModelView, Output, Square, TrackerError,
 };
 
 /// The paper's arm's generated controller in single precision, `generated/arm_f32.rs` as checked
@@ -133,35 +132,9 @@ pub struct ObserverParams {
     pub control_period: f64,
 }
 
-/// Why a [`Controller`] cannot be built from its [`Params`].
-#[derive(Clone, Debug, PartialEq)]
-pub enum ParamsError {
-    /// The sliding law (Ts, a degenerate channel, a super-twisting gain).
-    Law(LawError),
-    /// The observer's bandwidth against its period.
-    Observer(EstimatorError),
-}
-
-impl From<LawError> for ParamsError {
-    fn from(e: LawError) -> Self {
-        ParamsError::Law(e)
-    }
-}
-
-impl From<EstimatorError> for ParamsError {
-    fn from(e: EstimatorError) -> Self {
-        ParamsError::Observer(e)
-    }
-}
-
-impl core::fmt::Display for ParamsError {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            ParamsError::Law(e) => e.fmt(f),
-            ParamsError::Observer(e) => e.fmt(f),
-        }
-    }
-}
+/// Why a [`Controller`] cannot be built from its [`Params`]: the law (Ts, a degenerate channel,
+/// a super-twisting gain) or the observer's bandwidth against its period.
+pub type ParamsError = TrackerError;
 
 /// The paper's arm, circle and default design (`tvsmc config`), with scenario s2's discrete law
 /// (`configs/s2-pp-dsmc.toml`: ξ0 = −0.9, η = 1, Ts = 10 ms). τ = u* + Δu: the friction
@@ -227,28 +200,8 @@ pub struct Tick {
     pub x_ref: [f32; 4],
 }
 
-/// The discrete law on f32 for the arm's two channels.
-type Dsmc = DiscreteSmc<[DiscreteChannel<f32>; 2], Square<f32, 2>>;
-/// The super-twisting law on f32 for the arm's two channels.
-type Stsmc = SuperTwisting<[SuperTwistingChannel<f32>; 2], Square<f32, 2>>;
 /// The observer on f32 for the arm's two joints.
 type Observer = Eso<[EsoChannel<f32>; 2], Square<f32, 2>>;
-
-/// The law a [`Controller`] runs.
-#[derive(Clone, Debug)]
-enum SlidingLaw {
-    Discrete(Dsmc),
-    SuperTwisting(Stsmc),
-}
-
-impl SlidingLaw {
-    fn law(&mut self) -> &mut dyn Law<f32> {
-        match self {
-            SlidingLaw::Discrete(l) => l,
-            SlidingLaw::SuperTwisting(l) => l,
-        }
-    }
-}
 
 /// The arm's controller: the constant inputs, the law with its held v and sample clock (and
 /// integrator), the observer, the last tick and the latched fault: under 640 bytes (a test), no
@@ -256,7 +209,7 @@ impl SlidingLaw {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
-    law: SlidingLaw,
+    law: AnyLaw<f32, 2>,
     observer: Option<Observer>,
     /// Δu applied over the period since the last [`Controller::step_positions`] (τ − u* − F̂ sgn θ̇*).
     applied: [f32; 2],
@@ -273,22 +226,24 @@ impl Controller {
         let alpha = [[d[2], d[3]], [d[4], d[5]]];
         let ts = params.sample_period;
         let law = match params.sliding {
-            Sliding::Discrete => {
-                SlidingLaw::Discrete(Dsmc::new(&alpha, &params.xi0, &params.eta, ts)?)
-            }
+            Sliding::Discrete => LawParams::Discrete {
+                xi0: params.xi0,
+                eta: params.eta,
+                sample_period: ts,
+            },
             Sliding::SuperTwisting {
                 lipschitz,
                 residual_gain,
-            } => {
-                let k1 = lipschitz.map(|l| levant_gains(l).0);
-                let k2 = lipschitz.map(|l| levant_gains(l).1);
-                let d = Discretization::Implicit;
-                SlidingLaw::SuperTwisting(
-                    Stsmc::new(&alpha, &params.xi0, &k1, &k2, ts, d)?
-                        .with_residual_gain(residual_gain)?,
-                )
-            }
+            } => LawParams::SuperTwisting {
+                xi0: params.xi0,
+                k1: lipschitz.map(|l| levant_gains(l).0),
+                k2: lipschitz.map(|l| levant_gains(l).1),
+                sample_period: ts,
+                residual_gain,
+                discretization: Discretization::Implicit,
+            },
         };
+        let law = AnyLaw::new(&law, &alpha)?;
         let observer = match params.observer {
             Some(o) => {
                 let mut eso = Observer::new(&o.bandwidth, o.control_period)?;
@@ -404,12 +359,12 @@ impl Controller {
             v: &mut v,
             sigma: &mut sigma,
         };
-        self.law.law().control(t, &view, dx, out);
+        self.law.control(t, &view, dx, out);
         let du = [du[0] - d_hat[0], du[1] - d_hat[1]];
         let ff = self.params.friction_feedforward;
         let tau = [0, 1].map(|i| g.us[i] + du[i] + ff[i] * sgn(g.xs[2 + i]));
         if !finite(&[&tau, &du, &sigma]) {
-            self.law.law().reset();
+            self.law.reset();
             return Err(Fault::Output);
         }
         self.last = Tick {
@@ -450,7 +405,7 @@ impl Controller {
     /// observer's state (its next tick takes the measurement as it is, at rest relative to the
     /// reference), the last tick and the fault.
     pub fn reset(&mut self) {
-        self.law.law().reset();
+        self.law.reset();
         if let Some(eso) = &mut self.observer {
             eso.reset(&[0.0f32; 2]);
         }

@@ -11,7 +11,7 @@
 //! - `on_fault` (`"reject"`, the default, `"zero"` or `"hold"`): what a fault answers
 //!   (`tvsmc_controller::OnFault`).
 
-use super::validate::invalid;
+use super::validate::{invalid, positive};
 use super::ConfigError;
 use serde::{Deserialize, Serialize};
 use tvsmc_controller::OnFault;
@@ -77,13 +77,7 @@ impl LimitsSection {
     /// The limits for n joints, with `[simulation]`'s `max_angle_error` and `max_rate` (its
     /// values, default or given) where `[limits]` does not set them; the error names the key.
     pub fn resolve(&self, simulation: (f64, f64), n: usize) -> Result<Limits, ConfigError> {
-        let positive = |key: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(invalid(key, format!("{v} must be finite and > 0")))
-            }
-        };
+        let positive = |key: &str, v: f64| positive(key, v).map(|()| v);
         let max_angle_error = match self.max_angle_error {
             Some(v) => positive("limits.max_angle_error", v)?,
             None => simulation.0,

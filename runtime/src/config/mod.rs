@@ -146,6 +146,20 @@ pub enum LawKind {
 }
 
 impl LawKind {
+    /// The name a config writes (`[sliding] law`): `none`, `continuous`, `discrete`,
+    /// `super_twisting`, `computed_torque`, `slotine_li`, `pid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LawKind::None => "none",
+            LawKind::Continuous => "continuous",
+            LawKind::Discrete => "discrete",
+            LawKind::SuperTwisting => "super_twisting",
+            LawKind::ComputedTorque => "computed_torque",
+            LawKind::SlotineLi => "slotine_li",
+            LawKind::Pid => "pid",
+        }
+    }
+
     /// The baseline this is, if it is one (not a tvsmc law on the pole placement).
     pub fn baseline(self) -> Option<crate::baseline::BaselineKind> {
         use crate::baseline::BaselineKind;
@@ -683,6 +697,24 @@ max_rate = 50.0             # stop the run when |thd_i| exceeds this, rad/s ([li
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn law_names_are_the_serde_names() {
+        use LawKind as L;
+        let all = [
+            L::None,
+            L::Continuous,
+            L::Discrete,
+            L::SuperTwisting,
+            L::ComputedTorque,
+            L::SlotineLi,
+            L::Pid,
+        ];
+        for k in all {
+            let v = toml::Value::try_from(k).unwrap();
+            assert_eq!(v.as_str(), Some(k.name()), "{k:?}");
+        }
+    }
 
     #[test]
     fn default_text_parses_to_default_and_validates() {

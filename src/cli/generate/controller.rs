@@ -149,24 +149,6 @@ fn law_params(config: &RobotConfig) -> Option<String> {
     })
 }
 
-/// `[sliding] law` as the config writes it.
-fn law_name(law: LawKind) -> &'static str {
-    match law {
-        LawKind::None => "none",
-        LawKind::Continuous => "continuous",
-        LawKind::Discrete => "discrete",
-        LawKind::SuperTwisting => "super_twisting",
-        LawKind::ComputedTorque => "computed_torque",
-        LawKind::SlotineLi => "slotine_li",
-        LawKind::Pid => "pid",
-    }
-}
-
-/// Whether the config's law runs on tvsmc-controller (not a baseline).
-pub fn has_controller(config: &RobotConfig) -> bool {
-    config.sliding.law.baseline().is_none()
-}
-
 /// The config's reference as constants and `reference_jets`.
 fn reference(config: &RobotConfig) -> String {
     match config.reference() {
@@ -444,7 +426,7 @@ pub fn controller_rs(
                  rates) to a clipped torque, the same numbers as `tvsmc serve` for the same lines \
                  (`tests/selfcheck.rs`). `[sliding] law = \"{}\"`, estimator: {estimator}. No \
                  heap, no panic: bad input gives zero torque and a latched [`Fault`].",
-                law_name(config.sliding.law)
+                config.sliding.law.name()
             )
         ),
         reference_type = match config.reference() {
