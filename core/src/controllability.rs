@@ -104,13 +104,25 @@ pub fn step1<T: Real, const N: usize>(
     a: &Mat<Jet<T, N>>,
     b: &Mat<Jet<T, N>>,
 ) -> Result<Indices, ControllabilityError> {
+    step1_to_depth(a, b, a.rows())
+}
+
+/// STEP 1 with the chains of (3) cut at `depth`. When U_c reaches rank n within it, the result
+/// is that of [`step1`]: the scan of (4) goes level by level and stops once the basis is full,
+/// so deeper columns are never read. A mechanical plant reaches it at depth 2
+/// (b_k⁰ = [0; φ_k], b_k¹ = [φ_k; ·] with Φ = M⁻¹), from jets of length 3 whatever n.
+pub fn step1_to_depth<T: Real, const N: usize>(
+    a: &Mat<Jet<T, N>>,
+    b: &Mat<Jet<T, N>>,
+    depth: usize,
+) -> Result<Indices, ControllabilityError> {
     let n = a.rows();
-    let chains = input_chains(a, b, &vec![n; b.cols()]);
+    let chains = input_chains(a, b, &vec![depth; b.cols()]);
     let vals: Vec<Vec<Vec<f64>>> = chains
         .iter()
         .map(|c| {
             c.iter()
-                .filter(|v| !v[0].is_empty())
+                .filter(|v| v.iter().all(|j| !j.is_empty()))
                 .map(|v| v.iter().map(|j| j.value()).collect())
                 .collect()
         })

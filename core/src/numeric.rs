@@ -7,7 +7,7 @@
 //! B(t) depends on q* only and A(t) on q̈* at most, so q* to order 2·max μ suffices.
 
 use crate::closed_form::mechanical_gains;
-use crate::controllability::{step1, ControllabilityError, Indices};
+use crate::controllability::{step1, step1_to_depth, ControllabilityError, Indices};
 use crate::jet::Jet;
 use crate::linalg::Mat;
 use crate::placement::{
@@ -38,6 +38,8 @@ pub enum MethodError {
     JetTooLong(usize),
     #[error("design: {0}")]
     Design(String),
+    #[error("at t = {t} s the mass matrix M(q*) is not positive definite (smallest eigenvalue {smallest:.3e}): check the links' masses and inertias")]
+    MassMatrix { t: f64, smallest: f64 },
 }
 
 /// Longest jet the numeric path dispatches to.
@@ -198,15 +200,76 @@ fn step1_at<P: Mechanical<f64>, R: JointReference<f64>, const N: usize>(
     step1(&a, &b)
 }
 
-/// STEP 1 at time t (jets long enough for the whole chain to depth n).
+/// Depth of the chains of (3) at which a mechanical plant's U_c is full
+/// ([`crate::controllability::step1_to_depth`]).
+const MECHANICAL_DEPTH: usize = 2;
+/// The joint jets that determine those chains and R: b_k¹ needs ḃ_k⁰, and B through f carries
+/// the orders of u* = τ(q*, q̇*, q̈*), two fewer than q*'s, so q* to order 3 (length 4), run as
+/// the next length the numeric path is compiled for ([`JET_LENS`]).
+const MECHANICAL_JET_LEN: usize = 5;
+
+/// STEP 1 at time t. First on the chains to depth 2, from jets of length 3, which settle it for
+/// a mechanical plant with M(q*) invertible (the same μ and margin as to depth n, for any
+/// number of joints); otherwise on the chains to depth n, with jets long enough for them.
 pub fn controllability_at<P: Mechanical<f64>, R: JointReference<f64>>(
     plant: &P,
     reference: &R,
     t: f64,
 ) -> Result<Indices, MethodError> {
+    let (_, _, a, b) = linearization::<P, R, MECHANICAL_JET_LEN>(plant, reference, t);
+    if let Ok(idx) = step1_to_depth(&a, &b, MECHANICAL_DEPTH) {
+        return Ok(idx);
+    }
     let len = 2 * plant.n() + 1;
     dispatch!(len, step1_at(plant, reference, t))?
         .map_err(|source| MethodError::NotControllable { t, source })
+}
+
+/// M(q*(t)) as values.
+pub fn mass_matrix_at<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+) -> Mat<f64> {
+    let q: Vec<f64> = (reference
+        .joints(Jet::<f64, MECHANICAL_JET_LEN>::variable(t))
+        .iter())
+    .map(|j| j.re())
+    .collect();
+    plant.mass_matrix(&q)
+}
+
+/// The smallest eigenvalue of the symmetric part of M (f64 analysis, for reports).
+pub fn smallest_eigenvalue(m: &Mat<f64>) -> f64 {
+    let k = m.rows();
+    let sym = nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (m.get(i, j) + m.get(j, i)));
+    sym.symmetric_eigenvalues().min()
+}
+
+/// M(q*(t)) must be positive definite (f = (q̇, M⁻¹(u − h)), B = [0; M⁻¹]): checked by its
+/// Cholesky factor, the failure naming t and M's smallest eigenvalue.
+pub fn check_mass_matrix<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t: f64,
+) -> Result<Mat<f64>, MethodError> {
+    let m = mass_matrix_at(plant, reference, t);
+    let k = m.rows();
+    let finite = m.values().iter().all(|x| x.is_finite());
+    let chol = finite
+        .then(|| nalgebra::DMatrix::from_fn(k, k, |i, j| m.get(i, j)).cholesky())
+        .flatten();
+    if chol.is_none() {
+        return Err(MethodError::MassMatrix {
+            t,
+            smallest: if finite {
+                smallest_eigenvalue(&m)
+            } else {
+                f64::NAN
+            },
+        });
+    }
+    Ok(m)
 }
 
 /// With jets of length N at the sample time: the elimination order and whether the general
@@ -265,12 +328,34 @@ fn probe_design(mu: &[usize]) -> Design<f64> {
 }
 
 /// STEP 1 and the elimination order at the sample time `t0`.
+///
+/// A mechanical plant is checked for what its structure needs (M(q*) positive definite,
+/// [`check_mass_matrix`]); where μ = (2, …, 2) and its mass rows are rows of R⁻¹ at `t0`
+/// ([`mechanical_structure`]) nothing needs jets longer than 3, for any number of joints.
+/// Otherwise the rows of R⁻¹ are probed on jets of growing length.
 pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
     plant: &P,
     reference: &R,
     t0: f64,
 ) -> Result<Structure, MethodError> {
+    check_mass_matrix(plant, reference, t0)?;
     let idx = controllability_at(plant, reference, t0)?;
+    match mechanical_structure(plant, reference, t0, &idx) {
+        Some(s) => Ok(s),
+        None => probe_structure(plant, reference, t0, idx),
+    }
+}
+
+/// The structure by the general route, for any plant with indices `idx` at `t0`: the rows of
+/// R⁻¹ probed on jets of growing length (up to [`MAX_JET_LEN`]), and the mechanical rows used
+/// where they agree with them. [`analyze`] takes it where [`mechanical_structure`] does not
+/// apply; the two agree where both run (a test).
+pub fn probe_structure<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t0: f64,
+    idx: Indices,
+) -> Result<Structure, MethodError> {
     // The general rows: the shortest jets that determine them. A probe that fails at a length
     // fails at every length that runs as the same jets, so the next probe is past them.
     let past = |len: usize| supported_len(len).unwrap_or(len) + 2;
@@ -300,6 +385,51 @@ pub fn analyze<P: Mechanical<f64>, R: JointReference<f64>>(
         order,
         rows,
         r_jet_len,
+        jet_len,
+    })
+}
+
+/// The structure of a mechanical plant from jets of length 3, when μ = (2, …, 2) and the
+/// rows [M_i(q*), 0] ([`mass_rows`]) are the rows μ1+…+μi of R⁻¹ at `t0`: checked as
+/// [M_i, 0] R = e_{2i}ᵀ entry by entry, to 10⁻¹⁰ of Σ_j |M_ij R_jc| (no inverse formed, no
+/// probe of the general rows on long jets). `None` when either fails.
+pub fn mechanical_structure<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t0: f64,
+    idx: &Indices,
+) -> Option<Structure> {
+    if idx.mu.iter().any(|&k| k != 2) {
+        return None;
+    }
+    let (xs, _, a, b) = linearization::<P, R, MECHANICAL_JET_LEN>(plant, reference, t0);
+    let r = r_matrix(&a, &b, &idx.mu);
+    let n = r.rows();
+    if (0..n).any(|i| (0..n).any(|j| r.get(i, j).is_empty())) {
+        return None;
+    }
+    let rows = mass_rows(plant, &xs[..plant.dof()]);
+    let is_row_of_inverse = |(i, row): (usize, &Vec<Jet<f64, MECHANICAL_JET_LEN>>)| {
+        (0..n).all(|c| {
+            let terms = (0..n).map(|j| row[j].re() * r.get(j, c).re());
+            let (sum, scale) = terms.fold((0.0, 0.0), |(s, a), x| (s + x, a + x.abs()));
+            let unit = if c == 2 * i + 1 { 1.0 } else { 0.0 };
+            (sum - unit).abs() <= 1e-10 * scale.max(1.0)
+        })
+    };
+    if !rows.iter().enumerate().all(is_row_of_inverse) {
+        return None;
+    }
+    let mut jet_len = 3;
+    while !dispatch!(jet_len, probe_mass(plant, reference, t0, &idx.mu)).ok()? {
+        jet_len = supported_len(jet_len).unwrap_or(jet_len) + 2;
+    }
+    Some(Structure {
+        mu: idx.mu.clone(),
+        margin: idx.margin,
+        order: elimination_order(&r),
+        rows: RowsMethod::MassMatrix,
+        r_jet_len: MECHANICAL_JET_LEN,
         jet_len,
     })
 }
@@ -517,6 +647,63 @@ mod tests {
             dispatch!(MAX_JET_LEN + 1, jet_len_of((), ())),
             Err(MethodError::JetTooLong(34))
         ));
+    }
+
+    /// The short route of STEP 1 (chains to depth 2, jets of length 3) gives the indices and
+    /// the margin of the chains to depth n bit for bit, and the mechanical structure is the one
+    /// the general route probes on long jets (but for the jet length R is evaluated with): on
+    /// the paper's arm along its circle and on a 6-link arm along a joint sine.
+    #[test]
+    fn the_short_routes_equal_the_general_ones_where_both_run() {
+        fn compare<P: Mechanical<f64>, R: JointReference<f64>>(what: &str, plant: &P, r: &R) {
+            for t in [0.0, 0.37, 1.9] {
+                let short = controllability_at(plant, r, t).unwrap();
+                let full = dispatch!(2 * plant.n() + 1, step1_at(plant, r, t))
+                    .unwrap()
+                    .unwrap();
+                assert_eq!(short, full, "{what} at t = {t}");
+                let s = analyze(plant, r, t).unwrap();
+                let mut g = probe_structure(plant, r, t, full).unwrap();
+                assert!(g.r_jet_len > s.r_jet_len, "{what}: {g:?}");
+                g.r_jet_len = s.r_jet_len;
+                assert_eq!(s, g, "{what} at t = {t}");
+                assert_eq!(r_at(plant, r, &s, t), r_at(plant, r, &g, t), "{what}");
+            }
+        }
+        let arm = crate::arm::ArmParams::paper().model::<f64>();
+        compare("the paper's arm", &arm, &crate::reference::Circle::paper());
+        let six = crate::narm::NLinkArm::uniform(6);
+        let sine = crate::reference::JointSine {
+            center: vec![0.3; 6],
+            amplitude: vec![0.4; 6],
+            period: (0..6).map(|i| 2.0 + 0.3 * i as f64).collect(),
+            phase: (0..6).map(|i| 0.5 * i as f64).collect(),
+        };
+        compare("the 6-link arm", &six, &sine);
+    }
+
+    /// A singular or indefinite mass matrix is refused by name, before STEP 1.
+    #[test]
+    fn an_indefinite_mass_matrix_is_refused() {
+        let mut arm = crate::narm::NLinkArm::uniform(3);
+        arm.m = vec![0.0; 3];
+        arm.j = vec![0.0, -0.01, 0.0];
+        let sine = crate::reference::JointSine {
+            center: vec![0.0; 3],
+            amplitude: vec![0.1; 3],
+            period: vec![2.0; 3],
+            phase: vec![0.0; 3],
+        };
+        match analyze(&arm, &sine, 0.5) {
+            Err(e @ MethodError::MassMatrix { .. }) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains("t = 0.5 s") && msg.contains("not positive definite"),
+                    "{msg}"
+                );
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

@@ -631,3 +631,117 @@ fn mechanical_linearization_equals_the_general_one() {
     let arm = ArmParams::paper().model::<f64>();
     mechanical_equals_general("arm", &arm, &Circle::paper());
 }
+
+// ------------------------------------------------------------------ chains of any length
+
+/// A spatial chain of `n` joints (every fifth prismatic), random placements and axes, masses
+/// falling from 4 kg at the root to 0.3 kg at the tip, gravity along −z.
+fn long_chain(n: usize, seed: u64) -> ChainParams {
+    let mut rng = Rng(seed);
+    let links = (0..n)
+        .map(|i| {
+            let kind = if i % 5 == 3 {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            };
+            let placement = Placement {
+                rotation: rotation(
+                    [rng.next(-1.0, 1.0), rng.next(-1.0, 1.0), 1.0],
+                    rng.next(-1.5, 1.5),
+                ),
+                translation: [rng.next(-0.1, 0.1), rng.next(-0.1, 0.1), 0.12],
+            };
+            let axis = [rng.next(-1.0, 1.0), rng.next(-1.0, 1.0), rng.next(0.5, 1.0)];
+            let mass = 4.0 - 3.7 * i as f64 / (n - 1) as f64;
+            let com = [rng.next(-0.03, 0.03), rng.next(-0.03, 0.03), 0.06];
+            link(kind, placement, axis, mass, com, 0.01)
+        })
+        .collect();
+    ChainParams {
+        links,
+        gravity: [0.0, 0.0, -9.81],
+        tip: Placement::IDENTITY,
+    }
+}
+
+fn long_sine(n: usize) -> JointSine<f64> {
+    JointSine {
+        center: (0..n).map(|i| 0.2 * (i as f64).sin()).collect(),
+        amplitude: (0..n).map(|i| 0.15 + 0.01 * i as f64).collect(),
+        period: (0..n).map(|i| 2.0 + 0.17 * i as f64).collect(),
+        phase: (0..n).map(|i| 0.4 * i as f64).collect(),
+    }
+}
+
+/// Chains of 12 and 20 joints, past the jets the general route of STEP 1 runs on (length
+/// 4n + 1): STEP 1 and the structure from jets of length 5; the closed-form gains equal the
+/// recursion (16) on jets and keep the closed form's invariants, identity (26) to round-off and
+/// Λ = diag λ; the mass rows are the rows of R⁻¹ that the general elimination finds.
+#[test]
+fn chains_of_12_and_20_joints_run_without_long_jets() {
+    use tvsmc_core::numeric::{closed_form_at, r_at};
+    use tvsmc_core::placement::{elimination_order, r_inverse_rows};
+    for (n, seed) in [(12, 7), (20, 11)] {
+        let plant = long_chain(n, seed).model::<f64>();
+        let reference = long_sine(n);
+        let s = analyze(&plant, &reference, 0.0).unwrap_or_else(|e| panic!("n = {n}: {e}"));
+        assert_eq!(s.mu, vec![2; n]);
+        assert_eq!(s.rows, RowsMethod::MassMatrix);
+        assert_eq!((s.jet_len, s.r_jet_len), (3, 5));
+        assert!(
+            s.margin > 1e-6 && s.margin <= 1.0,
+            "n = {n}: margin {}",
+            s.margin
+        );
+        let design = Design {
+            lambda: (0..n).map(|i| 1.0 + 0.1 * i as f64).collect(),
+            alpha: (0..n).map(|i| vec![100.0 + i as f64, 20.0]).collect(),
+        };
+        for k in 0..3 {
+            let t = 0.61 * k as f64;
+            let cf = closed_form_at(&plant, &reference, &design, &s, t).unwrap();
+            let jets = gains_at(&plant, &reference, &design, &s, t).unwrap();
+            for (what, x, y) in [
+                ("A", &cf.a, &jets.a),
+                ("B", &cf.b, &jets.b),
+                ("T", &cf.t_mat, &jets.t_mat),
+                ("Ṫ", &cf.t_dot, &jets.t_dot),
+                ("D", &cf.d, &jets.d),
+                ("Λ", &cf.lambda, &jets.lambda),
+            ] {
+                let e = mat_rel(x, y);
+                assert!(e <= 1e-11, "n = {n}, t = {t}: {what} relative {e:.2e}");
+            }
+            let res = cf.residual(&design.alpha);
+            assert!(res < 1e-10, "n = {n}, t = {t}: identity (26) {res:.2e}");
+            for i in 0..n {
+                for j in 0..n {
+                    let l = if i == j { design.lambda[i] } else { 0.0 };
+                    assert_eq!(cf.lambda.get(i, j), l, "n = {n}: Λ[{i}][{j}]");
+                }
+            }
+            // The general route's rows of R⁻¹ (elimination on Rᵀ), values only.
+            let r = r_at(&plant, &reference, &s, t).unwrap();
+            assert_eq!(r.rows(), 2 * n);
+            let q = reference.joints(Jet::<f64, 5>::variable(t));
+            let (xs, us) = mechanical_reference(&plant, &q);
+            let (a, b) = linearize(&plant, &xs, &us);
+            let rm = tvsmc_core::placement::r_matrix(&a, &b, &s.mu);
+            let general = r_inverse_rows(&a, &b, &s.mu, &elimination_order(&rm)).unwrap();
+            let by_mass = rows_of(&plant, s.rows, &q, &a, &b, &s.mu, &s.order);
+            let scale = by_mass
+                .iter()
+                .flatten()
+                .fold(0.0f64, |m, x| m.max(x.re().abs()));
+            for (g, m) in general.iter().flatten().zip(by_mass.iter().flatten()) {
+                assert!(
+                    (g.re() - m.re()).abs() <= 1e-9 * scale,
+                    "n = {n}, t = {t}: row of R⁻¹ {} against [M_i, 0] {}",
+                    g.re(),
+                    m.re()
+                );
+            }
+        }
+    }
+}

@@ -1,5 +1,5 @@
 //! What `tvsmc check` measures: STEP 1 along the reference, the residual of identity (26), the
-//! conditioning of R and T, each with the time where it is worst, over one period of the arm's
+//! conditioning of M (positive definite at every sample), R and T, each with the time where it is worst, over one period of the arm's
 //! circle or the simulated horizon of a robot's trajectory, on the numeric path (which carries R
 //! and Ṫ). The CLI prints the [`Report`] and judges it against [`IDENTITY_TOL`] and
 //! [`COND_LIMIT`].
@@ -8,7 +8,7 @@ use crate::config::{Config, RobotConfig};
 use crate::gains::GainError;
 use crate::numeric_source::NumericSource;
 use tvsmc_core::linalg::condition_number;
-use tvsmc_core::numeric::{controllability_at, MethodError};
+use tvsmc_core::numeric::{check_mass_matrix, controllability_at, MethodError};
 use tvsmc_core::plant::Mechanical;
 use tvsmc_core::reference::JointReference;
 
@@ -35,7 +35,7 @@ pub enum CheckError {
 /// Largest accepted relative residual of (26), Ṫ + T(A − BΛ⁻¹D) − A*T, relative to the largest
 /// entry of Ṫ and TA.
 pub const IDENTITY_TOL: f64 = 1e-9;
-/// Condition number of R or T past which controllability counts as lost.
+/// Condition number of M, R or T past which controllability counts as lost.
 pub const COND_LIMIT: f64 = 1e8;
 /// Samples per period of the reference (the arm).
 pub const SAMPLES: usize = 1000;
@@ -63,6 +63,8 @@ impl Worst {
 pub struct Report {
     pub mu: Vec<usize>,
     pub residual: Worst,
+    /// Condition number of the mass matrix M(q*).
+    pub cond_m: Worst,
     pub cond_r: Worst,
     pub cond_t: Worst,
     /// Smallest STEP-1 margin (relative residual of a kept column of U_c).
@@ -101,7 +103,8 @@ pub fn measure_robot_at(config: &RobotConfig, samples: usize) -> Result<Report, 
     measure_source(&source, &config.design().alpha, times)
 }
 
-/// STEP 1, identity (26) and the conditioning of R and T of `source` at `times`.
+/// M positive definite, STEP 1, identity (26) and the conditioning of M, R and T of `source` at
+/// `times`.
 fn measure_source<P: Mechanical<f64>, R: JointReference<f64>>(
     source: &NumericSource<P, R>,
     alpha: &[Vec<f64>],
@@ -111,6 +114,7 @@ fn measure_source<P: Mechanical<f64>, R: JointReference<f64>>(
     let mut r = Report {
         mu: mu.clone(),
         residual: Worst::default(),
+        cond_m: Worst::default(),
         cond_r: Worst::default(),
         cond_t: Worst::default(),
         margin: Worst {
@@ -120,6 +124,8 @@ fn measure_source<P: Mechanical<f64>, R: JointReference<f64>>(
         samples: 0,
     };
     for t in times {
+        let m = check_mass_matrix(source.plant(), source.reference(), t)?;
+        r.cond_m.update(condition_number(&m), t);
         let idx = controllability_at(source.plant(), source.reference(), t)?;
         if idx.mu != mu {
             return Err(CheckError::StructureChanges {

@@ -401,6 +401,14 @@ pub fn run_text(result: &RunResult, m: &Metrics) -> String {
         f(m.chatter),
         m.transient_s,
     );
+    if m.samples < 2 {
+        let _ = writeln!(
+            out,
+            "note: the window t ≥ {} s holds {} control ticks, too few for RMS and chattering \
+             (NaN): simulate past it (simulation.duration)",
+            m.transient_s, m.samples
+        );
+    }
     if result.saturations.iter().any(|&k| k > 0) {
         let _ = writeln!(
             out,

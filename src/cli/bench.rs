@@ -11,10 +11,12 @@
 //! `configs/ur5-joint-sine.toml`: ns per `gains_into` along their joint sines on both paths,
 //! ns per call of Panda's generated controller map, ns per RK4 step of the simulated Panda, and
 //! the real-time factor of a 2 s Panda run on the numeric path. The observer's and the
-//! super-twisting law's tick on Panda (issue 21) need no generated code.
+//! super-twisting law's tick on Panda (issue 21) need no generated code, nor do the numeric
+//! gains of synthetic chains of 10 and 20 joints (issue 25).
 
 use super::CliError;
 
+mod chains;
 mod observer;
 #[cfg(feature = "shipped-robots")]
 mod robots;
@@ -212,6 +214,7 @@ pub fn measure() -> Result<Vec<Figure>, CliError> {
     });
 
     figs.extend(observer::figures()?);
+    figs.extend(chains::figures()?);
     #[cfg(feature = "shipped-robots")]
     figs.extend(robots::robots()?);
     #[cfg(not(feature = "shipped-robots"))]

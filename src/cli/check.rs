@@ -1,5 +1,5 @@
 //! `tvsmc check`: STEP 1 along the reference, the residual of identity (26), the conditioning of
-//! R and T, each with the time where it is worst (measured by [`tvsmc_runtime::check`]): over one
+//! M, R and T, each with the time where it is worst (measured by [`tvsmc_runtime::check`]): over one
 //! period of the arm's circle, over the simulated duration of a robot's trajectory.
 
 use super::setup::load_any;
@@ -61,6 +61,10 @@ fn report(r: &Report, over: &str) -> Result<(), CliError> {
     );
     println!("identity (26)      {:.3e} (largest relative residual, at t = {} s; tolerance {IDENTITY_TOL:e})", r.residual.value, r.residual.t);
     println!(
+        "cond(M)            {:.3e} (largest, at t = {} s)",
+        r.cond_m.value, r.cond_m.t
+    );
+    println!(
         "cond(R)            {:.3e} (largest, at t = {} s)",
         r.cond_r.value, r.cond_r.t
     );
@@ -68,8 +72,9 @@ fn report(r: &Report, over: &str) -> Result<(), CliError> {
         "cond(T)            {:.3e} (largest, at t = {} s)",
         r.cond_t.value, r.cond_t.t
     );
-    // Conditioning first: an ill-conditioned R or T is the cause of a large residual of (26).
-    for (name, w) in [("R", r.cond_r), ("T", r.cond_t)] {
+    // Conditioning first: an ill-conditioned R or T is the cause of a large residual of (26);
+    // R (whose blocks are M⁻¹) is named before M, which it inherits.
+    for (name, w) in [("R", r.cond_r), ("T", r.cond_t), ("M", r.cond_m)] {
         if w.value.is_nan() || w.value > COND_LIMIT {
             let singular = if w.value.is_infinite() {
                 " (numerically singular)"

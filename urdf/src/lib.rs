@@ -76,6 +76,7 @@
 mod error;
 mod inertia;
 mod model;
+pub mod synthetic;
 mod transform;
 mod tree;
 mod xml;
