@@ -7,12 +7,15 @@ file), and writes the table docs/urdf_sweep.md. Not part of the Rust tests.
     cargo build --release && python3 tools/urdf_sweep.py [--tvsmc target/release/tvsmc]
 
 A chain refused under `--inertia strict` for its inertials is tried again with `--inertia
-balance` (the "balance" column). Mimic joints on the chain are refused by design.
+balance` (the "balance" column). Mimic joints on the chain are refused by design; the refusal
+names the last link before the first mimic joint, and that chain is run too (a row of its own,
+"mimic hint"). A file whose deepest chain has no movable joint has nothing to control.
 """
 
 import argparse
 import glob
 import os
+import re
 import site
 import subprocess
 import sys
@@ -30,8 +33,8 @@ def robots_dir():
     sys.exit("example-robot-data is not installed: pip install example-robot-data")
 
 
-def deepest_tip(path):
-    """The link at the end of the chain with the most movable joints from the root."""
+def tree(path):
+    """(links, parent of each child link, the type of the joint above it)."""
     root = ET.parse(path).getroot()
     links = [l.get("name") for l in root.findall("link")]
     parent = {}
@@ -42,16 +45,31 @@ def deepest_tip(path):
             continue
         parent[c.get("link")] = p.get("link")
         kind[c.get("link")] = j.get("type")
+    return links, parent, kind
+
+
+def depth_of(parent, kind, link):
+    """The number of movable joints from the root to `link`."""
+    d, l, seen = 0, link, set()
+    while l in parent and l not in seen:
+        seen.add(l)
+        d += kind[l] in MOVABLE
+        l = parent[l]
+    return d
+
+
+def deepest_tip(path):
+    """The link at the end of the chain with the most movable joints from the root."""
+    links, parent, kind = tree(path)
     best, depth = None, -1
     for link in links:
-        d, l, seen = 0, link, set()
-        while l in parent and l not in seen:
-            seen.add(l)
-            d += kind[l] in MOVABLE
-            l = parent[l]
+        d = depth_of(parent, kind, link)
         if d > depth:
             best, depth = link, d
     return best, depth
+
+
+MIMIC_HINT = re.compile(r'the chain to link "([^"]+)", before the first mimic joint')
 
 
 def run(args, timeout=300):
@@ -72,6 +90,35 @@ def reason(stderr):
     return text[:240] + ("…" if len(text) > 240 else "")
 
 
+def attempt(a, f, rel, tip, depth, tmp):
+    """One chain through config (strict, then balance), check and simulate: its table row, and
+    the tip the refusal names when it is refused for a mimic joint."""
+    row = {"file": rel, "tip": tip, "n": depth}
+    config = os.path.join(tmp, "c.toml")
+    hint = None
+    for rule in ["strict", "balance"]:
+        code, out, err = run([a.tvsmc, "config", "--robot", f, "--tip", tip, "--inertia", rule])
+        row[rule] = "opens" if code == 0 else "refused: " + reason(err)
+        if code == 0:
+            break
+        found = MIMIC_HINT.search(err)
+        if found:
+            row["mimic"] = True
+            hint = found.group(1)
+            break
+        if depth == 0:
+            break
+    if code != 0:
+        return row, hint
+    with open(config, "w") as fh:
+        fh.write(out.replace("duration = 20.0", "duration = 2.0", 1))
+    code, _, err = run([a.tvsmc, "check", "--config", config, "--samples", "5"])
+    row["check"] = "ok" if code == 0 else reason(err)
+    code, _, err = run([a.tvsmc, "simulate", "--config", config, "--out", os.path.join(tmp, "sim")])
+    row["simulate"] = "ok" if code == 0 else reason(err)
+    return row, hint
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tvsmc", default="target/release/tvsmc")
@@ -85,52 +132,50 @@ def main():
     for f in files:
         rel = os.path.relpath(f, base)
         tip, depth = deepest_tip(f)
-        row = {"file": rel, "tip": tip, "n": depth}
         if tip is None:
-            row["strict"] = "refused: no <link>"
-            rows.append(row)
+            rows.append({"file": rel, "tip": None, "n": 0, "strict": "refused: no <link>"})
             continue
-        config = os.path.join(tmp, "c.toml")
-        for rule in ["strict", "balance"]:
-            code, out, err = run([a.tvsmc, "config", "--robot", f, "--tip", tip, "--inertia", rule])
-            row[rule] = "opens" if code == 0 else "refused: " + reason(err)
-            if code == 0:
-                break
-        if code != 0:
-            rows.append(row)
-            print(rel, "refused", file=sys.stderr)
-            continue
-        with open(config, "w") as fh:
-            fh.write(out.replace("duration = 20.0", "duration = 2.0", 1))
-        code, _, err = run([a.tvsmc, "check", "--config", config, "--samples", "5"])
-        row["check"] = "ok" if code == 0 else reason(err)
-        code, _, err = run([a.tvsmc, "simulate", "--config", config, "--out", os.path.join(tmp, "sim")])
-        row["simulate"] = "ok" if code == 0 else reason(err)
+        row, hint = attempt(a, f, rel, tip, depth, tmp)
         rows.append(row)
         print(rel, row.get("check"), row.get("simulate"), file=sys.stderr)
-    opened = sum(1 for r in rows if "check" in r)
-    strict = sum(1 for r in rows if r["strict"] == "opens")
-    checked = sum(1 for r in rows if r.get("check") == "ok")
-    simulated = sum(1 for r in rows if r.get("simulate") == "ok")
+        if hint:
+            _, parent, kind = tree(f)
+            extra, _ = attempt(a, f, rel, hint, depth_of(parent, kind, hint), tmp)
+            extra["hint"] = True
+            rows.append(extra)
+            print(rel, "hint", hint, extra.get("check"), extra.get("simulate"), file=sys.stderr)
+    files_n = len(files)
+    # The chains the issue's goal is about: a movable joint, no mimic joint.
+    chains = [r for r in rows if r["n"] > 0 and not r.get("mimic")]
+    strict = sum(1 for r in chains if r["strict"] == "opens")
+    opened = sum(1 for r in chains if "check" in r)
+    checked = sum(1 for r in chains if r.get("check") == "ok")
+    simulated = sum(1 for r in chains if r.get("simulate") == "ok")
+    mimic = sum(1 for r in rows if r.get("mimic"))
+    empty = sum(1 for r in rows if r["n"] == 0)
     with open(a.out, "w") as fh:
         fh.write(
             "# The URDF sweep (issue 25)\n\n"
             "Written by `tools/urdf_sweep.py` (example-robot-data from PyPI; the deepest chain of each "
             "file; `tvsmc config --robot F --tip T`, with `--inertia balance` when strict refuses, then "
-            "`check --samples 5` and a 2 s `simulate`). Rerun it after a change to the URDF reader or "
-            "the chain code.\n\n"
-            f"{len(rows)} files: {strict} open as they are, {opened} with `balance`; "
-            f"{checked} check, {simulated} simulate.\n\n"
+            "`check --samples 5` and a 2 s `simulate`; a chain refused for a mimic joint is followed by "
+            "a row for the tip its message names, marked \"mimic hint\"). Rerun it after a change to "
+            "the URDF reader or the chain code.\n\n"
+            f"{files_n} files: {mimic} deepest chains hold a mimic joint (refused by design, their hints "
+            f"run), {empty} have no movable joint. Of the other {len(chains)} chains (hints included): "
+            f"{strict} open as they are, {opened} with `balance`; {checked} check, {simulated} "
+            "simulate.\n\n"
             "| file | tip | joints | strict | balance | check | simulate |\n"
             "|---|---|---:|---|---|---|---|\n"
         )
         for r in rows:
+            tip = f"`{r['tip']}`" + (" (mimic hint)" if r.get("hint") else "")
             fh.write(
-                f"| `{r['file']}` | `{r['tip']}` | {r['n']} | {r['strict']} | {r.get('balance', '')} | "
+                f"| `{r['file']}` | {tip} | {r['n']} | {r['strict']} | {r.get('balance', '')} | "
                 f"{r.get('check', '')} | {r.get('simulate', '')} |\n"
             )
-    print(f"wrote {a.out}: {len(rows)} files, {strict} strict, {opened} balance, {checked} check, "
-          f"{simulated} simulate", file=sys.stderr)
+    print(f"wrote {a.out}: {files_n} files, {len(chains)} chains, {strict} strict, {opened} balance, "
+          f"{checked} check, {simulated} simulate", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -38,8 +38,13 @@ pub enum MethodError {
     JetTooLong(usize),
     #[error("design: {0}")]
     Design(String),
-    #[error("at t = {t} s the mass matrix M(q*) is not positive definite (smallest eigenvalue {smallest:.3e}): check the links' masses and inertias")]
-    MassMatrix { t: f64, smallest: f64 },
+    #[error("at t = {t} s the mass matrix M(q*) is not positive definite (smallest eigenvalue {smallest:.3e}, along joint {joint} mostly): a joint that moves no mass or inertia, or a body whose inertia is not physical; end the chain before it (the tip) or check the links' masses and inertias")]
+    MassMatrix {
+        t: f64,
+        smallest: f64,
+        /// The joint (1-based, root → tip) with the largest component of the eigenvector.
+        joint: usize,
+    },
 }
 
 /// Longest jet the numeric path dispatches to.
@@ -239,15 +244,20 @@ pub fn mass_matrix_at<P: Mechanical<f64>, R: JointReference<f64>>(
     plant.mass_matrix(&q)
 }
 
-/// The smallest eigenvalue of the symmetric part of M (f64 analysis, for reports).
-pub fn smallest_eigenvalue(m: &Mat<f64>) -> f64 {
+/// The smallest eigenvalue of the symmetric part of a finite M and the index of the largest
+/// component of its eigenvector (f64 analysis, for reports).
+pub fn smallest_eigenvalue(m: &Mat<f64>) -> (f64, usize) {
     let k = m.rows();
     let sym = nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (m.get(i, j) + m.get(j, i)));
-    sym.symmetric_eigenvalues().min()
+    let eig = sym.symmetric_eigen();
+    let low = eig.eigenvalues.imin();
+    let along = eig.eigenvectors.column(low).iamax();
+    (eig.eigenvalues[low], along)
 }
 
 /// M(q*(t)) must be positive definite (f = (q̇, M⁻¹(u − h)), B = [0; M⁻¹]): checked by its
-/// Cholesky factor, the failure naming t and M's smallest eigenvalue.
+/// Cholesky factor, the failure naming t, M's smallest eigenvalue and the joint along which it
+/// lies.
 pub fn check_mass_matrix<P: Mechanical<f64>, R: JointReference<f64>>(
     plant: &P,
     reference: &R,
@@ -255,18 +265,21 @@ pub fn check_mass_matrix<P: Mechanical<f64>, R: JointReference<f64>>(
 ) -> Result<Mat<f64>, MethodError> {
     let m = mass_matrix_at(plant, reference, t);
     let k = m.rows();
-    let finite = m.values().iter().all(|x| x.is_finite());
-    let chol = finite
-        .then(|| nalgebra::DMatrix::from_fn(k, k, |i, j| m.get(i, j)).cholesky())
-        .flatten();
-    if chol.is_none() {
+    if !m.values().iter().all(|x| x.is_finite()) {
+        return Err(MethodError::NotFinite {
+            t,
+            what: "the mass matrix M(q*)".into(),
+        });
+    }
+    if nalgebra::DMatrix::from_fn(k, k, |i, j| m.get(i, j))
+        .cholesky()
+        .is_none()
+    {
+        let (smallest, along) = smallest_eigenvalue(&m);
         return Err(MethodError::MassMatrix {
             t,
-            smallest: if finite {
-                smallest_eigenvalue(&m)
-            } else {
-                f64::NAN
-            },
+            smallest,
+            joint: along + 1,
         });
     }
     Ok(m)
@@ -682,12 +695,13 @@ mod tests {
         compare("the 6-link arm", &six, &sine);
     }
 
-    /// A singular or indefinite mass matrix is refused by name, before STEP 1.
+    /// A singular mass matrix is refused before STEP 1, naming the joint that moves nothing
+    /// (Romeo's finger chain has such links).
     #[test]
-    fn an_indefinite_mass_matrix_is_refused() {
+    fn a_singular_mass_matrix_is_refused_naming_the_joint() {
         let mut arm = crate::narm::NLinkArm::uniform(3);
-        arm.m = vec![0.0; 3];
-        arm.j = vec![0.0, -0.01, 0.0];
+        arm.m[2] = 0.0;
+        arm.j[2] = 0.0;
         let sine = crate::reference::JointSine {
             center: vec![0.0; 3],
             amplitude: vec![0.1; 3],
@@ -698,7 +712,9 @@ mod tests {
             Err(e @ MethodError::MassMatrix { .. }) => {
                 let msg = e.to_string();
                 assert!(
-                    msg.contains("t = 0.5 s") && msg.contains("not positive definite"),
+                    msg.contains("t = 0.5 s")
+                        && msg.contains("not positive definite")
+                        && msg.contains("along joint 3"),
                     "{msg}"
                 );
             }
