@@ -530,3 +530,45 @@ fn vendor_inertials_strict_and_balance() {
     assert_eq!(o.code, 0, "{}", o.stderr);
     assert!(o.stderr.contains(repaired), "{}", o.stderr);
 }
+
+/// Issue 25's Allegro hand: gram-scale links behind damped joints make a stiff plant (the
+/// damping decays at ~3·10⁶ 1/s), for which RK4 at the former default step of 0.1 ms gave a
+/// non-finite rate at t = 0.3 ms. `config --robot` now shortens the step and says why; a config
+/// that sets a step RK4 is unstable at is refused, naming the joint and the step to use.
+#[test]
+fn a_stiff_gram_scale_finger_gets_a_short_step_and_simulates() {
+    let urdf = repo("tests/data/gram_finger.urdf");
+    let o = tvsmc(&["config", "--robot", s(&urdf), "--tip", "tip"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(
+        o.stdout
+            .contains("\nstep = 5e-7                      # RK4 integration step, s: shortened"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("mostly joint 4 j4"), "{}", o.stdout);
+    let tmp = temp("gram-finger");
+    let config = tmp.0.join("finger.toml");
+    // 10 ms (2·10⁴ steps) is 30 times the former failure's time.
+    let text = o.stdout.replace("\nduration = 20.0 ", "\nduration = 0.01 ");
+    assert_ne!(text, o.stdout);
+    std::fs::write(&config, &text).unwrap();
+    let out = tmp.0.join("out");
+    let o = tvsmc(&["simulate", "--config", s(&config), "--out", s(&out)]);
+    assert_eq!(o.code, 0, "{}\n{}", o.stdout, o.stderr);
+    assert!(out.join("trajectory.csv").is_file());
+    // The former default, given explicitly: refused before the run, with what to change.
+    let old = text.replace("\nstep = 5e-7 ", "\nstep = 1e-4 ");
+    assert_ne!(old, text);
+    std::fs::write(&config, &old).unwrap();
+    let o = tvsmc(&["simulate", "--config", s(&config), "--out", s(&out)]);
+    refused(
+        &o,
+        &[
+            "simulation.step: 0.0001 s is too long for this plant",
+            "joint 4 `j4`: plant.viscous[3] = 10 N·m·s/rad",
+            "RK4 is unstable beyond step × rate = 2.785",
+            "the default, without the key, is 5e-7 s",
+        ],
+    );
+}

@@ -5,6 +5,9 @@
 use super::*;
 use crate::config::estimator::{EstimatorKind, EstimatorSection};
 use crate::measurement::Estimation;
+use tvsmc_core::jet::Jet;
+use tvsmc_core::linalg::{Ldlt, Mat};
+use tvsmc_core::reference::JointReference;
 
 /// The position range assumed for a joint without both limits, as a half-range: π rad (a turn)
 /// for a revolute joint, 0.5 m for a prismatic one.
@@ -108,6 +111,157 @@ pub fn default_initial_offset(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The integration step of the arm's configs and of a robot whose plant is not stiff, s.
+pub const DEFAULT_STEP: f64 = 1e-4;
+
+/// RK4 is stable on ẋ = −r x for step × r below this (the real-axis bound of its stability
+/// region, 2.785…); a longer step makes such a mode grow by |R(−step r)| > 1 a step.
+pub const RK4_REAL_LIMIT: f64 = 2.785;
+
+/// The default step keeps step × rate at most this, for margin along the reference and for the
+/// stick–slip friction: [`default_step`].
+pub const STEP_RATE: f64 = 2.0;
+
+/// The fastest decay of the plant's viscous friction along the reference: the largest
+/// eigenvalue of M(q*(t))⁻¹ diag(viscous) over samples of [0, horizon], 1/s (0 without
+/// viscous friction), with the time and the joint that mode is mostly on (the largest entry of
+/// its eigenvector, scaled by √b). A light link behind a damped joint makes this large: an
+/// Allegro finger's 10 N·m·s/rad over 1.7·10⁻⁵ kg·m² decays at 10⁶ 1/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViscousRate {
+    /// 1/s.
+    pub rate: f64,
+    /// s.
+    pub time: f64,
+    /// Zero-based joint index.
+    pub joint: usize,
+}
+
+/// [`ViscousRate`] of `plant` along `reference` over [0, horizon] (41 samples, ends included).
+pub fn viscous_rate(plant: &ChainSpec, reference: &JointTrajectory, horizon: f64) -> ViscousRate {
+    let n = plant.viscous.len();
+    let model = plant.chain.model::<f64>();
+    let root: Vec<f64> = plant.viscous.iter().map(|b| b.sqrt()).collect();
+    let mut worst = ViscousRate {
+        rate: 0.0,
+        time: 0.0,
+        joint: 0,
+    };
+    if root.iter().all(|&r| r == 0.0) {
+        return worst;
+    }
+    const SAMPLES: usize = 40;
+    for k in 0..=SAMPLES {
+        let t = horizon * k as f64 / SAMPLES as f64;
+        let q: Vec<f64> = reference
+            .joints(Jet::<f64, 1>::constant(t))
+            .iter()
+            .map(|j| j.re())
+            .collect();
+        let m = Ldlt::new(&model.mass(&q));
+        // S = B^½ M⁻¹ B^½, symmetric positive semi-definite: its eigenvalues are M⁻¹B's.
+        let mut s = Mat::zeros(n, n);
+        for j in 0..n {
+            let e: Vec<f64> = (0..n).map(|i| if i == j { root[j] } else { 0.0 }).collect();
+            let col = m.solve(&e);
+            for i in 0..n {
+                s.set(i, j, root[i] * col[i]);
+            }
+        }
+        let (rate, v) = largest_eigen(&s);
+        if rate > worst.rate {
+            let joint = (0..n)
+                .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
+                .unwrap_or(0);
+            worst = ViscousRate {
+                rate,
+                time: t,
+                joint,
+            };
+        }
+    }
+    worst
+}
+
+/// The largest eigenvalue of the symmetric matrix `s` and its eigenvector, by cyclic Jacobi
+/// rotations (n is a chain's joint count: tens at most).
+fn largest_eigen(s: &Mat<f64>) -> (f64, Vec<f64>) {
+    let n = s.rows();
+    let mut a = s.clone();
+    let mut v = Mat::<f64>::identity(n);
+    for _sweep in 0..60 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a.get(i, j).powi(2))
+            .sum();
+        let diag: f64 = (0..n).map(|i| a.get(i, i).powi(2)).sum();
+        if off <= 1e-30 * diag {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a.get(p, q);
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (a.get(q, q) - a.get(p, p)) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let sn = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a.get(k, p), a.get(k, q));
+                    a.set(k, p, c * akp - sn * akq);
+                    a.set(k, q, sn * akp + c * akq);
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a.get(p, k), a.get(q, k));
+                    a.set(p, k, c * apk - sn * aqk);
+                    a.set(q, k, sn * apk + c * aqk);
+                }
+                for k in 0..n {
+                    let (vkp, vkq) = (v.get(k, p), v.get(k, q));
+                    v.set(k, p, c * vkp - sn * vkq);
+                    v.set(k, q, sn * vkp + c * vkq);
+                }
+            }
+        }
+    }
+    let i = (0..n)
+        .max_by(|&x, &y| a.get(x, x).total_cmp(&a.get(y, y)))
+        .unwrap_or(0);
+    (a.get(i, i).max(0.0), v.col(i))
+}
+
+/// The default RK4 step for a plant whose fastest viscous decay is `rate` (1/s):
+/// [`DEFAULT_STEP`], or, when DEFAULT_STEP × rate > [`STEP_RATE`], the largest 1, 2 or
+/// 5 × 10^k s with step × rate ≤ STEP_RATE (such a step divides the default control period 1 ms).
+pub fn default_step(rate: f64) -> f64 {
+    // A NaN rate (a non-physical plant is refused elsewhere) keeps the default too.
+    if rate.is_nan() || rate * DEFAULT_STEP <= STEP_RATE {
+        return DEFAULT_STEP;
+    }
+    let bound = STEP_RATE / rate;
+    // m × 10^k as the nearest f64 to the decimal (10^|k| is exact: divide for k < 0).
+    let value = |m: f64, k: i32| {
+        if k < 0 {
+            m / 10f64.powi(-k)
+        } else {
+            m * 10f64.powi(k)
+        }
+    };
+    let mut k = bound.log10().floor() as i32;
+    // Guard the decade against rounding in log10.
+    if value(1.0, k) > bound * (1.0 + 1e-12) {
+        k -= 1;
+    }
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| value(m, k))
+        .find(|&h| h <= bound * (1.0 + 1e-12))
+        .unwrap_or(value(1.0, k))
+}
+
 // ---------------------------------------------------------------------------------------------
 // The default config of a robot, as commented TOML.
 
@@ -201,6 +355,27 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
         .clone()
         .unwrap_or_else(|| vec![f64::INFINITY; n]);
     let sl = &c.sliding;
+    let v = viscous_rate(&run.plant, &run.reference, run.spec.duration);
+    let step_comment = if run.spec.step < DEFAULT_STEP {
+        let j = &joints[v.joint];
+        format!(
+            "RK4 integration step, s: shortened from {DEFAULT_STEP:e} s, the plant is stiff: its \
+             viscous friction decays at {:.3e} 1/s (max eig M(q*)^-1 diag(plant.viscous), at t = \
+             {} s, mostly joint {} {}: damping {} over a light link), the largest 1, 2 or 5 x \
+             10^k s with step x rate <= {STEP_RATE} (RK4 is unstable beyond {RK4_REAL_LIMIT})",
+            v.rate,
+            v.time,
+            v.joint + 1,
+            j.name,
+            run.plant.viscous[v.joint],
+        )
+    } else {
+        format!(
+            "RK4 integration step, s: {DEFAULT_STEP:e}, or shorter when the plant's fastest viscous \
+             decay (here {:.3e} 1/s) times it exceeds {STEP_RATE}",
+            v.rate
+        )
+    };
     let mut o = format!(
         "# tvsmc configuration for the robot {} ({urdf}): the chain {} -> {}, {n} joints.\n\
          # Every key except [robot] urdf and tip is optional; a missing key takes the value shown\n\
@@ -388,7 +563,7 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                     format!("duration = {:?}", run.spec.duration),
                     "simulated time, s; the trajectory is checked against the limits over it".into(),
                 ),
-                (format!("step = {:?}", run.spec.step), "RK4 integration step, s".into()),
+                (format!("step = {:?}", run.spec.step), step_comment),
                 (
                     format!("control_period = {:?}", run.spec.control_period),
                     "s (torque held between ticks); a multiple of step".into(),
@@ -525,6 +700,30 @@ mod tests {
             let w = resolve(&waypoints).unwrap_or_else(|e| panic!("{file}: {e}\n{waypoints}"));
             assert!(matches!(w.run.reference, JointTrajectory::Waypoints(_)));
         }
+    }
+
+    #[test]
+    fn the_default_step_follows_the_plants_viscous_rate() {
+        // Not stiff: the arm's step (Panda's fastest viscous decay is 0.52 1/s).
+        assert_eq!(default_step(0.0), DEFAULT_STEP);
+        assert_eq!(default_step(2e4), DEFAULT_STEP);
+        // The largest 1, 2 or 5 x 10^k s with step x rate <= 2.
+        assert_eq!(default_step(3e4), 5e-5);
+        assert_eq!(default_step(2.517e5), 5e-6); // TIAGo's wrist (arm_7_joint)
+        assert_eq!(default_step(1.777e6), 1e-6); // Allegro's fingertip joint
+        assert_eq!(default_step(1e6), 2e-6);
+        for rate in [3e4, 1e5, 7.7e5, 3.1e6, 1e9, 3e9] {
+            let h = default_step(rate);
+            assert!(
+                h * rate <= STEP_RATE && 2.5 * h * rate > STEP_RATE,
+                "{rate}: {h}"
+            );
+        }
+        // Panda keeps the step its shipped configs and results use.
+        let c = resolve(PANDA).unwrap();
+        assert_eq!(c.run.spec.step, DEFAULT_STEP);
+        let v = viscous_rate(&c.run.plant, &c.run.reference, c.run.spec.duration);
+        assert!(v.rate > 0.0 && v.rate * DEFAULT_STEP < 1e-3, "{v:?}");
     }
 
     #[test]

@@ -36,7 +36,10 @@
 //!   joint, default `[robot] armature`), `stick_velocity` (Karnopp band, default 0.001).
 //! - `[feedforward] friction`: add the design model's Coulomb friction F̂ sgn q̇* (F̂ =
 //!   `[robot] coulomb`) to τ.
-//! - `[simulation]`: `duration` (20 s), `step` (0.1 ms), `control_period` (1 ms),
+//! - `[simulation]`: `duration` (20 s), `step` (0.1 ms, shorter for a stiff plant: the largest
+//!   1, 2 or 5 × 10^k s with step × r ≤ 1, r the fastest viscous decay max eig M(q*)⁻¹ diag(b)
+//!   along the reference, [`viscous_rate`]; a given step with step × r beyond RK4's stability
+//!   bound 2.785 is refused), `control_period` (1 ms),
 //!   `initial_offset` (2n values x(0) − x*(0); default −0.05, +0.1, −0.05, … on the positions, 0
 //!   on the rates), `torque_limit` (per joint; default the URDF effort limits, `inf` for a joint
 //!   without one), `max_angle_error` (1), `max_rate` (50).
@@ -81,8 +84,9 @@ mod defaults;
 mod resolve;
 
 pub use defaults::{
-    default_amplitude, default_initial_offset, default_q, default_sine, default_torque_limit,
-    repair_line, robot_config_text,
+    default_amplitude, default_initial_offset, default_q, default_sine, default_step,
+    default_torque_limit, repair_line, robot_config_text, viscous_rate, ViscousRate, DEFAULT_STEP,
+    RK4_REAL_LIMIT, STEP_RATE,
 };
 
 /// A config of either kind: the paper's arm or a URDF robot (a `[robot]` table).
@@ -337,7 +341,8 @@ impl Default for RobotPlantSection {
 #[serde(deny_unknown_fields, default)]
 pub struct RobotSimulationSection {
     pub duration: f64,
-    pub step: f64,
+    /// `None`: [`default_step`] of the plant's [`viscous_rate`].
+    pub step: Option<f64>,
     pub control_period: f64,
     /// 2n values.
     pub initial_offset: Option<Vec<f64>>,
@@ -351,7 +356,7 @@ impl Default for RobotSimulationSection {
         let a = SimulationSection::default();
         Self {
             duration: a.duration,
-            step: a.step,
+            step: None,
             control_period: a.control_period,
             initial_offset: None,
             torque_limit: None,

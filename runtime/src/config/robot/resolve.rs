@@ -122,9 +122,11 @@ impl RobotFile {
         sliding_gains(&sliding.gains(), &alpha)?;
         let estimator = estimator.resolve(ROBOT_ESTIMATOR, &alpha, sim.control_period)?;
 
+        let plant = resolve_plant(plant, dir, &r.tip, &options, &robot, &armature)?;
+        let step = resolve_step(sim.step, &plant, &reference, joints, sim.duration)?;
         timing(
             sim.duration,
-            sim.step,
+            step,
             sim.control_period,
             sliding.sample_period,
         )?;
@@ -178,8 +180,6 @@ impl RobotFile {
             }
         }
 
-        let plant = resolve_plant(plant, dir, &r.tip, &options, &robot, &armature)?;
-
         let disturbance = disturbance
             .into_iter()
             .enumerate()
@@ -230,7 +230,7 @@ impl RobotFile {
                         max_torque_rate: limits.max_torque_rate,
                     },
                     duration: sim.duration,
-                    step: sim.step,
+                    step,
                     control_period: sim.control_period,
                     initial_state: None,
                     initial_offset,
@@ -252,6 +252,55 @@ impl RobotFile {
             repaired: robot.repaired,
         })
     }
+}
+
+/// `[simulation] step`: as given, refused when RK4 is unstable for the plant's fastest viscous
+/// decay along the reference ([`viscous_rate`]: step × rate > [`RK4_REAL_LIMIT`], a run that
+/// would blow up within a few steps), or by default [`default_step`] of that rate.
+fn resolve_step(
+    step: Option<f64>,
+    plant: &ChainSpec,
+    reference: &JointTrajectory,
+    joints: &[JointInfo],
+    horizon: f64,
+) -> Result<f64, ConfigError> {
+    if let Some(h) = step {
+        positive("simulation.step", h)?;
+    }
+    let horizon = if horizon.is_finite() && horizon > 0.0 {
+        horizon
+    } else {
+        0.0
+    };
+    let v = viscous_rate(plant, reference, horizon);
+    let Some(h) = step else {
+        return Ok(default_step(v.rate));
+    };
+    if h * v.rate > RK4_REAL_LIMIT {
+        let j = &joints[v.joint];
+        let [pos, _, eff] = units(j.kind);
+        return Err(invalid(
+            "simulation.step",
+            format!(
+                "{h} s is too long for this plant: its viscous friction decays at {:.3e} 1/s \
+                 (the largest eigenvalue of M(q*)^-1 diag(plant.viscous), at t = {} s, mostly \
+                 joint {} `{}`: plant.viscous[{}] = {} {eff}·s/{pos}), and RK4 is unstable beyond \
+                 step × rate = {RK4_REAL_LIMIT} (step × rate = {:.3}); use step <= {:.2e} s \
+                 (the default, without the key, is {:e} s), or lower plant.viscous or add \
+                 armature (reflected rotor inertia) to that joint",
+                v.rate,
+                v.time,
+                v.joint + 1,
+                j.name,
+                v.joint,
+                plant.viscous[v.joint],
+                h * v.rate,
+                RK4_REAL_LIMIT / v.rate,
+                default_step(v.rate),
+            ),
+        ));
+    }
+    Ok(h)
 }
 
 /// `[trajectory]` as the joint reference.
