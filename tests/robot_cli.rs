@@ -572,3 +572,59 @@ fn a_stiff_gram_scale_finger_gets_a_short_step_and_simulates() {
         ],
     );
 }
+
+/// A 12-joint chain (issue 25): `config --robot` with its defaults, then `check` (identity (26)
+/// and the conditioning at every sample), `gains` and a 0.5 s `simulate` run on the numeric path;
+/// before the closed-form STEP 1 they stopped at "jets of length 49 are not supported". The run
+/// uses the continuous law: the default super-twisting law diverges on this chain's light
+/// joints about its spine (|q̇_6| past 50 rad/s at 0.24 s), an open part of issue 25.
+#[test]
+fn a_chain_of_12_joints_runs_every_command() {
+    let tmp = temp("chain12");
+    let urdf = tmp.0.join("chain12.urdf");
+    std::fs::write(&urdf, tvsmc_urdf::synthetic::serial_chain(12)).unwrap();
+    let o = tvsmc(&["config", "--robot", s(&urdf), "--tip", "end"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let config = tmp.0.join("chain12.toml");
+    let text = o
+        .stdout
+        .replacen("duration = 20.0", "duration = 0.5", 1)
+        .replacen("law = \"super_twisting\"", "law = \"continuous\"", 1);
+    assert_eq!(text.len() + 5, o.stdout.len(), "the defaults moved");
+    std::fs::write(&config, text).unwrap();
+    let residual = check_passes(&config);
+    assert!(residual < 1e-10, "identity (26): {residual:e}");
+    let o = tvsmc(&["check", "--config", s(&config), "--samples", "3"]);
+    assert!(
+        o.stdout
+            .contains("mu                 [2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2]"),
+        "{}",
+        o.stdout
+    );
+    assert!(o.stdout.contains("cond(M)"), "{}", o.stdout);
+    let o = tvsmc(&[
+        "gains",
+        "--config",
+        s(&config),
+        "--from",
+        "0",
+        "--to",
+        "0.01",
+        "--step",
+        "0.005",
+    ]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let header = o.stdout.lines().next().unwrap();
+    // t, x* (24), u* (12), then A, B, T, D, Λ.
+    let columns = header.split(',').count();
+    assert_eq!(
+        columns,
+        1 + 24 + 12 + 24 * 24 + 24 * 12 + 24 * 24 + 12 * 24 + 12 * 12,
+        "{header}"
+    );
+    assert_eq!(o.stdout.lines().count(), 4, "{}", o.stdout);
+    let out = tmp.0.join("sim");
+    let o = tvsmc(&["simulate", "--config", s(&config), "--out", s(&out)]);
+    assert_eq!(o.code, 0, "{}\n{}", o.stdout, o.stderr);
+    assert!(out.join("trajectory.csv").exists());
+}

@@ -37,7 +37,9 @@ fn gains_ns(n: usize) -> Result<f64, CliError> {
     let mut g = Gains::zeros(2 * n, n);
     Ok(ns_per_call(5, 20, |k| {
         let t = (k % 100) as f64 * DURATION / 100.0;
-        source.gains_into(black_box(t), &mut g).expect("chain gains");
+        source
+            .gains_into(black_box(t), &mut g)
+            .expect("chain gains");
         black_box(&g);
     }))
 }

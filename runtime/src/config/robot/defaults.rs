@@ -183,54 +183,16 @@ pub fn viscous_rate(plant: &ChainSpec, reference: &JointTrajectory, horizon: f64
     worst
 }
 
-/// The largest eigenvalue of the symmetric matrix `s` and its eigenvector, by cyclic Jacobi
-/// rotations (n is a chain's joint count: tens at most).
+/// The largest eigenvalue of the symmetric matrix `s` and its eigenvector (nalgebra's
+/// symmetric eigendecomposition; f64 analysis for a default, not traced).
 fn largest_eigen(s: &Mat<f64>) -> (f64, Vec<f64>) {
     let n = s.rows();
-    let mut a = s.clone();
-    let mut v = Mat::<f64>::identity(n);
-    for _sweep in 0..60 {
-        let off: f64 = (0..n)
-            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
-            .map(|(i, j)| a.get(i, j).powi(2))
-            .sum();
-        let diag: f64 = (0..n).map(|i| a.get(i, i).powi(2)).sum();
-        if off <= 1e-30 * diag {
-            break;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                let apq = a.get(p, q);
-                if apq == 0.0 {
-                    continue;
-                }
-                let theta = (a.get(q, q) - a.get(p, p)) / (2.0 * apq);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let sn = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a.get(k, p), a.get(k, q));
-                    a.set(k, p, c * akp - sn * akq);
-                    a.set(k, q, sn * akp + c * akq);
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a.get(p, k), a.get(q, k));
-                    a.set(p, k, c * apk - sn * aqk);
-                    a.set(q, k, sn * apk + c * aqk);
-                }
-                for k in 0..n {
-                    let (vkp, vkq) = (v.get(k, p), v.get(k, q));
-                    v.set(k, p, c * vkp - sn * vkq);
-                    v.set(k, q, sn * vkp + c * vkq);
-                }
-            }
-        }
-    }
-    let i = (0..n)
-        .max_by(|&x, &y| a.get(x, x).total_cmp(&a.get(y, y)))
-        .unwrap_or(0);
-    (a.get(i, i).max(0.0), v.col(i))
+    let eig = nalgebra::DMatrix::from_fn(n, n, |i, j| s.get(i, j)).symmetric_eigen();
+    let i = eig.eigenvalues.imax();
+    (
+        eig.eigenvalues[i].max(0.0),
+        eig.eigenvectors.column(i).iter().copied().collect(),
+    )
 }
 
 /// The default RK4 step for a plant whose fastest viscous decay is `rate` (1/s):
