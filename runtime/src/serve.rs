@@ -88,7 +88,7 @@ pub fn parse_fields<S: AsRef<str>>(line: &str, names: &[S]) -> Result<Vec<f64>, 
 pub struct Controller<'a> {
     /// Gains of n = 2m states and m inputs.
     pub gains: &'a dyn GainSource,
-    pub law: Box<dyn Law>,
+    pub law: Box<dyn Law + Send>,
     /// The input fields, `t` then the m positions and the m rates (for messages).
     pub fields: Vec<String>,
     /// The friction feed-forward, the torque limits and whether the law sees them.
@@ -113,23 +113,7 @@ pub fn serve(
     output: impl Write,
     errors: impl Write,
 ) -> Result<(), ServeError> {
-    config.validate().map_err(RunError::from)?;
-    assert_eq!(
-        gains.dims(),
-        (4, 2),
-        "the line protocol is the 2-link arm's"
-    );
-    // What the run loop would apply: the same actuation and estimation.
-    let spec = crate::run::arm::spec(config)?;
-    let controller = Controller {
-        gains,
-        law: config.law().map_err(RunError::from)?,
-        fields: ARM_FIELDS.map(String::from).to_vec(),
-        bounds: spec.bounds(),
-        actuation: spec.actuation,
-        estimation: spec.estimator,
-        control_period: spec.control_period,
-    };
+    let controller = arm_controller(config, gains)?;
     serve_with(controller, options, input, output, errors)
 }
 
@@ -143,13 +127,50 @@ pub fn serve_robot(
     output: impl Write,
     errors: impl Write,
 ) -> Result<(), ServeError> {
+    let controller = robot_controller(config, gains)?;
+    serve_with(controller, options, input, output, errors)
+}
+
+/// What [`serve`] serves for the arm's `config` on `gains`: the law, actuation, estimation and
+/// bounds the run loop would use (the config validated first).
+///
+/// # Panics
+/// When `gains` is not sized for the arm (n = 4, m = 2).
+pub fn arm_controller<'a>(
+    config: &Config,
+    gains: &'a dyn GainSource,
+) -> Result<Controller<'a>, ServeError> {
+    config.validate().map_err(RunError::from)?;
+    assert_eq!(
+        gains.dims(),
+        (4, 2),
+        "the line protocol is the 2-link arm's"
+    );
+    // What the run loop would apply: the same actuation and estimation.
+    let spec = crate::run::arm::spec(config)?;
+    Ok(Controller {
+        gains,
+        law: config.law().map_err(RunError::from)?,
+        fields: ARM_FIELDS.map(String::from).to_vec(),
+        bounds: spec.bounds(),
+        actuation: spec.actuation,
+        estimation: spec.estimator,
+        control_period: spec.control_period,
+    })
+}
+
+/// What [`serve_robot`] serves for the robot's `config` on `gains`.
+pub fn robot_controller<'a>(
+    config: &RobotConfig,
+    gains: &'a dyn GainSource,
+) -> Result<Controller<'a>, ServeError> {
     let n = config.dof();
     let spec = &config.run.spec;
     let fields = std::iter::once("t".to_string())
         .chain((1..=n).map(|i| format!("q_{i}")))
         .chain((1..=n).map(|i| format!("qd_{i}")))
         .collect();
-    let controller = Controller {
+    Ok(Controller {
         gains,
         law: config.law().map_err(RunError::from)?,
         fields,
@@ -157,8 +178,7 @@ pub fn serve_robot(
         estimation: spec.estimator.clone(),
         control_period: spec.control_period,
         bounds: spec.bounds(),
-    };
-    serve_with(controller, options, input, output, errors)
+    })
 }
 
 /// The protocol for any [`Controller`]: τ_i = u*_i + Δu_i (− d̂_i) + F̂_i sgn q̇*_i, clipped to
@@ -167,27 +187,18 @@ pub fn serve_robot(
 /// # Panics
 /// When the gains, the law and the fields are not sized for one m.
 pub fn serve_with(
-    mut c: Controller,
+    c: Controller,
     options: Options,
     input: impl BufRead,
     mut output: impl Write,
     mut errors: impl Write,
 ) -> Result<(), ServeError> {
-    let (n, m) = c.gains.dims();
-    assert!(
-        n == 2 * m && c.law.channels() == m && c.fields.len() == 1 + n,
-        "a controller of {m} channels"
-    );
-    let zeros = vec![0.0; m];
-    let mut tick = ControlTick::new(c.law.as_ref(), &c.estimation, &zeros, c.control_period)
-        .map_err(RunError::from)?;
-    let mut supervisor = Supervisor::new(c.bounds);
+    let gains = c.gains;
     let fields = c.fields.clone();
+    let (n, m) = gains.dims();
+    assert!(fields.len() == 1 + n, "a controller of {m} channels");
+    let mut session = Session::new(c)?;
     let positions = &fields[..1 + m];
-    let mut g = Gains::zeros(n, m);
-    let mut dx = vec![0.0; n];
-    // τ of the last accepted line (what `hold` answers).
-    let mut tau = vec![0.0; m];
     for (k, line) in input.lines().enumerate() {
         let line = line?;
         let trimmed = line.trim();
@@ -195,14 +206,11 @@ pub fn serve_with(
             continue;
         }
         if trimmed == "reset" {
-            c.law.reset();
-            tick.reset(&zeros);
-            supervisor.reset();
-            tau.fill(0.0);
+            session.reset();
             continue;
         }
         let count = field_count(trimmed);
-        let names = match tick.observes() {
+        let names = match session.observes() {
             true if count == positions.len() => Ok(positions),
             true if count != fields.len() => Err(format!(
                 "expected {} numbers `{}`, or {} `{}` (positions only, with the observer), got \
@@ -224,41 +232,28 @@ pub fn serve_with(
         };
         let (t, q) = (values[0], &values[1..1 + m]);
         let qd = (values.len() == 1 + n).then(|| &values[1 + m..]);
-        let fault = match supervisor.latched() {
-            Some(f) => {
-                writeln!(errors, "line {}: latched fault {f}; send `reset`", k + 1)?;
-                Some(*f)
+        let result = session.step(gains, t, q, qd);
+        match &result {
+            Ok(()) => {}
+            Err(Faulted::Latched(f)) => {
+                writeln!(errors, "line {}: latched fault {f}; send `reset`", k + 1)?
             }
-            None => {
-                let line = (t, q, qd);
-                match serve_tick(&mut c, &mut tick, &supervisor, &mut g, &mut dx, line) {
-                    Ok(()) => None,
-                    Err(f) => {
-                        if f.kind == FaultKind::Output {
-                            c.law.reset();
-                        }
-                        supervisor.latch(f);
-                        writeln!(errors, "line {}: fault {f}", k + 1)?;
-                        Some(f)
-                    }
-                }
-            }
-        };
+            Err(Faulted::New(f)) => writeln!(errors, "line {}: fault {f}", k + 1)?,
+        }
         errors.flush()?;
-        let (answer, sigma, status): (&[f64], &[f64], &str) = match fault {
-            None => {
-                supervisor.accept(t);
-                tau.copy_from_slice(tick.tau());
-                tick.applied(&tau, &g);
-                (&tau, tick.sigma(), "ok")
-            }
-            Some(f) => match supervisor.answer() {
-                OnFault::Reject => continue,
-                OnFault::Zero => (&zeros, &zeros, f.kind.name()),
-                OnFault::Hold => (&tau, &zeros, f.kind.name()),
+        let (answer, status) = match result {
+            Ok(()) => (session.answer(), "ok"),
+            Err(f) => match session.fault_answer() {
+                None => continue,
+                Some(a) => (a, f.fault().kind.name()),
             },
         };
-        let mut words: Vec<String> = answer.iter().chain(sigma).map(f64::to_string).collect();
+        let mut words: Vec<String> = answer
+            .tau
+            .iter()
+            .chain(answer.sigma)
+            .map(f64::to_string)
+            .collect();
         if options.status {
             words.push(status.into());
         }
@@ -268,31 +263,191 @@ pub fn serve_with(
     Ok(())
 }
 
-/// One line's tick: the supervisor's checks, the gains, the observer, the law and τ; the fault
-/// found, if any (nothing recorded then).
-fn serve_tick(
-    c: &mut Controller,
-    tick: &mut ControlTick,
-    supervisor: &Supervisor,
-    g: &mut Gains,
-    dx: &mut [f64],
-    (t, q, qd): (f64, &[f64], Option<&[f64]>),
-) -> Result<(), Fault> {
-    supervisor.check_input(t, q, qd)?;
-    c.gains
-        .gains_into(t, g)
-        .map_err(|_| Fault::of(FaultKind::Gains))?;
-    let xs = g.xs();
-    let m = q.len();
-    supervisor.check_measurement(q, qd, &xs[..m])?;
-    for i in 0..m {
-        dx[i] = q[i] - xs[i];
-        // Positions only: the observer writes the rates (a full line's rates are not used).
-        dx[m + i] = qd.map_or(0.0, |qd| qd[i] - xs[m + i]);
+/// Why a [`Session::step`] computed no torque.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Faulted {
+    /// A fault found at this tick, now latched.
+    New(Fault),
+    /// The fault latched at an earlier tick (nothing was computed).
+    Latched(Fault),
+}
+
+impl Faulted {
+    /// The fault.
+    pub fn fault(&self) -> &Fault {
+        match self {
+            Faulted::New(f) | Faulted::Latched(f) => f,
+        }
     }
-    tick.observe(t, g, |i| q[i] - xs[i], dx);
-    tick.control(t, g, dx, c.law.as_mut(), &c.actuation)
-        .map_err(|_| Fault::of(FaultKind::Output))
+}
+
+/// What a tick answers: τ and σ (m values each).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Answer<'a> {
+    pub tau: &'a [f64],
+    pub sigma: &'a [f64],
+}
+
+/// The state [`serve_with`] keeps between lines, for one controller of m joints: the law, the
+/// control tick (observer and buffers), the supervisor with its latched fault and the last good
+/// τ. One [`Session::step`] is one line's tick; a step allocates nothing. The gains are the
+/// caller's, given at each step (the same source every time), so that a session can be kept
+/// beside any owner of its [`GainSource`] (the Python package's `Controller`).
+pub struct Session {
+    law: Box<dyn Law + Send>,
+    actuation: Actuation,
+    tick: ControlTick,
+    supervisor: Supervisor,
+    g: Gains,
+    dx: Vec<f64>,
+    /// τ of the last accepted line (what `hold` answers).
+    tau: Vec<f64>,
+    zeros: Vec<f64>,
+}
+
+impl Session {
+    /// The session of `c` (its law, actuation, estimation, period and bounds; `c.gains` gives
+    /// the sizes, and must be the source given to every [`Session::step`]).
+    ///
+    /// # Errors
+    /// The observer's bandwidth out of range for its period.
+    ///
+    /// # Panics
+    /// When the gains and the law are not sized for one m (n = 2m states).
+    pub fn new(c: Controller) -> Result<Self, ServeError> {
+        let (n, m) = c.gains.dims();
+        assert!(
+            n == 2 * m && c.law.channels() == m,
+            "a controller of {m} channels"
+        );
+        let zeros = vec![0.0; m];
+        let tick = ControlTick::new(c.law.as_ref(), &c.estimation, &zeros, c.control_period)
+            .map_err(RunError::from)?;
+        Ok(Session {
+            law: c.law,
+            actuation: c.actuation,
+            tick,
+            supervisor: Supervisor::new(c.bounds),
+            g: Gains::zeros(n, m),
+            dx: vec![0.0; n],
+            tau: vec![0.0; m],
+            zeros,
+        })
+    }
+
+    /// m, the number of joints.
+    pub fn joints(&self) -> usize {
+        self.tau.len()
+    }
+
+    /// Whether an observer forms Δx (then positions alone are enough, and given rates are not
+    /// read).
+    pub fn observes(&self) -> bool {
+        self.tick.observes()
+    }
+
+    /// The latched fault, if any.
+    pub fn fault(&self) -> Option<&Fault> {
+        self.supervisor.latched()
+    }
+
+    /// `serve`'s `reset` line: the law, the observer, the clock and the latched fault start over.
+    pub fn reset(&mut self) {
+        self.law.reset();
+        self.tick.reset(&self.zeros);
+        self.supervisor.reset();
+        self.tau.fill(0.0);
+    }
+
+    /// One line's tick at `t` for the positions `q` and the rates `qd` (m values each; `None`:
+    /// positions only, for an observer): the supervisor's checks, the gains of `gains`, the
+    /// observer, the law and τ. `Ok`: τ and σ are [`Session::answer`]; a fault latches (a
+    /// non-finite output also resets the law), and [`Session::fault_answer`] says what
+    /// `[limits] on_fault` answers.
+    ///
+    /// # Panics
+    /// When `q` or `qd` does not have m values, or `gains` is not sized as the session's.
+    pub fn step(
+        &mut self,
+        gains: &dyn GainSource,
+        t: f64,
+        q: &[f64],
+        qd: Option<&[f64]>,
+    ) -> Result<(), Faulted> {
+        let m = self.joints();
+        assert!(q.len() == m && qd.is_none_or(|qd| qd.len() == m));
+        if let Some(f) = self.supervisor.latched() {
+            return Err(Faulted::Latched(*f));
+        }
+        if let Err(f) = self.tick_at(gains, t, q, qd) {
+            if f.kind == FaultKind::Output {
+                self.law.reset();
+            }
+            self.supervisor.latch(f);
+            return Err(Faulted::New(f));
+        }
+        self.supervisor.accept(t);
+        self.tau.copy_from_slice(self.tick.tau());
+        self.tick.applied(&self.tau, &self.g);
+        Ok(())
+    }
+
+    /// τ and σ of the last accepted tick.
+    pub fn answer(&self) -> Answer<'_> {
+        Answer {
+            tau: &self.tau,
+            sigma: self.tick.sigma(),
+        }
+    }
+
+    /// What a tick with a latched fault answers (`[limits] on_fault`, the tick counted): `None`
+    /// for `reject`, zeros for `zero`, the last good τ for `hold` (σ = 0).
+    pub fn fault_answer(&mut self) -> Option<Answer<'_>> {
+        match self.supervisor.answer() {
+            OnFault::Reject => None,
+            OnFault::Zero => Some(Answer {
+                tau: &self.zeros,
+                sigma: &self.zeros,
+            }),
+            OnFault::Hold => Some(Answer {
+                tau: &self.tau,
+                sigma: &self.zeros,
+            }),
+        }
+    }
+
+    /// The gains of the last tick that got them (the last step's, unless it faulted before).
+    pub fn gains(&self) -> &Gains {
+        &self.g
+    }
+
+    /// The tick: the supervisor's checks, the gains, the observer, the law and τ; the fault
+    /// found, if any (nothing recorded then).
+    fn tick_at(
+        &mut self,
+        gains: &dyn GainSource,
+        t: f64,
+        q: &[f64],
+        qd: Option<&[f64]>,
+    ) -> Result<(), Fault> {
+        let (supervisor, g, dx) = (&self.supervisor, &mut self.g, &mut self.dx);
+        supervisor.check_input(t, q, qd)?;
+        gains
+            .gains_into(t, g)
+            .map_err(|_| Fault::of(FaultKind::Gains))?;
+        let xs = g.xs();
+        let m = q.len();
+        supervisor.check_measurement(q, qd, &xs[..m])?;
+        for i in 0..m {
+            dx[i] = q[i] - xs[i];
+            // Positions only: the observer writes the rates (a full line's rates are not used).
+            dx[m + i] = qd.map_or(0.0, |qd| qd[i] - xs[m + i]);
+        }
+        self.tick.observe(t, g, |i| q[i] - xs[i], dx);
+        self.tick
+            .control(t, g, dx, self.law.as_mut(), &self.actuation)
+            .map_err(|_| Fault::of(FaultKind::Output))
+    }
 }
 
 /// The number of fields of `line` (separated by whitespace and/or commas).

@@ -3,11 +3,10 @@
 use super::{CliError, PathKind};
 use crate::generated::{GeneratedRobotSource, GeneratedSource, GenerationError};
 use std::path::Path;
-use tvsmc_runtime::config::robot::robot_config_text;
+use tvsmc_runtime::config::robot::robot_config_for;
 use tvsmc_runtime::config::{Config, LoadError, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_urdf::UrdfError;
 
 /// A validated config from `path`, or the embedded default. Errors are bad input (exit 2).
 pub fn load(path: Option<&Path>) -> Result<Config, CliError> {
@@ -115,46 +114,15 @@ pub fn robot_gain_source(
     })
 }
 
-/// `tvsmc config --robot URDF --tip LINK`: the default config of that robot, commented.
+/// `tvsmc config --robot URDF --tip LINK`: the default config of that robot, commented
+/// ([`robot_config_for`]), warning on stderr of each repaired body.
 pub fn robot_config(
     urdf: &Path,
     tip: &str,
     inertia: tvsmc_urdf::InertiaRule,
 ) -> Result<String, CliError> {
-    let options = tvsmc_urdf::Options {
-        inertia,
-        ..Default::default()
-    };
-    let robot = tvsmc_urdf::parse_file(urdf, tip, &options).map_err(|e| {
-        let flag = match &e {
-            UrdfError::File { error, .. } if matches!(**error, UrdfError::TipNotFound { .. }) => {
-                format!("--tip {tip}")
-            }
-            _ => "--robot".to_string(),
-        };
-        let hint = match &e {
-            UrdfError::File { error, .. }
-                if matches!(
-                    **error,
-                    UrdfError::Inertia {
-                        repairable: true,
-                        ..
-                    }
-                ) =>
-            {
-                " (here: `tvsmc config --robot … --inertia balance`)"
-            }
-            _ => "",
-        };
-        CliError::Usage(format!("{flag}: {e}{hint}"))
-    })?;
-    for r in &robot.repaired {
+    robot_config_for(urdf, tip, inertia, |r| {
         eprintln!("warning: {}: {}", urdf.display(), repair_line(r));
-    }
-    robot_config_text(&urdf.to_string_lossy(), &robot).map_err(|e| {
-        CliError::Usage(format!(
-            "--robot {}: the default config of this robot does not validate: {e}",
-            urdf.display()
-        ))
     })
+    .map_err(CliError::Usage)
 }

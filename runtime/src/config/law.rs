@@ -78,8 +78,8 @@ impl SlidingGains<'_> {
         &self,
         alpha: &[[f64; 2]],
         precision: Precision,
-        baseline: impl FnOnce(BaselineKind) -> Box<dyn Law>,
-    ) -> Result<Box<dyn Law>, LawError> {
+        baseline: impl FnOnce(BaselineKind) -> Box<dyn Law + Send>,
+    ) -> Result<Box<dyn Law + Send>, LawError> {
         if let Some(kind) = self.law.baseline() {
             return Ok(baseline(kind));
         }
@@ -180,12 +180,12 @@ impl Config {
 
     /// The law this config asks for (`[sliding] law`, with `[pole_placement] alpha` for A*),
     /// one channel per entry of `alpha`.
-    pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
+    pub fn law(&self) -> Result<Box<dyn Law + Send>, LawError> {
         self.law_in(Precision::F64)
     }
 
     /// [`Config::law`] run in `precision` (a baseline runs in f64 whatever `precision`).
-    pub fn law_in(&self, precision: Precision) -> Result<Box<dyn Law>, LawError> {
+    pub fn law_in(&self, precision: Precision) -> Result<Box<dyn Law + Send>, LawError> {
         let alpha = &self.pole_placement.alpha;
         self.sliding_gains().law_in(alpha, precision, |kind| {
             let model = self.model_params().model::<f64>();

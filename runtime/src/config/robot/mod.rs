@@ -478,7 +478,7 @@ impl RobotConfig {
     }
 
     /// The law `[sliding] law` asks for, one channel per joint.
-    pub fn law(&self) -> Result<Box<dyn Law>, LawError> {
+    pub fn law(&self) -> Result<Box<dyn Law + Send>, LawError> {
         self.sliding
             .gains()
             .law_in(&self.alpha, Precision::F64, |kind| {
@@ -540,6 +540,53 @@ impl RobotConfig {
     pub fn boxed_gain_source(&self) -> Result<Box<dyn GainSource + Sync>, GainError> {
         Ok(Box::new(self.gain_source()?))
     }
+}
+
+/// `tvsmc config --robot URDF --tip LINK [--inertia …]`: the default config of that robot as
+/// commented TOML (the URDF path written as given); `warn` is told of each moving body `inertia`
+/// repaired, before the text is made (the CLI warns on stderr, [`repair_line`]). The error is the command's message, naming the flag:
+/// `--tip LINK: …` for an unknown tip, `--robot: …` for any other URDF error (with a hint at
+/// `--inertia balance` when that would repair it).
+pub fn robot_config_for(
+    urdf: &Path,
+    tip: &str,
+    inertia: tvsmc_urdf::InertiaRule,
+    mut warn: impl FnMut(&tvsmc_urdf::Repair),
+) -> Result<String, String> {
+    let options = Options {
+        inertia,
+        ..Default::default()
+    };
+    let robot = tvsmc_urdf::parse_file(urdf, tip, &options).map_err(|e| {
+        let flag = match &e {
+            UrdfError::File { error, .. } if matches!(**error, UrdfError::TipNotFound { .. }) => {
+                format!("--tip {tip}")
+            }
+            _ => "--robot".to_string(),
+        };
+        let hint = match &e {
+            UrdfError::File { error, .. }
+                if matches!(
+                    **error,
+                    UrdfError::Inertia {
+                        repairable: true,
+                        ..
+                    }
+                ) =>
+            {
+                " (here: `tvsmc config --robot … --inertia balance`)"
+            }
+            _ => "",
+        };
+        format!("{flag}: {e}{hint}")
+    })?;
+    robot.repaired.iter().for_each(&mut warn);
+    robot_config_text(&urdf.to_string_lossy(), &robot).map_err(|e| {
+        format!(
+            "--robot {}: the default config of this robot does not validate: {e}",
+            urdf.display()
+        )
+    })
 }
 
 /// `k value(s)`.
