@@ -1,0 +1,24 @@
+"""tvsmc in Python: time-varying sliding-mode trajectory tracking of robot arms.
+
+The native module (``tvsmc._tvsmc``, Rust through PyO3) gives:
+
+- :class:`Config` -- a validated tvsmc config, the paper's 2-link arm or a URDF robot:
+  ``Config.from_file(path)``, ``Config.for_robot(urdf, tip)`` (the text of
+  ``tvsmc config --robot URDF --tip TIP``), ``Config.from_toml(text)``, ``Config.default()``,
+  ``to_toml()``, and dict-like access by dotted key, ``cfg["sliding.law"] = "discrete"``,
+  validated with the CLI's messages (``ValueError`` naming the key).
+- :class:`Controller` -- the controller of ``tvsmc serve`` stepped in-process:
+  ``compute(t, q, qd=None, out=None) -> tau``, ``sigma``, ``reset()``; the same numbers as
+  ``serve`` for the same input.
+- :func:`gains` -- x*, u*, A, B, T, D and Lambda along the reference at given times, as
+  ``tvsmc gains`` computes them, as arrays shaped ``(len(times), ...)``.
+- :class:`FaultError` -- a ``ValueError``: a tick the controller's supervisor refused.
+
+Only the numeric gain path is available so far (``path="numeric"``); docs/python.md in the
+repository lists what is not done yet.
+"""
+
+from ._tvsmc import Config, Controller, FaultError, gains
+
+__all__ = ["Config", "Controller", "FaultError", "gains"]
+__version__ = "0.1.0"
