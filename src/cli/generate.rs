@@ -41,6 +41,7 @@
 //! [`REPORT_MARK`]), which is replaced whole; anything else is refused (exit 2, naming `--out`).
 
 pub mod arm;
+pub mod capi;
 pub mod controller;
 mod selfcheck;
 
@@ -262,12 +263,12 @@ fn robot_crate(
     let points = record(config, &info, prec)?;
     let ty = prec.type_name();
     let stateful = controller::controller_rs(config, &info, prec);
+    let ticks = match &stateful {
+        Some(_) => controller::record_ticks(config, prec)?,
+        None => Vec::new(),
+    };
     let extra_tests = match &stateful {
-        Some(_) => controller::ticks_test(
-            &package.replace('-', "_"),
-            prec,
-            &controller::record_ticks(config, prec)?,
-        ),
+        Some(_) => controller::ticks_test(&package.replace('-', "_"), prec, &ticks),
         None => String::new(),
     };
     let texts = [
@@ -312,6 +313,25 @@ fn robot_crate(
             .map_err(|e| CliError::Check(format!("{CONTROLLER_FILE} does not parse: {e}")))?;
         files.push((CONTROLLER_FILE.into(), text));
         files.extend(controller::vendored());
+        let joints: Vec<String> = config.joints.iter().map(|j| j.name.clone()).collect();
+        let surface = capi::Surface {
+            package: &package,
+            n: info.n,
+            joints: &joints,
+            inertia: info.inertials == Inertials::Input,
+            precision: prec,
+        };
+        let text = tvsmc_codegen::emit::format_file(&capi::capi_rs(&surface))
+            .map_err(|e| CliError::Check(format!("{} does not parse: {e}", capi::CAPI_FILE)))?;
+        files.push((capi::CAPI_FILE.into(), text));
+        files.push((
+            capi::header_path(&package.replace('-', "_")),
+            capi::header(&surface),
+        ));
+        files.push((
+            capi::SELFCHECK_C.into(),
+            capi::selfcheck_c(&surface, &ticks),
+        ));
     }
     Ok(files)
 }
@@ -499,6 +519,21 @@ fn cargo_toml(package: &str, description: &str, vendored: bool) -> String {
         ),
         false => String::new(),
     };
+    let lib = match vendored {
+        true => "\n\
+                 # The C ABI (src/capi.rs, include/): a static and a shared library beside the rlib.\n\
+                 [lib]\n\
+                 crate-type = [\"staticlib\", \"cdylib\", \"rlib\"]\n\
+                 \n\
+                 [features]\n\
+                 # Links the host's std for the panic handler the static and shared libraries need. A\n\
+                 # firmware depends on the crate with default-features = false (the rlib, its own\n\
+                 # #[panic_handler]), or builds the static library with panic-handler (a loop).\n\
+                 default = [\"std\"]\n\
+                 std = []\n\
+                 panic-handler = []\n",
+        false => "",
+    };
     format!(
         "# {REPORT_MARK}\n\
          [package]\n\
@@ -511,6 +546,7 @@ fn cargo_toml(package: &str, description: &str, vendored: bool) -> String {
          [dependencies]\n\
          libm = \"0.2\"\n\
          {controller}\
+         {lib}\
          \n\
          # Its own workspace: the crate builds standalone even inside another workspace's tree.\n\
          [workspace]\n"
@@ -646,9 +682,24 @@ fn lib_rs(
         },
     );
     let mut s = doc_comment("//!", &doc);
-    s.push_str("#![no_std]\n#![forbid(unsafe_code)]\n\n");
     if stateful {
-        s.push_str("pub mod controller;\n\n");
+        s.push_str(
+            "#![no_std]\n\
+             // Only the C ABI (src/capi.rs) uses unsafe code, at the boundary.\n\
+             #![deny(unsafe_code)]\n\n\
+             // The host's std, for the panic handler a staticlib or cdylib needs (the default \
+             feature);\n\
+             // a firmware links the rlib with its own handler, or takes `panic-handler`.\n\
+             #[cfg(feature = \"std\")]\n\
+             extern crate std;\n\n\
+             #[cfg(all(feature = \"panic-handler\", not(feature = \"std\")))]\n\
+             #[panic_handler]\n\
+             fn panic(_: &core::panic::PanicInfo) -> ! {\n    loop {}\n}\n\n\
+             pub mod capi;\n\
+             pub mod controller;\n\n",
+        );
+    } else {
+        s.push_str("#![no_std]\n#![forbid(unsafe_code)]\n\n");
     }
     s.push_str(&emitted.code);
     if !s.ends_with('\n') {

@@ -399,6 +399,12 @@ pub fn controller_rs(
          \x20   pub fn reset(&mut self) {{\n\
          \x20       self.tracker.reset(&[0.0; N]);\n\
          \x20   }}\n\
+         \n\
+         \x20   /// [`Controller::reset`] with the observer's rate error starting from `dqd0` \
+         (rad/s or m/s).\n\
+         \x20   pub fn reset_from(&mut self, dqd0: &[{ty}; N]) {{\n\
+         \x20       self.tracker.reset(dqd0);\n\
+         \x20   }}\n\
          }}\n\
          \n\
          /// The reference's joint jets at t, in {ty}.\n\

@@ -1,0 +1,952 @@
+//! The C ABI of a robot crate's controller (issue 24): `src/capi.rs`, the `extern "C"` surface
+//! over [`super::controller`]'s `Controller`, the header `include/<crate>.h` that declares it
+//! (written here, beside the Rust it declares, from the same table of fields), and
+//! `tests/c/selfcheck.c`, a C program that replays the self-check's recorded `tvsmc serve` ticks
+//! through the header and the static library and exits 0 when they agree.
+//!
+//! The surface: memory the caller owns (`<p>_controller_size`, `<p>_controller_align`,
+//! `<p>_init`), the config's values as a plain struct (`<p>_params`, `<p>_default_params`),
+//! `<p>_reset`, `<p>_step`, `<p>_gains`, status codes with `<p>_strerror`; no allocation, no
+//! lock, no panic across the boundary (every pointer is checked, the arrays have the lengths
+//! the header defines, and the controller answers bad numbers with a latched fault and zero
+//! torque). `<p>` is the package name without `-controller`, in snake case (`tvsmc_panda`).
+
+use super::controller::RecordedTick;
+use super::{tolerance_of, FLOOR};
+use std::fmt::Write as _;
+use tvsmc_codegen::Precision;
+
+/// Where the header goes, relative to the crate (`<crate>` is the package in snake case).
+pub fn header_path(krate: &str) -> String {
+    format!("include/{krate}.h")
+}
+
+/// The C selfcheck, relative to the crate.
+pub const SELFCHECK_C: &str = "tests/c/selfcheck.c";
+
+/// The Rust file of the C ABI, relative to the crate.
+pub const CAPI_FILE: &str = "src/capi.rs";
+
+/// `tvsmc_panda` for `tvsmc-panda-controller`.
+pub fn prefix(package: &str) -> String {
+    package
+        .strip_suffix("-controller")
+        .unwrap_or(package)
+        .replace('-', "_")
+}
+
+/// Status codes: (Rust constant, C macro suffix, value, message). Negative: the caller's errors;
+/// positive: the supervisor's faults ([`tvsmc_controller::FaultKind`]), latched until reset.
+const STATUS: [(&str, &str, i32, &str); 14] = [
+    ("OK", "OK", 0, "ok"),
+    ("ERR_NULL", "ERR_NULL", -1, "a required pointer is NULL"),
+    (
+        "ERR_MEMORY",
+        "ERR_MEMORY",
+        -2,
+        "the controller memory is too small or misaligned (controller_size, controller_align)",
+    ),
+    (
+        "ERR_HANDLE",
+        "ERR_HANDLE",
+        -3,
+        "not a controller initialized by init",
+    ),
+    (
+        "ERR_PARAMS",
+        "ERR_PARAMS",
+        -4,
+        "invalid parameters: an unknown code, or a value the law or the observer refuses",
+    ),
+    (
+        "FAULT_NOT_FINITE",
+        "FAULT_NOT_FINITE",
+        1,
+        "fault: t, a position or a rate is NaN or infinite",
+    ),
+    (
+        "FAULT_TIME_BACKWARDS",
+        "FAULT_TIME_BACKWARDS",
+        2,
+        "fault: t is before the last accepted tick",
+    ),
+    (
+        "FAULT_TIME_REPEATED",
+        "FAULT_TIME_REPEATED",
+        3,
+        "fault: t repeats the last accepted tick",
+    ),
+    (
+        "FAULT_GAP",
+        "FAULT_GAP",
+        4,
+        "fault: more than max_gap control periods since the last accepted tick",
+    ),
+    (
+        "FAULT_ANGLE_ERROR",
+        "FAULT_ANGLE_ERROR",
+        5,
+        "fault: |q_i - q*_i| above max_angle_error",
+    ),
+    (
+        "FAULT_RATE",
+        "FAULT_RATE",
+        6,
+        "fault: |qd_i| above max_rate",
+    ),
+    (
+        "FAULT_GAINS",
+        "FAULT_GAINS",
+        7,
+        "fault: the gains at t are not finite",
+    ),
+    (
+        "FAULT_OUTPUT",
+        "FAULT_OUTPUT",
+        8,
+        "fault: the law's output is not finite",
+    ),
+    (
+        "FAULT_NO_RATES",
+        "FAULT_NO_RATES",
+        9,
+        "fault: no rates given (qd NULL) and no observer configured",
+    ),
+];
+
+/// What the generated files need to know of the crate.
+pub struct Surface<'a> {
+    pub package: &'a str,
+    pub n: usize,
+    pub joints: &'a [String],
+    /// Whether `Params` has the `inertia` input (inertials `input`).
+    pub inertia: bool,
+    pub precision: Precision,
+}
+
+impl Surface<'_> {
+    fn krate(&self) -> String {
+        self.package.replace('-', "_")
+    }
+    fn c_real(&self) -> &'static str {
+        match self.precision {
+            Precision::F64 => "double",
+            Precision::F32 => "float",
+        }
+    }
+}
+
+/// The fields of the C params struct, in order: (name, C type, length or 0 for a scalar,
+/// comment). `real` is the crate's precision, `double` the law's constants (f64 in either).
+fn fields(s: &Surface) -> Vec<(&'static str, &'static str, usize, &'static str)> {
+    let n = s.n;
+    let mut f = Vec::new();
+    if s.inertia {
+        f.push((
+            "inertia",
+            "real",
+            11 * n,
+            "the `inertia` input: ten per link, then the armatures",
+        ));
+    }
+    f.extend([
+        (
+            "design",
+            "real",
+            3 * n,
+            "lambda_1..lambda_N, then alpha0_i, alpha1_i per joint (1/s^2, 1/s)",
+        ),
+        (
+            "law",
+            "int",
+            0,
+            "LAW_POLE_PLACEMENT, LAW_CONTINUOUS, LAW_DISCRETE or LAW_SUPER_TWISTING",
+        ),
+        ("s0", "double", n, "continuous: surface p + s0_i, 1/s"),
+        ("q", "double", n, "continuous: q_i"),
+        ("k", "double", n, "continuous: k_i"),
+        ("boundary_layer", "double", n, "continuous: phi_i (0: sgn)"),
+        (
+            "xi0",
+            "double",
+            n,
+            "discrete, super-twisting: xi0_i, |xi0_i| < 1",
+        ),
+        ("eta", "double", n, "discrete: eta_i in (0, 2)"),
+        ("k1", "double", n, "super-twisting: k1_i"),
+        ("k2", "double", n, "super-twisting: k2_i"),
+        (
+            "sample_period",
+            "double",
+            0,
+            "discrete, super-twisting: Ts, s",
+        ),
+        (
+            "residual_gain",
+            "double",
+            0,
+            "super-twisting: beta in (0, 1]",
+        ),
+        (
+            "discretization",
+            "int",
+            0,
+            "super-twisting: 0 implicit, 1 explicit",
+        ),
+        (
+            "observer",
+            "int",
+            0,
+            "1: the extended-state observer (qd may be NULL in step), 0: none",
+        ),
+        ("bandwidth", "double", n, "observer: omega0_i, rad/s"),
+        (
+            "observer_period",
+            "double",
+            0,
+            "observer: the period the ticks come at, s",
+        ),
+        (
+            "compensate",
+            "int",
+            0,
+            "observer: 1 subtracts the estimated disturbance",
+        ),
+        (
+            "feedforward",
+            "int",
+            0,
+            "1: add coulomb_i sgn(qd*_i) to tau",
+        ),
+        ("coulomb", "real", n, "feed-forward levels, N m (N)"),
+        (
+            "torque_limited",
+            "int",
+            0,
+            "1: clip tau_i to +-torque_limit_i",
+        ),
+        ("torque_limit", "real", n, "N m (N)"),
+        (
+            "saturation_aware",
+            "int",
+            0,
+            "1: the law sees the torque limits",
+        ),
+        (
+            "torque_rate_limited",
+            "int",
+            0,
+            "1: limit |dtau_i/dt| to max_torque_rate_i",
+        ),
+        ("max_torque_rate", "real", n, "N m/s (N/s)"),
+        (
+            "max_angle_error",
+            "double",
+            0,
+            "supervisor: |q_i - q*_i| bound, rad (m)",
+        ),
+        (
+            "max_rate",
+            "double",
+            0,
+            "supervisor: |qd_i| bound, rad/s (m/s)",
+        ),
+        (
+            "max_gap",
+            "unsigned",
+            0,
+            "supervisor: control periods allowed between ticks",
+        ),
+        ("control_period", "double", 0, "s"),
+        (
+            "on_fault",
+            "int",
+            0,
+            "ON_FAULT_REJECT (tau = 0), ON_FAULT_ZERO, ON_FAULT_HOLD",
+        ),
+    ]);
+    f
+}
+
+/// `src/capi.rs`.
+pub fn capi_rs(s: &Surface) -> String {
+    let p = prefix(s.package);
+    let ty = s.precision.type_name();
+    let header = header_path(&s.krate());
+    let mut fields_rs = String::new();
+    for (name, c, len, comment) in fields(s) {
+        let rust = match c {
+            "real" => ty,
+            "double" => "f64",
+            "int" => "c_int",
+            _ => "u32",
+        };
+        let t = match len {
+            0 => rust.to_string(),
+            l if l == s.n => format!("[{rust}; N]"),
+            l => format!("[{rust}; {l}]"),
+        };
+        let _ = writeln!(fields_rs, "    /// {comment}\n    pub {name}: {t},");
+    }
+    let mut status_rs = String::new();
+    for (name, _, value, message) in STATUS {
+        let _ = writeln!(
+            status_rs,
+            "/// {}.\npub const {name}: c_int = {value};",
+            capitalized(message)
+        );
+    }
+    let mut strerror = String::new();
+    for (name, _, _, message) in STATUS {
+        let _ = writeln!(strerror, "        {name} => c\"{message}\",");
+    }
+    let (inertia_to, inertia_from) = match s.inertia {
+        true => (
+            "        inertia: p.inertia,\n",
+            "        inertia: c.inertia,\n",
+        ),
+        false => ("", ""),
+    };
+    TEMPLATE_RS
+        .replace("@HEADER@", &header)
+        .replace("@FIELDS@", &fields_rs)
+        .replace("@STATUS@", &status_rs)
+        .replace("@STRERROR@", &strerror)
+        .replace("@INERTIA_TO@", inertia_to)
+        .replace("@INERTIA_FROM@", inertia_from)
+        .replace("@P@", &p)
+        .replace("@T@", ty)
+        .replace("@NQ@", &(3 * s.n).to_string())
+        .replace(
+            "@CAST@",
+            match s.precision {
+                Precision::F64 => "",
+                Precision::F32 => " as f32",
+            },
+        )
+}
+
+fn capitalized(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
+}
+
+const TEMPLATE_RS: &str = r#"//! The C ABI of [`Controller`], declared by `@HEADER@`: memory the caller owns
+//! ([`@P@_controller_size`], [`@P@_controller_align`], [`@P@_init`]), the config's values as a
+//! plain struct ([`CParams`], [`@P@_default_params`]), [`@P@_reset`], [`@P@_step`],
+//! [`@P@_gains`], and status codes ([`@P@_strerror`]). No allocation and no lock; no panic
+//! crosses the boundary: every pointer is checked for NULL, the arrays are copied in and out
+//! without an alignment requirement, their lengths are the header's, and bad numbers are the
+//! supervisor's faults (a status, τ = 0 or the held τ, latched until [`@P@_reset`]).
+#![allow(unsafe_code)] // the C boundary: raw pointers, checked before use
+
+use crate::controller::{
+    reference_jets, Actuation, Bounds, Controller, Discretization, LawParams, ObserverParams,
+    OnFault, Params, DEFAULT_PARAMS, N,
+};
+use core::ffi::{c_char, c_int, c_void};
+use core::mem::{align_of, size_of};
+use tvsmc_controller::FaultKind;
+
+/// Marks a handle that [`@P@_init`] wrote.
+const MAGIC: u64 = 0x7476_736d_635f_6162;
+
+/// What the caller's memory holds.
+#[repr(C)]
+struct Handle {
+    magic: u64,
+    controller: Controller,
+}
+
+@STATUS@
+/// `law`: pole placement only.
+pub const LAW_POLE_PLACEMENT: c_int = 0;
+/// `law`: the continuous sliding-mode law.
+pub const LAW_CONTINUOUS: c_int = 1;
+/// `law`: the discrete sliding-mode law.
+pub const LAW_DISCRETE: c_int = 2;
+/// `law`: super-twisting.
+pub const LAW_SUPER_TWISTING: c_int = 3;
+
+/// The constant inputs of a controller, as a plain C struct (`@P@_params`): [`Params`] with its
+/// enums and options as codes and flags. SI units.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CParams {
+@FIELDS@}
+
+/// A C flag: 0 or 1.
+fn flag(x: c_int) -> Option<bool> {
+    match x {
+        0 => Some(false),
+        1 => Some(true),
+        _ => None,
+    }
+}
+
+impl CParams {
+    /// `p` as codes and flags; the fields of the laws it does not use are zeros.
+    pub fn of(p: &Params) -> Self {
+        let zero = [0.0; N];
+        let mut c = CParams {
+@INERTIA_TO@            design: p.design,
+            law: LAW_POLE_PLACEMENT,
+            s0: zero,
+            q: zero,
+            k: zero,
+            boundary_layer: zero,
+            xi0: zero,
+            eta: zero,
+            k1: zero,
+            k2: zero,
+            sample_period: 0.0,
+            residual_gain: 0.0,
+            discretization: 0,
+            observer: 0,
+            bandwidth: zero,
+            observer_period: 0.0,
+            compensate: 0,
+            feedforward: 0,
+            coulomb: [0.0; N],
+            torque_limited: 0,
+            torque_limit: [0.0; N],
+            saturation_aware: c_int::from(p.actuation.saturation_aware),
+            torque_rate_limited: 0,
+            max_torque_rate: [0.0; N],
+            max_angle_error: p.bounds.max_angle_error,
+            max_rate: p.bounds.max_rate,
+            max_gap: p.bounds.max_gap,
+            control_period: p.bounds.control_period,
+            on_fault: match p.bounds.on_fault {
+                OnFault::Reject => 0,
+                OnFault::Zero => 1,
+                OnFault::Hold => 2,
+            },
+        };
+        match p.law {
+            LawParams::PolePlacement => {}
+            LawParams::Continuous {
+                s0,
+                q,
+                k,
+                boundary_layer,
+            } => {
+                (c.law, c.s0, c.q, c.k) = (LAW_CONTINUOUS, s0, q, k);
+                c.boundary_layer = boundary_layer;
+            }
+            LawParams::Discrete {
+                xi0,
+                eta,
+                sample_period,
+            } => (c.law, c.xi0, c.eta, c.sample_period) = (LAW_DISCRETE, xi0, eta, sample_period),
+            LawParams::SuperTwisting {
+                xi0,
+                k1,
+                k2,
+                sample_period,
+                residual_gain,
+                discretization,
+            } => {
+                (c.law, c.xi0, c.k1, c.k2) = (LAW_SUPER_TWISTING, xi0, k1, k2);
+                (c.sample_period, c.residual_gain) = (sample_period, residual_gain);
+                c.discretization = match discretization {
+                    Discretization::Implicit => 0,
+                    Discretization::Explicit => 1,
+                };
+            }
+        }
+        if let Some(o) = p.observer {
+            (c.observer, c.bandwidth, c.observer_period) = (1, o.bandwidth, o.period);
+            c.compensate = c_int::from(o.compensate);
+        }
+        if let Some(v) = p.actuation.feedforward {
+            (c.feedforward, c.coulomb) = (1, v);
+        }
+        if let Some(v) = p.actuation.torque_limit {
+            (c.torque_limited, c.torque_limit) = (1, v);
+        }
+        if let Some(v) = p.actuation.max_torque_rate {
+            (c.torque_rate_limited, c.max_torque_rate) = (1, v);
+        }
+        c
+    }
+
+    /// The [`Params`] these codes and flags say; `None` for an unknown code or a flag other than
+    /// 0 and 1 (the values themselves are the law's and the observer's to refuse).
+    pub fn params(&self) -> Option<Params> {
+        let c = self;
+        let law = match c.law {
+            LAW_POLE_PLACEMENT => LawParams::PolePlacement,
+            LAW_CONTINUOUS => LawParams::Continuous {
+                s0: c.s0,
+                q: c.q,
+                k: c.k,
+                boundary_layer: c.boundary_layer,
+            },
+            LAW_DISCRETE => LawParams::Discrete {
+                xi0: c.xi0,
+                eta: c.eta,
+                sample_period: c.sample_period,
+            },
+            LAW_SUPER_TWISTING => LawParams::SuperTwisting {
+                xi0: c.xi0,
+                k1: c.k1,
+                k2: c.k2,
+                sample_period: c.sample_period,
+                residual_gain: c.residual_gain,
+                discretization: match c.discretization {
+                    0 => Discretization::Implicit,
+                    1 => Discretization::Explicit,
+                    _ => return None,
+                },
+            },
+            _ => return None,
+        };
+        let observer = match flag(c.observer)? {
+            true => Some(ObserverParams {
+                bandwidth: c.bandwidth,
+                period: c.observer_period,
+                compensate: flag(c.compensate)?,
+            }),
+            false => None,
+        };
+        let on = |f: c_int, v: [@T@; N]| flag(f).map(|on| on.then_some(v));
+        Some(Params {
+@INERTIA_FROM@            design: c.design,
+            law,
+            observer,
+            actuation: Actuation {
+                feedforward: on(c.feedforward, c.coulomb)?,
+                torque_limit: on(c.torque_limited, c.torque_limit)?,
+                saturation_aware: flag(c.saturation_aware)?,
+                max_torque_rate: on(c.torque_rate_limited, c.max_torque_rate)?,
+            },
+            bounds: Bounds {
+                max_angle_error: c.max_angle_error,
+                max_rate: c.max_rate,
+                max_gap: c.max_gap,
+                control_period: c.control_period,
+                on_fault: match c.on_fault {
+                    0 => OnFault::Reject,
+                    1 => OnFault::Zero,
+                    2 => OnFault::Hold,
+                    _ => return None,
+                },
+            },
+        })
+    }
+}
+
+/// The status of a fault.
+fn status(kind: FaultKind) -> c_int {
+    match kind {
+        FaultKind::NotFinite => FAULT_NOT_FINITE,
+        FaultKind::TimeBackwards => FAULT_TIME_BACKWARDS,
+        FaultKind::TimeRepeated => FAULT_TIME_REPEATED,
+        FaultKind::Gap => FAULT_GAP,
+        FaultKind::AngleError => FAULT_ANGLE_ERROR,
+        FaultKind::Rate => FAULT_RATE,
+        FaultKind::Gains => FAULT_GAINS,
+        FaultKind::Output => FAULT_OUTPUT,
+        FaultKind::NoRates => FAULT_NO_RATES,
+    }
+}
+
+/// The controller `h` points to, if [`@P@_init`] wrote it there.
+///
+/// # Safety
+/// `h` is NULL or points to at least [`@P@_controller_size`] readable bytes.
+unsafe fn controller<'a>(h: *mut c_void) -> Result<&'a mut Controller, c_int> {
+    if h.is_null() {
+        return Err(ERR_NULL);
+    }
+    if !(h as usize).is_multiple_of(align_of::<Handle>()) {
+        return Err(ERR_MEMORY);
+    }
+    let handle = &mut *(h as *mut Handle);
+    if handle.magic != MAGIC {
+        return Err(ERR_HANDLE);
+    }
+    Ok(&mut handle.controller)
+}
+
+/// N values from `p` (no alignment required).
+///
+/// # Safety
+/// `p` points to N readable values.
+unsafe fn read(p: *const @T@) -> [@T@; N] {
+    (p as *const [@T@; N]).read_unaligned()
+}
+
+/// Writes `v` to `p` unless it is NULL.
+///
+/// # Safety
+/// `p` is NULL or points to `L` writable values.
+unsafe fn write<const L: usize>(p: *mut @T@, v: &[@T@; L]) {
+    if !p.is_null() {
+        (p as *mut [@T@; L]).write_unaligned(*v);
+    }
+}
+
+/// Bytes of memory a controller needs.
+#[no_mangle]
+pub extern "C" fn @P@_controller_size() -> usize {
+    size_of::<Handle>()
+}
+
+/// The alignment the controller's memory needs, bytes.
+#[no_mangle]
+pub extern "C" fn @P@_controller_align() -> usize {
+    align_of::<Handle>()
+}
+
+/// Writes the config's values ([`DEFAULT_PARAMS`]) to `out`: [`OK`], or [`ERR_NULL`].
+///
+/// # Safety
+/// `out` is NULL or points to a writable `@P@_params`.
+#[no_mangle]
+pub unsafe extern "C" fn @P@_default_params(out: *mut CParams) -> c_int {
+    if out.is_null() {
+        return ERR_NULL;
+    }
+    out.write_unaligned(CParams::of(&DEFAULT_PARAMS));
+    OK
+}
+
+/// Builds a controller in `mem` (`len` bytes, aligned to [`@P@_controller_align`]) from `params`
+/// (NULL: the config's values). [`OK`], [`ERR_NULL`], [`ERR_MEMORY`] or [`ERR_PARAMS`]; nothing
+/// is written on an error.
+///
+/// # Safety
+/// `mem` is NULL or points to `len` writable bytes; `params` is NULL or points to a readable
+/// `@P@_params`.
+#[no_mangle]
+pub unsafe extern "C" fn @P@_init(mem: *mut c_void, len: usize, params: *const CParams) -> c_int {
+    if mem.is_null() {
+        return ERR_NULL;
+    }
+    if len < size_of::<Handle>() || !(mem as usize).is_multiple_of(align_of::<Handle>()) {
+        return ERR_MEMORY;
+    }
+    let params = match params.is_null() {
+        true => DEFAULT_PARAMS,
+        false => match params.read_unaligned().params() {
+            Some(p) => p,
+            None => return ERR_PARAMS,
+        },
+    };
+    match Controller::new(params) {
+        Ok(controller) => {
+            (mem as *mut Handle).write(Handle {
+                magic: MAGIC,
+                controller,
+            });
+            OK
+        }
+        Err(_) => ERR_PARAMS,
+    }
+}
+
+/// Starts over (the law, the observer, the supervisor's latched fault and clock); the observer's
+/// rate error starts from `dqd0` (N values; NULL: zeros). [`OK`], [`ERR_NULL`], [`ERR_HANDLE`].
+///
+/// # Safety
+/// `h` as for [`@P@_step`]; `dqd0` is NULL or points to N readable values.
+#[no_mangle]
+pub unsafe extern "C" fn @P@_reset(h: *mut c_void, dqd0: *const @T@) -> c_int {
+    let c = match controller(h) {
+        Ok(c) => c,
+        Err(e) => return e,
+    };
+    match dqd0.is_null() {
+        true => c.reset(),
+        false => c.reset_from(&read(dqd0)),
+    }
+    OK
+}
+
+/// One tick at `t` (s) for the measured positions `q` and rates `qd` (N values each; `qd` may
+/// be NULL with the observer): writes τ to `tau` and σ to `sigma` (N values each; `sigma` may be
+/// NULL). [`OK`]; a fault status (positive) with τ = 0, or the last good τ under
+/// `ON_FAULT_HOLD`, and σ = 0, latched until [`@P@_reset`]; [`ERR_NULL`] (τ = 0 when `tau` is
+/// given), [`ERR_MEMORY`], [`ERR_HANDLE`].
+///
+/// # Safety
+/// `h` is NULL or points to [`@P@_controller_size`] bytes that [`@P@_init`] wrote (other bytes
+/// are refused by their mark); `q`, `qd`, `tau`, `sigma` are NULL or point to N values.
+#[no_mangle]
+pub unsafe extern "C" fn @P@_step(
+    h: *mut c_void,
+    t: f64,
+    q: *const @T@,
+    qd: *const @T@,
+    tau: *mut @T@,
+    sigma: *mut @T@,
+) -> c_int {
+    let zero = [0.0; N];
+    let c = match controller(h) {
+        Ok(c) => c,
+        Err(e) => {
+            write(tau, &zero);
+            return e;
+        }
+    };
+    if q.is_null() || tau.is_null() {
+        write(tau, &zero);
+        return ERR_NULL;
+    }
+    let qd = match qd.is_null() {
+        true => None,
+        false => Some(read(qd)),
+    };
+    let answer = c.step(t, &read(q), qd.as_ref());
+    write(tau, &answer);
+    match c.fault() {
+        None => {
+            write(sigma, &c.last().sigma);
+            OK
+        }
+        Some(f) => {
+            write(sigma, &zero);
+            status(f.kind)
+        }
+    }
+}
+
+/// The gains along the config's reference at `t` (s) into the non-NULL outputs (row-major, the
+/// lengths of the header: x* 2N, u* N, A 2N×2N, B 2N×N, T 2N×2N, D N×2N, Λ N×N). [`OK`],
+/// [`FAULT_NOT_FINITE`] (t), [`FAULT_GAINS`] (a value not finite; written as computed),
+/// [`ERR_NULL`], [`ERR_MEMORY`], [`ERR_HANDLE`]. No state changes.
+///
+/// # Safety
+/// `h` as for [`@P@_step`]; each output is NULL or points to its length of values.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn @P@_gains(
+    h: *mut c_void,
+    t: f64,
+    xs: *mut @T@,
+    us: *mut @T@,
+    a: *mut @T@,
+    b: *mut @T@,
+    t_mat: *mut @T@,
+    d: *mut @T@,
+    lambda: *mut @T@,
+) -> c_int {
+    let c = match controller(h) {
+        Ok(c) => c,
+        Err(e) => return e,
+    };
+    if !t.is_finite() {
+        return FAULT_NOT_FINITE;
+    }
+    let jets = reference_jets(t);
+    let reference: [@T@; @NQ@] = core::array::from_fn(|k| jets[k / 3][k % 3]@CAST@);
+    let g = c.gains_at(&reference);
+    write(xs, &g.xs);
+    write(us, &g.us);
+    write(a, &g.a);
+    write(b, &g.b);
+    write(t_mat, &g.t);
+    write(d, &g.d);
+    write(lambda, &g.lambda);
+    let outputs: [&[@T@]; 7] = [&g.xs, &g.us, &g.a, &g.b, &g.t, &g.d, &g.lambda];
+    match outputs.iter().all(|o| o.iter().all(|x| x.is_finite())) {
+        true => OK,
+        false => FAULT_GAINS,
+    }
+}
+
+/// A static, NUL-terminated message for a status.
+#[no_mangle]
+pub extern "C" fn @P@_strerror(status: c_int) -> *const c_char {
+    match status {
+@STRERROR@        _ => c"unknown status",
+    }
+    .as_ptr()
+}
+"#;
+
+/// `include/<crate>.h`.
+pub fn header(s: &Surface) -> String {
+    let p = prefix(s.package);
+    let up = p.to_uppercase();
+    let n = s.n;
+    let real = s.c_real();
+    let guard = format!("{}_H", s.krate().to_uppercase());
+    let mut h = format!(
+        "/* @generated by tvsmc generate — do not edit.\n\
+         *\n\
+         * The C ABI of `{package}` (src/capi.rs): the config's controller, one tick from measured\n\
+         * positions (and rates) to a clipped torque, as `tvsmc serve` answers. Memory the caller\n\
+         * owns, no allocation, no lock, status codes ({p}_strerror). Link the static library\n\
+         * (target/release/lib{krate}.a, with -lm -lpthread -ldl on a host, where the crate links\n\
+         * std: its default feature) or the shared one. C99 and C++.\n\
+         *\n\
+         *     void *mem = aligned_alloc({p}_controller_align(), {p}_controller_size());\n\
+         *     int s = {p}_init(mem, {p}_controller_size(), NULL);   // NULL: the config's values\n\
+         *     s = {p}_step(mem, t, q, NULL, tau, sigma);              // every control period\n\
+         *\n\
+         * Units SI: s, rad or m, N m or N. {real} is the crate's precision; the law's constants\n\
+         * are double in either.\n\
+         */\n\
+         #ifndef {guard}\n#define {guard}\n\n\
+         #include <stddef.h>\n\n\
+         #ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n\
+         /* Joints, states, and the lengths of the arrays. */\n\
+         #define {up}_N {n}\n\
+         #define {up}_NX {nx}\n\
+         #define {up}_DESIGN_LEN {nd}\n",
+        package = s.package,
+        krate = s.krate(),
+        nx = 2 * n,
+        nd = 3 * n,
+    );
+    if s.inertia {
+        let _ = writeln!(h, "#define {up}_INERTIA_LEN {}", 11 * n);
+    }
+    let names: Vec<String> = s.joints.iter().map(|j| format!("{j:?}")).collect();
+    let _ = write!(
+        h,
+        "/* The joints, root to tip: `static const char *names[] = {up}_JOINT_NAMES;` */\n\
+         #define {up}_JOINT_NAMES {{ {} }}\n\n\
+         /* Status codes: 0 ok, negative the caller's errors, positive the supervisor's faults\n\
+         * (latched until {p}_reset). */\n",
+        names.join(", ")
+    );
+    for (_, name, value, message) in STATUS {
+        let _ = writeln!(h, "#define {up}_{name} {value} /* {message} */");
+    }
+    let _ = write!(
+        h,
+        "\n#define {up}_LAW_POLE_PLACEMENT 0\n#define {up}_LAW_CONTINUOUS 1\n\
+         #define {up}_LAW_DISCRETE 2\n#define {up}_LAW_SUPER_TWISTING 3\n\
+         #define {up}_ON_FAULT_REJECT 0\n#define {up}_ON_FAULT_ZERO 1\n\
+         #define {up}_ON_FAULT_HOLD 2\n\n\
+         /* The constant inputs: the config's values by {p}_default_params. */\n\
+         typedef struct {{\n"
+    );
+    for (name, c, len, comment) in fields(s) {
+        let c = if c == "real" { real } else { c };
+        let dims = match len {
+            0 => String::new(),
+            l => format!("[{l}]"),
+        };
+        let _ = writeln!(h, "    {c} {name}{dims}; /* {comment} */");
+    }
+    let _ = write!(
+        h,
+        "}} {p}_params;\n\n\
+         /* Bytes and alignment of a controller's memory. */\n\
+         size_t {p}_controller_size(void);\n\
+         size_t {p}_controller_align(void);\n\
+         /* The config's values. */\n\
+         int {p}_default_params({p}_params *out);\n\
+         /* Builds a controller in mem (len bytes); params NULL: the config's values. */\n\
+         int {p}_init(void *mem, size_t len, const {p}_params *params);\n\
+         /* Starts over; the observer's rate error from dqd0 (N values, NULL: zeros). */\n\
+         int {p}_reset(void *h, const {real} *dqd0);\n\
+         /* One tick: q, qd (NULL with the observer) in; tau, sigma (may be NULL) out, N each.\n\
+         * On a fault: its status, tau = 0 (or the held tau), latched until reset. */\n\
+         int {p}_step(void *h, double t, const {real} *q, const {real} *qd, {real} *tau, {real} *sigma);\n\
+         /* The gains along the config's reference at t into the non-NULL outputs (row-major):\n\
+         * xs NX, us N, a NX*NX, b NX*N, t_mat NX*NX, d N*NX, lambda N*N. */\n\
+         int {p}_gains(void *h, double t, {real} *xs, {real} *us, {real} *a, {real} *b,\n\
+         \x20   {real} *t_mat, {real} *d, {real} *lambda);\n\
+         /* A static message for a status. */\n\
+         const char *{p}_strerror(int status);\n\n\
+         #ifndef tvsmc_strerror\n#define tvsmc_strerror {p}_strerror\n#endif\n\n\
+         #ifdef __cplusplus\n}}\n#endif\n\n#endif /* {guard} */\n"
+    );
+    h
+}
+
+/// `tests/c/selfcheck.c`: `tvsmc serve`'s recorded ticks through the C ABI (exit 0 when every τ
+/// and σ agrees to the self-check's tolerance), then bad input: NaN, NULL, short memory.
+pub fn selfcheck_c(s: &Surface, ticks: &[RecordedTick]) -> String {
+    let p = prefix(s.package);
+    let up = p.to_uppercase();
+    let real = s.c_real();
+    let n = s.n;
+    let num = |x: f64| format!("{x:?}");
+    let list = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
+    let mut rows = String::new();
+    for k in ticks {
+        let _ = writeln!(
+            rows,
+            "    {{{}, {{{}}}, {}, {{{}}}, {{{}}}, {{{}}}}},",
+            num(k.t),
+            list(&k.q),
+            i32::from(k.qd.is_some()),
+            list(k.qd.as_deref().unwrap_or(&vec![0.0; n])),
+            list(&k.tau),
+            list(&k.sigma),
+        );
+    }
+    format!(
+        "/* @generated by tvsmc generate — do not edit.\n\
+         * The C ABI against `tvsmc serve`: {count} recorded ticks through {p}_step, each τ and σ to\n\
+         * {tol_tau:e} (σ {tol_sigma:e}) of max(|expected|, {FLOOR} max_j |expected_j|); then a NaN, a NULL and\n\
+         * short memory. Exit 0 when everything agrees. Build (after `cargo build --release`):\n\
+         *     cc -std=c99 -Wall -Werror -Iinclude tests/c/selfcheck.c target/release/lib{krate}.a -lm -lpthread -ldl\n\
+         */\n\
+         #include \"{krate}.h\"\n\
+         #include <math.h>\n#include <stdio.h>\n#include <stdlib.h>\n\n\
+         typedef struct {{\n    double t;\n    {real} q[{n}];\n    int has_qd;\n    {real} qd[{n}];\n    \
+         double tau[{n}];\n    double sigma[{n}];\n}} tick;\n\n\
+         static const tick TICKS[{count}] = {{\n{rows}}};\n\n\
+         static int failures = 0;\n\n\
+         static void expect(int ok, const char *what) {{\n    if (!ok) {{\n        \
+         fprintf(stderr, \"FAILED: %s\\n\", what);\n        failures++;\n    }}\n}}\n\n\
+         /* got against expected, each entry to tol of max(|e_i|, FLOOR max_j |e_j|). */\n\
+         static double worst_error(const {real} *got, const double *e, double tol) {{\n    \
+         double scale = 0.0, worst = 0.0;\n    int i;\n    \
+         for (i = 0; i < {n}; i++) scale = fmax(scale, fabs(e[i]));\n    \
+         for (i = 0; i < {n}; i++) {{\n        \
+         double r = fabs((double)got[i] - e[i]) / (tol * fmax(fabs(e[i]), {FLOOR} * scale));\n        \
+         if (!(r <= worst)) worst = r;\n    }}\n    return worst;\n}}\n\n\
+         int main(void) {{\n    \
+         size_t size = {p}_controller_size(), align = {p}_controller_align();\n    \
+         /* Memory of the right size, aligned by hand (C99 has no aligned_alloc). */\n    \
+         unsigned char *raw = malloc(size + align);\n    \
+         void *mem = raw + (align - (size_t)raw % align) % align;\n    \
+         {real} tau[{n}], sigma[{n}];\n    double worst = 0.0;\n    int k, i, s;\n    \
+         {p}_params params;\n    \
+         expect({p}_default_params(&params) == {up}_OK, \"default_params\");\n    \
+         expect({p}_init(mem, size - 1, &params) == {up}_ERR_MEMORY, \"short memory is refused\");\n    \
+         expect({p}_step(mem, 0.0, TICKS[0].q, NULL, tau, sigma) == {up}_ERR_HANDLE, \"no controller yet\");\n    \
+         expect({p}_init(mem, size, &params) == {up}_OK, \"init\");\n    \
+         for (k = 0; k < {count}; k++) {{\n        \
+         const tick *x = &TICKS[k];\n        \
+         double e;\n        \
+         s = {p}_step(mem, x->t, x->q, x->has_qd ? x->qd : NULL, tau, sigma);\n        \
+         if (s != {up}_OK) {{\n            \
+         fprintf(stderr, \"t = %g s: %s\\n\", x->t, {p}_strerror(s));\n            failures++;\n            continue;\n        }}\n        \
+         e = worst_error(tau, x->tau, {tol_tau:e});\n        if (!(e <= worst)) worst = e;\n        \
+         e = worst_error(sigma, x->sigma, {tol_sigma:e});\n        if (!(e <= worst)) worst = e;\n        \
+         if (e > 1.0) fprintf(stderr, \"t = %g s: sigma off by %g tolerances\\n\", x->t, e);\n    }}\n    \
+         expect(worst <= 1.0, \"every tau and sigma within the tolerance\");\n    \
+         printf(\"{count} ticks, worst error %.3g of the tolerance\\n\", worst);\n    \
+         /* Bad input: a NaN faults (tau = 0), latched until reset. */\n    \
+         {{\n        {real} q[{n}];\n        \
+         for (i = 0; i < {n}; i++) q[i] = TICKS[1].q[i];\n        q[0] = ({real})NAN;\n        \
+         s = {p}_step(mem, 1.0, q, TICKS[1].has_qd ? TICKS[1].qd : NULL, tau, sigma);\n        \
+         expect(s == {up}_FAULT_NOT_FINITE, {p}_strerror(s));\n        \
+         for (i = 0; i < {n}; i++) expect(tau[i] == 0.0, \"tau = 0 on a fault\");\n        \
+         s = {p}_step(mem, 1.001, TICKS[1].q, TICKS[1].has_qd ? TICKS[1].qd : NULL, tau, sigma);\n        \
+         expect(s == {up}_FAULT_NOT_FINITE, \"the fault is latched\");\n        \
+         expect({p}_step(mem, 1.002, NULL, NULL, tau, sigma) == {up}_ERR_NULL, \"q NULL\");\n        \
+         expect({p}_reset(mem, NULL) == {up}_OK, \"reset\");\n        \
+         s = {p}_step(mem, TICKS[0].t, TICKS[0].q, TICKS[0].has_qd ? TICKS[0].qd : NULL, tau, sigma);\n        \
+         expect(s == {up}_OK, \"a tick after reset\");\n    }}\n    \
+         free(raw);\n    \
+         if (failures) {{\n        fprintf(stderr, \"%d failures\\n\", failures);\n        return 1;\n    }}\n    \
+         return 0;\n}}\n",
+        count = ticks.len(),
+        krate = s.krate(),
+        tol_tau = tolerance_of(s.precision, "tau"),
+        tol_sigma = tolerance_of(s.precision, "sigma"),
+    )
+}
