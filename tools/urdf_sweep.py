@@ -116,6 +116,10 @@ def attempt(a, f, rel, tip, depth, tmp):
     row["check"] = "ok" if code == 0 else reason(err)
     code, _, err = run([a.tvsmc, "simulate", "--config", config, "--out", os.path.join(tmp, "sim")])
     row["simulate"] = "ok" if code == 0 else reason(err)
+    # The reference needing more torque than the limits allow is said before the run.
+    needs = [l for l in err.splitlines() if l.startswith("warning") and "the reference needs" in l]
+    if needs:
+        row["simulate"] += " (" + needs[0].split(": ", 2)[-1].split(": the torque")[0] + ")"
     return row, hint
 
 

@@ -75,11 +75,15 @@ pub fn load_run(path: &Path) -> Result<RunConfig, CliError> {
         for r in &c.repaired {
             eprintln!("warning: {}: {}", path.display(), repair_line(r));
         }
+        if let Some(e) = reference_torque_excess(&c.run) {
+            let line = torque_excess_line(&e, &c.joints);
+            eprintln!("warning: {}: {line}", path.display());
+        }
     }
     Ok(config)
 }
 
-use tvsmc_runtime::config::robot::repair_line;
+use tvsmc_runtime::config::robot::{reference_torque_excess, repair_line, torque_excess_line};
 
 /// For the commands that evaluate the reference at any time (`gains`, `check`, `serve`): the
 /// config of either kind from `path`, or the embedded default (the arm). An arm's trajectory is

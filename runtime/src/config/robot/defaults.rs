@@ -195,6 +195,65 @@ fn largest_eigen(s: &Mat<f64>) -> (f64, Vec<f64>) {
     )
 }
 
+/// Where the reference needs more torque than the limit allows: the design model's u*_i(t) =
+/// τ_i(q*, q̇*, q̈*) against `[simulation] torque_limit`, the joint and time of the largest
+/// ratio |u*_i| / limit_i over [0, horizon] when it passes 1. The law cannot follow such a
+/// reference: the torque is clipped and the run is likely to diverge (PR2's shoulder lift holds
+/// its arm with a counterbalance spring the URDF does not model: 39.6 N·m against 30 N·m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorqueExcess {
+    /// Zero-based joint index.
+    pub joint: usize,
+    /// s.
+    pub time: f64,
+    /// u*_i there, N·m or N.
+    pub tau: f64,
+    /// The limit, N·m or N.
+    pub limit: f64,
+}
+
+/// [`TorqueExcess`] of `run` over [0, duration] at 201 times (ends included); `None` when the
+/// reference stays within the limits or there are none.
+pub fn reference_torque_excess(run: &RobotRun) -> Option<TorqueExcess> {
+    let limit = run.spec.actuation.torque_limit.as_ref()?;
+    let model = run.design.model::<f64>();
+    const SAMPLES: usize = 200;
+    let mut worst: Option<(f64, TorqueExcess)> = None;
+    for k in 0..=SAMPLES {
+        let t = run.spec.duration * k as f64 / SAMPLES as f64;
+        let q = run.reference.joints(Jet::<f64, 3>::variable(t));
+        let (_, us) = tvsmc_core::plant::mechanical_reference(&model, &q);
+        for (i, (u, l)) in us.iter().zip(limit).enumerate() {
+            let ratio = u.re().abs() / l;
+            if ratio > 1.0 && worst.is_none_or(|(r, _)| ratio > r) {
+                let excess = TorqueExcess {
+                    joint: i,
+                    time: t,
+                    tau: u.re(),
+                    limit: *l,
+                };
+                worst = Some((ratio, excess));
+            }
+        }
+    }
+    worst.map(|(_, e)| e)
+}
+
+/// The line that says so, naming the joint.
+pub fn torque_excess_line(e: &TorqueExcess, joints: &[JointInfo]) -> String {
+    format!(
+        "the reference needs u*_{} = {:.4} at t = {} s at joint {} `{}`, beyond its torque limit \
+         {} (simulation.torque_limit): the torque is clipped and the run may diverge; slow or \
+         shrink the trajectory, move its centre, or raise the limit",
+        e.joint + 1,
+        e.tau,
+        e.time,
+        e.joint + 1,
+        joints[e.joint].name,
+        e.limit
+    )
+}
+
 /// The default RK4 step for a plant whose fastest viscous decay is `rate` (1/s):
 /// [`DEFAULT_STEP`], or, when DEFAULT_STEP × rate > [`STEP_RATE`], the largest 1, 2 or
 /// 5 × 10^k s with step × rate ≤ STEP_RATE (such a step divides the default control period 1 ms).
@@ -367,6 +426,9 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
     }
     for r in &robot.repaired {
         o.push_str(&format!("# Repaired: {}\n", repair_line(r)));
+    }
+    if let Some(e) = reference_torque_excess(run) {
+        o.push_str(&format!("# Warning: {}\n", torque_excess_line(&e, joints)));
     }
     if !robot.welded.is_empty() {
         o.push_str(&format!(
@@ -662,6 +724,22 @@ mod tests {
             let w = resolve(&waypoints).unwrap_or_else(|e| panic!("{file}: {e}\n{waypoints}"));
             assert!(matches!(w.run.reference, JointTrajectory::Waypoints(_)));
         }
+    }
+
+    /// Panda's reference stays within its URDF efforts; with limits of 1 N·m the gravity load
+    /// of the shoulder (joint 2) passes them, named with its time and value.
+    #[test]
+    fn a_reference_beyond_the_torque_limits_is_found() {
+        let mut c = resolve(PANDA).unwrap();
+        assert_eq!(reference_torque_excess(&c.run), None);
+        c.run.spec.actuation.torque_limit = Some(vec![1.0; 7]);
+        let e = reference_torque_excess(&c.run).expect("past 1 N·m");
+        assert_eq!((e.joint, e.limit), (1, 1.0), "{e:?}");
+        assert!(e.tau.abs() > 10.0 && e.time >= 0.0, "{e:?}");
+        let line = torque_excess_line(&e, &c.joints);
+        assert!(line.contains("joint 2 `panda_joint2`") && line.contains("torque limit 1"));
+        c.run.spec.actuation.torque_limit = None;
+        assert_eq!(reference_torque_excess(&c.run), None);
     }
 
     #[test]

@@ -85,8 +85,9 @@ mod resolve;
 
 pub use defaults::{
     default_amplitude, default_initial_offset, default_q, default_sine, default_step,
-    default_torque_limit, repair_line, robot_config_text, viscous_rate, ViscousRate, DEFAULT_STEP,
-    RK4_REAL_LIMIT, STEP_RATE,
+    default_torque_limit, reference_torque_excess, repair_line, robot_config_text,
+    torque_excess_line, viscous_rate, TorqueExcess, ViscousRate, DEFAULT_STEP, RK4_REAL_LIMIT,
+    STEP_RATE,
 };
 
 /// A config of either kind: the paper's arm or a URDF robot (a `[robot]` table).
