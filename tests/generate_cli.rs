@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use tvsmc::cli::generate::capi::{CAPI_FILE, SELFCHECK_C};
+use tvsmc::cli::generate::capi::{CAPI_FILE, SELFCHECK_C, SELFCHECK_CPP, TICKS_H};
 use tvsmc::cli::generate::controller::{CONTROLLER_SOURCES, VENDOR_DIR};
 use tvsmc::cli::generate::{CONTROLLER_FILE, FILES};
 
@@ -119,7 +119,10 @@ fn ur5_crate_has_its_files_and_the_same_bytes_on_a_second_run() {
         .chain([
             CAPI_FILE.to_string(),
             "include/tvsmc_ur5_controller.h".to_string(),
+            "include/tvsmc_ur5_controller.hpp".to_string(),
+            TICKS_H.to_string(),
             SELFCHECK_C.to_string(),
+            SELFCHECK_CPP.to_string(),
         ])
         .collect();
     let expected: Vec<String> = all
@@ -143,6 +146,14 @@ fn ur5_crate_has_its_files_and_the_same_bytes_on_a_second_run() {
         ["capi.rs", "controller.rs", "lib.rs"]
     );
     assert_eq!(listing(&out.join("tests")), ["c", "selfcheck.rs"]);
+    assert_eq!(
+        listing(&out.join("tests/c")),
+        ["selfcheck.c", "selfcheck.cpp", "ticks.h"]
+    );
+    assert_eq!(
+        listing(&out.join("include")),
+        ["tvsmc_ur5_controller.h", "tvsmc_ur5_controller.hpp"]
+    );
     // The vendored tvsmc-controller is this repository's, file for file.
     for (name, _) in CONTROLLER_SOURCES {
         let copy = std::fs::read_to_string(out.join(VENDOR_DIR).join("src").join(name)).unwrap();
@@ -214,6 +225,19 @@ fn ur5_crate_has_its_files_and_the_same_bytes_on_a_second_run() {
         "} tvsmc_ur5_params;",
     ] {
         assert!(header.contains(needle), "the header lacks {needle:?}");
+    }
+    // UR5: 6 joints, 8 (64 + 64·6 + 4·36) bytes (asserted by the crate when it compiles).
+    assert!(header.contains("#define TVSMC_UR5_CONTROLLER_SIZE 4736\n"));
+    let hpp = std::fs::read_to_string(out.join("include/tvsmc_ur5_controller.hpp")).unwrap();
+    for needle in [
+        "#include \"tvsmc_ur5_controller.h\"\n",
+        "namespace tvsmc_ur5 {\n",
+        "using real = double;\n",
+        "    fault_not_finite = TVSMC_UR5_FAULT_NOT_FINITE, ///< ",
+        "        alignas(TVSMC_UR5_CONTROLLER_ALIGN) unsigned char bytes[TVSMC_UR5_CONTROLLER_SIZE];\n",
+        "    Status step(double t, const Joints &q, const Joints &qd, Joints &tau,\n",
+    ] {
+        assert!(hpp.contains(needle), "the C++ wrapper lacks {needle:?}");
     }
     // src/controller.rs: the config's law (discrete, measured rates, the URDF's limits).
     let controller = std::fs::read_to_string(out.join(CONTROLLER_FILE)).unwrap();
@@ -459,10 +483,11 @@ fn cargo_test(dir: &Path, name: &str) -> (bool, String) {
 }
 
 /// The crate's C ABI from C and C++ (issue 24): its header compiles as C99 and C++17 with every
-/// warning an error, and `tests/c/selfcheck.c`, linked with the static library that
-/// [`cargo_test`] built, replays `tvsmc serve`'s ticks through it (exit 0: every τ and σ within
-/// the self-check's tolerance, a NaN faults with τ = 0 until reset, a NULL and short memory are
-/// refused).
+/// warning an error, and `tests/c/selfcheck.c` and `tests/c/selfcheck.cpp` (through the C++17
+/// wrapper `include/<crate>.hpp`, its faults and refused params too), linked with the static
+/// library that [`cargo_test`] built, replay `tvsmc serve`'s ticks through it (exit 0: every τ
+/// and σ within the self-check's tolerance, a NaN faults with τ = 0 until reset, a NULL and short
+/// memory are refused).
 fn c_selfcheck(dir: &Path, name: &str, krate: &str) {
     let exe = std::env::current_exe().unwrap();
     let target = exe.ancestors().nth(2).unwrap().join("generate-cli-crates");
@@ -511,6 +536,26 @@ fn c_selfcheck(dir: &Path, name: &str, krate: &str) {
     let (ok, text) = run(&mut Command::new(&bin));
     assert!(ok, "the C self-check failed:\n{text}");
     assert!(text.contains("40 ticks, worst error"), "{text}");
+    // The C++17 wrapper: the same ticks through `Controller::step`, its faults and refusals.
+    let bin = target.join(format!("{name}-selfcheck-cpp"));
+    let (ok, text) = run(Command::new("c++")
+        .args([
+            "-std=c++17",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-I",
+        ])
+        .arg(&include)
+        .arg(dir.join(SELFCHECK_CPP))
+        .arg(&lib)
+        .args(["-lm", "-lpthread", "-ldl", "-o"])
+        .arg(&bin));
+    assert!(ok, "tests/c/selfcheck.cpp:\n{text}");
+    let (ok, text) = run(&mut Command::new(&bin));
+    assert!(ok, "the C++ self-check failed:\n{text}");
+    assert!(text.contains("C++: 40 ticks, worst error"), "{text}");
 }
 
 /// The code lines of a lib.rs (comments left out).

@@ -324,14 +324,12 @@ fn robot_crate(
         let text = tvsmc_codegen::emit::format_file(&capi::capi_rs(&surface))
             .map_err(|e| CliError::Check(format!("{} does not parse: {e}", capi::CAPI_FILE)))?;
         files.push((capi::CAPI_FILE.into(), text));
-        files.push((
-            capi::header_path(&package.replace('-', "_")),
-            capi::header(&surface),
-        ));
-        files.push((
-            capi::SELFCHECK_C.into(),
-            capi::selfcheck_c(&surface, &ticks),
-        ));
+        let krate = package.replace('-', "_");
+        files.push((capi::header_path(&krate), capi::header(&surface)));
+        files.push((capi::wrapper_path(&krate), capi::wrapper(&surface)));
+        files.push((capi::TICKS_H.into(), capi::ticks_h(&surface, &ticks)));
+        files.push((capi::SELFCHECK_C.into(), capi::selfcheck_c(&surface)));
+        files.push((capi::SELFCHECK_CPP.into(), capi::selfcheck_cpp(&surface)));
     }
     Ok(files)
 }
