@@ -1,0 +1,111 @@
+/* Time per tvsmc_panda_step over 10^6 calls on a pinned thread (examples/c, docs/c.md).
+ *
+ * The controller replays the 40 ticks `tvsmc serve` recorded (tests/c/ticks.h of the crate),
+ * reset untimed after each 40, so every timed call is an ok tick of the real law (a faulted
+ * step would be a shorter path: the program fails if one is not ok). Each call is timed alone
+ * with clock_gettime(CLOCK_MONOTONIC) (vDSO: no system call); the timer's own cost, measured the
+ * same way around nothing, is printed and not subtracted. Prints key=value lines:
+ * p50, p99, p99.9, max (ns), max/p50, and how many calls took over 3 p50. Build with
+ * -DREAL=float for an f32 crate.
+ *     bench_step [calls] [cpu] [fifo]   (default 1000000, the last CPU; fifo: SCHED_FIFO 50,
+ *                                        as a real-time loop runs, if allowed)
+ */
+#define _GNU_SOURCE
+#include "tvsmc_panda_controller.h"
+#include "ticks.h"
+
+#include <sched.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifndef REAL
+#define REAL double
+#endif
+#ifndef LABEL
+#define LABEL "f64"
+#endif
+
+static _Alignas(TVSMC_PANDA_CONTROLLER_ALIGN) unsigned char mem[TVSMC_PANDA_CONTROLLER_SIZE];
+
+static long long now_ns(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
+
+static int by_value(const void *a, const void *b) {
+    long long x = *(const long long *)a, y = *(const long long *)b;
+    return (x > y) - (x < y);
+}
+
+/* The q-quantile of the sorted v (nearest rank). */
+static long long quantile(const long long *v, long n, double q) {
+    long k = (long)(q * (double)n);
+    return v[k < n ? k : n - 1];
+}
+
+int main(int argc, char **argv) {
+    long calls = argc > 1 ? atol(argv[1]) : 1000000L;
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    int cpu = argc > 2 ? atoi(argv[2]) : (int)(cpus - 1);
+    long long *ns = malloc((size_t)calls * sizeof *ns), overhead[1000];
+    REAL tau[TVSMC_PANDA_N], sigma[TVSMC_PANDA_N];
+    volatile REAL sink = 0;
+    cpu_set_t set;
+    long k, bad = 0;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+        perror("sched_setaffinity");
+        return 1;
+    }
+    if (argc > 3) {
+        struct sched_param sp;
+        sp.sched_priority = 50;
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+            perror("sched_setscheduler");
+            return 1;
+        }
+    }
+    if (!ns || tvsmc_panda_init(mem, sizeof mem, NULL) != TVSMC_PANDA_OK) return 1;
+    for (k = 0; k < 1000; k++) {
+        long long t0 = now_ns();
+        overhead[k] = now_ns() - t0;
+    }
+    qsort(overhead, 1000, sizeof *overhead, by_value);
+    /* Warm-up: 10^4 calls untimed. */
+    for (k = -10000; k < calls; k++) {
+        const tvsmc_panda_tick *x = &TVSMC_PANDA_TICKS[(k + 10000) % TVSMC_PANDA_TICK_COUNT];
+        const REAL *qd = x->has_qd ? x->qd : NULL;
+        long long t0, t1;
+        int s;
+        if (x == &TVSMC_PANDA_TICKS[0]) tvsmc_panda_reset(mem, NULL);
+        t0 = now_ns();
+        s = tvsmc_panda_step(mem, x->t, x->q, qd, tau, sigma);
+        t1 = now_ns();
+        sink += tau[0];
+        if (s != TVSMC_PANDA_OK) bad++;
+        if (k >= 0) ns[k] = t1 - t0;
+    }
+    if (bad) {
+        fprintf(stderr, "%ld ticks not ok\n", bad);
+        return 1;
+    }
+    qsort(ns, (size_t)calls, sizeof *ns, by_value);
+    {
+        long long p50 = quantile(ns, calls, 0.5), max = ns[calls - 1];
+        long over = 0;
+        for (k = 0; k < calls; k++) over += ns[k] > 3 * p50;
+        printf("c_step_" LABEL "_calls=%ld\nc_step_" LABEL "_cpu=%d\n", calls, cpu);
+        printf("c_step_" LABEL "_p50_ns=%lld\nc_step_" LABEL "_p99_ns=%lld\n", p50, quantile(ns, calls, 0.99));
+        printf("c_step_" LABEL "_p999_ns=%lld\nc_step_" LABEL "_max_ns=%lld\n", quantile(ns, calls, 0.999), max);
+        printf("c_step_" LABEL "_max_over_p50=%.2f\n", (double)max / (double)p50);
+        printf("c_step_" LABEL "_over_3p50=%ld\n", over);
+        printf("c_step_" LABEL "_sched=%s\n", argc > 3 ? "fifo" : "other");
+        printf("c_step_" LABEL "_timer_p50_ns=%lld\n", quantile(overhead, 1000, 0.5));
+    }
+    free(ns);
+    return 0;
+}
