@@ -34,8 +34,20 @@ pyo3::create_exception!(
      `reset()` clears it."
 );
 
+mod runs;
+
 fn value_error(msg: impl Into<String>) -> PyErr {
     PyValueError::new_err(msg.into())
+}
+
+/// The `config` argument: a `tvsmc.Config`, else `TypeError`.
+fn config_arg<'a, 'py>(config: &'a Bound<'py, PyAny>) -> PyResult<&'a Bound<'py, PyConfig>> {
+    config.cast::<PyConfig>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "config: expected a tvsmc.Config, got {}",
+            type_name(config)
+        ))
+    })
 }
 
 /// Emits a Python `UserWarning` (the CLI's `warning: …` lines).
@@ -472,6 +484,19 @@ impl PyConfig {
         self.apply(key, &path, None)
     }
 
+    /// The directory relative paths in the config (`[robot] urdf`) are resolved from.
+    #[getter]
+    fn base_dir(&self) -> PyResult<PathBuf> {
+        Ok(self.lock()?.dir.clone())
+    }
+
+    /// Pickled as its text and base directory (`Config.from_toml(text, base_dir)`).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, PathBuf))> {
+        let state = self.lock()?;
+        let from_toml = py.get_type::<PyConfig>().getattr("from_toml")?;
+        Ok((from_toml, (state.text.clone(), state.dir.clone())))
+    }
+
     /// An independent copy.
     fn copy(&self) -> PyResult<Self> {
         Ok(PyConfig {
@@ -646,6 +671,9 @@ struct ControllerState {
     sigma: Vec<f64>,
     /// The status word of the last answer (`serve --status`).
     status: &'static str,
+    /// The time of the last answered tick since construction or `reset()` (its gains are the
+    /// session's).
+    last_t: Option<f64>,
 }
 
 /// The controller of a config, as `tvsmc serve` runs it (docs/python.md).
@@ -702,6 +730,7 @@ impl PyController {
                 qd: vec![0.0; n],
                 sigma: vec![0.0; n],
                 status: "ok",
+                last_t: None,
             }),
             n,
             joint_names: names,
@@ -741,6 +770,7 @@ impl PyController {
         s.session.reset();
         s.sigma.fill(0.0);
         s.status = "ok";
+        s.last_t = None;
         Ok(())
     }
 
@@ -779,7 +809,10 @@ impl PyController {
         let qd = has_rates.then_some(&s.qd[..]);
         let result = s.session.step(s.source.as_ref(), t, &s.q, qd);
         let (answer, status) = match result {
-            Ok(()) => (s.session.answer(), "ok"),
+            Ok(()) => {
+                s.last_t = Some(t);
+                (s.session.answer(), "ok")
+            }
             Err(f) => {
                 let kind = f.fault().kind.name();
                 match s.session.fault_answer() {
@@ -812,6 +845,28 @@ impl PyController {
         };
         s.status = status;
         Ok(tau)
+    }
+
+    /// The gains of the last tick that answered (`t`, and `xs` (2n,), `us` (n,), `A` (2n, 2n),
+    /// `B` (2n, n), `T` (2n, 2n), `D` (n, 2n), `Lambda` (n, n), float64 copies), as
+    /// `tvsmc.gains(config, [t])` gives them; None before the first answer (and after `reset()`).
+    #[getter]
+    fn gains<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let s = self.lock()?;
+        let Some(t) = s.last_t else {
+            return Ok(None);
+        };
+        let g = s.session.gains();
+        let (n, m) = s.source.dims();
+        let out = PyDict::new(py);
+        out.set_item("t", t)?;
+        let mut values = g.values();
+        for (name, shape) in gain_shapes(n, m) {
+            let size: usize = shape.iter().product();
+            let v: Vec<f64> = values.by_ref().take(size).collect();
+            out.set_item(name, PyArray1::from_vec(py, v).reshape(shape)?)?;
+        }
+        Ok(Some(out))
     }
 
     /// σ of the last answer ((n,) float64; zeros before the first tick and for a fault's
@@ -918,21 +973,26 @@ fn gains<'py>(
         Ok(cols)
     });
     let cols = table.map_err(PyRuntimeError::new_err)?;
-    let shapes: [(&str, Vec<usize>); 7] = [
-        ("xs", vec![k, n]),
-        ("us", vec![k, m]),
-        ("A", vec![k, n, n]),
-        ("B", vec![k, n, m]),
-        ("T", vec![k, n, n]),
-        ("D", vec![k, m, n]),
-        ("Lambda", vec![k, m, m]),
-    ];
     let out = PyDict::new(py);
     out.set_item("t", PyArray1::from_vec(py, times))?;
-    for ((name, shape), col) in shapes.into_iter().zip(cols) {
+    for ((name, shape), col) in gain_shapes(n, m).into_iter().zip(cols) {
+        let shape: Vec<usize> = std::iter::once(k).chain(shape).collect();
         out.set_item(name, PyArray1::from_vec(py, col).reshape(shape)?)?;
     }
     Ok(out)
+}
+
+/// The gains' names and shapes (n states, m inputs), in the order of [`Gains::values`].
+fn gain_shapes(n: usize, m: usize) -> [(&'static str, Vec<usize>); 7] {
+    [
+        ("xs", vec![n]),
+        ("us", vec![m]),
+        ("A", vec![n, n]),
+        ("B", vec![n, m]),
+        ("T", vec![n, n]),
+        ("D", vec![m, n]),
+        ("Lambda", vec![m, m]),
+    ]
 }
 
 #[pymodule]
@@ -940,6 +1000,11 @@ fn _tvsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyConfig>()?;
     m.add_class::<PyController>()?;
     m.add_function(wrap_pyfunction!(gains, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::check, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::_simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::_study_run, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::_study_local, m)?)?;
+    m.add_function(wrap_pyfunction!(runs::_study_report, m)?)?;
     m.add("FaultError", m.py().get_type::<FaultError>())?;
     Ok(())
 }

@@ -220,3 +220,31 @@ def test_constructor_errors(panda):
         tvsmc.Controller(panda, path="fast")
     with pytest.raises(TypeError, match="config: expected a tvsmc.Config"):
         tvsmc.Controller("configs/s1-pp-csmc.toml")
+
+
+def test_gains_of_the_last_tick_equal_tvsmc_gains(panda):
+    ctl = tvsmc.Controller(panda)
+    assert ctl.gains is None
+    t, q, qd = measurements(panda, ticks=3)
+    for k in range(3):
+        ctl.compute(t[k], q[k], qd[k])
+    g = ctl.gains
+    want = tvsmc.gains(panda, [t[2]])
+    assert g["t"] == t[2]
+    for name in ["xs", "us", "A", "B", "T", "D", "Lambda"]:
+        assert g[name].shape == want[name].shape[1:] and g[name].dtype == np.float64
+        np.testing.assert_array_equal(g[name], want[name][0], err_msg=name)
+    g["A"][0, 0] = 99.0  # a copy: the controller's state is not touched
+    assert ctl.gains["A"][0, 0] == want["A"][0, 0, 0]
+    ctl.reset()
+    assert ctl.gains is None
+
+
+def test_config_pickles():
+    import pickle
+
+    cfg = tvsmc.Config.from_file("configs/panda-joint-sine.toml")
+    cfg["sliding.law"] = "discrete"
+    copy = pickle.loads(pickle.dumps(cfg))
+    assert copy.to_toml() == cfg.to_toml() and copy.base_dir == cfg.base_dir
+    assert copy["sliding.law"] == "discrete" and copy.n_joints == 7

@@ -6,19 +6,27 @@ The native module (``tvsmc._tvsmc``, Rust through PyO3) gives:
   ``Config.from_file(path)``, ``Config.for_robot(urdf, tip)`` (the text of
   ``tvsmc config --robot URDF --tip TIP``), ``Config.from_toml(text)``, ``Config.default()``,
   ``to_toml()``, and dict-like access by dotted key, ``cfg["sliding.law"] = "discrete"``,
-  validated with the CLI's messages (``ValueError`` naming the key).
+  validated with the CLI's messages (``ValueError`` naming the key); picklable.
 - :class:`Controller` -- the controller of ``tvsmc serve`` stepped in-process:
-  ``compute(t, q, qd=None, out=None) -> tau``, ``sigma``, ``reset()``; the same numbers as
-  ``serve`` for the same input.
+  ``compute(t, q, qd=None, out=None) -> tau``, ``sigma``, ``gains`` (the last tick's, as
+  arrays), ``reset()``; the same numbers as ``serve`` for the same input.
 - :func:`gains` -- x*, u*, A, B, T, D and Lambda along the reference at given times, as
   ``tvsmc gains`` computes them, as arrays shaped ``(len(times), ...)``.
+- :func:`simulate` -- one run, as ``tvsmc simulate``: the columns of ``trajectory.csv`` as
+  arrays and the summary.
+- :func:`check` -- what ``tvsmc check`` measures: mu, the STEP-1 margin, the residual of
+  identity (26), cond(M), cond(R), cond(T), each with its time.
+- :func:`study` -- the robustness study of ``tvsmc study``, its runs fanned out by any
+  ``concurrent.futures.Executor`` (a process pool, a Dask cluster), the same bytes whatever
+  the executor.
 - :class:`FaultError` -- a ``ValueError``: a tick the controller's supervisor refused.
 
 Only the numeric gain path is available so far (``path="numeric"``); docs/python.md in the
 repository lists what is not done yet.
 """
 
-from ._tvsmc import Config, Controller, FaultError, gains
+from ._runs import simulate, study
+from ._tvsmc import Config, Controller, FaultError, check, gains
 
-__all__ = ["Config", "Controller", "FaultError", "gains"]
+__all__ = ["Config", "Controller", "FaultError", "check", "gains", "simulate", "study"]
 __version__ = "0.1.0"

@@ -1,7 +1,7 @@
 """Type stubs of the native module (hand-written; docs/python.md)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Union
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -44,6 +44,10 @@ class Config:
     def get(self, key: str, default: Any = None) -> Any: ...
     def keys(self) -> List[str]: ...
     def copy(self) -> "Config": ...
+    @property
+    def base_dir(self) -> str:
+        """The directory relative paths in the config (``[robot] urdf``) are resolved from."""
+    def __reduce__(self) -> Tuple[Any, Tuple[str, str]]: ...
 
 class Controller:
     """The controller of a config, as ``tvsmc serve`` runs it."""
@@ -69,9 +73,52 @@ class Controller:
     def status(self) -> str: ...
     @property
     def fault(self) -> Optional[str]: ...
+    @property
+    def gains(self) -> Optional[Dict[str, Any]]:
+        """The gains of the last tick that answered, as ``tvsmc.gains(config, [t])`` gives them
+        without the leading axis: ``t`` (float), ``xs`` (2n,), ``us`` (n,), ``A`` (2n, 2n),
+        ``B`` (2n, n), ``T`` (2n, 2n), ``D`` (n, 2n), ``Lambda`` (n, n) (float64 copies);
+        None before the first answer and after ``reset()``."""
 
 def gains(
     config: Config,
     times: Union[npt.NDArray[np.float64], Sequence[float], float],
     path: _GainPath = "numeric",
 ) -> Dict[str, npt.NDArray[np.float64]]: ...
+
+class CheckReport(TypedDict):
+    """What ``tvsmc check`` measures (each worst value with the time ``<name>_t`` where it is)."""
+
+    samples: int
+    over: str
+    mu: List[int]
+    margin: float
+    margin_t: float
+    residual: float
+    residual_t: float
+    cond_M: float
+    cond_M_t: float
+    cond_R: float
+    cond_R_t: float
+    cond_T: float
+    cond_T_t: float
+    ok: bool
+    failure: Optional[str]
+
+def check(config: Config, samples: Optional[int] = None) -> CheckReport:
+    """STEP 1 along the reference (``mu``, the smallest STEP-1 ``margin``), the largest relative
+    ``residual`` of identity (26), the largest ``cond_M``, ``cond_R``, ``cond_T``, each with its
+    time, at ``samples`` times (default: 1000 over the arm's period, 101 over a robot's
+    horizon), as ``tvsmc check [--samples N]``; ``ok``/``failure``: the CLI's verdict (its
+    message when a bound is exceeded). The GIL is released."""
+
+# The pieces of tvsmc.simulate and tvsmc.study (tvsmc/_runs.py).
+def _simulate(config: Config, path: _GainPath = "numeric") -> Tuple[Dict[str, npt.NDArray[np.float64]], str]: ...
+
+_Metrics = Tuple[float, float, float, float, float, int, bool]
+
+def _study_run(text: str, base_dir: _Path, seed: int, run: int) -> List[_Metrics]: ...
+def _study_local(text: str, base_dir: _Path, seed: int, runs: int) -> List[List[_Metrics]]: ...
+def _study_report(
+    text: str, base_dir: _Path, seed: int, results: Sequence[Sequence[_Metrics]]
+) -> Tuple[str, str, str]: ...

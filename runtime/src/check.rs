@@ -4,7 +4,7 @@
 //! and Ṫ). The CLI prints the [`Report`] and judges it against [`IDENTITY_TOL`] and
 //! [`COND_LIMIT`].
 
-use crate::config::{Config, RobotConfig};
+use crate::config::{Config, RobotConfig, RunConfig};
 use crate::gains::GainError;
 use crate::numeric_source::NumericSource;
 use tvsmc_core::linalg::condition_number;
@@ -21,6 +21,9 @@ pub enum CheckError {
     /// STEP 1 or the gains failed at a sample.
     #[error(transparent)]
     Method(#[from] MethodError),
+    /// Too few samples for the config (`tvsmc check --samples`; the CLI exits 2).
+    #[error("--samples: {samples} is too few, at least {least} (a robot's horizon is sampled at both ends)")]
+    Samples { samples: usize, least: usize },
     /// STEP 1 gives another μ at a later sample.
     #[error(
         "at t = {t} s STEP 1 gives μ = {mu:?}, but μ = {at0:?} at t = 0: the structure changes"
@@ -70,6 +73,66 @@ pub struct Report {
     /// Smallest STEP-1 margin (relative residual of a kept column of U_c).
     pub margin: Worst,
     pub samples: usize,
+}
+
+impl Report {
+    /// `tvsmc check`'s verdict: the message of the first bound exceeded (conditioning of R, T,
+    /// then M, past [`COND_LIMIT`]; then the residual of (26) past [`IDENTITY_TOL`]), or `Ok`.
+    pub fn verdict(&self) -> Result<(), String> {
+        // Conditioning first: an ill-conditioned R or T is the cause of a large residual of
+        // (26); R (whose blocks are M⁻¹) is named before M, which it inherits.
+        for (name, w) in [("R", self.cond_r), ("T", self.cond_t), ("M", self.cond_m)] {
+            if w.value.is_nan() || w.value > COND_LIMIT {
+                let singular = if w.value.is_infinite() {
+                    " (numerically singular)"
+                } else {
+                    ""
+                };
+                return Err(format!(
+                    "cond({name}) = {:.3e}{singular} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
+                    w.value, w.t
+                ));
+            }
+        }
+        if self.residual.value.is_nan() || self.residual.value > IDENTITY_TOL {
+            return Err(format!(
+                "identity (26) residual {:.3e} at t = {} s exceeds {IDENTITY_TOL:e}",
+                self.residual.value, self.residual.t
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What `tvsmc check --config C [--samples N]` measures, on a config of either kind: the arm at
+/// `samples` (default [`SAMPLES`], ≥ 1) times over one period of its circle, a robot at
+/// `samples` (default [`ROBOT_SAMPLES`], ≥ 2) times over its horizon; with the text of what was
+/// sampled (`over one period (2 s)`). The arm's trajectory is expected checked over a lap.
+pub fn measure_config(
+    config: &RunConfig,
+    samples: Option<usize>,
+) -> Result<(Report, String), CheckError> {
+    let least = if matches!(config, RunConfig::Robot(_)) {
+        2
+    } else {
+        1
+    };
+    if let Some(n) = samples.filter(|n| *n < least) {
+        return Err(CheckError::Samples { samples: n, least });
+    }
+    Ok(match config {
+        RunConfig::Arm(c) => (
+            measure_at(c, samples.unwrap_or(SAMPLES))?,
+            format!("over one period ({} s)", c.trajectory.period),
+        ),
+        RunConfig::Robot(c) => (
+            measure_robot_at(c, samples.unwrap_or(ROBOT_SAMPLES))?,
+            format!(
+                "over the horizon [0, {} s] (simulation.duration), both ends included",
+                c.horizon()
+            ),
+        ),
+    })
 }
 
 /// Runs the checks on the numeric path (which carries R and Ṫ) over one period, at

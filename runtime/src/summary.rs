@@ -314,6 +314,15 @@ fn run_columns(m: &Metrics) -> [(&'static str, &'static str, f64); 12] {
     ]
 }
 
+/// The `summary.csv` that `tvsmc simulate` writes for the run `result` of `config`: the arm's
+/// one row of [`summary_csv`], a robot's [`run_csv`].
+pub fn simulate_csv(config: &crate::config::RunConfig, result: &RunResult, m: &Metrics) -> String {
+    match config {
+        crate::config::RunConfig::Arm(_) => summary_csv(&[(result.name.clone(), m.clone())]),
+        crate::config::RunConfig::Robot(_) => run_csv(result, m),
+    }
+}
+
 /// A robot's `summary.csv`: one run, with a block of columns per joint (module docs).
 pub fn run_csv(result: &RunResult, m: &Metrics) -> String {
     let cols = run_columns(m);

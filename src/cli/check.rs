@@ -5,53 +5,29 @@
 use super::setup::load_any;
 use super::CliError;
 use std::path::Path;
-use tvsmc_runtime::check::{
-    measure_at, measure_robot_at, CheckError, Report, COND_LIMIT, IDENTITY_TOL, ROBOT_SAMPLES,
-    SAMPLES,
-};
-use tvsmc_runtime::config::RunConfig;
+use tvsmc_runtime::check::{measure_config, CheckError, Report, IDENTITY_TOL};
 
 impl From<CheckError> for CliError {
     fn from(e: CheckError) -> Self {
         match e {
             CheckError::Source(e) => CliError::Source(e),
             CheckError::Method(e) => CliError::Method(e),
+            e @ CheckError::Samples { .. } => CliError::Usage(e.to_string()),
             e @ CheckError::StructureChanges { .. } => CliError::Check(e.to_string()),
         }
     }
 }
 
-/// `tvsmc check [--config C] [--samples N]` (default N: [`SAMPLES`] over the arm's period,
-/// [`ROBOT_SAMPLES`] over a robot's horizon).
+/// `tvsmc check [--config C] [--samples N]` (default N:
+/// [`SAMPLES`](tvsmc_runtime::check::SAMPLES) over the arm's period,
+/// [`ROBOT_SAMPLES`](tvsmc_runtime::check::ROBOT_SAMPLES) over a robot's horizon).
 pub fn run(config: Option<&Path>, samples: Option<usize>) -> Result<(), CliError> {
     let config = load_any(config)?;
-    let least = if matches!(config, RunConfig::Robot(_)) {
-        2
-    } else {
-        1
-    };
-    if let Some(n) = samples.filter(|n| *n < least) {
-        return Err(CliError::Usage(format!(
-            "--samples: {n} is too few, at least {least} (a robot's horizon is sampled at both ends)"
-        )));
-    }
-    let (r, over) = match config {
-        RunConfig::Arm(c) => (
-            measure_at(&c, samples.unwrap_or(SAMPLES))?,
-            format!("over one period ({} s)", c.trajectory.period),
-        ),
-        RunConfig::Robot(c) => (
-            measure_robot_at(&c, samples.unwrap_or(ROBOT_SAMPLES))?,
-            format!(
-                "over the horizon [0, {} s] (simulation.duration), both ends included",
-                c.horizon()
-            ),
-        ),
-    };
+    let (r, over) = measure_config(&config, samples)?;
     report(&r, &over)
 }
 
-/// Prints `r` and fails past a bound.
+/// Prints `r` and fails past a bound ([`Report::verdict`]).
 fn report(r: &Report, over: &str) -> Result<(), CliError> {
     println!("samples            {} {over}", r.samples);
     println!("mu                 {:?}", r.mu);
@@ -72,27 +48,7 @@ fn report(r: &Report, over: &str) -> Result<(), CliError> {
         "cond(T)            {:.3e} (largest, at t = {} s)",
         r.cond_t.value, r.cond_t.t
     );
-    // Conditioning first: an ill-conditioned R or T is the cause of a large residual of (26);
-    // R (whose blocks are M⁻¹) is named before M, which it inherits.
-    for (name, w) in [("R", r.cond_r), ("T", r.cond_t), ("M", r.cond_m)] {
-        if w.value.is_nan() || w.value > COND_LIMIT {
-            let singular = if w.value.is_infinite() {
-                " (numerically singular)"
-            } else {
-                ""
-            };
-            return Err(CliError::Check(format!(
-                "cond({name}) = {:.3e}{singular} at t = {} s exceeds {COND_LIMIT:e}: controllability is numerically lost",
-                w.value, w.t
-            )));
-        }
-    }
-    if r.residual.value.is_nan() || r.residual.value > IDENTITY_TOL {
-        return Err(CliError::Check(format!(
-            "identity (26) residual {:.3e} at t = {} s exceeds {IDENTITY_TOL:e}",
-            r.residual.value, r.residual.t
-        )));
-    }
+    r.verdict().map_err(CliError::Check)?;
     println!("ok");
     Ok(())
 }

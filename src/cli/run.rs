@@ -13,8 +13,7 @@ use tvsmc_runtime::law::Precision;
 use tvsmc_runtime::metrics::{self, Metrics, TRANSIENT_S};
 use tvsmc_runtime::output::{write_robot_run, write_run};
 use tvsmc_runtime::run::arm::simulate_with;
-use tvsmc_runtime::run::robot::simulate as simulate_robot;
-use tvsmc_runtime::run::{RunError, RunResult};
+use tvsmc_runtime::run::{simulate_config, RunError, RunResult};
 use tvsmc_runtime::scenarios::SCENARIOS;
 use tvsmc_runtime::{plot, summary};
 
@@ -117,8 +116,9 @@ pub fn simulate_cmd(
     path: Option<PathKind>,
     precision: Precision,
 ) -> Result<(), CliError> {
-    let config = match load_run(config)? {
-        RunConfig::Arm(c) => *c,
+    let run = load_run(config)?;
+    let config = match &run {
+        RunConfig::Arm(c) => c.as_ref().clone(),
         RunConfig::Robot(_) if precision == Precision::F32 => {
             return Err(CliError::Usage(
                 "--precision f32: single precision is compiled in for the paper's arm only \
@@ -126,7 +126,7 @@ pub fn simulate_cmd(
                     .into(),
             ))
         }
-        RunConfig::Robot(c) => return simulate_robot_cmd(&c, out, path),
+        RunConfig::Robot(c) => return simulate_robot_cmd(&run, c, out, path),
     };
     let path = path_of(&config, path);
     if (precision, path) == (Precision::F32, PathKind::Numeric) {
@@ -158,21 +158,18 @@ pub fn simulate_cmd(
     Ok(())
 }
 
-/// `tvsmc simulate` for a URDF robot (numeric path): DIR/trajectory.csv, summary.csv,
+/// `tvsmc simulate` for a URDF robot (`run` is `config`): DIR/trajectory.csv, summary.csv,
 /// summary.md and the figures ([`write_robot_run`]), the summary printed.
 fn simulate_robot_cmd(
+    run: &RunConfig,
     config: &RobotConfig,
     out: &Path,
     path: Option<PathKind>,
 ) -> Result<(), CliError> {
     let name = &config.run.spec.name;
     let gains = robot_gain_source(config, path)?;
-    let mut law = config
-        .law()
-        .map_err(|e| CliError::simulation(name, RunError::from(e)))?;
     prepare_dir(out)?;
-    let result = simulate_robot(&config.run, gains.as_ref(), law.as_mut())
-        .map_err(|e| CliError::simulation(name, e))?;
+    let result = simulate_config(run, gains.as_ref()).map_err(|e| CliError::simulation(name, e))?;
     let metrics = write_robot_run(out, &result)?;
     print!("{}", summary::run_text(&result, &metrics));
     println!("wrote {}", out.display());

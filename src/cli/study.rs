@@ -1,5 +1,5 @@
 //! `tvsmc study --config C [--runs N] [--seed S] [--out DIR]`: the Monte Carlo robustness study
-//! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Draw`] (seeded by
+//! of issue 14 on the paper's arm or a URDF robot. Every run draws a [`Draw`](tvsmc_runtime::study::draw::Draw) (seeded by
 //! `--seed` and the run index, so the results do not depend on the thread count) and simulates
 //! every law of [`entries`] on it ([`Base::run`]); the runs are spread over the cores (rayon), a progress bar
 //! shows on a terminal, and Ctrl-C stops starting new runs: the finished ones are written.
@@ -17,9 +17,8 @@ use std::sync::Arc;
 use tvsmc_runtime::config::{Config, GainPath, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
-use tvsmc_runtime::study::draw::Draw;
 use tvsmc_runtime::study::report::{check_out, write_study, ReportError, Study, StudyRun};
-use tvsmc_runtime::study::run::{entries, Base};
+use tvsmc_runtime::study::run::{entries, law_names, study_run, Base};
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;
@@ -47,21 +46,16 @@ pub fn study_runs(
     stop: &AtomicBool,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<StudyRun>, CliError> {
-    let entries = entries(target);
     let results: Vec<Option<StudyRun>> = (0..runs)
         .into_par_iter()
         .map(|i| {
             if stop.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let draw = Draw::for_run(seed, i, target.links(), target.ranges());
-            let metrics = entries
-                .iter()
-                .map(|&(law, sensing, _)| target.run(&draw, (law, sensing), gains))
-                .collect::<Result<Vec<_>, _>>()
+            let run = study_run(target, gains, seed, i)
                 .map_err(|e| CliError::simulation(target.name(), e))?;
             progress();
-            Ok(Some(StudyRun { draw, metrics }))
+            Ok(Some(run))
         })
         .collect::<Result<_, CliError>>()?;
     Ok(results.into_iter().flatten().collect())
@@ -82,15 +76,11 @@ pub fn study(
     };
     let finished = study_runs(target, gains, runs, seed, stop, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let laws = entries(target)
-        .into_iter()
-        .map(|(_, _, name)| name)
-        .collect();
     Ok(Study::new(
         seed,
         runs,
         target.ranges().clone(),
-        laws,
+        law_names(target),
         finished,
     )?)
 }

@@ -174,6 +174,23 @@ pub(crate) fn tick_time(k: usize, tc: f64) -> f64 {
 
 pub use crate::control::friction_feedforward;
 
+/// The run of a config of either kind with its own law (f64) and the gains from `gains`: what
+/// `tvsmc simulate --config C` simulates (the arm validated first, [`arm::simulate_with`]; a
+/// robot by [`robot::simulate`]), and what the Python package's `simulate` calls.
+///
+/// # Panics
+/// When `gains` is not sized for the config's plant (2n, n).
+pub fn simulate_config(
+    config: &crate::config::RunConfig,
+    gains: &dyn GainSource,
+) -> Result<RunResult, RunError> {
+    use crate::config::RunConfig;
+    match config {
+        RunConfig::Arm(c) => arm::simulate_with(c, gains, c.law()?.as_mut()),
+        RunConfig::Robot(c) => robot::simulate(&c.run, gains, c.law()?.as_mut()),
+    }
+}
+
 /// The first non-finite value of `v`, named `prefix{i}{suffix}` with i from 1.
 pub(crate) fn check_finite(t: f64, v: &[f64], prefix: &str, suffix: &str) -> Result<(), RunError> {
     match v.iter().position(|x| !x.is_finite()) {

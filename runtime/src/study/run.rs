@@ -23,7 +23,7 @@
 //! (named `<law>+eso` in the reports), so the study reports both sensings ([`entries`]).
 
 use super::draw::Draw;
-use super::report::RunMetrics;
+use super::report::{RunMetrics, StudyRun};
 use crate::config::estimator::{EstimatorKind, EstimatorSection};
 use crate::config::study::Ranges;
 use crate::config::{Config, LawKind, RobotConfig};
@@ -68,6 +68,32 @@ pub fn entries(base: Base<'_>) -> Vec<(LawKind, Sensing, String)> {
         .filter(|_| base.observes())
         .map(|&(law, name)| (law, Sensing::Observer, format!("{name}+eso")));
     measured.chain(observer).collect()
+}
+
+/// The names of [`entries`], in report order: the study's laws.
+pub fn law_names(base: Base<'_>) -> Vec<String> {
+    entries(base).into_iter().map(|(_, _, name)| name).collect()
+}
+
+/// Run `run` of a study seeded by `seed` on `base`: its [`Draw`] and every law of [`entries`]
+/// simulated on it with the gains `gains` ([`Base::run`]). A pure function of its arguments, so
+/// a study's runs can be computed in any order, on any thread or process (`tvsmc study`'s rayon
+/// loop, the Python package's executors) and give the same bytes.
+///
+/// # Errors
+/// A config or law that cannot be built (a diverged run is not an error: its metrics say so).
+pub fn study_run(
+    base: Base<'_>,
+    gains: &dyn GainSource,
+    seed: u64,
+    run: usize,
+) -> Result<StudyRun, RunError> {
+    let draw = Draw::for_run(seed, run, base.links(), base.ranges());
+    let metrics = entries(base)
+        .iter()
+        .map(|&(law, sensing, _)| base.run(&draw, (law, sensing), gains))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(StudyRun { draw, metrics })
 }
 
 /// What a study runs on: the paper's arm or a URDF robot, from its config.
