@@ -67,8 +67,8 @@ class Pipe:
 
 
 def run(a, cfg, model, ref, effort, controller):
-    """The loop of mujoco_cosim.py; returns the errors, the torque's variation and the loop's
-    wall time (s)."""
+    """The loop of mujoco_cosim.py; returns the errors over t >= 2 s, the torque's variation,
+    the loop's wall time (s) and every tick's torque."""
     data = mujoco.MjData(model)
     n = model.nv
     tip_id = model.body(cfg["robot.tip"]).id
@@ -76,7 +76,7 @@ def run(a, cfg, model, ref, effort, controller):
     data.qvel[:] = ref["xs"][0, n:]
     mujoco.mj_forward(model, data)
     substeps = int(round(1e-3 / model.opt.timestep))
-    q_err, tip_err, tv = [], [], 0.0
+    q_err, tip_err, tv, taus = [], [], 0.0, []
     kin = mujoco.MjData(model)
     q_prev = quantize(data.qpos.copy(), a.counts)
     tau_prev, held = None, np.zeros(n)
@@ -89,6 +89,7 @@ def run(a, cfg, model, ref, effort, controller):
         if t >= 2.0 and tau_prev is not None:
             tv += np.abs(tau - tau_prev).sum()
         tau_prev = tau
+        taus.append(tau)
         if a.delay:
             tau, held = held, tau
         d = a.disturbance * (0.02 * effort * (t >= 2.0) + 0.01 * effort * np.sin(np.pi * t))
@@ -102,17 +103,21 @@ def run(a, cfg, model, ref, effort, controller):
             mujoco.mj_step(model, data)
     elapsed = time.perf_counter() - start
     controller.close()
-    return np.array(q_err), np.array(tip_err), tv, elapsed
+    return np.array(q_err), np.array(tip_err), tv, elapsed, np.array(taus)
 
 
-def report(label, a, q_err, tip_err, tv, elapsed, ticks):
+def report(label, a, q_err, tip_err, tv, elapsed, taus):
+    ticks = len(taus)
+    print(f"[{label}] control loop {elapsed:.2f} s, {1e6 * elapsed / ticks:.1f} us per tick")
+    if len(q_err) == 0:
+        print(f"[{label}] no errors measured: the run ends before t = 2 s")
+        return
     print(f"[{label}] joint error RMS {np.sqrt((q_err ** 2).mean()):.3e} rad, "
           f"max {np.abs(q_err).max():.3e} rad")
     print(f"[{label}] tip error RMS {np.sqrt((tip_err ** 2).mean()):.4f} mm, "
           f"max {tip_err.max():.4f} mm")
     print(f"[{label}] torque total variation {tv / (a.duration - 2.0):.1f} N m/s "
           f"(summed over joints)")
-    print(f"[{label}] control loop {elapsed:.2f} s, {1e6 * elapsed / ticks:.1f} us per tick")
 
 
 def main():
@@ -145,13 +150,12 @@ def main():
     model = load_model(urdf, cfg["robot.tip"], a.payload, friction, armature)
     effort = urdf_effort(urdf, [model.joint(i).name for i in range(model.njnt)])
     ref = tvsmc.gains(cfg, np.round(np.arange(0.0, a.duration + 5e-4, 1e-3), 12))
-    ticks = len(ref["t"])
 
     print(f"robot {urdf.name} (n = {model.nv}), {a.duration} s, payload {a.payload} kg, "
           f"Coulomb friction {friction} N m, armature {armature}, disturbance ×{a.disturbance}, "
           f"encoder {a.counts or 'exact'}, rates {a.rates}, delay {a.delay}, law {a.law or 'config'}")
     inproc = run(a, cfg, model, ref, effort, InProcess(cfg))
-    report("in-process", a, *inproc, ticks)
+    report("in-process", a, *inproc)
     if a.compare_pipe:
         path = pathlib.Path(a.config)
         if a.law:  # the edited copy, beside the original so that its relative paths hold
@@ -162,10 +166,10 @@ def main():
         finally:
             if a.law:
                 path.unlink()
-        report("serve pipe", a, *piped, ticks)
-        same = np.array_equal(inproc[0], piped[0])
+        report("serve pipe", a, *piped)
+        diff = np.abs(inproc[4] - piped[4]).max()
         print(f"speed-up of the control loop: {piped[3] / inproc[3]:.2f}x "
-              f"(joint errors {'identical' if same else 'differ by up to %.1e rad' % np.abs(inproc[0] - piped[0]).max()})")
+              f"(torques {'identical' if diff == 0 else f'differ by up to {diff:.1e} N m'})")
 
 
 if __name__ == "__main__":

@@ -64,6 +64,11 @@ def test_study_errors(study_config):
         tvsmc.study(study_config, 1, 1, executor=object())
     with pytest.raises(NotImplementedError):
         tvsmc.study(study_config, 1, 1, path="generated")
+    # The worker's function refuses what it is sent with the CLI's messages.
+    with pytest.raises(ValueError, match="`sliding.etta`: unknown key `etta`; did you mean `eta`"):
+        tvsmc._runs._study_run(("[sliding]\netta = 1\n", ".", SEED, 0))
+    with pytest.raises(ValueError, match="run: -1 is not a run index"):
+        tvsmc._runs._study_run((study_config.to_toml(), ".", SEED, -1))
     # Results of the wrong shape (not from `_study_run`) are refused by the report.
     with pytest.raises(ValueError, match="results"):
         tvsmc._tvsmc._study_report(study_config.to_toml(), ".", 1, [[(0.0,) * 5 + (0, False)]])
