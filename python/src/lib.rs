@@ -698,12 +698,7 @@ impl PyController {
     #[new]
     #[pyo3(signature = (config, path = "numeric"))]
     fn new(config: &Bound<'_, PyAny>, path: &str) -> PyResult<Self> {
-        let config = config.cast::<PyConfig>().map_err(|_| {
-            PyTypeError::new_err(format!(
-                "config: expected a tvsmc.Config, got {}",
-                type_name(config)
-            ))
-        })?;
+        let config = config_arg(config)?;
         check_path(path)?;
         let run = config.get().run()?;
         let source = numeric_source(&run)?;
@@ -944,12 +939,7 @@ fn gains<'py>(
     times: &Bound<'py, PyAny>,
     path: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let config = config.cast::<PyConfig>().map_err(|_| {
-        PyTypeError::new_err(format!(
-            "config: expected a tvsmc.Config, got {}",
-            type_name(config)
-        ))
-    })?;
+    let config = config_arg(config)?;
     check_path(path)?;
     let times = read_times(times)?;
     let run = config.get().run()?;

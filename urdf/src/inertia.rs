@@ -181,11 +181,11 @@ mod tests {
         assert!(check(1.0, &diag(0.0, 1.0, 1.0)).is_ok(), "a thin rod");
         // A rod whose axial moment came out of a CAD export as rounding (issue 25's sweep):
         // −10⁻²² against a trace of 0.02 kg·m² is far inside 10⁻⁹ of it.
+        assert!(check(0.3, &diag(-1e-22, 0.01, 0.01)).is_ok(), "a 10⁻²² rod");
         assert!(
-            check(0.3, &diag(-1e-22, 0.01, 0.01)).is_ok(),
-            "a 10⁻²² rod"
+            check(0.3, &diag(-1e-9, 0.01, 0.01)).is_err(),
+            "not rounding"
         );
-        assert!(check(0.3, &diag(-1e-9, 0.01, 0.01)).is_err(), "not rounding");
         assert!(
             check(1.0, &diag(1.0, 1.0, 2.0 * (1.0 + 1e-10))).is_ok(),
             "round-off"
