@@ -524,38 +524,37 @@ fn c_selfcheck(dir: &Path, name: &str, krate: &str) {
         .arg(&include)
         .arg(&cpp));
     assert!(ok, "the header in C++17:\n{text}");
-    let bin = target.join(format!("{name}-selfcheck"));
-    let (ok, text) = run(Command::new("cc")
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-I"])
-        .arg(&include)
-        .arg(dir.join("tests/c/selfcheck.c"))
-        .arg(&lib)
-        .args(["-lm", "-lpthread", "-ldl", "-o"])
-        .arg(&bin));
-    assert!(ok, "tests/c/selfcheck.c:\n{text}");
-    let (ok, text) = run(&mut Command::new(&bin));
-    assert!(ok, "the C self-check failed:\n{text}");
-    assert!(text.contains("40 ticks, worst error"), "{text}");
-    // The C++17 wrapper: the same ticks through `Controller::step`, its faults and refusals.
-    let bin = target.join(format!("{name}-selfcheck-cpp"));
-    let (ok, text) = run(Command::new("c++")
-        .args([
+    // The C self-check, then the same ticks through the C++17 wrapper's `Controller::step`, its
+    // faults and refusals: each compiled with every warning an error, linked, run.
+    for (compiler, std, source, bin, says) in [
+        (
+            "cc",
+            "-std=c99",
+            SELFCHECK_C,
+            "selfcheck",
+            "40 ticks, worst error",
+        ),
+        (
+            "c++",
             "-std=c++17",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            "-I",
-        ])
-        .arg(&include)
-        .arg(dir.join(SELFCHECK_CPP))
-        .arg(&lib)
-        .args(["-lm", "-lpthread", "-ldl", "-o"])
-        .arg(&bin));
-    assert!(ok, "tests/c/selfcheck.cpp:\n{text}");
-    let (ok, text) = run(&mut Command::new(&bin));
-    assert!(ok, "the C++ self-check failed:\n{text}");
-    assert!(text.contains("C++: 40 ticks, worst error"), "{text}");
+            SELFCHECK_CPP,
+            "selfcheck-cpp",
+            "C++: 40 ticks, worst error",
+        ),
+    ] {
+        let bin = target.join(format!("{name}-{bin}"));
+        let (ok, text) = run(Command::new(compiler)
+            .args([std, "-Wall", "-Wextra", "-Werror", "-pedantic", "-I"])
+            .arg(&include)
+            .arg(dir.join(source))
+            .arg(&lib)
+            .args(["-lm", "-lpthread", "-ldl", "-o"])
+            .arg(&bin));
+        assert!(ok, "{source}:\n{text}");
+        let (ok, text) = run(&mut Command::new(&bin));
+        assert!(ok, "{source} failed:\n{text}");
+        assert!(text.contains(says), "{text}");
+    }
 }
 
 /// The code lines of a lib.rs (comments left out).

@@ -383,6 +383,18 @@ pub fn condition_number(a: &Mat<f64>) -> f64 {
     }
 }
 
+/// The smallest and the largest eigenvalue of the symmetric part of a finite f64 matrix, each
+/// with the index of its eigenvector's largest entry in magnitude (the coordinate it is mostly
+/// along), from nalgebra's symmetric eigendecomposition (f64 analysis for reports and defaults,
+/// not traced).
+pub fn symmetric_extremes(a: &Mat<f64>) -> [(f64, usize); 2] {
+    let n = a.rows;
+    let sym = nalgebra::DMatrix::from_fn(n, n, |i, j| 0.5 * (a.get(i, j) + a.get(j, i)));
+    let eig = sym.symmetric_eigen();
+    let along = |k: usize| (eig.eigenvalues[k], eig.eigenvectors.column(k).iamax());
+    [along(eig.eigenvalues.imin()), along(eig.eigenvalues.imax())]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

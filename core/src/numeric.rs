@@ -244,17 +244,6 @@ pub fn mass_matrix_at<P: Mechanical<f64>, R: JointReference<f64>>(
     plant.mass_matrix(&q)
 }
 
-/// The smallest eigenvalue of the symmetric part of a finite M and the index of the largest
-/// component of its eigenvector (f64 analysis, for reports).
-pub fn smallest_eigenvalue(m: &Mat<f64>) -> (f64, usize) {
-    let k = m.rows();
-    let sym = nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (m.get(i, j) + m.get(j, i)));
-    let eig = sym.symmetric_eigen();
-    let low = eig.eigenvalues.imin();
-    let along = eig.eigenvectors.column(low).iamax();
-    (eig.eigenvalues[low], along)
-}
-
 /// M(q*(t)) must be positive definite (f = (q̇, M⁻¹(u − h)), B = [0; M⁻¹]): checked by its
 /// Cholesky factor, the failure naming t, M's smallest eigenvalue and the joint along which it
 /// lies.
@@ -275,7 +264,7 @@ pub fn check_mass_matrix<P: Mechanical<f64>, R: JointReference<f64>>(
         .cholesky()
         .is_none()
     {
-        let (smallest, along) = smallest_eigenvalue(&m);
+        let [(smallest, along), _] = crate::linalg::symmetric_extremes(&m);
         return Err(MethodError::MassMatrix {
             t,
             smallest,
@@ -369,9 +358,7 @@ pub fn probe_structure<P: Mechanical<f64>, R: JointReference<f64>>(
     t0: f64,
     idx: Indices,
 ) -> Result<Structure, MethodError> {
-    // The general rows: the shortest jets that determine them. A probe that fails at a length
-    // fails at every length that runs as the same jets, so the next probe is past them.
-    let past = |len: usize| supported_len(len).unwrap_or(len) + 2;
+    // The general rows: the shortest jets that determine them.
     let mut jet_len = 3;
     let (order, structural) = loop {
         if let Some(found) = dispatch!(jet_len, probe_inverse(plant, reference, t0, &idx.mu))? {
@@ -387,10 +374,7 @@ pub fn probe_structure<P: Mechanical<f64>, R: JointReference<f64>>(
         RowsMethod::Inverse
     };
     if structural {
-        jet_len = 3;
-        while !dispatch!(jet_len, probe_mass(plant, reference, t0, &idx.mu))? {
-            jet_len = past(jet_len);
-        }
+        jet_len = mass_jet_len(plant, reference, t0, &idx.mu)?;
     }
     Ok(Structure {
         mu: idx.mu,
@@ -402,7 +386,29 @@ pub fn probe_structure<P: Mechanical<f64>, R: JointReference<f64>>(
     })
 }
 
-/// The structure of a mechanical plant from jets of length 3, when μ = (2, …, 2) and the
+/// The jet length to probe after `len` failed: a probe that fails at a length fails at every
+/// length that runs as the same jets ([`supported_len`]), so the next one is past them.
+fn past(len: usize) -> usize {
+    supported_len(len).unwrap_or(len) + 2
+}
+
+/// The shortest jets with which the mechanical rows and linearization determine every output
+/// (3 for a serial chain: θ* to order 2).
+fn mass_jet_len<P: Mechanical<f64>, R: JointReference<f64>>(
+    plant: &P,
+    reference: &R,
+    t0: f64,
+    mu: &[usize],
+) -> Result<usize, MethodError> {
+    let mut jet_len = 3;
+    while !dispatch!(jet_len, probe_mass(plant, reference, t0, mu))? {
+        jet_len = past(jet_len);
+    }
+    Ok(jet_len)
+}
+
+/// The structure of a mechanical plant from jets of length 5 ([`MECHANICAL_JET_LEN`]), when
+/// μ = (2, …, 2) and the
 /// rows [M_i(q*), 0] ([`mass_rows`]) are the rows μ1+…+μi of R⁻¹ at `t0`: checked as
 /// [M_i, 0] R = e_{2i}ᵀ entry by entry, to 10⁻¹⁰ of Σ_j |M_ij R_jc| (no inverse formed, no
 /// probe of the general rows on long jets). `None` when either fails.
@@ -433,10 +439,7 @@ pub fn mechanical_structure<P: Mechanical<f64>, R: JointReference<f64>>(
     if !rows.iter().enumerate().all(is_row_of_inverse) {
         return None;
     }
-    let mut jet_len = 3;
-    while !dispatch!(jet_len, probe_mass(plant, reference, t0, &idx.mu)).ok()? {
-        jet_len = supported_len(jet_len).unwrap_or(jet_len) + 2;
-    }
+    let jet_len = mass_jet_len(plant, reference, t0, &idx.mu).ok()?;
     Some(Structure {
         mu: idx.mu.clone(),
         margin: idx.margin,

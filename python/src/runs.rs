@@ -11,8 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyInt};
 use std::cell::RefCell;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use tvsmc_runtime::check::{measure_config, CheckError};
 use tvsmc_runtime::config::RunConfig;
 use tvsmc_runtime::gains::GainSource;
@@ -22,7 +22,7 @@ use tvsmc_runtime::study::draw::Draw;
 use tvsmc_runtime::study::report::{
     runs_csv, summary_csv, winners_csv, RunMetrics, Study, StudyRun,
 };
-use tvsmc_runtime::study::run::{law_names, study_run, Base};
+use tvsmc_runtime::study::run::{law_names, study_run, study_runs, Base};
 use tvsmc_runtime::summary::simulate_csv;
 
 /// The scenario's name of `run` (the CLI's prefix of a run's errors).
@@ -242,10 +242,8 @@ pub fn _study_run(
     Ok(r.metrics.iter().map(to_tuple).collect())
 }
 
-/// One run's metrics, or why it could not be run.
-type RunOutcome = Result<Vec<Metrics>, RunError>;
-
-/// Runs 0 … runs − 1 of the study on this machine's cores (threads, the GIL released).
+/// Runs 0 … runs − 1 of the study on this machine's cores (the runtime's rayon loop, as `tvsmc
+/// study` runs it; the GIL released).
 #[pyfunction]
 pub fn _study_local(
     py: Python<'_>,
@@ -257,51 +255,14 @@ pub fn _study_local(
     let seed = seed_of(seed)?;
     let p = prepare(&text, &base_dir)?;
     let (config, source) = (&p.0, p.1.as_ref());
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |n| n.get())
-        .min(runs.max(1));
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<RunOutcome>>> = Mutex::new(vec![None; runs]);
-    py.detach(|| {
-        std::thread::scope(|s| {
-            for _ in 0..threads {
-                s.spawn(|| loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= runs {
-                        break;
-                    }
-                    let r = study_run(base(config), source, seed, i)
-                        .map(|r| r.metrics.iter().map(to_tuple).collect());
-                    let failed = r.is_err();
-                    if let Ok(mut v) = results.lock() {
-                        v[i] = Some(r);
-                    }
-                    if failed {
-                        // Start no more runs: the first error (by index) is reported.
-                        next.store(runs, Ordering::Relaxed);
-                    }
-                });
-            }
-        })
-    });
-    let results = results
-        .into_inner()
-        .map_err(|_| PyRuntimeError::new_err("a study thread panicked"))?;
-    let mut out = Vec::with_capacity(runs);
-    for r in results {
-        match r {
-            Some(Ok(m)) => out.push(m),
-            Some(Err(e)) => return Err(run_error(config, e)),
-            None => {
-                // Not started because an earlier-finishing run failed: report that one.
-                continue;
-            }
-        }
-    }
-    if out.len() != runs {
-        return Err(PyRuntimeError::new_err("a study run did not finish"));
-    }
-    Ok(out)
+    let stop = AtomicBool::new(false);
+    let finished = py
+        .detach(|| study_runs(base(config), source, runs, seed, &stop, &|| {}))
+        .map_err(|e| run_error(config, e))?;
+    Ok(finished
+        .iter()
+        .map(|r| r.metrics.iter().map(to_tuple).collect())
+        .collect())
 }
 
 /// The study's tables from every run's metrics (run i at index i): the text of `runs.csv`,

@@ -9,7 +9,6 @@
 use super::setup::load_run;
 use super::CliError;
 use crate::generated::{GeneratedRobotSource, GeneratedSource};
-use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -18,7 +17,7 @@ use tvsmc_runtime::config::{Config, GainPath, RobotConfig, RunConfig};
 use tvsmc_runtime::gains::GainSource;
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::study::report::{check_out, write_study, ReportError, Study, StudyRun};
-use tvsmc_runtime::study::run::{entries, law_names, study_run, Base};
+use tvsmc_runtime::study::run::{self as run, entries, law_names, Base};
 
 /// Default `--runs`.
 pub const DEFAULT_RUNS: usize = 100;
@@ -36,8 +35,7 @@ impl From<ReportError> for CliError {
     }
 }
 
-/// The study's finished runs, in run order (fewer than `runs` when `stop` was set).
-/// `progress` is called once per finished run.
+/// [`tvsmc_runtime::study::run::study_runs`] with the CLI's error (naming the scenario).
 pub fn study_runs(
     target: Base<'_>,
     gains: &(dyn GainSource + Sync),
@@ -46,19 +44,8 @@ pub fn study_runs(
     stop: &AtomicBool,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<StudyRun>, CliError> {
-    let results: Vec<Option<StudyRun>> = (0..runs)
-        .into_par_iter()
-        .map(|i| {
-            if stop.load(Ordering::Relaxed) {
-                return Ok(None);
-            }
-            let run = study_run(target, gains, seed, i)
-                .map_err(|e| CliError::simulation(target.name(), e))?;
-            progress();
-            Ok(Some(run))
-        })
-        .collect::<Result<_, CliError>>()?;
-    Ok(results.into_iter().flatten().collect())
+    run::study_runs(target, gains, runs, seed, stop, progress)
+        .map_err(|e| CliError::simulation(target.name(), e))
 }
 
 /// The study as a [`Study`] (N runs of every law), without writing anything.

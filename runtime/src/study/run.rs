@@ -33,6 +33,8 @@ use crate::metrics::{compute, TRANSIENT_S};
 use crate::run::arm::{simulate_realistic, Realism};
 use crate::run::robot::{simulate_measured, RobotRun};
 use crate::run::{RunError, RunResult};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The laws a study compares, with their names in the reports: the tvsmc laws on the pole
 /// placement, then the baselines (`crate::baseline`).
@@ -94,6 +96,34 @@ pub fn study_run(
         .map(|&(law, sensing, _)| base.run(&draw, (law, sensing), gains))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(StudyRun { draw, metrics })
+}
+
+/// Runs 0 … runs − 1 of the study over the cores (rayon), in run order; fewer when `stop` is set
+/// (the runs not started are left out). `progress` is called once per finished run. What
+/// `tvsmc study` and the Python package's local study run.
+///
+/// # Errors
+/// The first failing run's [`study_run`] error.
+pub fn study_runs(
+    base: Base<'_>,
+    gains: &(dyn GainSource + Sync),
+    runs: usize,
+    seed: u64,
+    stop: &AtomicBool,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<StudyRun>, RunError> {
+    let results: Vec<Option<StudyRun>> = (0..runs)
+        .into_par_iter()
+        .map(|i| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let run = study_run(base, gains, seed, i)?;
+            progress();
+            Ok(Some(run))
+        })
+        .collect::<Result<_, RunError>>()?;
+    Ok(results.into_iter().flatten().collect())
 }
 
 /// What a study runs on: the paper's arm or a URDF robot, from its config.

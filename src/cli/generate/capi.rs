@@ -59,79 +59,52 @@ pub fn prefix(package: &str) -> String {
         .replace('-', "_")
 }
 
-/// Status codes: (Rust constant, C macro suffix, value, message). Negative: the caller's errors;
-/// positive: the supervisor's faults ([`tvsmc_controller::FaultKind`]), latched until reset.
-const STATUS: [(&str, &str, i32, &str); 14] = [
-    ("OK", "OK", 0, "ok"),
-    ("ERR_NULL", "ERR_NULL", -1, "a required pointer is NULL"),
+/// Status codes: (name, the Rust constant's and the C macro's suffix; value; message).
+/// Negative: the caller's errors; positive: the supervisor's faults
+/// ([`tvsmc_controller::FaultKind`]), latched until reset.
+const STATUS: [(&str, i32, &str); 14] = [
+    ("OK", 0, "ok"),
+    ("ERR_NULL", -1, "a required pointer is NULL"),
     (
-        "ERR_MEMORY",
         "ERR_MEMORY",
         -2,
         "the controller memory is too small or misaligned (controller_size, controller_align)",
     ),
+    ("ERR_HANDLE", -3, "not a controller initialized by init"),
     (
-        "ERR_HANDLE",
-        "ERR_HANDLE",
-        -3,
-        "not a controller initialized by init",
-    ),
-    (
-        "ERR_PARAMS",
         "ERR_PARAMS",
         -4,
         "invalid parameters: an unknown code, or a value the law or the observer refuses",
     ),
     (
         "FAULT_NOT_FINITE",
-        "FAULT_NOT_FINITE",
         1,
         "fault: t, a position or a rate is NaN or infinite",
     ),
     (
-        "FAULT_TIME_BACKWARDS",
         "FAULT_TIME_BACKWARDS",
         2,
         "fault: t is before the last accepted tick",
     ),
     (
         "FAULT_TIME_REPEATED",
-        "FAULT_TIME_REPEATED",
         3,
         "fault: t repeats the last accepted tick",
     ),
     (
-        "FAULT_GAP",
         "FAULT_GAP",
         4,
         "fault: more than max_gap control periods since the last accepted tick",
     ),
     (
         "FAULT_ANGLE_ERROR",
-        "FAULT_ANGLE_ERROR",
         5,
         "fault: |q_i - q*_i| above max_angle_error",
     ),
+    ("FAULT_RATE", 6, "fault: |qd_i| above max_rate"),
+    ("FAULT_GAINS", 7, "fault: the gains at t are not finite"),
+    ("FAULT_OUTPUT", 8, "fault: the law's output is not finite"),
     (
-        "FAULT_RATE",
-        "FAULT_RATE",
-        6,
-        "fault: |qd_i| above max_rate",
-    ),
-    (
-        "FAULT_GAINS",
-        "FAULT_GAINS",
-        7,
-        "fault: the gains at t are not finite",
-    ),
-    (
-        "FAULT_OUTPUT",
-        "FAULT_OUTPUT",
-        8,
-        "fault: the law's output is not finite",
-    ),
-    (
-        "FAULT_NO_RATES",
         "FAULT_NO_RATES",
         9,
         "fault: no rates given (qd NULL) and no observer configured",
@@ -313,7 +286,7 @@ pub fn capi_rs(s: &Surface) -> String {
         let _ = writeln!(fields_rs, "    /// {comment}\n    pub {name}: {t},");
     }
     let mut status_rs = String::new();
-    for (name, _, value, message) in STATUS {
+    for (name, value, message) in STATUS {
         let _ = writeln!(
             status_rs,
             "/// {}.\npub const {name}: c_int = {value};",
@@ -321,7 +294,7 @@ pub fn capi_rs(s: &Surface) -> String {
         );
     }
     let mut strerror = String::new();
-    for (name, _, _, message) in STATUS {
+    for (name, _, message) in STATUS {
         let _ = writeln!(strerror, "        {name} => c\"{message}\",");
     }
     let (inertia_to, inertia_from) = match s.inertia {
@@ -857,7 +830,7 @@ pub fn header(s: &Surface) -> String {
          * (latched until {p}_reset). */\n",
         names.join(", ")
     );
-    for (_, name, value, message) in STATUS {
+    for (name, value, message) in STATUS {
         let _ = writeln!(h, "#define {up}_{name} {value} /* {message} */");
     }
     let _ = write!(
@@ -1030,7 +1003,7 @@ pub fn wrapper(s: &Surface) -> String {
     let p = prefix(s.package);
     let up = p.to_uppercase();
     let mut statuses = String::new();
-    for (_, name, _, message) in STATUS {
+    for (name, _, message) in STATUS {
         let _ = writeln!(
             statuses,
             "    {} = {up}_{name}, ///< {message}",

@@ -6,7 +6,7 @@ use super::*;
 use crate::config::estimator::{EstimatorKind, EstimatorSection};
 use crate::measurement::Estimation;
 use tvsmc_core::jet::Jet;
-use tvsmc_core::linalg::{Ldlt, Mat};
+use tvsmc_core::linalg::{symmetric_extremes, Ldlt, Mat};
 use tvsmc_core::reference::JointReference;
 
 /// The position range assumed for a joint without both limits, as a half-range: π rad (a turn)
@@ -168,11 +168,9 @@ pub fn viscous_rate(plant: &ChainSpec, reference: &JointTrajectory, horizon: f64
                 s.set(i, j, root[i] * col[i]);
             }
         }
-        let (rate, v) = largest_eigen(&s);
+        let [_, (rate, joint)] = symmetric_extremes(&s);
+        let rate = rate.max(0.0);
         if rate > worst.rate {
-            let joint = (0..n)
-                .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
-                .unwrap_or(0);
             worst = ViscousRate {
                 rate,
                 time: t,
@@ -181,18 +179,6 @@ pub fn viscous_rate(plant: &ChainSpec, reference: &JointTrajectory, horizon: f64
         }
     }
     worst
-}
-
-/// The largest eigenvalue of the symmetric matrix `s` and its eigenvector (nalgebra's
-/// symmetric eigendecomposition; f64 analysis for a default, not traced).
-fn largest_eigen(s: &Mat<f64>) -> (f64, Vec<f64>) {
-    let n = s.rows();
-    let eig = nalgebra::DMatrix::from_fn(n, n, |i, j| s.get(i, j)).symmetric_eigen();
-    let i = eig.eigenvalues.imax();
-    (
-        eig.eigenvalues[i].max(0.0),
-        eig.eigenvectors.column(i).iter().copied().collect(),
-    )
 }
 
 /// Where the reference needs more torque than the limit allows: the design model's u*_i(t) =
