@@ -407,7 +407,7 @@ fn mass_jet_len<P: Mechanical<f64>, R: JointReference<f64>>(
     Ok(jet_len)
 }
 
-/// The structure of a mechanical plant from jets of length 5 ([`MECHANICAL_JET_LEN`]), when
+/// The structure of a mechanical plant from jets of length 5 (`MECHANICAL_JET_LEN`), when
 /// μ = (2, …, 2) and the
 /// rows [M_i(q*), 0] ([`mass_rows`]) are the rows μ1+…+μi of R⁻¹ at `t0`: checked as
 /// [M_i, 0] R = e_{2i}ᵀ entry by entry, to 10⁻¹⁰ of Σ_j |M_ij R_jc| (no inverse formed, no
