@@ -175,7 +175,7 @@ fn generated_robot_functions_do_not_allocate() {
 #[test]
 fn the_tracker_does_not_allocate_per_tick() {
     use tvsmc_controller::{
-        Actuation, AnyLaw, At, Discretization, LawParams, ObserverParams, Tracker,
+        Actuation, AnyLaw, At, Discretization, LawParams, ObserverParams, Reaching, Tracker,
     };
     let c = Config::default();
     let source = GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).unwrap();
@@ -201,6 +201,7 @@ fn the_tracker_does_not_allocate_per_tick() {
             sample_period: 0.01,
             residual_gain: 0.25,
             discretization: Discretization::Implicit,
+            reaching: Reaching::Integral,
         },
     ];
     let actuation = Actuation {

@@ -576,8 +576,9 @@ fn a_stiff_gram_scale_finger_gets_a_short_step_and_simulates() {
 /// A 12-joint chain (issue 25): `config --robot` with its defaults, then `check` (identity (26)
 /// and the conditioning at every sample), `gains` and a 0.5 s `simulate` run on the numeric path;
 /// before the closed-form STEP 1 they stopped at "jets of length 49 are not supported". The run
-/// uses the continuous law: the default super-twisting law diverges on this chain's light
-/// joints about its spine (|q̇_6| past 50 rad/s at 0.24 s), an open part of issue 25.
+/// is the default super-twisting law's; with direct reaching (`[sliding] reaching = "direct"`)
+/// it diverges on this chain's light joints about its spine (|q̇_6| past 50 rad/s at 0.24 s),
+/// which integral reaching (the default) removes.
 #[test]
 fn a_chain_of_12_joints_runs_every_command() {
     let tmp = temp("chain12");
@@ -586,11 +587,8 @@ fn a_chain_of_12_joints_runs_every_command() {
     let o = tvsmc(&["config", "--robot", s(&urdf), "--tip", "end"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let config = tmp.0.join("chain12.toml");
-    let text = o
-        .stdout
-        .replacen("duration = 20.0", "duration = 0.5", 1)
-        .replacen("law = \"super_twisting\"", "law = \"continuous\"", 1);
-    assert_eq!(text.len() + 5, o.stdout.len(), "the defaults moved");
+    let text = o.stdout.replacen("duration = 20.0", "duration = 0.5", 1);
+    assert_eq!(text.len() + 1, o.stdout.len(), "the defaults moved");
     std::fs::write(&config, text).unwrap();
     let residual = check_passes(&config);
     assert!(residual < 1e-10, "identity (26): {residual:e}");
@@ -627,4 +625,21 @@ fn a_chain_of_12_joints_runs_every_command() {
     let o = tvsmc(&["simulate", "--config", s(&config), "--out", s(&out)]);
     assert_eq!(o.code, 0, "{}\n{}", o.stdout, o.stderr);
     assert!(out.join("trajectory.csv").exists());
+    let direct = tmp.0.join("direct.toml");
+    let text = std::fs::read_to_string(&config).unwrap();
+    let text = text.replacen("reaching = \"integral\"", "reaching = \"direct\"", 1);
+    std::fs::write(&direct, text).unwrap();
+    let o = tvsmc(&[
+        "simulate",
+        "--config",
+        s(&direct),
+        "--out",
+        s(&tmp.0.join("d")),
+    ]);
+    assert_ne!(
+        o.code, 0,
+        "direct reaching no longer diverges: {}",
+        o.stdout
+    );
+    assert!(o.stderr.contains("diverged"), "{}", o.stderr);
 }

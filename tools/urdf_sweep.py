@@ -154,7 +154,7 @@ def main():
     strict = sum(1 for r in chains if r["strict"] == "opens")
     opened = sum(1 for r in chains if "check" in r)
     checked = sum(1 for r in chains if r.get("check") == "ok")
-    simulated = sum(1 for r in chains if r.get("simulate") == "ok")
+    simulated = sum(1 for r in chains if r.get("simulate", "").startswith("ok"))
     mimic = sum(1 for r in rows if r.get("mimic"))
     empty = sum(1 for r in rows if r["n"] == 0)
     with open(a.out, "w") as fh:

@@ -80,6 +80,8 @@ pub use float::Float;
 pub use gains::GainsView;
 pub use law::{sat, sgn, Law, LawError, Limits, Output};
 pub use pole_placement::{PolePlacement, Square};
-pub use super_twisting::{levant_gains, Discretization, SuperTwisting, SuperTwistingChannel};
+pub use super_twisting::{
+    levant_gains, Discretization, Reaching, SuperTwisting, SuperTwistingChannel,
+};
 pub use supervisor::{Bounds, Fault, FaultKind, OnFault, Quantity, Supervisor};
 pub use tracker::{Actuation, AnyLaw, At, LawParams, ObserverParams, Tick, Tracker, TrackerError};

@@ -32,6 +32,17 @@
 //!   z(k+1) = z(k) − h k2 sgn σ(k). Near σ = 0 it overshoots, and sgn σ(k) alternates: z
 //!   jumps by ±h k2 at every sample, the chattering that the continuous-time law removes.
 //!
+//! **Reaching** ([`Reaching`]). With *direct* reaching the recursion runs on σ itself, so an
+//! initial error is removed at the pace of k1, k2 (about 2 √|σ(0)| / k1), not at the pole
+//! placement's: on a plant whose linearization holds over a small region only (Kinova's wrist
+//! near a singularity, a 13-joint human arm: docs/robots.md) the nonlinear terms grow during
+//! that slow phase and the run diverges from a 0.1 rad offset. *Integral* reaching (the
+//! default; integral sliding mode, Utkin and Shi, CDC 1996) runs it on σ̃ = σ − σ_n instead,
+//! σ_n(k) = S_iᵀ Φ_i^k ω_i(0) the nominal pole-placed channel's σ from the state at the first
+//! sample after a reset: σ̃(0) = 0, on the nominal plant v = 0 exactly (the initial error
+//! decays with the pole placement's poles), and the recursion only rejects what the model did
+//! not predict. σ_n decays with A*'s poles, after which both are the same law.
+//!
 //! **Saturation** ([`Law::control_within`]): the step from σ(k) to σ(k+1) is shortened so that
 //! Δu stays within the torque limits (the discrete law's rule, `discrete::limit_reaching`), and
 //! z is not integrated at an instant where it was (conditional integration: no windup).
@@ -61,6 +72,20 @@ pub enum Discretization {
     Explicit,
 }
 
+/// Where the recursion's σ starts ([`SuperTwisting::with_reaching`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Reaching {
+    /// Integral sliding mode: the recursion runs on σ̃ = σ − σ_n, σ_n(k) = S Φ^k ω(0) the
+    /// nominal pole-placed channel's σ from the state at the reset, so σ̃(0) = 0: no reaching
+    /// phase, the initial error decays with the pole placement's poles, and the recursion only
+    /// rejects what the nominal model did not predict. σ_n decays with A*'s poles: after the
+    /// transient the law is [`Reaching::Direct`]'s.
+    #[default]
+    Integral,
+    /// The recursion runs on σ itself: σ(0) is reached at the pace of k1, k2.
+    Direct,
+}
+
 /// One channel: the discrete law's ZOH model and surface, the gains and the integrator z_i.
 #[derive(Clone, Copy, Debug)]
 pub struct SuperTwistingChannel<R> {
@@ -78,6 +103,8 @@ pub struct SuperTwistingChannel<R> {
     residual: R,
     /// Whether `predicted` holds a prediction (a sample instant has run since the reset).
     primed: bool,
+    /// ω_n(k), the nominal pole-placed channel from ω(0) with v = 0 ([`Reaching::Integral`]).
+    nominal: [R; 2],
 }
 
 impl<R: Float> SuperTwistingChannel<R> {
@@ -95,6 +122,7 @@ impl<R: Float> SuperTwistingChannel<R> {
             predicted: R::ZERO,
             residual: R::ZERO,
             primed: false,
+            nominal: [R::ZERO; 2],
         })
     }
 
@@ -166,6 +194,7 @@ pub struct SuperTwisting<C, W> {
     channels: C,
     feedback: Feedback<W>,
     discretization: Discretization,
+    reaching: Reaching,
     /// β ∈ (0, 1]: the residual cancelled is e(k) ← e(k−1) + β[σ(k) − σ̂(k) − e(k−1)].
     residual_gain: f64,
 }
@@ -178,8 +207,15 @@ impl<C, W> SuperTwisting<C, W> {
             channels,
             feedback: Feedback::new(lu),
             discretization: d,
+            reaching: Reaching::default(),
             residual_gain: 1.0,
         }
+    }
+
+    /// With the reaching `r` ([`Reaching`]; default [`Reaching::Integral`]).
+    pub fn with_reaching(mut self, r: Reaching) -> Self {
+        self.reaching = r;
+        self
     }
 
     /// With the residual filtered by β ∈ (0, 1] (default 1: the whole last residual is
@@ -313,7 +349,24 @@ impl<C, W> SuperTwisting<C, W> {
                 } else {
                     c.residual + R::from_f64(self.residual_gain) * (raw - c.residual)
                 };
-                let (next, z) = c.next(sigma, self.discretization);
+                // σ_n(k), σ_n(k+1) of the nominal channel (0 with direct reaching).
+                let (sn, sn_next) = match self.reaching {
+                    Reaching::Direct => (R::ZERO, R::ZERO),
+                    Reaching::Integral => {
+                        if !c.primed {
+                            c.nominal = w;
+                        }
+                        let (phi, _) = c.base.discretization();
+                        let n = c.nominal;
+                        c.nominal = [
+                            phi[0][0] * n[0] + phi[0][1] * n[1],
+                            phi[1][0] * n[0] + phi[1][1] * n[1],
+                        ];
+                        (c.sigma(n), c.sigma(c.nominal))
+                    }
+                };
+                let (next, z) = c.next(sigma - sn, self.discretization);
+                let next = sn_next + next;
                 // The target less what the disturbance will add again over the period; the
                 // nominal model predicts that target.
                 let e = c.residual;
@@ -377,6 +430,7 @@ where
             c.predicted = R::ZERO;
             c.residual = R::ZERO;
             c.primed = false;
+            c.nominal = [R::ZERO; 2];
         }
     }
     fn name(&self) -> &'static str {
@@ -396,10 +450,13 @@ mod tests {
     /// T = I, D = 0, Λ = 1: ω = Δx and Δu = v.
     const T_ROWS: [f64; 4] = [1.0, 0.0, 0.0, 1.0];
 
-    /// Levant's gains for L = 10 N·m/s; `k2_sign` < 0 flips k2's sign (a mutation).
+    /// Levant's gains for L = 10 N·m/s, direct reaching (the recursion's own transient);
+    /// `k2_sign` < 0 flips k2's sign (a mutation).
     fn law(k2_sign: f64, d: Discretization) -> One {
         let (k1, k2) = levant_gains(10.0);
-        let mut law = One::new(&[ALPHA], &[-0.9], &[k1], &[k2], TS, d).unwrap();
+        let mut law = One::new(&[ALPHA], &[-0.9], &[k1], &[k2], TS, d)
+            .unwrap()
+            .with_reaching(Reaching::Direct);
         law.channels[0].k2 *= k2_sign;
         law
     }
@@ -553,6 +610,34 @@ mod tests {
                 .with_residual_gain(beta)
                 .is_err());
         }
+    }
+
+    #[test]
+    fn integral_reaching_leaves_the_nominal_transient_to_the_pole_placement() {
+        let integral = || law(1.0, Discretization::Implicit).with_reaching(Reaching::Integral);
+        // Nominal plant: v = 0 at every sample (Δu = 0 to rounding), so ω follows Φ^k ω(0),
+        // the pole placement's own decay, where direct reaching steers σ at k1, k2's pace.
+        let w0 = [0.05, -0.2];
+        let trace = run(&mut integral(), w0, |_| 0.0);
+        let worst = trace.iter().fold(0.0f64, |a, r| a.max(r[1].abs()));
+        assert!(worst < 1e-12, "Δu {worst}");
+        let direct = run(&mut law(1.0, Discretization::Implicit), w0, |_| 0.0);
+        assert!(
+            direct[0][1].abs() > 0.1,
+            "direct reaching's first Δu {}",
+            direct[0][1]
+        );
+        // Under the disturbance σ stays in the band around σ_n(k) = S Φ^k ω(0), which decays;
+        // once it has, the band is direct reaching's.
+        let mut l = integral();
+        let b = band(&run(&mut l, w0, sine));
+        let b_direct = band(&run(&mut law(1.0, Discretization::Implicit), w0, sine));
+        assert!(b > 0.0 && b < 10.0 * TS * TS, "band {b}");
+        assert!((b - b_direct).abs() < 0.1 * b_direct, "{b} vs {b_direct}");
+        // A reset starts the nominal channel again from the state at the next sample.
+        l.reset();
+        let again = run(&mut l, [0.5, 1.0], |_| 0.0);
+        assert!(again.iter().all(|r| r[1].abs() < 1e-11));
     }
 
     #[test]

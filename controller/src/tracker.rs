@@ -34,7 +34,7 @@ use crate::float::Float;
 use crate::gains::GainsView;
 use crate::law::{sgn, Law, LawError, Limits, Output};
 use crate::pole_placement::{PolePlacement, Square};
-use crate::super_twisting::{Discretization, SuperTwisting, SuperTwistingChannel};
+use crate::super_twisting::{Discretization, Reaching, SuperTwisting, SuperTwistingChannel};
 use crate::supervisor::limit_torque_rate;
 pub use crate::supervisor::{Bounds, Fault, FaultKind, OnFault, Supervisor};
 
@@ -78,6 +78,8 @@ pub enum LawParams<const M: usize> {
         residual_gain: f64,
         /// Implicit (the default of a config) or explicit.
         discretization: Discretization,
+        /// Integral (the default of a config) or direct.
+        reaching: Reaching,
     },
 }
 
@@ -122,9 +124,11 @@ impl<R: Float, const M: usize> AnyLaw<R, M> {
                 sample_period,
                 residual_gain,
                 discretization,
+                reaching,
             } => AnyLaw::SuperTwisting(
                 SuperTwisting::new(alpha, &xi0, &k1, &k2, sample_period, discretization)?
-                    .with_residual_gain(residual_gain)?,
+                    .with_residual_gain(residual_gain)?
+                    .with_reaching(reaching),
             ),
         })
     }
@@ -616,6 +620,7 @@ mod tests {
         sample_period: 0.01,
         residual_gain: 0.25,
         discretization: Discretization::Implicit,
+        reaching: Reaching::Integral,
     };
 
     #[test]

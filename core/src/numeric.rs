@@ -38,7 +38,7 @@ pub enum MethodError {
     JetTooLong(usize),
     #[error("design: {0}")]
     Design(String),
-    #[error("at t = {t} s the mass matrix M(q*) is not positive definite (smallest eigenvalue {smallest:.3e}, along joint {joint} mostly): a joint that moves no mass or inertia, or a body whose inertia is not physical; end the chain before it (the tip) or check the links' masses and inertias")]
+    #[error("at t = {t} s the mass matrix M(q*) is not positive definite (smallest eigenvalue {smallest:.3e}, along joint {joint} mostly): a joint that moves no mass or inertia, or a body whose inertia is not physical; end the chain before it (the tip), give that joint a rotor inertia ([robot] armature), or check the links' masses and inertias")]
     MassMatrix {
         t: f64,
         smallest: f64,

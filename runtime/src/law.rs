@@ -18,6 +18,7 @@
 use crate::gains::Gains;
 pub use tvsmc_controller::{
     continuous, discrete, pole_placement, sat, sgn, super_twisting, Discretization, LawError,
+    Reaching,
 };
 use tvsmc_controller::{
     ContinuousChannel, DiscreteChannel, GainsView, Limits, Output, SuperTwistingChannel,

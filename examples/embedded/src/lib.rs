@@ -68,7 +68,7 @@
 
 use tvsmc_controller::{
     levant_gains, sgn, AnyLaw, Discretization, Eso, EsoChannel, GainsView, Law, LawParams,
-    ModelView, Output, Square, TrackerError,
+    ModelView, Output, Reaching, Square, TrackerError,
 };
 
 /// The paper's arm's generated controller in single precision, `generated/arm_f32.rs` as checked
@@ -111,7 +111,7 @@ pub enum Sliding {
     /// Discrete sliding mode (42)–(52) with [`Params::eta`] and [`Params::xi0`].
     Discrete,
     /// Super-twisting on the discrete law's surface ([`Params::xi0`]) and sample period, implicit,
-    /// with Levant's gains k1 = 1.5 √L_i, k2 = 1.1 L_i from `lipschitz` = L_i (N·m/s), and the
+    /// integral reaching (no reaching phase: `tvsmc_controller::Reaching`), with Levant's gains k1 = 1.5 √L_i, k2 = 1.1 L_i from `lipschitz` = L_i (N·m/s), and the
     /// cancelled residual filtered by `residual_gain` β ∈ (0, 1] (`tvsmc_controller`'s
     /// `SuperTwisting::with_residual_gain`).
     SuperTwisting {
@@ -241,6 +241,7 @@ impl Controller {
                 sample_period: ts,
                 residual_gain,
                 discretization: Discretization::Implicit,
+                reaching: Reaching::Integral,
             },
         };
         let law = AnyLaw::new(&law, &alpha)?;

@@ -2,7 +2,7 @@
 //! place that knows both the TOML schema and the laws' constructors (for the arm's config and a
 //! robot's alike).
 
-use super::{levant_gains, Config, DiscretizationKind, LawKind};
+use super::{levant_gains, Config, DiscretizationKind, LawKind, ReachingKind};
 use crate::baseline::{Baseline, BaselineKind};
 use crate::law::{
     ContinuousSmc, DiscreteSmc, Law, LawError, PolePlacement, Precision, SinglePrecision,
@@ -25,6 +25,7 @@ pub(crate) struct SlidingGains<'a> {
     pub k2: Option<&'a [f64]>,
     pub discretization: DiscretizationKind,
     pub residual_gain: f64,
+    pub reaching: ReachingKind,
 }
 
 impl SlidingGains<'_> {
@@ -54,6 +55,7 @@ impl SlidingGains<'_> {
                     sample_period: self.sample_period,
                     residual_gain: self.residual_gain,
                     discretization: self.discretization.law(),
+                    reaching: self.reaching.law(),
                 }
             }
             LawKind::ComputedTorque | LawKind::SlotineLi | LawKind::Pid => return None,
@@ -108,7 +110,8 @@ impl SlidingGains<'_> {
                         self.sample_period,
                         self.discretization.law(),
                     )?
-                    .with_residual_gain(self.residual_gain)?,
+                    .with_residual_gain(self.residual_gain)?
+                    .with_reaching(self.reaching.law()),
                 )
             }
             (Precision::F32, LawKind::SuperTwisting) => {
@@ -121,7 +124,8 @@ impl SlidingGains<'_> {
                         self.sample_period,
                         self.discretization.law(),
                     )?
-                    .with_residual_gain(self.residual_gain)?,
+                    .with_residual_gain(self.residual_gain)?
+                    .with_reaching(self.reaching.law()),
                 ))
             }
             (Precision::F32, LawKind::None) => Box::new(SinglePrecision::new(
@@ -175,6 +179,7 @@ impl Config {
             k2: s.k2.as_ref().map(|k| k.as_slice()),
             discretization: s.discretization,
             residual_gain: s.residual_gain,
+            reaching: s.reaching,
         }
     }
 

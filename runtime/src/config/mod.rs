@@ -214,6 +214,8 @@ pub struct SlidingSection {
     pub discretization: DiscretizationKind,
     /// Super-twisting: β ∈ (0, 1] of the filtered prediction residual it cancels.
     pub residual_gain: f64,
+    /// Super-twisting: where its recursion's σ starts.
+    pub reaching: ReachingKind,
     /// The discrete and super-twisting laws shorten their reaching step to the torque limits.
     pub saturation_aware: bool,
 }
@@ -236,6 +238,28 @@ impl DiscretizationKind {
         match self {
             DiscretizationKind::Implicit => crate::law::Discretization::Implicit,
             DiscretizationKind::Explicit => crate::law::Discretization::Explicit,
+        }
+    }
+}
+
+/// `[sliding] reaching` of the super-twisting law ([`tvsmc_controller::Reaching`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReachingKind {
+    /// Integral sliding mode: the recursion runs on σ less the nominal pole-placed channel's σ
+    /// from the initial state; no reaching phase.
+    #[default]
+    Integral,
+    /// The recursion runs on σ: σ(0) is reached at the pace of k1, k2.
+    Direct,
+}
+
+impl ReachingKind {
+    /// The controller's reaching.
+    pub fn law(self) -> crate::law::Reaching {
+        match self {
+            ReachingKind::Integral => crate::law::Reaching::Integral,
+            ReachingKind::Direct => crate::law::Reaching::Direct,
         }
     }
 }
@@ -460,6 +484,7 @@ impl Default for SlidingSection {
             k2: None,
             discretization: DiscretizationKind::Implicit,
             residual_gain: DEFAULT_RESIDUAL_GAIN,
+            reaching: ReachingKind::Integral,
             saturation_aware: false,
         }
     }
@@ -635,6 +660,7 @@ lipschitz = [10.0, 10.0]    # super-twisting: bound L on the disturbance's rate 
 # k2 = [11.0, 11.0]         # super-twisting gain, N m/s (default Levant's 1.1 L)
 discretization = "implicit" # super-twisting: "implicit" (backward Euler, no chattering from Ts) or "explicit"
 residual_gain = 0.25        # super-twisting: beta in (0, 1] filtering the disturbance it cancels (1: all of the last period's, |sigma| <= L Ts^2)
+reaching = "integral"       # super-twisting: "integral" (on sigma less the nominal loop's from x(0): no reaching phase) or "direct"
 saturation_aware = false    # discrete, super-twisting: shorten the reaching step to the torque limit (no windup)
 
 [feedforward]

@@ -191,6 +191,12 @@ fn fields(s: &Surface) -> Vec<(&'static str, &'static str, usize, &'static str)>
             "super-twisting: 0 implicit, 1 explicit",
         ),
         (
+            "reaching",
+            "int",
+            0,
+            "super-twisting: 0 integral (no reaching phase), 1 direct",
+        ),
+        (
             "observer",
             "int",
             0,
@@ -343,7 +349,7 @@ const TEMPLATE_RS: &str = r#"//! The C ABI of [`Controller`], declared by `@HEAD
 #![allow(unsafe_code)] // the C boundary: raw pointers, checked before use
 
 use crate::controller::{
-    reference_jets, Actuation, Bounds, Controller, Discretization, LawParams, ObserverParams,
+    reference_jets, Actuation, Bounds, Controller, Discretization, LawParams, ObserverParams, Reaching,
     OnFault, Params, DEFAULT_PARAMS, N,
 };
 use core::ffi::{c_char, c_int, c_void};
@@ -418,6 +424,7 @@ impl CParams {
             sample_period: 0.0,
             residual_gain: 0.0,
             discretization: 0,
+            reaching: 0,
             observer: 0,
             bandwidth: zero,
             observer_period: 0.0,
@@ -462,12 +469,17 @@ impl CParams {
                 sample_period,
                 residual_gain,
                 discretization,
+                reaching,
             } => {
                 (c.law, c.xi0, c.k1, c.k2) = (LAW_SUPER_TWISTING, xi0, k1, k2);
                 (c.sample_period, c.residual_gain) = (sample_period, residual_gain);
                 c.discretization = match discretization {
                     Discretization::Implicit => 0,
                     Discretization::Explicit => 1,
+                };
+                c.reaching = match reaching {
+                    Reaching::Integral => 0,
+                    Reaching::Direct => 1,
                 };
             }
         }
@@ -513,6 +525,11 @@ impl CParams {
                 discretization: match c.discretization {
                     0 => Discretization::Implicit,
                     1 => Discretization::Explicit,
+                    _ => return None,
+                },
+                reaching: match c.reaching {
+                    0 => Reaching::Integral,
+                    1 => Reaching::Direct,
                     _ => return None,
                 },
             },

@@ -15,7 +15,7 @@ use tvsmc_codegen::builder::GenerationInfo;
 use tvsmc_codegen::chain::Inertials;
 use tvsmc_codegen::Precision;
 use tvsmc_core::layout;
-use tvsmc_runtime::config::{DiscretizationKind, LawKind, RobotConfig};
+use tvsmc_runtime::config::{DiscretizationKind, LawKind, ReachingKind, RobotConfig};
 use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::measurement::Estimation;
 use tvsmc_runtime::run::robot::JointTrajectory;
@@ -133,7 +133,7 @@ fn law_params(config: &RobotConfig) -> Option<String> {
             format!(
                 "LawParams::SuperTwisting {{\n        xi0: {},\n        k1: {},\n        k2: {},\n        \
                  sample_period: {:?},\n        residual_gain: {:?},\n        discretization: \
-                 Discretization::{},\n    }}",
+                 Discretization::{},\n        reaching: Reaching::{},\n    }}",
                 f64s(&s.xi0),
                 f64s(&k1),
                 f64s(&k2),
@@ -142,6 +142,10 @@ fn law_params(config: &RobotConfig) -> Option<String> {
                 match s.discretization {
                     DiscretizationKind::Implicit => "Implicit",
                     DiscretizationKind::Explicit => "Explicit",
+                },
+                match s.reaching {
+                    ReachingKind::Integral => "Integral",
+                    ReachingKind::Direct => "Direct",
                 }
             )
         }
@@ -267,7 +271,7 @@ pub fn controller_rs(
          use tvsmc_controller::reference::{reference_type};\n\
          pub use tvsmc_controller::{{\n    \
          Actuation, AnyLaw, At, Bounds, Discretization, Fault, GainsView, LawParams, ModelView, \
-         ObserverParams,\n    OnFault, Tick, Tracker, TrackerError,\n}};\n\
+         ObserverParams,\n    OnFault, Reaching, Tick, Tracker, TrackerError,\n}};\n\
          \n\
          /// Number of joints.\n\
          pub const N: usize = {n};\n\

@@ -5,8 +5,10 @@
 use super::*;
 use crate::config::estimator::{EstimatorKind, EstimatorSection};
 use crate::measurement::Estimation;
+use tvsmc_core::chain::ChainParams;
 use tvsmc_core::jet::Jet;
 use tvsmc_core::linalg::{symmetric_extremes, Ldlt, Mat};
+use tvsmc_core::plant::Mechanical;
 use tvsmc_core::reference::JointReference;
 
 /// The position range assumed for a joint without both limits, as a half-range: π rad (a turn)
@@ -202,27 +204,195 @@ pub struct TorqueExcess {
 /// reference stays within the limits or there are none.
 pub fn reference_torque_excess(run: &RobotRun) -> Option<TorqueExcess> {
     let limit = run.spec.actuation.torque_limit.as_ref()?;
-    let model = run.design.model::<f64>();
+    let (ratio, excess) = torque_ratio(&run.design, &run.reference, run.spec.duration, limit);
+    (ratio > 1.0).then_some(excess)
+}
+
+/// The largest |u*_i(t)| / limit_i of the design model's reference torque over [0, horizon]
+/// at 201 times (ends included), and where it is (the first such joint and time).
+fn torque_ratio(
+    design: &ChainParams,
+    reference: &JointTrajectory,
+    horizon: f64,
+    limit: &[f64],
+) -> (f64, TorqueExcess) {
+    let model = design.model::<f64>();
     const SAMPLES: usize = 200;
-    let mut worst: Option<(f64, TorqueExcess)> = None;
+    let mut worst = (
+        0.0,
+        TorqueExcess {
+            joint: 0,
+            time: 0.0,
+            tau: 0.0,
+            limit: limit[0],
+        },
+    );
     for k in 0..=SAMPLES {
-        let t = run.spec.duration * k as f64 / SAMPLES as f64;
-        let q = run.reference.joints(Jet::<f64, 3>::variable(t));
+        let t = horizon * k as f64 / SAMPLES as f64;
+        let q = reference.joints(Jet::<f64, 3>::variable(t));
         let (_, us) = tvsmc_core::plant::mechanical_reference(&model, &q);
         for (i, (u, l)) in us.iter().zip(limit).enumerate() {
             let ratio = u.re().abs() / l;
-            if ratio > 1.0 && worst.is_none_or(|(r, _)| ratio > r) {
+            // A NaN torque counts as the worst: it never fits.
+            if ratio > worst.0 || (ratio.is_nan() && !worst.0.is_nan()) {
                 let excess = TorqueExcess {
                     joint: i,
                     time: t,
                     tau: u.re(),
                     limit: *l,
                 };
-                worst = Some((ratio, excess));
+                worst = (ratio, excess);
             }
         }
     }
-    worst.map(|(_, e)| e)
+    worst
+}
+
+/// The fraction of each torque limit that holding the default centre still at rest may need
+/// ([`fit_center`]): half of [`TORQUE_FIT`], the rest for the sine about it.
+pub const HOLD_FIT: f64 = 0.5 * TORQUE_FIT;
+
+/// The default centre moved for the torque limits: `None` when holding `sine`'s centre at rest
+/// needs at most [`HOLD_FIT`] of each limit. Otherwise the centre is moved toward a pose of
+/// small static torque: projected descent on Φ(q) = ½ Σ r_i², r_i = g_i(q) / limit_i with
+/// g(q) the torque that holds q at rest (gravity), each step q ← q − 0.01 · d / max_j |d_j|
+/// (rad or m) along d = ∇Φ = Jᵀ r, J = ∂r/∂q exact by jets (the rows of ∂g/∂q, one jet
+/// evaluation of the inverse dynamics per joint). Descending Φ rather than the potential
+/// energy finds an arm hanging down and a torso upright alike (an inverted pendulum's g
+/// vanishes at the top of V). Each joint is kept within [lower_i + a_i, upper_i − a_i], so that
+/// the sine stays within the position limits; at most 1000 steps (10 rad of travel), stopping
+/// once the ratios are at most HOLD_FIT. Returns the centre with the smallest largest |r_i| met,
+/// rounded to 4 decimals (a joint that did not move keeps its value), and that ratio; `None`
+/// when no step lowered it.
+pub fn fit_center(
+    design: &ChainParams,
+    joints: &[JointInfo],
+    sine: &JointSine<f64>,
+    limit: &[f64],
+) -> Option<(Vec<f64>, f64)> {
+    let model = design.model::<f64>();
+    let n = joints.len();
+    let ratios = |q: &[f64]| -> Vec<f64> {
+        let zero = vec![0.0; n];
+        let g = model.inverse_dynamics(q, &zero, &zero);
+        g.iter().zip(limit).map(|(g, l)| g / l).collect()
+    };
+    // d = Jᵀ r, column j of J from the jet q + ε e_j.
+    let descent = |q: &[f64], r: &[f64]| -> Vec<f64> {
+        let zero = vec![Jet::<f64, 2>::constant(0.0); n];
+        (0..n)
+            .map(|j| {
+                let qj: Vec<Jet<f64, 2>> = (0..n)
+                    .map(|i| match i == j {
+                        true => Jet::variable(0.0) + Jet::constant(q[i]),
+                        false => Jet::constant(q[i]),
+                    })
+                    .collect();
+                let g = model.inverse_dynamics(&qj, &zero, &zero);
+                g.iter()
+                    .zip(limit)
+                    .zip(r)
+                    .map(|((g, l), r)| g.derivative(1) / l * r)
+                    .sum()
+            })
+            .collect()
+    };
+    let largest = |r: &[f64]| r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let start = largest(&ratios(&sine.center));
+    if start.is_nan() || start <= HOLD_FIT {
+        return None;
+    }
+    let bounds: Vec<(f64, f64)> = joints
+        .iter()
+        .zip(&sine.amplitude)
+        .zip(&sine.center)
+        .map(|((j, &a), &c)| {
+            let lo = j.lower.map_or(f64::NEG_INFINITY, |l| l + a);
+            let hi = j.upper.map_or(f64::INFINITY, |u| u - a);
+            // No room: the centre stays.
+            if lo <= hi {
+                (lo, hi)
+            } else {
+                (c, c)
+            }
+        })
+        .collect();
+    let mut q = sine.center.clone();
+    let mut best = (start, q.clone());
+    for _ in 0..1000 {
+        let r = ratios(&q);
+        let m = largest(&r);
+        if !m.is_finite() || m <= HOLD_FIT {
+            break;
+        }
+        if m < best.0 {
+            best = (m, q.clone());
+        }
+        let d = descent(&q, &r);
+        let dm = largest(&d);
+        if dm.is_nan() || dm <= 0.0 {
+            break;
+        }
+        for ((qi, di), (lo, hi)) in q.iter_mut().zip(&d).zip(&bounds) {
+            *qi = (*qi - 0.01 * di / dm).clamp(*lo, *hi);
+        }
+    }
+    let last = largest(&ratios(&q));
+    if last < best.0 {
+        best = (last, q);
+    }
+    let center: Vec<f64> = best
+        .1
+        .iter()
+        .zip(&sine.center)
+        .map(|(&q, &c)| if q == c { c } else { round4(q) })
+        .collect();
+    let ratio = largest(&ratios(&center));
+    (ratio < start).then_some((center, ratio))
+}
+
+/// The fraction of each torque limit that the default amplitudes' reference may need, the rest
+/// left to the feedback (the initial offset's transient, the disturbance).
+pub const TORQUE_FIT: f64 = 0.8;
+
+/// The default amplitudes of a joint sine scaled to the torque limits: `None` when the
+/// reference of `sine` needs at most [`TORQUE_FIT`] of each limit over [0, horizon] (sampled as
+/// [`reference_torque_excess`]), or when even holding the centres needs more (no amplitude
+/// fits; the commands warn). Otherwise the largest common scale s ∈ (0, 1) found by bisection
+/// (30 halvings) with which the reference needs at most that fraction, and the amplitudes
+/// a_i·s rounded down to 4 decimals, as [`default_amplitude`]'s.
+pub fn fit_amplitude(
+    design: &ChainParams,
+    sine: &JointSine<f64>,
+    horizon: f64,
+    limit: &[f64],
+) -> Option<(f64, Vec<f64>)> {
+    let scaled = |s: f64| -> Vec<f64> {
+        sine.amplitude
+            .iter()
+            .map(|a| (a * s * 1e4).floor() / 1e4)
+            .collect()
+    };
+    let fits = |amplitude: Vec<f64>| {
+        let reference = JointTrajectory::Sine(JointSine {
+            amplitude,
+            ..sine.clone()
+        });
+        torque_ratio(design, &reference, horizon, limit).0 <= TORQUE_FIT
+    };
+    if fits(sine.amplitude.clone()) || !fits(vec![0.0; sine.amplitude.len()]) {
+        return None;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if fits(scaled(mid)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some((lo, scaled(lo)))
 }
 
 /// The line that says so, naming the joint.
@@ -460,11 +630,26 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                 ("kind = \"joint_sine\"".into(), "or \"waypoints\" (times, positions: below)".into()),
                 (
                     format!("center = {}", list(&sine.center)),
-                    "mid-range of each joint's <limit lower upper> (0 without limits)".into(),
+                    match c.fitted.hold_ratio {
+                        None => "mid-range of each joint's <limit lower upper> (0 without limits)".into(),
+                        Some(r) => format!(
+                            "mid-range of each joint's <limit lower upper> (0 without limits), moved toward a pose \
+                             whose holding torque is at most {:.0} % of each torque limit (here {:.0} %)",
+                            100.0 * HOLD_FIT,
+                            100.0 * r
+                        ),
+                    },
                 ),
                 (
                     format!("amplitude = {}", list(&sine.amplitude)),
-                    "20 % of the half-range (a turn if unlimited), at most so that the peak speed is half the velocity limit".into(),
+                    match c.fitted.amplitude_scale {
+                        None => "20 % of the half-range (a turn if unlimited), at most so that the peak speed is half the velocity limit".into(),
+                        Some(s) => format!(
+                            "20 % of the half-range (a turn if unlimited), at most so that the peak speed is half the velocity limit; \
+                             here x {s:.4}, so that the reference needs at most {:.0} % of each torque limit",
+                            100.0 * TORQUE_FIT
+                        ),
+                    },
                 ),
                 (format!("period = {}", list(&sine.period)), "s, from 8 s at the base to 4 s at the tip".into()),
                 (format!("phase = {}", list(&sine.phase)), "rad".into()),
@@ -514,6 +699,13 @@ pub fn robot_config_text(urdf: &str, robot: &Robot) -> Result<String, ConfigErro
                 (
                     format!("residual_gain = {:?}", sl.residual_gain),
                     "super-twisting: beta in (0, 1] filtering the disturbance it cancels (1: all of the last period's)".into(),
+                ),
+                (
+                    format!("reaching = \"{}\"", match sl.reaching {
+                        ReachingKind::Integral => "integral",
+                        ReachingKind::Direct => "direct",
+                    }),
+                    "super-twisting: \"integral\" (on sigma less the nominal loop's from x(0): no reaching phase) or \"direct\"".into(),
                 ),
                 (
                     format!("saturation_aware = {}", sl.saturation_aware),
@@ -726,6 +918,47 @@ mod tests {
         assert!(line.contains("joint 2 `panda_joint2`") && line.contains("torque limit 1"));
         c.run.spec.actuation.torque_limit = None;
         assert_eq!(reference_torque_excess(&c.run), None);
+    }
+
+    /// With limits Panda's default reference cannot meet (its shoulder holds ~30 N·m at the
+    /// mid-range centre), the default centre moves to a pose whose holding torque fits and the
+    /// default amplitudes shrink until the reference fits; given keys are left alone.
+    #[test]
+    fn the_default_sine_is_fitted_to_tight_torque_limits() {
+        let tight = format!(
+            "{PANDA}[simulation]\ntorque_limit = [20.0, 20.0, 20.0, 20.0, 5.0, 5.0, 5.0]\n"
+        );
+        let c = resolve(&tight).unwrap();
+        let (hold, scale) = (
+            c.fitted.hold_ratio.unwrap(),
+            c.fitted.amplitude_scale.unwrap(),
+        );
+        assert!(hold <= HOLD_FIT, "{hold}");
+        assert!(scale > 0.0 && scale < 1.0, "{scale}");
+        let limit = c.run.spec.actuation.torque_limit.clone().unwrap();
+        let (ratio, _) = torque_ratio(&c.run.design, &c.run.reference, c.run.spec.duration, &limit);
+        assert!(ratio <= TORQUE_FIT && ratio > 0.5 * TORQUE_FIT, "{ratio}");
+        let JointTrajectory::Sine(fitted) = &c.run.reference else {
+            unreachable!()
+        };
+        let JointTrajectory::Sine(default) = &resolve(PANDA).unwrap().run.reference else {
+            unreachable!()
+        };
+        assert_ne!(fitted.center, default.center);
+        assert_eq!(
+            resolve(PANDA).unwrap().fitted,
+            Fitted::default(),
+            "Panda's own limits fit"
+        );
+        // Given keys are not fitted: the warning is the user's.
+        let given = format!(
+            "{tight}[trajectory]\ncenter = {}\namplitude = {}\n",
+            list(&default.center),
+            list(&default.amplitude)
+        );
+        let g = resolve(&given).unwrap();
+        assert_eq!(g.fitted, Fitted::default());
+        assert!(reference_torque_excess(&g.run).is_some());
     }
 
     #[test]

@@ -25,7 +25,7 @@
 //!   ([`default_q`]): q_i = 5 % of effort_i, as the paper's q = 1 N·m against 20 N·m motors
 //!   (1 where the URDF gives no effort limit). The super-twisting law's `lipschitz` (per joint,
 //!   default 10 q_i N·m/s), `k1`, `k2` (per joint, default Levant's from L), `discretization`
-//!   (`"implicit"`), `residual_gain` (0.25); `saturation_aware` (default true: the arm's
+//!   (`"implicit"`), `residual_gain` (0.25), `reaching` (`"integral"`: no reaching phase, or `"direct"`); `saturation_aware` (default true: the arm's
 //!   configs default to false, so the paper's scenarios are unchanged).
 //! - `[estimator]`: `kind` (`"eso"`, default for a robot, or `"none"`), `bandwidth` (per joint, rad/s,
 //!   default 5 × the fastest pole-placement pole), `compensate` (default true).
@@ -57,7 +57,7 @@ use super::validate::{
     sliding_gains, timing,
 };
 use super::{
-    default_lipschitz, DiscretizationKind, GainPath, LawKind, PolePlacementSection,
+    default_lipschitz, DiscretizationKind, GainPath, LawKind, PolePlacementSection, ReachingKind,
     SimulationSection, SlidingSection,
 };
 use super::{exact, parse_toml, Config, ConfigError, DisturbanceKind, FeedforwardSection};
@@ -85,9 +85,9 @@ mod resolve;
 
 pub use defaults::{
     default_amplitude, default_initial_offset, default_q, default_sine, default_step,
-    default_torque_limit, reference_torque_excess, repair_line, robot_config_text,
-    torque_excess_line, viscous_rate, TorqueExcess, ViscousRate, DEFAULT_STEP, RK4_REAL_LIMIT,
-    STEP_RATE,
+    default_torque_limit, fit_amplitude, fit_center, reference_torque_excess, repair_line,
+    robot_config_text, torque_excess_line, viscous_rate, TorqueExcess, ViscousRate, DEFAULT_STEP,
+    HOLD_FIT, RK4_REAL_LIMIT, STEP_RATE, TORQUE_FIT,
 };
 
 /// A config of either kind: the paper's arm or a URDF robot (a `[robot]` table).
@@ -282,6 +282,7 @@ pub struct JointSlidingSection {
     pub k2: Option<Vec<f64>>,
     pub discretization: DiscretizationKind,
     pub residual_gain: f64,
+    pub reaching: ReachingKind,
     pub saturation_aware: bool,
 }
 
@@ -301,6 +302,7 @@ impl Default for JointSlidingSection {
             k2: None,
             discretization: DiscretizationKind::Implicit,
             residual_gain: SlidingSection::default().residual_gain,
+            reaching: ReachingKind::Integral,
             saturation_aware: true,
         }
     }
@@ -414,6 +416,19 @@ pub struct RobotConfig {
     /// The moving bodies `[robot] inertia = "balance"` repaired in the design model (the
     /// commands warn of each on stderr).
     pub repaired: Vec<tvsmc_urdf::Repair>,
+    /// What the default trajectory was fitted to the torque limits with.
+    pub fitted: Fitted,
+}
+
+/// How the default joint sine was fitted to the torque limits (`None`: not needed, or the
+/// key was given).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fitted {
+    /// The largest ratio |g_i(q)| / limit_i of the static torque at the centre [`fit_center`]
+    /// moved it to.
+    pub hold_ratio: Option<f64>,
+    /// The scale [`fit_amplitude`] applied to the default amplitudes.
+    pub amplitude_scale: Option<f64>,
 }
 
 /// `[sliding]` resolved: one value per joint.
@@ -432,6 +447,7 @@ pub struct JointSliding {
     pub k2: Option<Vec<f64>>,
     pub discretization: DiscretizationKind,
     pub residual_gain: f64,
+    pub reaching: ReachingKind,
     pub saturation_aware: bool,
 }
 
@@ -456,6 +472,7 @@ impl JointSliding {
             k2: self.k2.as_deref(),
             discretization: self.discretization,
             residual_gain: self.residual_gain,
+            reaching: self.reaching,
         }
     }
 }

@@ -68,6 +68,9 @@ impl RobotFile {
         }
         let joints = &robot.joints;
 
+        let sine = trajectory.kind == JointTrajectoryKind::JointSine;
+        let default_center = sine && trajectory.center.is_none();
+        let default_amplitude = sine && trajectory.amplitude.is_none();
         let reference = resolve_trajectory(trajectory, joints)?;
 
         let pp = PolePlacementSection::default();
@@ -109,6 +112,7 @@ impl RobotFile {
                 .transpose()?,
             discretization: s.discretization,
             residual_gain: s.residual_gain,
+            reaching: s.reaching,
             saturation_aware: s.saturation_aware,
             q,
             k: per_joint("sliding.k", s.k, n, || vec![d.k[0]; n])?,
@@ -202,6 +206,27 @@ impl RobotFile {
             })
             .collect::<Result<Vec<_>, _>>()?;
 
+        // The default centre moves and the default amplitudes shrink when their reference needs
+        // more than the torque limits allow (after the duration's own check in `timing`).
+        let mut fitted = Fitted::default();
+        let reference = match (reference, &torque_limit) {
+            (JointTrajectory::Sine(mut sine), Some(limit)) => {
+                if default_center {
+                    if let Some((center, ratio)) = fit_center(&design, joints, &sine, limit) {
+                        sine.center = center;
+                        fitted.hold_ratio = Some(ratio);
+                    }
+                }
+                if default_amplitude {
+                    if let Some((scale, a)) = fit_amplitude(&design, &sine, sim.duration, limit) {
+                        sine.amplitude = a;
+                        fitted.amplitude_scale = Some(scale);
+                    }
+                }
+                JointTrajectory::Sine(sine)
+            }
+            (reference, _) => reference,
+        };
         check_limits(&reference, joints, sim.duration)?;
 
         let name = scenario.name.unwrap_or_else(|| {
@@ -250,6 +275,7 @@ impl RobotFile {
             study,
             inertia: options.inertia,
             repaired: robot.repaired,
+            fitted,
         })
     }
 }
