@@ -46,8 +46,8 @@
 //! returns a [`GenerationInfo`]: what was generated from what (the URDF's SHA-256 included),
 //! for reports; `tvsmc generate` is built on it.
 
-use crate::chain::{robot, RobotTarget};
-use crate::emit::{EmitOptions, Emitted, EmittedFn, Precision};
+use crate::chain::{robot_traced, RobotTarget};
+use crate::emit::{EmitOptions, Emitted, EmittedFn, Precision, TracedModule};
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -339,6 +339,23 @@ impl Builder {
     /// Traces and emits the controller, in the mode asked for and (for its operation counts)
     /// in the other; reads the URDF, writes nothing.
     pub fn emit(&self) -> Result<(Emitted, GenerationInfo), BuildError> {
+        let (traced, info) = self.trace()?;
+        Ok((traced.emit(&self.options()), info))
+    }
+
+    /// The options [`emit`](Self::emit) writes the code with (who wrote it, the precision).
+    pub fn options(&self) -> EmitOptions {
+        EmitOptions {
+            generated_by: self.generated_by,
+            precision: self.precision,
+            ..EmitOptions::default()
+        }
+    }
+
+    /// Traces the controller in the mode asked for, not yet written ([`TracedModule::emit`] with
+    /// [`options`](Self::options) is [`emit`](Self::emit); [`TracedModule::emit_c`] writes it in C),
+    /// and the other mode for its operation counts; reads the URDF, writes nothing.
+    pub fn trace(&self) -> Result<(TracedModule, GenerationInfo), BuildError> {
         let path = &self.urdf;
         let bytes = std::fs::read(path).map_err(|source| BuildError::ReadUrdf {
             path: path.clone(),
@@ -380,18 +397,12 @@ impl Builder {
             .to_string_lossy()
             .into_owned();
         let armature: Vec<f64> = parsed.chain.links.iter().map(|l| l.armature).collect();
-        let opts = EmitOptions {
-            generated_by: self.generated_by,
-            precision: self.precision,
-            ..EmitOptions::default()
-        };
-        let emit = |mode: Inertials| {
+        let trace = |mode: Inertials| {
             let baked = match mode {
                 Inertials::Baked => format!(" Armatures {} kg·m², baked in.", tuple(&armature)),
                 Inertials::Input => String::new(),
             };
-            robot(
-                &RobotTarget {
+            robot_traced(&RobotTarget {
                     chain: &parsed.chain,
                     description: format!(
                         "`{}` ({file}), the chain from `{}` to `{}`; gravity {} m/s² in the root frame.{baked}",
@@ -402,12 +413,10 @@ impl Builder {
                     ),
                     inertials: mode,
                     forward_dynamics: false,
-                },
-                &opts,
-            )
+            })
         };
-        let emitted = emit(self.inertials);
-        let other = emit(other_mode);
+        let traced = trace(self.inertials);
+        let other = trace(other_mode).emit(&self.options());
         let info = GenerationInfo {
             robot_name: parsed.name.clone(),
             urdf: path.clone(),
@@ -425,7 +434,7 @@ impl Builder {
                 fns: other.fns,
             },
         };
-        Ok((emitted, info))
+        Ok((traced, info))
     }
 
     /// Writes `{dir}/{module}.rs` and `{dir}/{module}.md` (creating `dir`; a file whose text is

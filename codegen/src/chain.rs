@@ -17,7 +17,7 @@
 //! `design = [λ_1 … λ_n, α^1_0, α^1_1, …, α^n_0, α^n_1]`; `x = (q, q̇)`;
 //! `sliding = [s0_1 … s0_n, q_1 … q_n, k_1 … k_n]`.
 
-use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec};
+use crate::emit::{EmitOptions, Emitted, FnSpec, TracedModule};
 use crate::graph;
 use crate::sym::Sym;
 use crate::trace::{default_sliding, design_inputs, jets_input, sample_state, traced_law};
@@ -106,6 +106,11 @@ identity (26): Ṫ + T(A − BΛ⁻¹D) − A*T = 0. Inputs as for [`gains_from_
 
 /// The module for one robot.
 pub fn robot(target: &RobotTarget, opts: &EmitOptions) -> Emitted {
+    robot_traced(target).emit(opts)
+}
+
+/// The module for one robot, traced and not yet written ([`TracedModule::emit`] is [`robot`]).
+pub fn robot_traced(target: &RobotTarget) -> TracedModule {
     let chain = target.chain;
     let n = chain.dof();
     graph::reset();
@@ -180,7 +185,7 @@ pub fn robot(target: &RobotTarget, opts: &EmitOptions) -> Emitted {
          design = [λ_1..{n}, then α^i_0, α^i_1 per joint].",
         target.description
     );
-    emit_groups(&doc, &groups, opts)
+    TracedModule { doc, groups }
 }
 
 /// `forward_dynamics(x, u, inertia)`: the chain's `f` traced at a sample state (x = the sample

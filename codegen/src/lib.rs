@@ -46,7 +46,9 @@ pub mod targets;
 mod trace;
 
 pub use builder::Builder;
-pub use emit::{emit_module, EmitOptions, Emitted, EmittedFn, FnSpec, Precision};
+pub use emit::{
+    emit_module, CFunction, EmitOptions, Emitted, EmittedFn, FnSpec, Precision, TracedModule,
+};
 pub use graph::OpCounts;
 pub use sym::Sym;
 pub use sym::{count_ops, eval};

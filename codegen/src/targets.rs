@@ -18,7 +18,7 @@
 //! `design = [λ_1 … λ_m, α^1_0 … α^1_(μ1−1), …, α^m_0 …]`; the model and reference layouts are
 //! given per plant below.
 
-use crate::emit::{emit_groups, EmitOptions, Emitted, FnSpec, Precision};
+use crate::emit::{EmitOptions, Emitted, FnSpec, Precision, TracedModule};
 use crate::graph;
 use crate::shipped::shipped;
 pub use crate::shipped::{panda, ur5, Shipped, PANDA, UR5};
@@ -170,8 +170,7 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
     design: &Design<f64>,
     x_sample: &[f64],
     sliding: &[f64],
-    opts: &EmitOptions,
-) -> Emitted {
+) -> TracedModule {
     let dof = q_sample.len();
     // gains(t, reference, model, design), in its own arena
     graph::reset();
@@ -234,11 +233,10 @@ fn emit_plant<P: Mechanical<Sym>, R: JointReference<Sym>, const N: usize>(
         out_struct: "TRate".into(),
         outputs: vec![("t_dot".into(), tr.t_dot)],
     }];
-    emit_groups(
-        doc,
-        &[(timed_graph, timed), (graph::take(), from_jets)],
-        opts,
-    )
+    TracedModule {
+        doc: doc.to_string(),
+        groups: vec![(timed_graph, timed), (graph::take(), from_jets)],
+    }
 }
 
 /// The paper's 2-link arm along the paper's circle (μ = (2, 2) from STEP 1).
@@ -265,7 +263,12 @@ pub fn arm_structure() -> Structure {
 /// [`arm`] with explicit [`EmitOptions`] (`tvsmc generate` heads the file with its own name and
 /// chooses the precision; a test compares the code with and without names): the same trace.
 pub fn arm_with(opts: &EmitOptions) -> Emitted {
-    let precision = opts.precision;
+    arm_traced(opts.precision).emit(opts)
+}
+
+/// The arm's trace, not yet written ([`TracedModule::emit`] with `precision` is [`arm_with`]; the
+/// precision only changes the module doc's last line).
+pub fn arm_traced(precision: Precision) -> TracedModule {
     let params = ArmParams::paper();
     let circle = Circle::paper();
     let design = Design::default_for(2);
@@ -320,7 +323,6 @@ pub fn arm_with(opts: &EmitOptions) -> Emitted {
         &design,
         &sample_state(&q_sample),
         &default_sliding(2),
-        opts,
     )
 }
 
@@ -381,8 +383,8 @@ pub fn nlink_with(n: usize, opts: &EmitOptions) -> Emitted {
         &design,
         &sample_state(&q_sample),
         &default_sliding(n),
-        opts,
     )
+    .emit(opts)
 }
 
 /// Where a [`Target`]'s code is compiled besides the checked-in `generated/` crate.

@@ -1,16 +1,16 @@
-//! One traced function → its output struct and its body: one `let` per live node in creation
-//! (= topological) order, sin/cos pairs as one `sincos`, named `let`s with their equations and
-//! the derivation's section comments; split into parts past [`super::EmitOptions::split_at`]
+//! One traced function → its output struct and its Rust body: the statements of its
+//! [`super::plan`] (one `let` per live node in creation (= topological) order, sin/cos pairs as
+//! one `sincos`, named `let`s with their equations and the derivation's section comments)
+//! spelled as Rust tokens; split into parts past [`super::EmitOptions::split_at`]
 //! ([`super::split`]).
 
+use super::plan::{plan, Expr};
 use super::split::split_body;
-use super::tokens::{allows, doc_attrs, ident, note_marker, sanitize, FnCtx, Note, Stmt};
+use super::tokens::{allows, doc_attrs, ident, note_marker, FnCtx, Note, Stmt};
 use super::{EmitOptions, FnSpec};
-use crate::graph::{Func, Graph, NodeId, Op, OpCounts};
-use crate::sym;
+use crate::graph::{Graph, OpCounts};
 use proc_macro2::TokenStream;
 use quote::quote;
-use std::collections::BTreeMap;
 
 pub(super) struct Generated {
     pub(super) struct_tokens: TokenStream,
@@ -25,147 +25,81 @@ pub(super) struct Generated {
 
 pub(super) fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated {
     let context = spec.name.as_str();
-    let roots: Vec<NodeId> = spec
-        .outputs
-        .iter()
-        .flat_map(|(_, v)| v.iter().map(|&s| sym::check(g, s)))
-        .collect();
-    let live = g.reachable(&roots);
-    let pairs = g.sincos_pairs(&live);
-    let paired_cos: std::collections::BTreeSet<NodeId> = pairs.values().copied().collect();
-    let counts = g.count_ops(&roots);
-
-    // renumber live non-constant nodes in creation order; named ones take their names
-    let mut names = BTreeMap::new();
-    let mut taken: std::collections::BTreeSet<String> =
-        spec.inputs.iter().map(|(a, _)| a.clone()).collect();
-    for (id, op) in g.ops().iter().enumerate() {
-        if live[id] && !matches!(op, Op::Const(_)) {
-            let k = names.len();
-            let name = match g.name(id as NodeId).filter(|_| opts.names) {
-                Some((n, _)) => {
-                    let base = sanitize(n);
-                    let mut name = base.clone();
-                    let mut i = 2;
-                    while taken.contains(&name) {
-                        name = format!("{base}_{i}");
-                        i += 1;
-                    }
-                    taken.insert(name.clone());
-                    name
-                }
-                None => format!("x{k}"),
-            };
-            names.insert(id as NodeId, ident(&name));
-        }
-    }
+    let plan = plan(g, spec, opts.names, &[], true);
+    let counts = plan.counts.clone();
     let cx = FnCtx {
         g,
-        names,
+        names: plan.names.iter().map(|(&id, n)| (id, ident(n))).collect(),
         context,
         precision: opts.precision,
     };
     let sincos = opts.precision.libm("sincos");
-    let named = |ids: &[NodeId]| -> Vec<NodeId> {
-        ids.iter()
-            .copied()
-            .filter(|i| cx.names.contains_key(i))
-            .collect()
-    };
-
-    let mut stmts = Vec::new();
-    for (id, op) in g.ops().iter().enumerate() {
-        let id = id as NodeId;
-        if !live[id as usize] {
-            continue;
-        }
-        let lhs = match cx.names.get(&id) {
-            Some(n) => n,
-            None => continue, // constant: inlined
-        };
-        let rhs = match *op {
-            Op::Const(_) => unreachable!(),
-            Op::Input { arg, index } => {
-                let (arg, index) = (arg as usize, index as usize);
-                let (aname, len) = spec.inputs.get(arg).unwrap_or_else(|| {
-                    panic!(
-                        "tvsmc-codegen: `{context}` reads input argument {arg}, but only {} \
-                         inputs are declared",
-                        spec.inputs.len()
-                    )
-                });
-                assert!(
-                    index < *len,
-                    "tvsmc-codegen: `{context}` reads {aname}[{index}], but {aname} has length \
-                     {len}"
-                );
-                let a = ident(aname);
+    let mut notes = Vec::new();
+    let mut stmts = Vec::with_capacity(plan.steps.len());
+    for step in &plan.steps {
+        let lhs = &cx.names[&step.defs[0]];
+        let rhs = match step.expr {
+            Expr::Input { arg, index } => {
+                let a = ident(&spec.inputs[arg].0);
                 let i = proc_macro2::Literal::usize_unsuffixed(index);
-                stmts.push(Stmt {
-                    defs: vec![id],
-                    uses: vec![],
-                    tokens: quote! { let #lhs = #a[#i]; },
-                    input: true,
-                    head: TokenStream::new(),
-                });
-                continue;
+                quote! { #a[#i] }
             }
-            Op::Add(a, b) => {
+            Expr::Add(a, b) => {
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { #a + #b }
             }
-            Op::Sub(a, b) => {
+            Expr::Sub(a, b) => {
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { #a - #b }
             }
-            Op::Mul(a, b) => {
+            Expr::Mul(a, b) => {
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { #a * #b }
             }
-            Op::Div(a, b) => {
+            Expr::Div(a, b) => {
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { #a / #b }
             }
-            Op::Neg(a) => {
+            Expr::Neg(a) => {
                 let a = cx.operand(a);
                 quote! { -#a }
             }
-            Op::Un(Func::Sin, a) if pairs.contains_key(&id) => {
-                let c = &cx.names[&pairs[&id]];
+            Expr::SinCos(a) => {
                 let arg = cx.operand(a);
-                stmts.push(Stmt {
-                    defs: vec![id, pairs[&id]],
-                    uses: named(&[a]),
-                    tokens: quote! { let (#lhs, #c) = libm::#sincos(#arg); },
-                    input: false,
-                    head: TokenStream::new(),
-                });
-                continue;
+                quote! { libm::#sincos(#arg) }
             }
-            Op::Un(Func::Cos, _) if paired_cos.contains(&id) => continue,
-            Op::Un(f, a) => {
+            Expr::Un(f, a) => {
                 let f = opts.precision.libm(f.libm_name());
                 let a = cx.operand(a);
                 quote! { libm::#f(#a) }
             }
-            Op::Bin(f, a, b) => {
+            Expr::Bin(f, a, b) => {
                 let f = opts.precision.libm(f.libm_name());
                 let (a, b) = (cx.operand(a), cx.operand(b));
                 quote! { libm::#f(#a, #b) }
             }
         };
+        let mut tokens = match step.expr {
+            Expr::SinCos(_) => {
+                let c = &cx.names[&step.defs[1]];
+                quote! { let (#lhs, #c) = #rhs; }
+            }
+            _ => quote! { let #lhs = #rhs; },
+        };
+        let head = match &step.section {
+            Some(title) => note_marker(&mut notes, Note::Line(format!("// --- {title} ---"))),
+            None => TokenStream::new(),
+        };
+        if let Some(eqs) = &step.equations {
+            tokens.extend(note_marker(&mut notes, Note::Trailing(format!("// {eqs}"))));
+        }
         stmts.push(Stmt {
-            defs: vec![id],
-            uses: named(&op.operands().collect::<Vec<_>>()),
-            tokens: quote! { let #lhs = #rhs; },
-            input: false,
-            head: TokenStream::new(),
+            defs: step.defs.clone(),
+            uses: step.uses.clone(),
+            tokens,
+            input: step.is_input(),
+            head,
         });
-    }
-
-    let mut notes = Vec::new();
-    if opts.names {
-        annotate(g, &mut stmts, &mut notes);
     }
 
     let out = ident(&spec.out_struct);
@@ -248,38 +182,5 @@ pub(super) fn emit_fn(g: &Graph, spec: &FnSpec, opts: &EmitOptions) -> Generated
         counts,
         lets,
         notes,
-    }
-}
-
-/// Adds the comments to the statements: a section line before the first statement of each run
-/// of statements created in one section (`(continued)` when the section was left and entered
-/// again; a computed statement starts a run, an input read only in one body), the equations
-/// of the nodes a statement defines after it.
-pub(super) fn annotate(g: &Graph, stmts: &mut [Stmt], notes: &mut Vec<Note>) {
-    let mut last: Option<&str> = None;
-    let mut seen = std::collections::BTreeSet::new();
-    for st in stmts.iter_mut() {
-        let section = g.section(st.defs[0]);
-        if let Some(title) = section.filter(|_| section != last) {
-            let again = if seen.insert(title) {
-                ""
-            } else {
-                " (continued)"
-            };
-            st.head = note_marker(notes, Note::Line(format!("// --- {title}{again} ---")));
-        }
-        last = section;
-        let mut eqs: Vec<&str> = Vec::new();
-        for &d in &st.defs {
-            if let Some((_, eq)) = g.name(d) {
-                if !eq.is_empty() && !eqs.contains(&eq) {
-                    eqs.push(eq);
-                }
-            }
-        }
-        if !eqs.is_empty() {
-            let note = Note::Trailing(format!("// {}", eqs.join(", ")));
-            st.tokens.extend(note_marker(notes, note));
-        }
     }
 }

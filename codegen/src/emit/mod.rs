@@ -1,8 +1,11 @@
-//! The emitter: traced outputs → a straight-line Rust module, plus a Markdown report. This
-//! module holds the API ([`FnSpec`], [`EmitOptions`], [`emit_module`], [`emit_groups`]) and the
-//! file's assembly; `function` emits one function's body, `split` splits a long body into
-//! parts, `tokens` has the token-level pieces they share (identifiers, literals, comment
-//! markers, the statement type).
+//! The emitter: traced outputs → a straight-line Rust module, plus a Markdown report, and the
+//! same functions in C ([`c`]). This module holds the API ([`FnSpec`], [`EmitOptions`],
+//! [`emit_module`], [`emit_groups`], [`TracedModule`]) and the file's assembly; `plan` is the pass
+//! both back ends share (the live statements in order, their local names, the section and
+//! equation comments), `function` spells one function's body in Rust, `split` splits a long
+//! body into parts, `tokens` has the token-level pieces they share (identifiers, literals,
+//! comment markers, the statement type); [`c`] spells the same plan in C99 with CasADi's
+//! calling convention.
 //!
 //! Each [`FnSpec`] becomes an output struct and a function of fixed-size array
 //! arguments whose body is one `let` per live node, in creation (= topological) order.
@@ -32,12 +35,15 @@
 //! (it is meant for `include!`): lint allows sit on each item and the module doc is
 //! rendered as plain `//` comments.
 
+pub mod c;
 mod function;
+mod plan;
 mod split;
 mod tokens;
 
 use crate::graph::{self, Graph, OpCounts};
 use crate::sym::Sym;
+pub use c::CFunction;
 use function::{emit_fn, Generated};
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
@@ -252,6 +258,66 @@ pub fn emit_groups(
         }
     }
     assemble(module_doc, &fns, generated, opts)
+}
+
+/// A traced module before it is written: its doc and its functions, grouped by the arena they
+/// were traced in (as [`emit_groups`] takes them). One trace gives the Rust module
+/// ([`TracedModule::emit`]), its functions in C ([`TracedModule::emit_c`]) and the values the emitted code
+/// computes ([`TracedModule::eval`], the graph interpreter: the Rust code's results bit for bit).
+#[derive(Clone, Debug)]
+pub struct TracedModule {
+    /// The module doc.
+    pub doc: String,
+    pub groups: Vec<(Graph, Vec<FnSpec>)>,
+}
+
+impl TracedModule {
+    /// The Rust module ([`emit_groups`]).
+    pub fn emit(&self, opts: &EmitOptions) -> Emitted {
+        emit_groups(&self.doc, &self.groups, opts)
+    }
+
+    /// Every function in C, in order ([`c::emit_c`]; `opts.split_at` does not apply).
+    ///
+    /// # Panics
+    /// As [`c::emit_c`]: on f32 (the C back end is f64 only).
+    pub fn emit_c(&self, opts: &EmitOptions) -> Vec<CFunction> {
+        self.groups
+            .iter()
+            .flat_map(|(g, specs)| specs.iter().map(move |s| c::emit_c(g, s, &self.doc, opts)))
+            .collect()
+    }
+
+    /// The function named `function`, if there is one.
+    pub fn spec(&self, function: &str) -> Option<&FnSpec> {
+        self.groups
+            .iter()
+            .flat_map(|(_, specs)| specs)
+            .find(|s| s.name == function)
+    }
+
+    /// The outputs of `function` at `inputs` (one slice per input argument, in order), as the
+    /// emitted code computes them in f64: field name and values, in order. `None` if there is
+    /// no such function.
+    ///
+    /// # Panics
+    /// If an input the function reads is missing or short.
+    pub fn eval(&self, function: &str, inputs: &[&[f64]]) -> Option<Vec<(String, Vec<f64>)>> {
+        let (g, spec) = self
+            .groups
+            .iter()
+            .find_map(|(g, specs)| specs.iter().find(|s| s.name == function).map(|s| (g, s)))?;
+        Some(
+            spec.outputs
+                .iter()
+                .map(|(field, vals)| {
+                    let roots: Vec<graph::NodeId> =
+                        vals.iter().map(|&s| crate::sym::check(g, s)).collect();
+                    (field.clone(), g.eval(&roots, inputs))
+                })
+                .collect(),
+        )
+    }
 }
 
 fn assemble(

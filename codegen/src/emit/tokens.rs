@@ -135,8 +135,9 @@ pub(super) const RESERVED: &[&str] = &[
 
 /// `name` as a Rust identifier: characters other than ASCII letters, digits and `_` become
 /// `_`, a leading digit gets a `v` before it, and a name of the form `xN` (an unnamed
-/// temporary's) or a reserved word gets a `_` after it.
-pub(super) fn sanitize(name: &str) -> String {
+/// temporary's), a reserved word ([`RESERVED`]) or one of `also` (another back end's reserved
+/// words) gets a `_` after it.
+pub(super) fn sanitize(name: &str, also: &[&str]) -> String {
     let mut s: String = name
         .chars()
         .map(|c| {
@@ -151,7 +152,7 @@ pub(super) fn sanitize(name: &str) -> String {
         s.insert(0, 'v');
     }
     let temp = s.len() > 1 && s.starts_with('x') && s[1..].chars().all(|c| c.is_ascii_digit());
-    if temp || s == "_" || RESERVED.contains(&s.as_str()) {
+    if temp || s == "_" || RESERVED.contains(&s.as_str()) || also.contains(&s.as_str()) {
         s.push('_');
     }
     s
