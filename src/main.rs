@@ -128,6 +128,11 @@ enum Command {
         /// the code. The arm's model is always an input.
         #[arg(long, value_enum)]
         inertials: Option<cli::generate::InertialsArg>,
+        /// The languages of the stateless maps: `rust` (src/lib.rs), or `c`: also the same
+        /// functions in C99 with CasADi's calling convention in DIR/c/, with a C self-check
+        /// (c/selfcheck.c; double precision only).
+        #[arg(long, value_enum, default_value_t)]
+        lang: cli::generate::LangArg,
     },
     /// Monte Carlo robustness study: every law and baseline on the same perturbed arms.
     ///
@@ -243,6 +248,7 @@ fn run(args: Cli) -> Result<(), CliError> {
             out,
             precision,
             inertials,
-        } => cli::generate::run(&config, &out, inertials, precision),
+            lang,
+        } => cli::generate::run(&config, &out, inertials, precision, lang),
     }
 }

@@ -410,6 +410,38 @@ fn bad_configs_exit_2_and_write_nothing() {
     ]);
     assert_eq!(o.code, 2, "{}", o.stderr);
     assert!(o.stderr.contains("--inertials"), "{}", o.stderr);
+    // C is double precision only; an unknown language (clap).
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&arm),
+        "--out",
+        s(&out),
+        "--lang",
+        "c",
+        "--precision",
+        "f32",
+    ]);
+    refused(
+        &o,
+        &["--lang c", "double precision only", "--precision f64"],
+    );
+    let o = tvsmc(&[
+        "generate",
+        "--config",
+        s(&arm),
+        "--out",
+        s(&out),
+        "--lang",
+        "fortran",
+    ]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("--lang"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("rust") && o.stderr.contains('c'),
+        "{}",
+        o.stderr
+    );
     // Nothing was written, no temporary left.
     assert_eq!(listing(&tmp.0), ["bad-urdf.toml"]);
 }

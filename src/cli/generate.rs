@@ -1,6 +1,8 @@
-//! `tvsmc generate --config C --out DIR [--precision f64|f32] [--inertials input|baked]`: a
-//! config's controller as a standalone `#![no_std]` crate in DIR, for a firmware or any other
-//! project to depend on. C is a URDF robot config (a `[robot]` table) or one of the paper's arm.
+//! `tvsmc generate --config C --out DIR [--precision f64|f32] [--inertials input|baked] [--lang
+//! rust|c]`: a config's controller as a standalone `#![no_std]` crate in DIR, for a firmware or
+//! any other project to depend on. C is a URDF robot config (a `[robot]` table) or one of the
+//! paper's arm. `--lang c` adds the stateless maps in C99 with CasADi's calling convention and
+//! a C self-check in `c/` ([`lang_c`]; f64 only).
 //!
 //! The crate:
 //! - `Cargo.toml`: package `tvsmc-<robot>-controller` (`tvsmc-paper-arm-controller` for the
@@ -43,6 +45,7 @@
 pub mod arm;
 pub mod capi;
 pub mod controller;
+pub mod lang_c;
 mod selfcheck;
 
 pub(crate) use selfcheck::{
@@ -88,6 +91,17 @@ impl From<InertialsArg> for Inertials {
             InertialsArg::Baked => Inertials::Baked,
         }
     }
+}
+
+/// `--lang`: the languages of the stateless maps in the crate.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum LangArg {
+    /// Rust only (`src/lib.rs`).
+    #[default]
+    Rust,
+    /// Rust, and the same functions in C99 with CasADi's calling convention in `c/`, with a C
+    /// self-check ([`lang_c`]; f64 only).
+    C,
 }
 
 impl From<PrecisionArg> for Precision {
@@ -176,8 +190,9 @@ pub fn run(
     out: &Path,
     inertials: Option<InertialsArg>,
     precision: PrecisionArg,
+    lang: LangArg,
 ) -> Result<(), CliError> {
-    for path in generate(config, out, inertials, precision)? {
+    for path in generate(config, out, inertials, precision, lang)? {
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -185,13 +200,21 @@ pub fn run(
 
 /// Writes the crate of the config `config_path` into `out`; returns the paths written.
 /// `inertials` (default input) applies to a robot; the arm's model is always an input, and
-/// `--inertials baked` is refused for it.
+/// `--inertials baked` is refused for it. `lang` C adds the `c/` files ([`lang_c`]), in f64
+/// only.
 pub fn generate(
     config_path: &Path,
     out: &Path,
     inertials: Option<InertialsArg>,
     precision: PrecisionArg,
+    lang: LangArg,
 ) -> Result<Vec<PathBuf>, CliError> {
+    if lang == LangArg::C && precision == PrecisionArg::F32 {
+        return Err(CliError::Usage(
+            "--lang c: the C code is double precision only (CasADi's casadi_real is double);              use --precision f64 with --lang c, or --lang rust for f32 code"
+                .into(),
+        ));
+    }
     let files = match load_run(config_path)? {
         RunConfig::Robot(c) => {
             check_out(out)?;
@@ -201,6 +224,7 @@ pub fn generate(
                 &c,
                 inertials.unwrap_or_default(),
                 precision,
+                lang,
             )?
         }
         RunConfig::Arm(c) => {
@@ -213,8 +237,11 @@ pub fn generate(
                 )));
             }
             check_out(out)?;
-            let texts = arm::texts(config_path, out, &c, precision)?;
-            FILES.map(String::from).into_iter().zip(texts).collect()
+            let (texts, c_files) = arm::texts(config_path, out, &c, precision, lang)?;
+            let mut files: Vec<(String, String)> =
+                FILES.map(String::from).into_iter().zip(texts).collect();
+            files.extend(c_files);
+            files
         }
     };
     write_crate(out, &files)?;
@@ -230,35 +257,36 @@ fn robot_crate(
     config: &RobotConfig,
     inertials: InertialsArg,
     precision: PrecisionArg,
+    lang: LangArg,
 ) -> Result<Vec<(String, String)>, CliError> {
     // STEP 1 at t = 0 on the design model: the code is specialized to μ = (2, …, 2).
     config.gain_source().map_err(CliError::Design)?;
     let mode = Inertials::from(inertials);
     let prec = Precision::from(precision);
     let armature: Vec<f64> = config.run.design.links.iter().map(|l| l.armature).collect();
-    let (emitted, info) = Builder::new(&config.urdf, &config.tip)
+    let builder = Builder::new(&config.urdf, &config.tip)
         .gravity(config.run.design.gravity)
         .armature(armature)
         .inertia(config.inertia)
         .inertials(mode)
         .precision(prec)
-        .generated_by("tvsmc generate")
-        .emit()
-        .map_err(|e| match e {
-            e @ (BuildError::ReadUrdf { .. } | BuildError::Urdf(_)) => CliError::Usage(format!(
-                "--config {}: robot.urdf: {e}",
-                config_path.display()
-            )),
-            // emit() writes nothing and names no module: no other error comes from it.
-            e => CliError::Check(e.to_string()),
-        })?;
+        .generated_by("tvsmc generate");
+    let (traced, info) = builder.trace().map_err(|e| match e {
+        e @ (BuildError::ReadUrdf { .. } | BuildError::Urdf(_)) => CliError::Usage(format!(
+            "--config {}: robot.urdf: {e}",
+            config_path.display()
+        )),
+        // emit() writes nothing and names no module: no other error comes from it.
+        e => CliError::Check(e.to_string()),
+    })?;
+    let emitted = traced.emit(&builder.options());
     if info.chain != config.run.design {
         return Err(CliError::Check(format!(
             "{}: the URDF changed while tvsmc generate read it; run it again",
             config.urdf.display()
         )));
     }
-    let command = command_line(config_path, out, Some(inertials), precision);
+    let command = command_line(config_path, out, Some(inertials), precision, lang);
     let package = package_name(&info.robot_name);
     let points = record(config, &info, prec)?;
     let ty = prec.type_name();
@@ -308,6 +336,14 @@ fn robot_crate(
         }),
     ];
     let mut files: Vec<(String, String)> = FILES.map(String::from).into_iter().zip(texts).collect();
+    if lang == LangArg::C {
+        files.extend(lang_c::c_files(
+            &traced,
+            &builder.options(),
+            &robot_checks(info.inertials),
+            &points,
+        )?);
+    }
     if let Some(text) = stateful {
         let text = tvsmc_codegen::emit::format_file(&text)
             .map_err(|e| CliError::Check(format!("{CONTROLLER_FILE} does not parse: {e}")))?;
@@ -413,6 +449,7 @@ fn command_line(
     out: &Path,
     inertials: Option<InertialsArg>,
     precision: PrecisionArg,
+    lang: LangArg,
 ) -> String {
     let mut s = format!(
         "tvsmc generate --config {} --out {} --precision {}",
@@ -422,6 +459,9 @@ fn command_line(
     );
     if let Some(i) = inertials {
         let _ = write!(s, " --inertials {}", inertials_name(i.into()));
+    }
+    if lang == LangArg::C {
+        s.push_str(" --lang c");
     }
     s
 }
@@ -812,6 +852,7 @@ mod tests {
             Path::new("my dir"),
             Some(InertialsArg::Baked),
             PrecisionArg::F32,
+            LangArg::Rust,
         );
         assert_eq!(
             c,
@@ -823,10 +864,11 @@ mod tests {
             Path::new("arm"),
             None,
             PrecisionArg::F64,
+            LangArg::C,
         );
         assert_eq!(
             c,
-            "tvsmc generate --config configs/s2.toml --out arm --precision f64"
+            "tvsmc generate --config configs/s2.toml --out arm --precision f64 --lang c"
         );
     }
 }

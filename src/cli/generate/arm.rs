@@ -14,15 +14,15 @@
 //! for `control` the continuous law (33)–(41) ([`tvsmc_core::sliding::continuous`]) + u*.
 
 use super::{
-    command_line, continuous_law, design_of, doc_comment, literals, literals_in, precision_note,
-    round_to, rounded, selfcheck_rs, selfcheck_section, state_off, Check, CliError, Recorded,
-    SelfCheck, GAINS_OUTPUTS, RANDOM_POINTS, REPORT_MARK, TRAJECTORY_POINTS,
+    command_line, continuous_law, design_of, doc_comment, lang_c, literals, literals_in,
+    precision_note, round_to, rounded, selfcheck_rs, selfcheck_section, state_off, Check, CliError,
+    LangArg, Recorded, SelfCheck, GAINS_OUTPUTS, RANDOM_POINTS, REPORT_MARK, TRAJECTORY_POINTS,
 };
 use crate::cli::PrecisionArg;
 use std::fmt::Write as _;
 use std::path::Path;
 use tvsmc_codegen::builder::tuple;
-use tvsmc_codegen::targets::{arm_structure, arm_with, default_sliding};
+use tvsmc_codegen::targets::{arm_structure, arm_traced, default_sliding};
 use tvsmc_codegen::{EmitOptions, Emitted, Precision};
 use tvsmc_core::arm::ArmModel;
 use tvsmc_core::jet::Jet;
@@ -82,13 +82,18 @@ fn sliding_of(config: &Config) -> Vec<f64> {
     }
 }
 
-/// The four texts of the arm config's crate, in the order of [`super::FILES`].
+/// A file of the crate: its path relative to DIR and its text.
+type File = (String, String);
+
+/// The four texts of the arm config's crate, in the order of [`super::FILES`], and the `c/`
+/// files with `--lang c` ([`lang_c`]).
 pub(super) fn texts(
     config_path: &Path,
     out: &Path,
     config: &Config,
     precision: PrecisionArg,
-) -> Result<[String; 4], CliError> {
+    lang: LangArg,
+) -> Result<([String; 4], Vec<File>), CliError> {
     let prec = Precision::from(precision);
     let (params, circle, design) = (config.model_params(), config.circle(), config.design());
     let s = config_structure(
@@ -119,12 +124,14 @@ pub(super) fn texts(
             traced.jet_len
         )));
     }
-    let emitted = arm_with(&EmitOptions {
+    let opts = EmitOptions {
         generated_by: "tvsmc generate",
         precision: prec,
         ..EmitOptions::default()
-    });
-    let command = command_line(config_path, out, None, precision);
+    };
+    let traced = arm_traced(prec);
+    let emitted = traced.emit(&opts);
+    let command = command_line(config_path, out, None, precision, lang);
     let points = record(config, &s, prec)?;
     let ty = prec.type_name();
     let on_circle = format!(
@@ -153,7 +160,11 @@ pub(super) fn texts(
             ""
         },
     );
-    Ok([
+    let c_files = match lang {
+        LangArg::C => lang_c::c_files(&traced, &opts, &checks(), &points)?,
+        LangArg::Rust => Vec::new(),
+    };
+    let texts = [
         super::cargo_toml(
             PACKAGE,
             &format!(
@@ -176,7 +187,8 @@ pub(super) fn texts(
             points: &points,
             extra_tests: &format!("\n{on_circle}"),
         }),
-    ])
+    ];
+    Ok((texts, c_files))
 }
 
 /// The arm's four functions.
