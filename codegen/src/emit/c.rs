@@ -16,18 +16,18 @@
 //!   defined, as in CasADi's code; only `double` is supported (a compile-time check refuses
 //!   another `casadi_real`).
 //!
-//! The body is the Rust back end's ([`super::function`]) statement for statement: both spell
-//! the same [`super::plan`], so the locals have the same names (`m11`, `sigma1`, `xN`; a traced
-//! name that is a C keyword or a `<math.h>` function gets a `_` after it, which no traced name
-//! of this repository is), the same `/* --- section --- */` lines and `/* (57) */` equation
-//! notes, in the same order. A fused `sincos` of the Rust code is a `sin` and a `cos` here (C99
+//! The body is the Rust back end's (`emit/function.rs`) statement for statement: both spell
+//! the same plan (`emit/plan.rs`), so the locals have the same names (`m11`, `sigma1`, `xN`; a
+//! traced name that is a C keyword or a `<math.h>` function gets a `_` after it, which no
+//! traced name of this repository is), the same `/* --- section --- */` lines and `/* (57) */`
+//! equation notes, in the same order. A fused `sincos` of the Rust code is a `sin` and a `cos` here (C99
 //! has no sincos); both libraries compute each correctly rounded or within an ulp, so the
 //! results agree with the Rust code's to rounding (a test of the CLI measures it). Constants
 //! are the Rust code's shortest round-trip literals, which a C compiler reads back exactly
 //! (GCC and Clang round decimal constants correctly). With `-ffp-contract=off` (the default of
 //! GCC's ISO modes, `-std=c99`) no multiply-add is fused, as rustc never does. The body is one
-//! function, however long: C compilers take it (GCC at `-O2` on Panda's longest body: seconds,
-//! docs/c.md), so nothing is split.
+//! function, however long: C compilers take it (GCC 12 at `-O2` on Panda's
+//! `control_from_jets`: 4.2 s, docs/c.md), so nothing is split.
 
 use super::plan::{plan, Expr, Plan};
 use super::{EmitOptions, FnSpec, Precision};

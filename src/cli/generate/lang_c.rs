@@ -6,7 +6,7 @@
 //!   robot: `gains_from_jets`, `control_from_jets`, `t_rate_from_jets`; the arm: `gains`,
 //!   `control`, `gains_from_jets`, `t_rate_from_jets`), from the same trace as the Rust code;
 //! - `c/selfcheck.c` ([`SELFCHECK`]): the self-check's recorded points (the same
-//!   [`Recorded`] inputs as `tests/selfcheck.rs`), the values the Rust code computes there (the
+//!   `Recorded` inputs as `tests/selfcheck.rs`), the values the Rust code computes there (the
 //!   graph interpreter, `TracedModule::eval`, which is the emitted Rust bit for bit) and the
 //!   numeric path's; it calls each C function at each point and exits 0 when every entry agrees
 //!   with the Rust code to [`C_TOLERANCE`] and with the numeric path to the Rust self-check's
