@@ -1,8 +1,10 @@
 //! `examples/c` (issue 24): its Makefile generates Panda's crate with this CLI (f64, and f32
 //! for the firmware loop), builds both with cargo, and runs Panda's controller from C, from C++
 //! through the wrapper, and in the f32 firmware loop without std, each against the ticks
-//! `tvsmc serve` recorded; a tampered tick fails the C program. About 30 s of CPU on a cold
-//! build directory (two release builds of Panda's crate, ~10 s each), kept under target/tmp.
+//! `tvsmc serve` recorded; a tampered tick fails the C program; then the CMake project builds
+//! and runs the C and C++ programs on the same crate (where cmake is installed). About 30 s of
+//! CPU on a cold build directory (two release builds of Panda's crate, ~10 s each), kept under
+//! target/tmp.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -80,4 +82,33 @@ fn the_c_and_cpp_programs_and_the_firmware_loop_agree_with_tvsmc_serve() {
     assert!(ok, "{text}");
     let (ok, text) = run(&mut Command::new(&bin));
     assert!(!ok, "a tampered tick passed:\n{text}");
+
+    // The CMake project (examples/c/CMakeLists.txt) on the crate make generated: configure,
+    // build (cargo finds the library up to date), and ctest runs the C and C++ programs. Only
+    // where cmake is installed (`apt-get install cmake`; the Makefile above is the tested route).
+    if Command::new("cmake").arg("--version").output().is_err() {
+        eprintln!("cmake is not installed: examples/c/CMakeLists.txt not built");
+        return;
+    }
+    let cm = build.join("cmake");
+    let crate_dir = build.join("panda-controller");
+    let (ok, text) = run(Command::new("cmake")
+        .arg("-S")
+        .arg(examples_c())
+        .arg("-B")
+        .arg(&cm)
+        .arg(format!("-DTVSMC={}", env!("CARGO_BIN_EXE_tvsmc")))
+        .arg(format!("-DTVSMC_CRATE_DIR={}", crate_dir.display()))
+        .arg("-DCARGO_FLAGS=--offline"));
+    assert!(ok, "cmake configure failed:\n{text}");
+    let (ok, text) = run(Command::new("cmake").arg("--build").arg(&cm));
+    assert!(ok, "cmake --build failed:\n{text}");
+    let (ok, text) = run(Command::new("ctest")
+        .arg("--test-dir")
+        .arg(&cm)
+        .arg("--output-on-failure"));
+    assert!(
+        ok && text.contains("100% tests passed, 0 tests failed out of 2"),
+        "{text}"
+    );
 }
