@@ -6,6 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::{s, temp};
+
 /// What one run of the binary gave.
 struct Out {
     code: i32,
@@ -37,38 +40,11 @@ fn tvsmc(args: &[&str]) -> Out {
     out
 }
 
-/// A fresh, empty directory under the system temp dir, unique to this test process and `name`;
-/// removed when dropped.
-struct Temp(PathBuf);
-
-impl std::ops::Deref for Temp {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Temp {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn temp(name: &str) -> Temp {
-    let dir = std::env::temp_dir().join(format!("tvsmc-cli-errors-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    Temp(dir)
-}
-
 /// Writes `text` as DIR/config.toml.
 fn config(dir: &Path, text: &str) -> PathBuf {
     let p = dir.join("config.toml");
     std::fs::write(&p, text).unwrap();
     p
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// Asserts a bad-input refusal: exit 2, an `error:` line naming `field` (and every `also`), and

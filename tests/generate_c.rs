@@ -12,25 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use tvsmc::cli::generate::lang_c::SELFCHECK;
 
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-/// A fresh directory under the system temp dir, removed when dropped.
-struct Temp(PathBuf);
-
-impl Drop for Temp {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn temp(name: &str) -> Temp {
-    let dir = std::env::temp_dir().join(format!("tvsmc-generate-c-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    Temp(dir)
-}
+mod common;
+use common::{repo, temp};
 
 fn generate(config: &Path, out: &Path, lang: &str) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_tvsmc"))

@@ -8,11 +8,14 @@
 //! The nested builds cost time (2 cores: the arm's crates a few seconds each, UR5's ~10 s);
 //! Panda's (about 1 MB of code) is left out: `cd DIR && cargo test --offline` runs it by hand.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use tvsmc::cli::generate::capi::{CAPI_FILE, SELFCHECK_C, SELFCHECK_CPP, TICKS_H};
 use tvsmc::cli::generate::controller::{CONTROLLER_SOURCES, VENDOR_DIR};
 use tvsmc::cli::generate::{CONTROLLER_FILE, FILES};
+
+mod common;
+use common::{repo, s, temp};
 
 /// What one run of the binary gave.
 struct Out {
@@ -38,32 +41,6 @@ fn tvsmc(args: &[&str]) -> Out {
         );
     }
     out
-}
-
-/// A file of the repository.
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-/// A fresh directory under the system temp dir, removed when dropped.
-struct Temp(PathBuf);
-
-impl Drop for Temp {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn temp(name: &str) -> Temp {
-    let dir =
-        std::env::temp_dir().join(format!("tvsmc-generate-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    Temp(dir)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// The names in `dir`, sorted.

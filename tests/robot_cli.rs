@@ -8,6 +8,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+mod common;
+use common::{repo, s, temp};
+
 /// What one run of the binary gave.
 struct Out {
     code: i32,
@@ -48,31 +51,6 @@ fn tvsmc_in(args: &[&str], stdin: &str) -> Out {
 
 fn tvsmc(args: &[&str]) -> Out {
     tvsmc_in(args, "")
-}
-
-/// A file of the repository.
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-/// A fresh directory under the system temp dir, removed when dropped.
-struct Temp(PathBuf);
-
-impl Drop for Temp {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn temp(name: &str) -> Temp {
-    let dir = std::env::temp_dir().join(format!("tvsmc-robot-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    Temp(dir)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// Asserts a bad-input refusal: exit 2, an `error:` line containing each of `words`, nothing on
