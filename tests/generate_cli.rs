@@ -329,6 +329,41 @@ fn baked_inertials_take_no_inertia_input() {
     assert!(selfcheck.contains("gains_from_jets(&p.q, &p.design)"));
 }
 
+/// The config's super-twisting options reach the crate's controller: `reaching = "direct"`
+/// (the default is integral) and the explicit discretization.
+#[test]
+fn the_super_twisting_options_reach_the_generated_controller() {
+    let tmp = temp("reaching");
+    let text = std::fs::read_to_string(repo("configs/ur5-joint-sine.toml")).unwrap();
+    let urdf = repo("robots/ur5.urdf");
+    let text = text
+        .replacen("\"../robots/ur5.urdf\"", &format!("{:?}", s(&urdf)), 1)
+        .replacen(
+            "law = \"discrete\"",
+            "law = \"super_twisting\"\nreaching = \"direct\"\ndiscretization = \"explicit\"",
+            1,
+        );
+    let config = tmp.0.join("ur5.toml");
+    std::fs::write(&config, &text).unwrap();
+    let out = tmp.0.join("ur5");
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&out)]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let controller = std::fs::read_to_string(out.join("src/controller.rs")).unwrap();
+    for needle in [
+        "LawParams::SuperTwisting {",
+        "discretization: Discretization::Explicit,",
+        "reaching: Reaching::Direct,",
+    ] {
+        assert!(controller.contains(needle), "{needle:?} missing");
+    }
+    let defaulted = text.replacen("reaching = \"direct\"\n", "", 1);
+    std::fs::write(&config, defaulted).unwrap();
+    let o = tvsmc(&["generate", "--config", s(&config), "--out", s(&out)]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let controller = std::fs::read_to_string(out.join("src/controller.rs")).unwrap();
+    assert!(controller.contains("reaching: Reaching::Integral,"));
+}
+
 #[test]
 fn bad_configs_exit_2_and_write_nothing() {
     let tmp = temp("bad");
