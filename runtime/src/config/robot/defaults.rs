@@ -262,8 +262,8 @@ pub const HOLD_FIT: f64 = 0.5 * TORQUE_FIT;
 /// vanishes at the top of V). Each joint is kept within [lower_i + a_i, upper_i − a_i], so that
 /// the sine stays within the position limits; at most 1000 steps (10 rad of travel), stopping
 /// once the ratios are at most HOLD_FIT. Returns the centre with the smallest largest |r_i| met,
-/// rounded to 4 decimals (a joint that did not move keeps its value), and that ratio; `None`
-/// when no step lowered it.
+/// rounded to 4 decimals inside those bounds (a joint that did not move keeps its value), and
+/// that ratio; `None` when no step lowered it.
 pub fn fit_center(
     design: &ChainParams,
     joints: &[JointInfo],
@@ -341,11 +341,18 @@ pub fn fit_center(
     if last < best.0 {
         best = (last, q);
     }
+    // Rounded toward the inside of the bounds where rounding would leave them.
     let center: Vec<f64> = best
         .1
         .iter()
         .zip(&sine.center)
-        .map(|(&q, &c)| if q == c { c } else { round4(q) })
+        .zip(&bounds)
+        .map(|((&q, &c), &(lo, hi))| match round4(q) {
+            _ if q == c => c,
+            r if r > hi => (q * 1e4).floor() / 1e4,
+            r if r < lo => (q * 1e4).ceil() / 1e4,
+            r => r,
+        })
         .collect();
     let ratio = largest(&ratios(&center));
     (ratio < start).then_some((center, ratio))
