@@ -2,7 +2,8 @@
 """Issue 25's sweep: every URDF of an installed `example-robot-data` (pip install
 example-robot-data) through `tvsmc config --robot`, `tvsmc check` and a 2 s `tvsmc simulate`, on
 the deepest chain of each file (the most movable joints from the root; ties: the first in the
-file), and writes the table docs/urdf_sweep.md. Not part of the Rust tests.
+file) and, where the file has one, the chain to its first link named like an arm's flange
+(`FLANGE`), and writes the table docs/urdf_sweep.md. Not part of the Rust tests.
 
     cargo build --release && python3 tools/urdf_sweep.py [--tvsmc target/release/tvsmc]
 
@@ -67,6 +68,20 @@ def deepest_tip(path):
         if d > depth:
             best, depth = link, d
     return best, depth
+
+
+# An arm's flange: the link a tool mounts on, by the names URDF files give it.
+FLANGE = re.compile(r"(flange|tool0|_ee$|ee_link|end_effector|tool_link|gripper_base_link|link8$|(^|_)hand$)", re.I)
+
+
+def flange_tip(path, deepest):
+    """The first link (in file order) named like an arm's flange, other than `deepest`, with a
+    movable joint between it and the root; None when the file has none."""
+    links, parent, kind = tree(path)
+    for link in links:
+        if link != deepest and FLANGE.search(link) and depth_of(parent, kind, link) > 0:
+            return link, depth_of(parent, kind, link)
+    return None
 
 
 MIMIC_HINT = re.compile(r'the chain to link "([^"]+)", before the first mimic joint')
@@ -148,8 +163,14 @@ def main():
             extra["hint"] = True
             rows.append(extra)
             print(rel, "hint", hint, extra.get("check"), extra.get("simulate"), file=sys.stderr)
+        flange = flange_tip(f, tip)
+        if flange and flange[0] != hint:
+            extra, _ = attempt(a, f, rel, flange[0], flange[1], tmp)
+            extra["flange"] = True
+            rows.append(extra)
+            print(rel, "flange", flange[0], extra.get("check"), extra.get("simulate"), file=sys.stderr)
     files_n = len(files)
-    # The chains the issue's goal is about: a movable joint, no mimic joint.
+    # The chains the issue's goal is about: a movable joint, no mimic joint (flanges included).
     chains = [r for r in rows if r["n"] > 0 and not r.get("mimic")]
     strict = sum(1 for r in chains if r["strict"] == "opens")
     opened = sum(1 for r in chains if "check" in r)
@@ -161,12 +182,15 @@ def main():
         fh.write(
             "# The URDF sweep (issue 25)\n\n"
             "Written by `tools/urdf_sweep.py` (example-robot-data from PyPI; the deepest chain of each "
-            "file; `tvsmc config --robot F --tip T`, with `--inertia balance` when strict refuses, then "
-            "`check --samples 5` and a 2 s `simulate`; a chain refused for a mimic joint is followed by "
-            "a row for the tip its message names, marked \"mimic hint\"). Rerun it after a change to "
-            "the URDF reader or the chain code.\n\n"
+            "file and, where the file has one, the chain to the first link named like an arm's flange "
+            "(`tool0`, `flange`, `ee_link`, `*_tool_link`, `*_hand`, …; marked \"flange\"); `tvsmc "
+            "config --robot F --tip T`, with `--inertia balance` when strict refuses, then `check "
+            "--samples 5` and a 2 s `simulate`; a chain refused for a mimic joint is followed by a row "
+            "for the tip its message names, marked \"mimic hint\"). Rerun it after a change to the "
+            "URDF reader or the chain code.\n\n"
             f"{files_n} files: {mimic} deepest chains hold a mimic joint (refused by design, their hints "
-            f"run), {empty} have no movable joint. Of the other {len(chains)} chains (hints included): "
+            f"run), {empty} have no movable joint. Of the other {len(chains)} chains (hints and flanges "
+            "included): "
             f"{strict} open as they are, {opened} with `balance`; {checked} check, {simulated} "
             "simulate.\n\n"
             "| file | tip | joints | strict | balance | check | simulate |\n"
@@ -174,6 +198,7 @@ def main():
         )
         for r in rows:
             tip = f"`{r['tip']}`" + (" (mimic hint)" if r.get("hint") else "")
+            tip += " (flange)" if r.get("flange") else ""
             fh.write(
                 f"| `{r['file']}` | {tip} | {r['n']} | {r['strict']} | {r.get('balance', '')} | "
                 f"{r.get('check', '')} | {r.get('simulate', '')} |\n"
