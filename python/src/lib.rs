@@ -18,6 +18,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use tvsmc::generated::{GeneratedRobotSource, GeneratedSource, GenerationError, COMPILED_ROBOTS};
 use tvsmc_runtime::config::robot::{repair_line, robot_config_for};
 use tvsmc_runtime::config::{default_config_text, RunConfig};
 use tvsmc_runtime::gains::{GainSource, Gains};
@@ -592,6 +593,27 @@ fn read_vector(obj: &Bound<'_, PyAny>, name: &str, out: &mut [f64]) -> PyResult<
     )))
 }
 
+/// The 2-D float64 input `obj` of shape (k, n), row-major in a new vector (any strides).
+fn read_matrix(obj: &Bound<'_, PyAny>, name: &str, k: usize, n: usize) -> PyResult<Vec<f64>> {
+    let a = obj.cast::<PyUntypedArray>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{name}: expected a float64 array of shape ({k}, {n}), got {}",
+            type_name(obj)
+        ))
+    })?;
+    let f64_type = dtype::<f64>(obj.py());
+    if !a.dtype().is_equiv_to(&f64_type) || a.shape() != [k, n] {
+        return Err(value_error(format!(
+            "{name}: expected a float64 array of shape ({k}, {n}), got a {} array of shape {}",
+            a.dtype(),
+            shape_text(a.shape())
+        )));
+    }
+    let a = a.cast::<numpy::PyArray2<f64>>()?;
+    // Safety: the GIL is held and nothing calls into Python while the values are copied.
+    Ok(unsafe { a.as_array() }.iter().copied().collect())
+}
+
 fn shape_text(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
@@ -632,33 +654,86 @@ fn output_array<'py>(out: &Bound<'py, PyAny>, n: usize) -> PyResult<Bound<'py, P
 // ---------------------------------------------------------------------------------------------
 // Controller
 
-/// Which gain path: only the numeric one in this version.
-fn check_path(path: &str) -> PyResult<()> {
-    match path {
-        "numeric" => Ok(()),
-        "generated" => Err(pyo3::exceptions::PyNotImplementedError::new_err(
-            "path=\"generated\": the generated controllers are not in the Python package yet \
-             (docs/python.md); use path=\"numeric\" (the same gains to about 1e-12)",
-        )),
-        other => Err(value_error(format!(
-            "path: `{other}` is not \"numeric\" or \"generated\""
-        ))),
+/// Which gain path (`path=`): the numeric one (tvsmc-core on dual numbers at run time), or the
+/// generated code the root crate's build.rs emitted and this package compiled in
+/// ([`tvsmc::generated`]), as `--path numeric` and `--path generated` choose them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum GainPath {
+    Numeric,
+    Generated,
+}
+
+impl GainPath {
+    /// The `path` argument's value.
+    pub(crate) fn parse(path: &str) -> PyResult<Self> {
+        match path {
+            "numeric" => Ok(GainPath::Numeric),
+            "generated" => Ok(GainPath::Generated),
+            other => Err(value_error(format!(
+                "path: `{other}` is not \"numeric\" or \"generated\""
+            ))),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            GainPath::Numeric => "numeric",
+            GainPath::Generated => "generated",
+        }
     }
 }
 
-/// The numeric gain source of `run`, as `tvsmc gains --path numeric` / `serve --path numeric`
-/// build it (an arm's trajectory checked over a whole lap first, as those commands do).
-fn numeric_source(run: &RunConfig) -> PyResult<Box<dyn GainSource + Send + Sync>> {
+/// The robots whose generated controllers this package compiled in (`shipped-robots`, a
+/// default feature: Panda and UR5), by name.
+fn compiled_robot_names() -> Vec<&'static str> {
+    COMPILED_ROBOTS.iter().map(|c| c.robot.name).collect()
+}
+
+/// An arm's trajectory checked over a whole lap, as `tvsmc gains` and `serve` load a config
+/// (`setup::load_lap`); a robot's was checked over its duration when it was parsed.
+fn lap_checked(run: &RunConfig) -> PyResult<()> {
+    if let RunConfig::Arm(c) = run {
+        c.check_trajectory(c.trajectory.period)
+            .map_err(|e| value_error(e.to_string()))?;
+    }
+    Ok(())
+}
+
+/// The gain source of `run` on `path`, as the CLI's `setup::gain_source` (the arm) and
+/// `setup::robot_gain_source` (a robot) build it for `--path numeric` / `--path generated`.
+/// Errors as the CLI's: a design the path cannot serve `ValueError` (`config: …`); a robot
+/// without compiled code `ValueError` with the CLI's message (`path="generated": no generated
+/// controller for this robot is compiled in: …`); generated gains that disagree with the
+/// numeric path at t = 0 (a stale build) `RuntimeError`.
+pub(crate) fn gain_source(
+    run: &RunConfig,
+    path: GainPath,
+) -> PyResult<Box<dyn GainSource + Send + Sync>> {
     let design = |e: tvsmc_runtime::gains::GainError| value_error(format!("config: {e}"));
-    Ok(match run {
-        RunConfig::Arm(c) => {
-            c.check_trajectory(c.trajectory.period)
-                .map_err(|e| value_error(e.to_string()))?;
-            Box::new(
-                NumericSource::new(&c.model_params(), &c.circle(), &c.design()).map_err(design)?,
-            )
+    Ok(match (run, path) {
+        (RunConfig::Arm(c), GainPath::Numeric) => Box::new(
+            NumericSource::new(&c.model_params(), &c.circle(), &c.design()).map_err(design)?,
+        ),
+        (RunConfig::Arm(c), GainPath::Generated) => Box::new(
+            GeneratedSource::new(&c.model_params(), &c.circle(), &c.design()).map_err(design)?,
+        ),
+        (RunConfig::Robot(c), GainPath::Numeric) => Box::new(c.gain_source().map_err(design)?),
+        (RunConfig::Robot(c), GainPath::Generated) => {
+            Box::new(GeneratedRobotSource::new(c).map_err(|e| match e {
+                GenerationError::NotCompiled(e) => {
+                    let mut msg = format!("path=\"generated\": {e}");
+                    if COMPILED_ROBOTS.is_empty() {
+                        msg.push_str(
+                            " (this package was built without its `shipped-robots` feature, \
+                             which `pip install ./python` turns on by default)",
+                        );
+                    }
+                    value_error(msg)
+                }
+                GenerationError::Gains(e) => design(e),
+                e @ GenerationError::Disagrees { .. } => PyRuntimeError::new_err(e.to_string()),
+            })?)
         }
-        RunConfig::Robot(c) => Box::new(c.gain_source().map_err(design)?),
     })
 }
 
@@ -683,6 +758,7 @@ struct PyController {
     n: usize,
     joint_names: Vec<String>,
     observes: bool,
+    path: GainPath,
 }
 
 impl PyController {
@@ -699,9 +775,10 @@ impl PyController {
     #[pyo3(signature = (config, path = "numeric"))]
     fn new(config: &Bound<'_, PyAny>, path: &str) -> PyResult<Self> {
         let config = config_arg(config)?;
-        check_path(path)?;
+        let path = GainPath::parse(path)?;
         let run = config.get().run()?;
-        let source = numeric_source(&run)?;
+        lap_checked(&run)?;
+        let source = gain_source(&run, path)?;
         let (controller, names) = match &run {
             RunConfig::Arm(c) => (
                 arm_controller(c, source.as_ref()),
@@ -730,6 +807,7 @@ impl PyController {
             n,
             joint_names: names,
             observes,
+            path,
         })
     }
 
@@ -750,6 +828,91 @@ impl PyController {
     #[getter]
     fn observes(&self) -> bool {
         self.observes
+    }
+
+    /// The gain path: `"numeric"` or `"generated"`.
+    #[getter]
+    fn path(&self) -> &'static str {
+        self.path.name()
+    }
+
+    /// The benchmark's native loop (python/bench/overhead.py), not an API: from a `reset()`,
+    /// the steps `compute` runs ([`Session::step`], then its answer: τ into a buffer, σ kept)
+    /// on the rows of `times` (k,), `q` (k, n) and `qd` (k, n; None with an observer), in Rust
+    /// with the GIL released and no Python between ticks. Returns the wall time of each step in
+    /// ns, a (k,) float64 array (`per_step=True`, each step between two `Instant::now()`), or
+    /// the whole loop's in a (1,) array (`per_step=False`, no clock read inside). The controller
+    /// is reset again after. A tick the supervisor refuses raises `FaultError` naming the row.
+    #[pyo3(signature = (times, q, qd = None, per_step = true))]
+    fn _time_steps<'py>(
+        &self,
+        py: Python<'py>,
+        times: &Bound<'py, PyAny>,
+        q: &Bound<'py, PyAny>,
+        qd: Option<&Bound<'py, PyAny>>,
+        per_step: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.n;
+        let times = read_times(times)?;
+        let k = times.len();
+        let q = read_matrix(q, "q", k, n)?;
+        let qd = match qd {
+            Some(qd) => Some(read_matrix(qd, "qd", k, n)?),
+            None if self.observes => None,
+            None => {
+                return Err(value_error(format!(
+                    "qd: the rates are needed (shape ({k}, {n})): no observer is configured"
+                )))
+            }
+        };
+        let mut guard = self.lock()?;
+        let s = &mut *guard;
+        let timed = py.detach(|| {
+            use std::time::Instant;
+            s.session.reset();
+            let mut tau = vec![0.0; n];
+            let mut ns = Vec::with_capacity(if per_step { k } else { 1 });
+            let mut tick = |s: &mut ControllerState, i: usize| {
+                let qd = qd.as_ref().map(|v| &v[i * n..(i + 1) * n]);
+                let step = s
+                    .session
+                    .step(s.source.as_ref(), times[i], &q[i * n..(i + 1) * n], qd);
+                if step.is_err() {
+                    return Err(i);
+                }
+                let a = s.session.answer();
+                tau.copy_from_slice(a.tau);
+                s.sigma.copy_from_slice(a.sigma);
+                std::hint::black_box(&tau);
+                Ok(())
+            };
+            let result = if per_step {
+                (0..k).try_for_each(|i| {
+                    let start = Instant::now();
+                    tick(s, i)?;
+                    ns.push(start.elapsed().as_nanos() as f64);
+                    Ok(())
+                })
+            } else {
+                let start = Instant::now();
+                let r = (0..k).try_for_each(|i| tick(s, i));
+                ns.push(start.elapsed().as_nanos() as f64);
+                r
+            };
+            let fault = s.session.fault().map(|f| f.to_string());
+            s.session.reset();
+            s.sigma.fill(0.0);
+            s.status = "ok";
+            s.last_t = None;
+            result.map(|()| ns).map_err(|i| (i, fault))
+        });
+        match timed {
+            Ok(ns) => Ok(PyArray1::from_vec(py, ns)),
+            Err((i, fault)) => Err(FaultError::new_err(format!(
+                "row {i}: fault {}",
+                fault.unwrap_or_default()
+            ))),
+        }
     }
 
     /// Starts over, as `serve`'s `reset` line: the law, the observer, the clock and any latched
@@ -886,7 +1049,11 @@ impl PyController {
     }
 
     fn __repr__(&self) -> String {
-        format!("<tvsmc.Controller {} joints, numeric path>", self.n)
+        format!(
+            "<tvsmc.Controller {} joints, {} path>",
+            self.n,
+            self.path.name()
+        )
     }
 }
 
@@ -940,11 +1107,12 @@ fn gains<'py>(
     path: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_arg(config)?;
-    check_path(path)?;
+    let path = GainPath::parse(path)?;
     let times = read_times(times)?;
     let run = config.get().run()?;
+    lap_checked(&run)?;
     // Built with the GIL held (its errors are Python's); the times without it.
-    let source = numeric_source(&run)?;
+    let source = gain_source(&run, path)?;
     let (n, m) = source.dims();
     let k = times.len();
     let sizes = [n, m, n * n, n * m, n * n, m * n, m * m];
@@ -996,5 +1164,9 @@ fn _tvsmc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(runs::_study_local, m)?)?;
     m.add_function(wrap_pyfunction!(runs::_study_report, m)?)?;
     m.add("FaultError", m.py().get_type::<FaultError>())?;
+    m.add(
+        "COMPILED_ROBOTS",
+        PyTuple::new(m.py(), compiled_robot_names())?,
+    )?;
     Ok(())
 }

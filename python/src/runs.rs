@@ -4,7 +4,7 @@
 //! the report of all runs). Each calls the runtime function the CLI calls; the GIL is released
 //! while they compute.
 
-use crate::{config_arg, shape_text, value_error, ConfigState};
+use crate::{config_arg, gain_source, shape_text, value_error, ConfigState, GainPath};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -46,23 +46,6 @@ fn run_error(run: &RunConfig, e: RunError) -> PyErr {
     }
 }
 
-/// The numeric gain source of `run` as `tvsmc simulate --path numeric` and `tvsmc study` build
-/// it (no lap check: a run evaluates the reference over its duration only).
-fn run_source(run: &RunConfig) -> Result<Box<dyn GainSource + Send + Sync>, String> {
-    let design = |e: tvsmc_runtime::gains::GainError| format!("config: {e}");
-    Ok(match run {
-        RunConfig::Arm(c) => Box::new(
-            tvsmc_runtime::numeric_source::NumericSource::new(
-                &c.model_params(),
-                &c.circle(),
-                &c.design(),
-            )
-            .map_err(design)?,
-        ),
-        RunConfig::Robot(c) => Box::new(c.gain_source().map_err(design)?),
-    })
-}
-
 /// A non-negative integer argument (not a bool), naming the argument when refused.
 fn count(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> PyResult<u64> {
     if obj.cast::<PyBool>().is_ok() || obj.cast::<PyInt>().is_err() {
@@ -85,9 +68,11 @@ pub fn _simulate<'py>(
     path: &str,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let config = config_arg(config)?;
-    crate::check_path(path)?;
+    let path = GainPath::parse(path)?;
     let run = config.get().run()?;
-    let source = run_source(&run).map_err(value_error)?;
+    // As `tvsmc simulate --path …` builds it: no lap check (a run evaluates the reference over
+    // its duration only).
+    let source = gain_source(&run, path)?;
     let computed = py.detach(|| {
         let result = simulate_config(&run, source.as_ref())?;
         let m = metrics::compute(&result.record, TRANSIENT_S);
@@ -177,7 +162,8 @@ fn prepare(text: &str, dir: &PathBuf) -> PyResult<Prepared> {
         return Ok(p);
     }
     let state = ConfigState::parse(text.to_string(), dir.clone()).map_err(value_error)?;
-    let source = run_source(&state.run).map_err(value_error)?;
+    // The study's gains are the numeric path's (docs/python.md).
+    let source = gain_source(&state.run, GainPath::Numeric)?;
     let p: Prepared = Arc::new((state.run, source));
     PREPARED.with_borrow_mut(|c| *c = Some((text.to_string(), dir.clone(), Arc::clone(&p))));
     Ok(p)

@@ -58,11 +58,34 @@ def test_functions_refuse_a_config_of_the_wrong_type(bad):
             call()
 
 
-def test_functions_refuse_an_unknown_path_and_bad_counts(arm):
+@pytest.mark.parametrize("path", ["fast", "Generated", "", None, 3, b"generated"])
+def test_functions_refuse_an_unknown_path(arm, path):
     for call in [
-        lambda: tvsmc.Controller(arm, path="fast"),
-        lambda: tvsmc.gains(arm, [0.0], path="fast"),
-        lambda: tvsmc.simulate(arm, path="fast"),
+        lambda: tvsmc.Controller(arm, path=path),
+        lambda: tvsmc.gains(arm, [0.0], path=path),
+        lambda: tvsmc.simulate(arm, path=path),
+        lambda: tvsmc.study(arm, 1, 0, path=path),
+    ]:
+        with pytest.raises((TypeError, ValueError)):
+            call()
+
+
+def test_the_generated_path_refuses_what_it_cannot_run(arm):
+    # A robot without compiled code (the arm's URDF), and the study (numeric only).
+    robot = tvsmc.Config.for_robot("robots/paper-arm.urdf", "end")
+    for call in [
+        lambda: tvsmc.Controller(robot, path="generated"),
+        lambda: tvsmc.gains(robot, [0.0], path="generated"),
+        lambda: tvsmc.simulate(robot, path="generated"),
+    ]:
+        with pytest.raises(ValueError, match='path="generated": no generated controller'):
+            call()
+    with pytest.raises(NotImplementedError, match="numeric path only"):
+        tvsmc.study(arm, 1, 0, path="generated")
+
+
+def test_functions_refuse_bad_counts(arm):
+    for call in [
         lambda: tvsmc.check(arm, samples=0),
         lambda: tvsmc.check(arm, samples=-3),
         lambda: tvsmc.check(arm, samples="many"),
@@ -83,8 +106,9 @@ def test_gains_refuse_bad_times(arm, times):
         tvsmc.gains(arm, times)
 
 
-def test_compute_refuses_every_bad_array_and_the_controller_stays_usable(arm):
-    ctl = tvsmc.Controller(arm)
+@pytest.mark.parametrize("path", ["numeric", "generated"])
+def test_compute_refuses_every_bad_array_and_the_controller_stays_usable(arm, path):
+    ctl = tvsmc.Controller(arm, path=path)
     n = ctl.n_joints
     q = np.array([0.5, 1.2])
     bad_q = [
@@ -118,3 +142,31 @@ def test_compute_refuses_every_bad_array_and_the_controller_stays_usable(arm):
     assert tau.shape == (n,) and np.all(np.isfinite(tau))
     with pytest.raises((TypeError, ValueError)):
         ctl.reset(np.zeros(n + 3))
+
+
+@pytest.mark.parametrize("path", ["numeric", "generated"])
+def test_the_benchmarks_native_loop_refuses_bad_arrays(arm, path):
+    ctl = tvsmc.Controller(arm, path=path)
+    t = np.arange(4) * 1e-3
+    xs = tvsmc.gains(arm, t)["xs"]
+    q, qd = xs[:, :2].copy(), xs[:, 2:].copy()
+    for args in [
+        (t, q[:3], qd),
+        (t, q.T, qd),
+        (t, q.astype(np.float32), qd),
+        (t, q, None),  # no observer: the rates are needed
+        (t, "q", qd),
+        (np.array([0.0, np.nan, 0.002, 0.003]), q, qd),
+    ]:
+        with pytest.raises((TypeError, ValueError)):
+            ctl._time_steps(*args)
+    bad = q.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(tvsmc.FaultError, match="row 2: fault not_finite"):
+        ctl._time_steps(t, bad, qd)
+    ns = ctl._time_steps(t, q[:, :][::1], qd)
+    assert ns.shape == (4,) and np.all(ns > 0)
+    assert ctl._time_steps(t, q, qd, per_step=False).shape == (1,)
+    # Reset after: the next answers are a fresh controller's.
+    fresh = tvsmc.Controller(arm, path=path)
+    np.testing.assert_array_equal(ctl.compute(t[0], q[0], qd[0]), fresh.compute(t[0], q[0], qd[0]))

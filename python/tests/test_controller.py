@@ -1,4 +1,4 @@
-"""tvsmc.Controller against `tvsmc serve --path numeric --status` on the same lines."""
+"""tvsmc.Controller against `tvsmc serve --path numeric|generated --status` on the same lines."""
 
 import numpy as np
 import pytest
@@ -23,15 +23,15 @@ def measurements(cfg, ticks=TICKS, amplitude=0.3):
     return t, q, qd
 
 
-def served(cli, tmp_path, cfg, rows):
+def served(cli, tmp_path, cfg, rows, path="numeric"):
     """serve's answers: (tau, sigma, status) per answered line, and its stderr lines."""
-    path = tmp_path / "config.toml"
-    path.write_text(cfg.to_toml())
+    config_path = tmp_path / "config.toml"
+    config_path.write_text(cfg.to_toml())
     text = "".join(
         ("reset" if row is None else " ".join(repr(float(v)) for v in row)) + "\n"
         for row in rows
     )
-    p = cli("serve", "--config", path, "--path", "numeric", "--status", input=text)
+    p = cli("serve", "--config", config_path, "--path", path, "--status", input=text)
     n = cfg.n_joints
     answers = []
     for line in p.stdout.splitlines():
@@ -108,17 +108,100 @@ def test_measured_rates_and_the_discrete_law_equal_serve(cli, tmp_path, panda):
         ctl.compute(1.0, q[0])
 
 
+@pytest.mark.parametrize("path", ["numeric", "generated"])
 @pytest.mark.parametrize("name", ["s1-pp-csmc", "s2-pp-dsmc", "s3-pp-dsmc-dist"])
-def test_the_arm_equals_serve(cli, tmp_path, repo, name):
+def test_the_arm_equals_serve(cli, tmp_path, repo, name, path):
+    # The arm's generated code is always compiled in, in the package as in the CLI.
     cfg = tvsmc.Config.from_file(repo / "configs" / f"{name}.toml")
-    ctl = tvsmc.Controller(cfg)
+    ctl = tvsmc.Controller(cfg, path=path)
     assert ctl.n_joints == 2 and ctl.joint_names == ["theta1", "theta2"]
+    assert ctl.path == path and f"{path} path" in repr(ctl)
     t, q, qd = measurements(cfg, amplitude=0.05)
     q[150, 1] -= 0.45  # a smaller glitch: within the arm's max_angle_error
     rows = [np.concatenate(([t[k]], q[k], qd[k])) for k in range(TICKS)]
     ours, _ = stepped(ctl, rows)
-    theirs, _ = served(cli, tmp_path, cfg, rows)
+    theirs, _ = served(cli, tmp_path, cfg, rows, path=path)
     assert_same(ours, theirs)
+
+
+@pytest.fixture(scope="module")
+def cli_robots(cli):
+    """Whether the CLI has Panda's generated controller compiled in (`--features
+    shipped-robots`, as CI's second step builds target/debug/tvsmc); else the Panda tests on the
+    generated path skip, naming why. The package must have it (its default feature)."""
+    p = cli("serve", "--config", "configs/panda-joint-sine.toml", "--path", "generated", input="", ok=False)
+    if p.returncode != 0:
+        assert "no generated controller for this robot is compiled in" in p.stderr, p.stderr
+        return False
+    return True
+
+
+def need_cli_robots(cli_robots):
+    if not cli_robots:
+        pytest.skip(
+            "the CLI (target/debug/tvsmc, or $TVSMC_BIN) was built without `--features "
+            "shipped-robots`: no `serve --path generated` for Panda to compare with"
+        )
+
+
+def test_the_package_compiles_panda_and_ur5_in():
+    # The default `shipped-robots` feature (python/Cargo.toml): what pip install ./python builds.
+    assert set(tvsmc.COMPILED_ROBOTS) == {"panda", "ur5"}
+
+
+@pytest.mark.parametrize("law", ["super_twisting", "discrete"])
+def test_panda_generated_equals_serve(cli, cli_robots, tmp_path, panda, law):
+    need_cli_robots(cli_robots)
+    cfg = panda.copy()
+    cfg["sliding.law"] = law
+    if law == "discrete":  # on measured rates, no observer
+        cfg["estimator.kind"] = "none"
+    ctl = tvsmc.Controller(cfg, path="generated")
+    assert ctl.path == "generated"
+    t, q, qd = measurements(cfg)
+    rows = [np.concatenate(([t[k]], q[k], qd[k])) for k in range(TICKS)]
+    ours, errors = stepped(ctl, rows)
+    theirs, stderr = served(cli, tmp_path, cfg, rows, path="generated")
+    assert errors == [] and stderr == []
+    assert_same(ours, theirs)
+    # The last tick's gains are the generated path's, as tvsmc.gains(path="generated") gives them.
+    g = tvsmc.gains(cfg, [t[-1]], path="generated")
+    np.testing.assert_array_equal(ctl.gains["T"], g["T"][0])
+
+
+def test_panda_study_config_generated_equals_serve(cli, cli_robots, tmp_path, repo):
+    need_cli_robots(cli_robots)
+    cfg = tvsmc.Config.from_file(repo / "configs" / "panda-study.toml")
+    cfg["robot.urdf"] = str(repo / "robots" / "panda.urdf")
+    ctl = tvsmc.Controller(cfg, path="generated")
+    t, q, qd = measurements(cfg, ticks=120, amplitude=0.05)
+    rows = [np.concatenate(([t[k]], q[k], qd[k])) for k in range(120)]
+    ours, _ = stepped(ctl, rows)
+    theirs, _ = served(cli, tmp_path, cfg, rows, path="generated")
+    assert len(ours) == 120
+    assert_same(ours, theirs)
+
+
+def test_generated_on_a_robot_without_compiled_code_is_the_clis_message(cli, tmp_path, repo):
+    # The paper's arm as a URDF robot: its kinematics are neither Panda's nor UR5's.
+    cfg = tvsmc.Config.for_robot(repo / "robots" / "paper-arm.urdf", "end")
+    with pytest.raises(ValueError) as e:
+        tvsmc.Controller(cfg, path="generated")
+    ours = str(e.value)
+    assert ours.startswith('path="generated": no generated controller for this robot is compiled in: ')
+    assert "its kinematics differ from each (panda: " in ours
+    path = tmp_path / "arm-urdf.toml"
+    path.write_text(cfg.to_toml())
+    p = cli("serve", "--config", path, "--path", "generated", input="", ok=False)
+    assert p.returncode == 2
+    theirs = p.stderr.strip().removeprefix("error: ")
+    if "kinematics differ" in theirs:  # a CLI with shipped-robots: the very same text
+        assert ours.removeprefix('path="generated": ') == theirs.removeprefix("--path generated: ")
+    # The same refusal from gains and simulate; the numeric path runs it.
+    for call in [lambda: tvsmc.gains(cfg, [0.0], path="generated"), lambda: tvsmc.simulate(cfg, path="generated")]:
+        with pytest.raises(ValueError, match="no generated controller for this robot is compiled in"):
+            call()
+    tvsmc.Controller(cfg).compute(0.0, np.zeros(2), np.zeros(2))
 
 
 def test_faults_hold_and_reset_equal_serve(cli, tmp_path, panda):
@@ -214,8 +297,6 @@ def test_bad_input_raises_and_changes_nothing(panda):
 
 
 def test_constructor_errors(panda):
-    with pytest.raises(NotImplementedError, match="generated"):
-        tvsmc.Controller(panda, path="generated")
     with pytest.raises(ValueError, match="path: `fast`"):
         tvsmc.Controller(panda, path="fast")
     with pytest.raises(TypeError, match="config: expected a tvsmc.Config"):

@@ -1,4 +1,4 @@
-"""tvsmc.gains against `tvsmc gains --path numeric` (CSV, shortest round-trip f64)."""
+"""tvsmc.gains against `tvsmc gains --path numeric|generated` (CSV, shortest round-trip f64)."""
 
 import threading
 import time
@@ -9,8 +9,8 @@ import pytest
 import tvsmc
 
 
-def cli_table(cli, config, *args):
-    p = cli("gains", "--path", "numeric", *(["--config", config] if config else []), *args)
+def cli_table(cli, config, *args, path="numeric"):
+    p = cli("gains", "--path", path, *(["--config", config] if config else []), *args)
     lines = p.stdout.splitlines()
     header = lines[0].split(",")
     rows = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
@@ -24,14 +24,20 @@ def flat(g, n, m):
     return np.hstack(parts)
 
 
+@pytest.mark.parametrize("path", ["numeric", "generated"])
 @pytest.mark.parametrize(
     "config, n",
     [(None, 2), ("configs/s2-pp-dsmc.toml", 2), ("configs/panda-joint-sine.toml", 7), ("configs/ur5-joint-sine.toml", 6)],
 )
-def test_gains_equal_the_cli(cli, config, n):
+def test_gains_equal_the_cli(cli, config, n, path):
     cfg = tvsmc.Config.from_file(config) if config else tvsmc.Config.default()
-    header, rows = cli_table(cli, config, "--from", "0", "--to", "3", "--step", "0.25")
-    g = tvsmc.gains(cfg, rows[:, 0])
+    if path == "generated" and n > 2:
+        p = cli("gains", "--path", "generated", "--config", config, "--to", "0", ok=False)
+        if p.returncode != 0:
+            assert "no generated controller for this robot is compiled in" in p.stderr, p.stderr
+            pytest.skip("the CLI was built without `--features shipped-robots`: no `tvsmc gains --path generated` for robots")
+    header, rows = cli_table(cli, config, "--from", "0", "--to", "3", "--step", "0.25", path=path)
+    g = tvsmc.gains(cfg, rows[:, 0], path=path)
     N = 2 * n
     shapes = {
         "xs": (N,), "us": (n,), "A": (N, N), "B": (N, n), "T": (N, N), "D": (n, N), "Lambda": (n, n),
@@ -62,8 +68,8 @@ def test_times_forms_and_errors():
         tvsmc.gains(cfg, "0 1 2")
     with pytest.raises(TypeError, match="config"):
         tvsmc.gains({"sliding": {}}, [0.0])
-    with pytest.raises(NotImplementedError):
-        tvsmc.gains(cfg, [0.0], path="generated")
+    with pytest.raises(ValueError, match="path: `fast`"):
+        tvsmc.gains(cfg, [0.0], path="fast")
 
 
 def test_gains_release_the_gil():

@@ -1,4 +1,4 @@
-"""tvsmc.simulate against `tvsmc simulate --path numeric` (trajectory.csv and summary.csv,
+"""tvsmc.simulate against `tvsmc simulate --path numeric|generated` (trajectory.csv and summary.csv,
 shortest round-trip f64: equal to the last bit). The runs are shortened: the package's tests run
 on its dev build (opt-level 0), where Panda simulates about 4x slower than real time."""
 
@@ -13,11 +13,11 @@ import pytest
 import tvsmc
 
 
-def cli_run(cli, tmp_path, cfg):
+def cli_run(cli, tmp_path, cfg, gain_path="numeric"):
     path = tmp_path / "config.toml"
     path.write_text(cfg.to_toml())
     out = tmp_path / "out"
-    cli("simulate", "--config", path, "--out", out, "--path", "numeric")
+    cli("simulate", "--config", path, "--out", out, "--path", gain_path)
     with open(out / "trajectory.csv") as f:
         rows = list(csv.reader(f))
     with open(out / "summary.csv") as f:
@@ -30,20 +30,26 @@ def same(a, b):
 
 
 @pytest.mark.parametrize(
-    "config, duration",
+    "config, duration, path",
     [
-        ("configs/s2-pp-dsmc.toml", 2.5),  # metrics over t >= 2 s: a 0.5 s window
-        ("configs/s3-pp-dsmc-dist.toml", 2.2),  # a disturbance
-        ("configs/ur5-joint-sine.toml", 0.3),  # a robot (empty window: NaN metrics)
+        ("configs/s2-pp-dsmc.toml", 2.5, "numeric"),  # metrics over t >= 2 s: a 0.5 s window
+        ("configs/s3-pp-dsmc-dist.toml", 2.2, "numeric"),  # a disturbance
+        ("configs/ur5-joint-sine.toml", 0.3, "numeric"),  # a robot (empty window: NaN metrics)
+        ("configs/s3-pp-dsmc-dist.toml", 2.2, "generated"),  # the arm's compiled-in gains
+        ("configs/ur5-joint-sine.toml", 0.3, "generated"),  # and the gains and plant of UR5's
     ],
 )
-def test_simulate_equals_the_cli(cli, tmp_path, repo, config, duration):
+def test_simulate_equals_the_cli(cli, tmp_path, repo, config, duration, path):
     cfg = tvsmc.Config.from_file(config)
     cfg["simulation.duration"] = duration
     if cfg.kind == "robot":  # the text works from any directory
         cfg["robot.urdf"] = str(repo / "configs" / cfg["robot.urdf"])
-    header, rows, summary = cli_run(cli, tmp_path, cfg)
-    r = tvsmc.simulate(cfg)
+        if path == "generated":
+            p = cli("gains", "--path", "generated", "--config", config, "--to", "0", ok=False)
+            if p.returncode != 0:
+                pytest.skip("the CLI was built without `--features shipped-robots`")
+    header, rows, summary = cli_run(cli, tmp_path, cfg, path)
+    r = tvsmc.simulate(cfg, path=path)
     assert list(r) == header + ["summary"]
     for j, name in enumerate(header):
         assert r[name].dtype == np.float64 and r[name].shape == (len(rows),)
@@ -71,8 +77,6 @@ def test_simulate_errors_are_the_cli_messages(cli, tmp_path):
     assert str(e.value) == message
     with pytest.raises(TypeError, match="config: expected a tvsmc.Config, got str"):
         tvsmc.simulate("configs/s2-pp-dsmc.toml")
-    with pytest.raises(NotImplementedError, match="generated"):
-        tvsmc.simulate(cfg, path="generated")
     with pytest.raises(ValueError, match="path: `fast`"):
         tvsmc.simulate(cfg, path="fast")
 

@@ -49,7 +49,10 @@ def _summary_row(text: str) -> Dict[str, Any]:
 
 
 def simulate(config: Config, path: str = "numeric") -> Dict[str, Any]:
-    """One run of ``config``, as ``tvsmc simulate --config C --path numeric`` runs it.
+    """One run of ``config``, as ``tvsmc simulate --config C --path PATH`` runs it: ``path`` is
+    ``"numeric"`` (the default; the config's ``[scenario] path`` is not read) or
+    ``"generated"`` (the generated code compiled into the package: the arm's always, Panda's
+    and UR5's with the default ``shipped-robots`` feature).
 
     Returns a dict with one (rows,) float64 array per column of ``trajectory.csv``, keyed by the
     CSV header (``t``, ``q1`` … or the arm's ``th1`` …, ``q1_ref``, ``x``, ``x_ref``, ``tau1``,
@@ -98,8 +101,13 @@ def study(
     """
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a tvsmc.Config, got {type(config).__name__}")
+    if path == "generated":
+        raise NotImplementedError(
+            'study(path="generated"): the study runs on the numeric path only in the Python '
+            'package (docs/python.md); tvsmc study takes the config\'s [scenario] path'
+        )
     if path != "numeric":
-        _tvsmc.gains(config, [], path=path)  # the path's error
+        raise ValueError(f'path: `{path}` is not "numeric" or "generated"')
     if isinstance(runs, bool) or not isinstance(runs, int):
         raise TypeError(f"runs: expected an int, got {type(runs).__name__}")
     if runs < 1:

@@ -13,6 +13,11 @@ _GainPath = Literal["numeric", "generated"]
 class FaultError(ValueError):
     """A tick the supervisor refused, or a fault latched since (``reset()`` clears it)."""
 
+COMPILED_ROBOTS: Tuple[str, ...]
+"""The robots whose generated controllers this build compiled in (``("panda", "ur5")`` with the
+default ``shipped-robots`` feature, ``()`` without): ``path="generated"`` serves a robot config
+with their kinematics. The paper's arm's generated code is always in."""
+
 class Config:
     """A validated tvsmc config: the paper's arm or a URDF robot (a ``[robot]`` table).
 
@@ -50,9 +55,14 @@ class Config:
     def __reduce__(self) -> Tuple[Any, Tuple[str, str]]: ...
 
 class Controller:
-    """The controller of a config, as ``tvsmc serve`` runs it."""
+    """The controller of a config, as ``tvsmc serve --path PATH`` runs it: ``path="numeric"``
+    (tvsmc-core's gains at run time) or ``"generated"`` (the compiled-in generated code: the
+    arm's always, Panda's and UR5's with the default ``shipped-robots`` feature; another robot
+    raises ``ValueError`` with the CLI's message)."""
 
     def __init__(self, config: Config, path: _GainPath = "numeric") -> None: ...
+    @property
+    def path(self) -> _GainPath: ...
     @property
     def n_joints(self) -> int: ...
     @property
@@ -79,12 +89,25 @@ class Controller:
         without the leading axis: ``t`` (float), ``xs`` (2n,), ``us`` (n,), ``A`` (2n, 2n),
         ``B`` (2n, n), ``T`` (2n, 2n), ``D`` (n, 2n), ``Lambda`` (n, n) (float64 copies);
         None before the first answer and after ``reset()``."""
+    def _time_steps(
+        self,
+        times: npt.NDArray[np.float64],
+        q: npt.NDArray[np.float64],
+        qd: Optional[npt.NDArray[np.float64]] = None,
+        per_step: bool = True,
+    ) -> npt.NDArray[np.float64]:
+        """The benchmark's native loop (python/bench/overhead.py), not an API: the steps of
+        ``compute`` on the rows of ``times`` (k,), ``q`` and ``qd`` (k, n) in Rust, the GIL
+        released; ns per step (k,), or the loop's total (1,) with ``per_step=False``. Resets the
+        controller before and after."""
 
 def gains(
     config: Config,
     times: Union[npt.NDArray[np.float64], Sequence[float], float],
     path: _GainPath = "numeric",
-) -> Dict[str, npt.NDArray[np.float64]]: ...
+) -> Dict[str, npt.NDArray[np.float64]]:
+    """x*, u*, A, B, T, D, Lambda at ``times``, as ``tvsmc gains --path PATH`` (to the last
+    bit)."""
 
 class CheckReport(TypedDict):
     """What ``tvsmc check`` measures (each worst value with the time ``<name>_t`` where it is)."""
