@@ -11,7 +11,8 @@ no pipe, no text; the same plant, sensing, disturbance and figures.
 The reference x*(t) comes from `tvsmc.gains` instead of `tvsmc gains`, and a `--law` override
 edits a copy of the config (`cfg["sliding.law"] = law`) instead of a temporary file. With
 `--compare-pipe` the same run is made a second time with the controller behind `tvsmc serve
---path numeric` (`--tvsmc`, default target/release/tvsmc), exactly as examples/mujoco_cosim.py
+--path PATH` (`--path numeric|generated`, both controllers; `--tvsmc`, default
+target/release/tvsmc, built with `--features shipped-robots` for the generated path), exactly as examples/mujoco_cosim.py
 drives it, and the wall time of both control loops is printed (the figure of docs/python.md).
 """
 import argparse
@@ -33,8 +34,8 @@ from mujoco_cosim import load_model, quantize, urdf_effort  # noqa: E402  (the s
 class InProcess:
     """tvsmc.Controller: compute(t, q, qd) -> tau in-process."""
 
-    def __init__(self, cfg):
-        self.ctl = tvsmc.Controller(cfg)
+    def __init__(self, cfg, path):
+        self.ctl = tvsmc.Controller(cfg, path=path)
         self.tau = np.empty(self.ctl.n_joints)
 
     def __call__(self, t, q, qd):
@@ -45,12 +46,12 @@ class InProcess:
 
 
 class Pipe:
-    """`tvsmc serve --path numeric` over a pipe, one text line per tick (mujoco_cosim.py)."""
+    """`tvsmc serve --path PATH` over a pipe, one text line per tick (mujoco_cosim.py)."""
 
-    def __init__(self, tvsmc_bin, config_path, n):
+    def __init__(self, tvsmc_bin, config_path, n, path):
         self.n = n
         self.p = subprocess.Popen([tvsmc_bin, "serve", "--config", str(config_path), "--path",
-                                   "numeric"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                   path], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                   text=True, bufsize=1)
 
     def __call__(self, t, q, qd):
@@ -135,6 +136,8 @@ def main():
     p.add_argument("--law", default=None, help="run this law of tvsmc instead of the config's")
     p.add_argument("--compare-pipe", action="store_true",
                    help="run the same co-simulation through `tvsmc serve` too and time both loops")
+    p.add_argument("--path", choices=["numeric", "generated"], default="numeric",
+                   help="the gain path of both controllers (generated: Panda and UR5)")
     p.add_argument("--tvsmc", default=str(ROOT / "target" / "release" / "tvsmc"),
                    help="the CLI for --compare-pipe")
     a = p.parse_args()
@@ -154,7 +157,7 @@ def main():
     print(f"robot {urdf.name} (n = {model.nv}), {a.duration} s, payload {a.payload} kg, "
           f"Coulomb friction {friction} N m, armature {armature}, disturbance ×{a.disturbance}, "
           f"encoder {a.counts or 'exact'}, rates {a.rates}, delay {a.delay}, law {a.law or 'config'}")
-    inproc = run(a, cfg, model, ref, effort, InProcess(cfg))
+    inproc = run(a, cfg, model, ref, effort, InProcess(cfg, a.path))
     report("in-process", a, *inproc)
     if a.compare_pipe:
         path = pathlib.Path(a.config)
@@ -162,7 +165,7 @@ def main():
             path = path.with_name(f".{path.stem}-{a.law}.toml")
             path.write_text(cfg.to_toml())
         try:
-            piped = run(a, cfg, model, ref, effort, Pipe(a.tvsmc, path, model.nv))
+            piped = run(a, cfg, model, ref, effort, Pipe(a.tvsmc, path, model.nv, a.path))
         finally:
             if a.law:
                 path.unlink()

@@ -149,23 +149,28 @@ pub fn check<'py>(
 /// thread for the last config seen (a worker process computes many runs of one study).
 type Prepared = Arc<(RunConfig, Box<dyn GainSource + Send + Sync>)>;
 
+/// The config and gain source a worker last prepared, by (config text, base dir, path).
+type Key = (String, PathBuf, GainPath);
+
 thread_local! {
-    static PREPARED: RefCell<Option<(String, PathBuf, Prepared)>> = const { RefCell::new(None) };
+    static PREPARED: RefCell<Option<(Key, Prepared)>> = const { RefCell::new(None) };
 }
 
-fn prepare(text: &str, dir: &PathBuf) -> PyResult<Prepared> {
+/// The config `text` (relative paths from `dir`) and its gain source on `path`, parsed once per
+/// worker thread for the runs of one study.
+fn prepare(text: &str, dir: &PathBuf, path: GainPath) -> PyResult<Prepared> {
     if let Some(p) = PREPARED.with_borrow(|c| {
         c.as_ref()
-            .filter(|(t, d, _)| t == text && d == dir)
-            .map(|(_, _, p)| Arc::clone(p))
+            .filter(|((t, d, g), _)| t == text && d == dir && *g == path)
+            .map(|(_, p)| Arc::clone(p))
     }) {
         return Ok(p);
     }
     let state = ConfigState::parse(text.to_string(), dir.clone()).map_err(value_error)?;
-    // The study's gains are the numeric path's (docs/python.md).
-    let source = gain_source(&state.run, GainPath::Numeric)?;
+    let source = gain_source(&state.run, path)?;
     let p: Prepared = Arc::new((state.run, source));
-    PREPARED.with_borrow_mut(|c| *c = Some((text.to_string(), dir.clone(), Arc::clone(&p))));
+    let key = (text.to_string(), dir.clone(), path);
+    PREPARED.with_borrow_mut(|c| *c = Some((key, Arc::clone(&p))));
     Ok(p)
 }
 
@@ -209,18 +214,22 @@ fn seed_of(seed: &Bound<'_, PyAny>) -> PyResult<u64> {
 }
 
 /// Run `run` of the study of the config `text` (relative paths from `base_dir`) seeded by
-/// `seed`: every law's metrics, in the study's law order. A pure function of its arguments.
+/// `seed`, its gains on `path`: every law's metrics, in the study's law order. A pure function
+/// of its arguments.
 #[pyfunction]
+#[pyo3(signature = (text, base_dir, seed, run, path = "numeric"))]
 pub fn _study_run(
     py: Python<'_>,
     text: String,
     base_dir: PathBuf,
     seed: &Bound<'_, PyAny>,
     run: &Bound<'_, PyAny>,
+    path: &str,
 ) -> PyResult<Vec<Metrics>> {
+    let path = GainPath::parse(path)?;
     let seed = seed_of(seed)?;
     let index = count(run, "run", "a run index")? as usize;
-    let p = prepare(&text, &base_dir)?;
+    let p = prepare(&text, &base_dir, path)?;
     let (config, source) = (&p.0, p.1.as_ref());
     let r = py
         .detach(|| study_run(base(config), source, seed, index))
@@ -231,15 +240,18 @@ pub fn _study_run(
 /// Runs 0 … runs − 1 of the study on this machine's cores (the runtime's rayon loop, as `tvsmc
 /// study` runs it; the GIL released).
 #[pyfunction]
+#[pyo3(signature = (text, base_dir, seed, runs, path = "numeric"))]
 pub fn _study_local(
     py: Python<'_>,
     text: String,
     base_dir: PathBuf,
     seed: &Bound<'_, PyAny>,
     runs: usize,
+    path: &str,
 ) -> PyResult<Vec<Vec<Metrics>>> {
+    let path = GainPath::parse(path)?;
     let seed = seed_of(seed)?;
-    let p = prepare(&text, &base_dir)?;
+    let p = prepare(&text, &base_dir, path)?;
     let (config, source) = (&p.0, p.1.as_ref());
     let stop = AtomicBool::new(false);
     let finished = py
@@ -261,7 +273,8 @@ pub fn _study_report(
     results: Vec<Vec<Metrics>>,
 ) -> PyResult<(String, String, String)> {
     let seed = seed_of(seed)?;
-    let p = prepare(&text, &base_dir)?;
+    // The tables need the config's laws and ranges only: any path's preparation has them.
+    let p = prepare(&text, &base_dir, GainPath::Numeric)?;
     let b = base(&p.0);
     let laws = law_names(b);
     let runs = results

@@ -71,17 +71,16 @@ def test_functions_refuse_an_unknown_path(arm, path):
 
 
 def test_the_generated_path_refuses_what_it_cannot_run(arm):
-    # A robot without compiled code (the arm's URDF), and the study (numeric only).
+    # A robot without compiled code (the arm's URDF).
     robot = tvsmc.Config.for_robot("robots/paper-arm.urdf", "end")
     for call in [
         lambda: tvsmc.Controller(robot, path="generated"),
         lambda: tvsmc.gains(robot, [0.0], path="generated"),
         lambda: tvsmc.simulate(robot, path="generated"),
+        lambda: tvsmc.study(robot, 1, 0, path="generated"),
     ]:
         with pytest.raises(ValueError, match='path="generated": no generated controller'):
             call()
-    with pytest.raises(NotImplementedError, match="numeric path only"):
-        tvsmc.study(arm, 1, 0, path="generated")
 
 
 def test_functions_refuse_bad_counts(arm):

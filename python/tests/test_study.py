@@ -62,8 +62,10 @@ def test_study_errors(study_config):
         tvsmc.study({}, 1, 1)
     with pytest.raises(TypeError, match="executor: expected a concurrent.futures.Executor"):
         tvsmc.study(study_config, 1, 1, executor=object())
-    with pytest.raises(NotImplementedError):
-        tvsmc.study(study_config, 1, 1, path="generated")
+    with pytest.raises(ValueError, match='path: `fast` is not "numeric" or "generated"'):
+        tvsmc.study(study_config, 1, 1, path="fast")
+    with pytest.raises(TypeError, match="path: expected a str, got int"):
+        tvsmc.study(study_config, 1, 1, path=3)
     # The worker's function refuses what it is sent with the CLI's messages.
     with pytest.raises(ValueError, match="`sliding.etta`: unknown key `etta`; did you mean `eta`"):
         tvsmc._runs._study_run(("[sliding]\netta = 1\n", ".", SEED, 0))
@@ -81,3 +83,24 @@ def test_study_on_a_dask_cluster_equals_the_cli(study_config, cli_files):
     ) as cluster, distributed.Client(cluster) as client:
         r = tvsmc.study(study_config, RUNS, SEED, executor=client.get_executor())
     check_equal(r, cli_files)
+
+
+def test_study_on_the_generated_path_equals_the_cli(cli, study_config, tmp_path):
+    """The arm's generated code (always compiled in) in every run: equal to `tvsmc study` with
+    `[scenario] path = "generated"`, on threads and through a process pool."""
+    cfg = study_config.copy()
+    cfg["scenario.path"] = "generated"
+    path = tmp_path / "config.toml"
+    path.write_text(cfg.to_toml())
+    cli("study", "--config", path, "--runs", RUNS, "--seed", SEED, "--out", tmp_path / "out")
+    files = {k: (tmp_path / "out" / f"{k}.csv").read_text() for k in ["runs", "summary", "winners"]}
+    check_equal(tvsmc.study(study_config, RUNS, SEED, path="generated"), files)
+    with ProcessPoolExecutor(2) as pool:
+        check_equal(tvsmc.study(study_config, RUNS, SEED, executor=pool, path="generated"), files)
+    # The tables print 7 digits, the same on either path here; that the worker takes the path
+    # shows on a robot without compiled code, refused by name.
+    robot = tvsmc.Config.for_robot("robots/paper-arm.urdf", "end")
+    work = (robot.to_toml(), robot.base_dir, SEED, 0, "generated")
+    with pytest.raises(ValueError, match='path="generated": no generated controller'):
+        tvsmc._runs._study_run(work)
+    assert len(tvsmc._runs._study_run(work[:4] + ("numeric",))) == 14  # 7 laws, 2 sensings

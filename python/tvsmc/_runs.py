@@ -69,11 +69,11 @@ def simulate(config: Config, path: str = "numeric") -> Dict[str, Any]:
     return columns
 
 
-def _study_run(args: Tuple[str, str, int, int]) -> list:
-    """Run ``index`` of a study: ``args = (config text, base dir, seed, index)``; the metrics of
-    every law, as tuples of plain numbers (a pure function of ``args``)."""
-    text, base_dir, seed, index = args
-    return _tvsmc._study_run(text, base_dir, seed, index)
+def _study_run(args: Tuple[str, str, int, int, str]) -> list:
+    """Run ``index`` of a study: ``args = (config text, base dir, seed, index, path)`` (``path``
+    optional, ``"numeric"`` by default); the metrics of every law, as tuples of plain numbers
+    (a pure function of ``args``)."""
+    return _tvsmc._study_run(*args)
 
 
 def study(
@@ -86,7 +86,10 @@ def study(
     """The robustness study of ``tvsmc study --config C --runs N --seed S`` (every law and
     baseline on ``runs`` randomly perturbed plants), its runs computed by ``executor``.
 
-    Each run is a pure function of (config text, seed, run index), computed by the top-level
+    ``path`` is the gain path of every run, ``"numeric"`` (the default; the config's
+    ``[scenario] path`` is not read) or ``"generated"`` (the compiled-in code, as
+    :class:`Controller`). Each run is a pure function of (config text, seed, run index, path),
+    computed by the top-level
     function ``tvsmc._runs._study_run``, so ``executor`` may be any
     ``concurrent.futures.Executor`` (``ProcessPoolExecutor``, Dask's
     ``Client(...).get_executor()``, Ray's): the result is the same whatever computes the runs.
@@ -96,17 +99,14 @@ def study(
     ``summary.csv`` and ``winners.csv`` as dicts of columns: numpy arrays, lists of str for the
     law, metric and unit names) and ``"runs_csv"``, ``"summary_csv"``, ``"winners_csv"`` (their
     text, equal byte for byte to the files ``tvsmc study`` writes for the config with
-    ``[scenario] path = "numeric"``). Errors as :func:`simulate`, and ``ValueError`` for
+    ``[scenario] path`` = ``path``). Errors as :func:`simulate`, and ``ValueError`` for
     ``runs`` < 1 or a seed outside [0, 2**64).
     """
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a tvsmc.Config, got {type(config).__name__}")
-    if path == "generated":
-        raise NotImplementedError(
-            'study(path="generated"): the study runs on the numeric path only in the Python '
-            'package (docs/python.md); tvsmc study takes the config\'s [scenario] path'
-        )
-    if path != "numeric":
+    if not isinstance(path, str):
+        raise TypeError(f"path: expected a str, got {type(path).__name__}")
+    if path not in ("numeric", "generated"):
         raise ValueError(f'path: `{path}` is not "numeric" or "generated"')
     if isinstance(runs, bool) or not isinstance(runs, int):
         raise TypeError(f"runs: expected an int, got {type(runs).__name__}")
@@ -119,13 +119,14 @@ def study(
     text = config.to_toml()
     base_dir = os.path.abspath(config.base_dir)
     if executor is None:
-        results = _tvsmc._study_local(text, base_dir, seed, runs)
+        results = _tvsmc._study_local(text, base_dir, seed, runs, path)
     else:
         if not callable(getattr(executor, "map", None)):
             raise TypeError(
                 f"executor: expected a concurrent.futures.Executor, got {type(executor).__name__}"
             )
-        results = list(executor.map(_study_run, [(text, base_dir, seed, i) for i in range(runs)]))
+        work = [(text, base_dir, seed, i, path) for i in range(runs)]
+        results = list(executor.map(_study_run, work))
     runs_csv, summary_csv, winners_csv = _tvsmc._study_report(text, base_dir, seed, results)
     return {
         "runs": _columns(runs_csv, ["law"], ["run", "encoder_counts", "delay", "diverged"]),
