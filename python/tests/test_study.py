@@ -100,6 +100,7 @@ def test_study_on_the_generated_path_equals_the_cli(cli, study_config, tmp_path)
     # The tables print 7 digits, the same on either path here; that the worker takes the path
     # shows on a robot without compiled code, refused by name.
     robot = tvsmc.Config.for_robot("robots/paper-arm.urdf", "end")
+    robot["simulation.duration"] = 0.05
     work = (robot.to_toml(), robot.base_dir, SEED, 0, "generated")
     with pytest.raises(ValueError, match='path="generated": no generated controller'):
         tvsmc._runs._study_run(work)
