@@ -125,10 +125,13 @@ def quantize(q, counts):
     return np.round(q / step) * step
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def arguments(description):
+    """The co-simulation's options (the plant, sensing and law), shared with
+    examples/python/mujoco_inprocess.py."""
+    p = argparse.ArgumentParser(description=description)
     p.add_argument("--config", required=True)
-    p.add_argument("--tvsmc", default=str(ROOT / "target" / "release" / "tvsmc"))
+    p.add_argument("--tvsmc", default=str(ROOT / "target" / "release" / "tvsmc"),
+                   help="the CLI (tvsmc serve)")
     p.add_argument("--duration", type=float, default=10.0)
     p.add_argument("--payload", type=float, default=0.0, help="kg at the tip body")
     p.add_argument("--friction", type=float, default=None,
@@ -136,10 +139,15 @@ def main():
     p.add_argument("--disturbance", type=float, default=0.0, help="scale of the input disturbance")
     p.add_argument("--counts", type=int, default=0, help="encoder counts per revolution (0: exact)")
     p.add_argument("--rates", choices=["backward", "none"], default="backward",
-                   help="rates sent: backward difference of the measured angles, or none")
+                   help="rates given to the controller: backward difference of the measured "
+                        "angles, or none")
     p.add_argument("--delay", action="store_true", help="apply the torque one period late")
     p.add_argument("--law", default=None, help="run this law of tvsmc instead of the config's")
-    a = p.parse_args()
+    return p
+
+
+def main():
+    a = arguments(__doc__.splitlines()[0]).parse_args()
     config = with_law(a.config, a.law) if a.law else a.config
     try:
         run(a, config)

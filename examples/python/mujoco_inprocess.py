@@ -15,7 +15,6 @@ edits a copy of the config (`cfg["sliding.law"] = law`) instead of a temporary f
 target/release/tvsmc, built with `--features shipped-robots` for the generated path), exactly as examples/mujoco_cosim.py
 drives it, and the wall time of both control loops is printed (the figure of docs/python.md).
 """
-import argparse
 import pathlib
 import subprocess
 import sys
@@ -28,7 +27,7 @@ import tvsmc
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "examples"))
-from mujoco_cosim import load_model, quantize, urdf_effort  # noqa: E402  (the same plant)
+from mujoco_cosim import arguments, load_model, quantize, urdf_effort  # noqa: E402  (the same plant)
 
 
 class InProcess:
@@ -122,24 +121,11 @@ def report(label, a, q_err, tip_err, tv, elapsed, taus):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--config", required=True)
-    p.add_argument("--duration", type=float, default=10.0)
-    p.add_argument("--payload", type=float, default=0.0, help="kg at the tip body")
-    p.add_argument("--friction", type=float, default=None,
-                   help="Coulomb friction of every joint, N m (default: the config's [plant] coulomb)")
-    p.add_argument("--disturbance", type=float, default=0.0, help="scale of the input disturbance")
-    p.add_argument("--counts", type=int, default=0, help="encoder counts per revolution (0: exact)")
-    p.add_argument("--rates", choices=["backward", "none"], default="backward",
-                   help="rates given: backward difference of the measured angles, or none")
-    p.add_argument("--delay", action="store_true", help="apply the torque one period late")
-    p.add_argument("--law", default=None, help="run this law of tvsmc instead of the config's")
+    p = arguments(__doc__.splitlines()[0])
     p.add_argument("--compare-pipe", action="store_true",
                    help="run the same co-simulation through `tvsmc serve` too and time both loops")
     p.add_argument("--path", choices=["numeric", "generated"], default="numeric",
                    help="the gain path of both controllers (generated: Panda and UR5)")
-    p.add_argument("--tvsmc", default=str(ROOT / "target" / "release" / "tvsmc"),
-                   help="the CLI for --compare-pipe")
     a = p.parse_args()
 
     cfg = tvsmc.Config.from_file(a.config)

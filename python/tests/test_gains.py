@@ -1,7 +1,5 @@
 """tvsmc.gains against `tvsmc gains --path numeric|generated` (CSV, shortest round-trip f64)."""
 
-import threading
-import time
 
 import numpy as np
 import pytest
@@ -72,19 +70,9 @@ def test_times_forms_and_errors():
         tvsmc.gains(cfg, [0.0], path="fast")
 
 
-def test_gains_release_the_gil():
+def test_gains_release_the_gil(gil_watch):
     cfg = tvsmc.Config.from_file("configs/panda-joint-sine.toml")
     times = np.linspace(0.0, 10.0, 4000)
-    done = []
-    worker = threading.Thread(target=lambda: done.append(tvsmc.gains(cfg, times)))
-    stamps = []
-    start = time.perf_counter()
-    worker.start()
-    while worker.is_alive():
-        stamps.append(time.perf_counter())
-        time.sleep(0.001)
-    elapsed = time.perf_counter() - start
-    assert done and done[0]["A"].shape == (4000, 14, 14)
-    gaps = np.diff([start] + stamps)
-    # Had the call held the GIL, this thread would have stalled for the whole call.
-    assert elapsed < 0.2 or gaps.max() < 0.5 * elapsed, (elapsed, gaps.max())
+    g, elapsed, gap = gil_watch(lambda: tvsmc.gains(cfg, times))
+    assert g["A"].shape == (4000, 14, 14)
+    assert elapsed < 0.2 or gap < 0.5 * elapsed, (elapsed, gap)

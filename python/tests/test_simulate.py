@@ -4,8 +4,6 @@ on its dev build (opt-level 0), where Panda simulates about 4x slower than real 
 
 import csv
 import math
-import threading
-import time
 
 import numpy as np
 import pytest
@@ -81,17 +79,9 @@ def test_simulate_errors_are_the_cli_messages(cli, tmp_path):
         tvsmc.simulate(cfg, path="fast")
 
 
-def test_simulate_releases_the_gil():
+def test_simulate_releases_the_gil(gil_watch):
     cfg = tvsmc.Config.from_file("configs/s2-pp-dsmc.toml")
     cfg["simulation.duration"] = 3.0
-    done, stamps = [], []
-    worker = threading.Thread(target=lambda: done.append(tvsmc.simulate(cfg)))
-    start = time.perf_counter()
-    worker.start()
-    while worker.is_alive():
-        stamps.append(time.perf_counter())
-        time.sleep(0.001)
-    elapsed = time.perf_counter() - start
-    assert done and len(done[0]["t"]) == 3001
-    gaps = np.diff([start] + stamps)
-    assert elapsed < 0.2 or gaps.max() < 0.5 * elapsed, (elapsed, gaps.max())
+    r, elapsed, gap = gil_watch(lambda: tvsmc.simulate(cfg))
+    assert len(r["t"]) == 3001
+    assert elapsed < 0.2 or gap < 0.5 * elapsed, (elapsed, gap)

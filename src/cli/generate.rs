@@ -59,6 +59,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use tvsmc_codegen::builder::{inertials_name, tuple, BuildError, GenerationInfo};
 use tvsmc_codegen::chain::Inertials;
+use tvsmc_codegen::emit::comment_lines as doc_comment;
 use tvsmc_codegen::targets::default_sliding;
 use tvsmc_codegen::{Builder, Emitted, Precision};
 use tvsmc_core::chain::{ChainParams, SerialChain};
@@ -507,43 +508,6 @@ fn literals_in(precision: Precision, v: &[f64], indent: &str) -> String {
     }
     if !line.is_empty() {
         let _ = writeln!(s, "{indent}{}", line.trim_end());
-    }
-    s
-}
-
-/// `text` as comment lines `{prefix} …` wrapped at 100 columns (Markdown list items continued
-/// with two spaces; fenced code blocks kept as they are).
-fn doc_comment(prefix: &str, text: &str) -> String {
-    let mut s = String::new();
-    let mut fenced = false;
-    for line in text.lines() {
-        if line.starts_with("```") {
-            fenced = !fenced;
-        }
-        if line.is_empty() {
-            let _ = writeln!(s, "{prefix}");
-            continue;
-        }
-        if fenced || line.starts_with("```") {
-            let _ = writeln!(s, "{prefix} {line}");
-            continue;
-        }
-        let indent = if line.starts_with("- ") { "  " } else { "" };
-        let mut current = String::new();
-        for word in line.split(' ') {
-            let width =
-                prefix.chars().count() + 1 + current.chars().count() + 1 + word.chars().count();
-            if !current.is_empty() && width > 100 {
-                let _ = writeln!(s, "{prefix} {current}");
-                current = format!("{indent}{word}");
-            } else {
-                if !current.is_empty() {
-                    current.push(' ');
-                }
-                current.push_str(word);
-            }
-        }
-        let _ = writeln!(s, "{prefix} {current}");
     }
     s
 }

@@ -161,33 +161,10 @@ fn literal(c: f64, context: &str) -> String {
     }
 }
 
-/// `text` as the lines of a C block comment's body (` * …`), wrapped at 100 columns (a
-/// Markdown list item continued two spaces in), `*/` defused.
+/// `text` as the lines of a C block comment's body (` * …`, [`super::comment_lines`]), `*/`
+/// defused.
 fn comment_lines(text: &str) -> String {
-    let mut s = String::new();
-    for line in text.trim_end().lines() {
-        let line = line.replace("*/", "* /");
-        if line.is_empty() {
-            s.push_str(" *\n");
-            continue;
-        }
-        let indent = if line.starts_with("- ") { "  " } else { "" };
-        let mut current = String::new();
-        for word in line.split(' ') {
-            let width = 3 + current.chars().count() + 1 + word.chars().count();
-            if !current.is_empty() && width > 100 {
-                let _ = writeln!(s, " * {current}");
-                current = format!("{indent}{word}");
-            } else {
-                if !current.is_empty() {
-                    current.push(' ');
-                }
-                current.push_str(word);
-            }
-        }
-        let _ = writeln!(s, " * {current}");
-    }
-    s
+    super::comment_lines(" *", &text.trim_end().replace("*/", "* /"))
 }
 
 struct Body<'a> {

@@ -48,6 +48,7 @@ use function::{emit_fn, Generated};
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 pub use tokens::literal;
 use tokens::{apply_notes, ident, Note};
 
@@ -448,6 +449,44 @@ pub fn format_file(source: &str) -> Result<String, String> {
         prev = line;
     }
     Ok(out)
+}
+
+/// `text` as comment lines `{prefix} …` wrapped at 100 columns (Markdown list items continued
+/// with two spaces; fenced code blocks kept as they are): the doc comments `tvsmc generate`
+/// writes (`//!`, `///`) and the C back end's block comments (` *`).
+pub fn comment_lines(prefix: &str, text: &str) -> String {
+    let mut s = String::new();
+    let mut fenced = false;
+    for line in text.lines() {
+        if line.starts_with("```") {
+            fenced = !fenced;
+        }
+        if line.is_empty() {
+            let _ = writeln!(s, "{prefix}");
+            continue;
+        }
+        if fenced || line.starts_with("```") {
+            let _ = writeln!(s, "{prefix} {line}");
+            continue;
+        }
+        let indent = if line.starts_with("- ") { "  " } else { "" };
+        let mut current = String::new();
+        for word in line.split(' ') {
+            let width =
+                prefix.chars().count() + 1 + current.chars().count() + 1 + word.chars().count();
+            if !current.is_empty() && width > 100 {
+                let _ = writeln!(s, "{prefix} {current}");
+                current = format!("{indent}{word}");
+            } else {
+                if !current.is_empty() {
+                    current.push(' ');
+                }
+                current.push_str(word);
+            }
+        }
+        let _ = writeln!(s, "{prefix} {current}");
+    }
+    s
 }
 
 #[cfg(test)]
