@@ -664,12 +664,23 @@ pub(crate) enum GainPath {
 }
 
 impl GainPath {
-    /// The `path` argument's value.
-    pub(crate) fn parse(path: &str) -> PyResult<Self> {
+    /// The `path` argument's value: `"numeric"` or `"generated"`, or, for `None`, the config's
+    /// `[scenario] path`, as the CLI's `--path` defaults to it (the arm's default is
+    /// `"generated"`, a robot's `"numeric"`).
+    pub(crate) fn resolve(path: Option<&str>, run: &RunConfig) -> PyResult<Self> {
+        use tvsmc_runtime::config::GainPath as Scenario;
+        let scenario = match run {
+            RunConfig::Arm(c) => c.scenario.path,
+            RunConfig::Robot(c) => c.path,
+        };
         match path {
-            "numeric" => Ok(GainPath::Numeric),
-            "generated" => Ok(GainPath::Generated),
-            other => Err(value_error(format!(
+            None => Ok(match scenario {
+                Scenario::Numeric => GainPath::Numeric,
+                Scenario::Generated => GainPath::Generated,
+            }),
+            Some("numeric") => Ok(GainPath::Numeric),
+            Some("generated") => Ok(GainPath::Generated),
+            Some(other) => Err(value_error(format!(
                 "path: `{other}` is not \"numeric\" or \"generated\""
             ))),
         }
@@ -772,11 +783,11 @@ impl PyController {
 #[pymethods]
 impl PyController {
     #[new]
-    #[pyo3(signature = (config, path = "numeric"))]
-    fn new(config: &Bound<'_, PyAny>, path: &str) -> PyResult<Self> {
+    #[pyo3(signature = (config, path = None))]
+    fn new(config: &Bound<'_, PyAny>, path: Option<&str>) -> PyResult<Self> {
         let config = config_arg(config)?;
-        let path = GainPath::parse(path)?;
         let run = config.get().run()?;
+        let path = GainPath::resolve(path, &run)?;
         lap_checked(&run)?;
         let source = gain_source(&run, path)?;
         let (controller, names) = match &run {
@@ -1099,17 +1110,17 @@ fn read_times(obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 
 /// The gains along the reference at `times`, as `tvsmc gains --path numeric` (docs/python.md).
 #[pyfunction]
-#[pyo3(signature = (config, times, path = "numeric"))]
+#[pyo3(signature = (config, times, path = None))]
 fn gains<'py>(
     py: Python<'py>,
     config: &Bound<'py, PyAny>,
     times: &Bound<'py, PyAny>,
-    path: &str,
+    path: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let config = config_arg(config)?;
-    let path = GainPath::parse(path)?;
     let times = read_times(times)?;
     let run = config.get().run()?;
+    let path = GainPath::resolve(path, &run)?;
     lap_checked(&run)?;
     // Built with the GIL held (its errors are Python's); the times without it.
     let source = gain_source(&run, path)?;

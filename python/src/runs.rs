@@ -61,15 +61,15 @@ fn count(obj: &Bound<'_, PyAny>, name: &str, what: &str) -> PyResult<u64> {
 /// `tvsmc.simulate`'s native part: the columns of `trajectory.csv` (a dict of (rows,) float64
 /// arrays keyed by the CSV's header) and the text of the `summary.csv` the CLI writes.
 #[pyfunction]
-#[pyo3(signature = (config, path = "numeric"))]
+#[pyo3(signature = (config, path = None))]
 pub fn _simulate<'py>(
     py: Python<'py>,
     config: &Bound<'py, PyAny>,
-    path: &str,
+    path: Option<&str>,
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let config = config_arg(config)?;
-    let path = GainPath::parse(path)?;
     let run = config.get().run()?;
+    let path = GainPath::resolve(path, &run)?;
     // As `tvsmc simulate --path …` builds it: no lap check (a run evaluates the reference over
     // its duration only).
     let source = gain_source(&run, path)?;
@@ -149,8 +149,9 @@ pub fn check<'py>(
 /// thread for the last config seen (a worker process computes many runs of one study).
 type Prepared = Arc<(RunConfig, Box<dyn GainSource + Send + Sync>)>;
 
-/// The config and gain source a worker last prepared, by (config text, base dir, path).
-type Key = (String, PathBuf, GainPath);
+/// The config and gain source a worker last prepared, by (config text, base dir, path
+/// argument).
+type Key = (String, PathBuf, Option<String>);
 
 thread_local! {
     static PREPARED: RefCell<Option<(Key, Prepared)>> = const { RefCell::new(None) };
@@ -158,18 +159,18 @@ thread_local! {
 
 /// The config `text` (relative paths from `dir`) and its gain source on `path`, parsed once per
 /// worker thread for the runs of one study.
-fn prepare(text: &str, dir: &PathBuf, path: GainPath) -> PyResult<Prepared> {
+fn prepare(text: &str, dir: &PathBuf, path: Option<&str>) -> PyResult<Prepared> {
     if let Some(p) = PREPARED.with_borrow(|c| {
         c.as_ref()
-            .filter(|((t, d, g), _)| t == text && d == dir && *g == path)
+            .filter(|((t, d, g), _)| t == text && d == dir && g.as_deref() == path)
             .map(|(_, p)| Arc::clone(p))
     }) {
         return Ok(p);
     }
     let state = ConfigState::parse(text.to_string(), dir.clone()).map_err(value_error)?;
-    let source = gain_source(&state.run, path)?;
+    let source = gain_source(&state.run, GainPath::resolve(path, &state.run)?)?;
     let p: Prepared = Arc::new((state.run, source));
-    let key = (text.to_string(), dir.clone(), path);
+    let key = (text.to_string(), dir.clone(), path.map(str::to_string));
     PREPARED.with_borrow_mut(|c| *c = Some((key, Arc::clone(&p))));
     Ok(p)
 }
@@ -214,19 +215,18 @@ fn seed_of(seed: &Bound<'_, PyAny>) -> PyResult<u64> {
 }
 
 /// Run `run` of the study of the config `text` (relative paths from `base_dir`) seeded by
-/// `seed`, its gains on `path`: every law's metrics, in the study's law order. A pure function
+/// `seed`, its gains on `path` (`None`: the config's `[scenario] path`): every law's metrics, in the study's law order. A pure function
 /// of its arguments.
 #[pyfunction]
-#[pyo3(signature = (text, base_dir, seed, run, path = "numeric"))]
+#[pyo3(signature = (text, base_dir, seed, run, path = None))]
 pub fn _study_run(
     py: Python<'_>,
     text: String,
     base_dir: PathBuf,
     seed: &Bound<'_, PyAny>,
     run: &Bound<'_, PyAny>,
-    path: &str,
+    path: Option<&str>,
 ) -> PyResult<Vec<Metrics>> {
-    let path = GainPath::parse(path)?;
     let seed = seed_of(seed)?;
     let index = count(run, "run", "a run index")? as usize;
     let p = prepare(&text, &base_dir, path)?;
@@ -240,16 +240,15 @@ pub fn _study_run(
 /// Runs 0 … runs − 1 of the study on this machine's cores (the runtime's rayon loop, as `tvsmc
 /// study` runs it; the GIL released).
 #[pyfunction]
-#[pyo3(signature = (text, base_dir, seed, runs, path = "numeric"))]
+#[pyo3(signature = (text, base_dir, seed, runs, path = None))]
 pub fn _study_local(
     py: Python<'_>,
     text: String,
     base_dir: PathBuf,
     seed: &Bound<'_, PyAny>,
     runs: usize,
-    path: &str,
+    path: Option<&str>,
 ) -> PyResult<Vec<Vec<Metrics>>> {
-    let path = GainPath::parse(path)?;
     let seed = seed_of(seed)?;
     let p = prepare(&text, &base_dir, path)?;
     let (config, source) = (&p.0, p.1.as_ref());
@@ -274,7 +273,7 @@ pub fn _study_report(
 ) -> PyResult<(String, String, String)> {
     let seed = seed_of(seed)?;
     // The tables need the config's laws and ranges only: any path's preparation has them.
-    let p = prepare(&text, &base_dir, GainPath::Numeric)?;
+    let p = prepare(&text, &base_dir, Some("numeric"))?;
     let b = base(&p.0);
     let laws = law_names(b);
     let runs = results

@@ -58,7 +58,7 @@ def test_functions_refuse_a_config_of_the_wrong_type(bad):
             call()
 
 
-@pytest.mark.parametrize("path", ["fast", "Generated", "", None, 3, b"generated"])
+@pytest.mark.parametrize("path", ["fast", "Generated", "", 3, b"generated"])
 def test_functions_refuse_an_unknown_path(arm, path):
     for call in [
         lambda: tvsmc.Controller(arm, path=path),

@@ -16,7 +16,7 @@ RUNS, SEED = 3, 7
 @pytest.fixture(scope="module")
 def study_config():
     cfg = tvsmc.Config.from_file("configs/s3-pp-dsmc-dist.toml")
-    cfg["scenario.path"] = "numeric"  # the package's gain path, so that the CLI runs the same
+    cfg["scenario.path"] = "numeric"  # read by the CLI and, without `path=`, by tvsmc.study
     cfg["simulation.duration"] = 2.2
     return cfg
 
@@ -64,7 +64,7 @@ def test_study_errors(study_config):
         tvsmc.study(study_config, 1, 1, executor=object())
     with pytest.raises(ValueError, match='path: `fast` is not "numeric" or "generated"'):
         tvsmc.study(study_config, 1, 1, path="fast")
-    with pytest.raises(TypeError, match="path: expected a str, got int"):
+    with pytest.raises(TypeError, match="path: expected a str or None, got int"):
         tvsmc.study(study_config, 1, 1, path=3)
     # The worker's function refuses what it is sent with the CLI's messages.
     with pytest.raises(ValueError, match="`sliding.etta`: unknown key `etta`; did you mean `eta`"):
@@ -97,6 +97,8 @@ def test_study_on_the_generated_path_equals_the_cli(cli, study_config, tmp_path)
     check_equal(tvsmc.study(study_config, RUNS, SEED, path="generated"), files)
     with ProcessPoolExecutor(2) as pool:
         check_equal(tvsmc.study(study_config, RUNS, SEED, executor=pool, path="generated"), files)
+        # Without `path`, each worker reads the config's `[scenario] path`, as the CLI does.
+        check_equal(tvsmc.study(cfg, RUNS, SEED, executor=pool), files)
     # The tables print 7 digits, the same on either path here; that the worker takes the path
     # shows on a robot without compiled code, refused by name.
     robot = tvsmc.Config.for_robot("robots/paper-arm.urdf", "end")
@@ -105,3 +107,7 @@ def test_study_on_the_generated_path_equals_the_cli(cli, study_config, tmp_path)
     with pytest.raises(ValueError, match='path="generated": no generated controller'):
         tvsmc._runs._study_run(work)
     assert len(tvsmc._runs._study_run(work[:4] + ("numeric",))) == 14  # 7 laws, 2 sensings
+    assert len(tvsmc._runs._study_run(work[:4] + (None,))) == 14  # a robot's default: numeric
+    robot["scenario.path"] = "generated"
+    with pytest.raises(ValueError, match='path="generated": no generated controller'):
+        tvsmc._runs._study_run((robot.to_toml(),) + work[1:4] + (None,))

@@ -8,7 +8,7 @@ The native module (``tvsmc._tvsmc``, Rust through PyO3) gives:
   ``to_toml()``, and dict-like access by dotted key, ``cfg["sliding.law"] = "discrete"``,
   validated with the CLI's messages (``ValueError`` naming the key); picklable.
 - :class:`Controller` -- the controller of ``tvsmc serve`` stepped in-process:
-  ``Controller(config, path="numeric" | "generated")``,
+  ``Controller(config, path=None | "numeric" | "generated")``,
   ``compute(t, q, qd=None, out=None) -> tau``, ``sigma``, ``gains`` (the last tick's, as
   arrays), ``reset()``; the same numbers as ``serve --path PATH`` for the same input.
 - :func:`gains` -- x*, u*, A, B, T, D and Lambda along the reference at given times, as
@@ -22,11 +22,12 @@ The native module (``tvsmc._tvsmc``, Rust through PyO3) gives:
   the executor.
 - :class:`FaultError` -- a ``ValueError``: a tick the controller's supervisor refused.
 
-``path`` chooses the gains as ``--path`` does: ``"numeric"`` (the default) or ``"generated"``,
-the code build.rs generated, compiled into the package: the paper's arm always, Panda and UR5
-(``COMPILED_ROBOTS``) with the package's default ``shipped-robots`` feature. :func:`study` and
-:func:`check` run on the numeric path only; docs/python.md in the repository lists what is not
-done yet.
+``path`` chooses the gains as ``--path`` does: ``"numeric"``, or ``"generated"``, the code
+build.rs generated, compiled into the package: the paper's arm always, Panda and UR5
+(``COMPILED_ROBOTS``) with the package's default ``shipped-robots`` feature. Without ``path``
+(or ``path=None``) the config's ``[scenario] path`` chooses, as the CLI's default does: the
+arm's default is ``"generated"``, a robot's ``"numeric"``. :func:`check` has no path, as
+``tvsmc check``; docs/python.md in the repository lists what is not done yet.
 """
 
 from ._runs import simulate, study

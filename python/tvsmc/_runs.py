@@ -48,11 +48,11 @@ def _summary_row(text: str) -> Dict[str, Any]:
     }
 
 
-def simulate(config: Config, path: str = "numeric") -> Dict[str, Any]:
+def simulate(config: Config, path: Optional[str] = None) -> Dict[str, Any]:
     """One run of ``config``, as ``tvsmc simulate --config C --path PATH`` runs it: ``path`` is
-    ``"numeric"`` (the default; the config's ``[scenario] path`` is not read) or
-    ``"generated"`` (the generated code compiled into the package: the arm's always, Panda's
-    and UR5's with the default ``shipped-robots`` feature).
+    ``"numeric"``, ``"generated"`` (the generated code compiled into the package: the arm's
+    always, Panda's and UR5's with the default ``shipped-robots`` feature) or ``None``, the
+    default: the config's ``[scenario] path``, as the CLI without ``--path``.
 
     Returns a dict with one (rows,) float64 array per column of ``trajectory.csv``, keyed by the
     CSV header (``t``, ``q1`` … or the arm's ``th1`` …, ``q1_ref``, ``x``, ``x_ref``, ``tau1``,
@@ -71,7 +71,7 @@ def simulate(config: Config, path: str = "numeric") -> Dict[str, Any]:
 
 def _study_run(args: Tuple[str, str, int, int, str]) -> list:
     """Run ``index`` of a study: ``args = (config text, base dir, seed, index, path)`` (``path``
-    optional, ``"numeric"`` by default); the metrics of every law, as tuples of plain numbers
+    optional; ``None``: the config's ``[scenario] path``); the metrics of every law, as tuples of plain numbers
     (a pure function of ``args``)."""
     return _tvsmc._study_run(*args)
 
@@ -81,14 +81,14 @@ def study(
     runs: int = 100,
     seed: int = 1,
     executor: Optional[Any] = None,
-    path: str = "numeric",
+    path: Optional[str] = None,
 ) -> Dict[str, Any]:
     """The robustness study of ``tvsmc study --config C --runs N --seed S`` (every law and
     baseline on ``runs`` randomly perturbed plants), its runs computed by ``executor``.
 
-    ``path`` is the gain path of every run, ``"numeric"`` (the default; the config's
-    ``[scenario] path`` is not read) or ``"generated"`` (the compiled-in code, as
-    :class:`Controller`). Each run is a pure function of (config text, seed, run index, path),
+    ``path`` is the gain path of every run, ``"numeric"``, ``"generated"`` (the compiled-in
+    code, as :class:`Controller`) or ``None``, the default: the config's ``[scenario] path``,
+    as ``tvsmc study`` reads it. Each run is a pure function of (config text, seed, run index, path),
     computed by the top-level
     function ``tvsmc._runs._study_run``, so ``executor`` may be any
     ``concurrent.futures.Executor`` (``ProcessPoolExecutor``, Dask's
@@ -98,15 +98,15 @@ def study(
     Returns ``{"runs": …, "summary": …, "winners": …}`` (the tables of ``runs.csv``,
     ``summary.csv`` and ``winners.csv`` as dicts of columns: numpy arrays, lists of str for the
     law, metric and unit names) and ``"runs_csv"``, ``"summary_csv"``, ``"winners_csv"`` (their
-    text, equal byte for byte to the files ``tvsmc study`` writes for the config with
-    ``[scenario] path`` = ``path``). Errors as :func:`simulate`, and ``ValueError`` for
+    text, equal byte for byte to the files ``tvsmc study`` writes for the config, with
+    ``[scenario] path`` = ``path`` when ``path`` is given). Errors as :func:`simulate`, and ``ValueError`` for
     ``runs`` < 1 or a seed outside [0, 2**64).
     """
     if not isinstance(config, Config):
         raise TypeError(f"config: expected a tvsmc.Config, got {type(config).__name__}")
-    if not isinstance(path, str):
-        raise TypeError(f"path: expected a str, got {type(path).__name__}")
-    if path not in ("numeric", "generated"):
+    if path is not None and not isinstance(path, str):
+        raise TypeError(f"path: expected a str or None, got {type(path).__name__}")
+    if path is not None and path not in ("numeric", "generated"):
         raise ValueError(f'path: `{path}` is not "numeric" or "generated"')
     if isinstance(runs, bool) or not isinstance(runs, int):
         raise TypeError(f"runs: expected an int, got {type(runs).__name__}")

@@ -58,9 +58,10 @@ class Controller:
     """The controller of a config, as ``tvsmc serve --path PATH`` runs it: ``path="numeric"``
     (tvsmc-core's gains at run time) or ``"generated"`` (the compiled-in generated code: the
     arm's always, Panda's and UR5's with the default ``shipped-robots`` feature; another robot
-    raises ``ValueError`` with the CLI's message)."""
+    raises ``ValueError`` with the CLI's message); ``None``, the default: the config's
+    ``[scenario] path``, as ``serve`` without ``--path``."""
 
-    def __init__(self, config: Config, path: _GainPath = "numeric") -> None: ...
+    def __init__(self, config: Config, path: Optional[_GainPath] = None) -> None: ...
     @property
     def path(self) -> _GainPath: ...
     @property
@@ -104,10 +105,10 @@ class Controller:
 def gains(
     config: Config,
     times: Union[npt.NDArray[np.float64], Sequence[float], float],
-    path: _GainPath = "numeric",
+    path: Optional[_GainPath] = None,
 ) -> Dict[str, npt.NDArray[np.float64]]:
     """x*, u*, A, B, T, D, Lambda at ``times``, as ``tvsmc gains --path PATH`` (to the last
-    bit)."""
+    bit; ``path=None``: the config's ``[scenario] path``, as the CLI without ``--path``)."""
 
 class CheckReport(TypedDict):
     """What ``tvsmc check`` measures (each worst value with the time ``<name>_t`` where it is)."""
@@ -136,15 +137,15 @@ def check(config: Config, samples: Optional[int] = None) -> CheckReport:
     message when a bound is exceeded). The GIL is released."""
 
 # The pieces of tvsmc.simulate and tvsmc.study (tvsmc/_runs.py).
-def _simulate(config: Config, path: _GainPath = "numeric") -> Tuple[Dict[str, npt.NDArray[np.float64]], str]: ...
+def _simulate(config: Config, path: Optional[_GainPath] = None) -> Tuple[Dict[str, npt.NDArray[np.float64]], str]: ...
 
 _Metrics = Tuple[float, float, float, float, float, int, bool]
 
 def _study_run(
-    text: str, base_dir: _Path, seed: int, run: int, path: str = ...
+    text: str, base_dir: _Path, seed: int, run: int, path: Optional[str] = ...
 ) -> List[_Metrics]: ...
 def _study_local(
-    text: str, base_dir: _Path, seed: int, runs: int, path: str = ...
+    text: str, base_dir: _Path, seed: int, runs: int, path: Optional[str] = ...
 ) -> List[List[_Metrics]]: ...
 def _study_report(
     text: str, base_dir: _Path, seed: int, results: Sequence[Sequence[_Metrics]]
