@@ -85,6 +85,17 @@ def test_study_on_a_dask_cluster_equals_the_cli(study_config, cli_files):
     check_equal(r, cli_files)
 
 
+def test_study_through_ray_equals_the_cli(study_config, cli_files):
+    """Ray (not installed by CI: `pip install ray`) has no `concurrent.futures` executor as of
+    2.61; its `multiprocessing.Pool` has the `map` tvsmc.study uses."""
+    pytest.importorskip("ray")
+    from ray.util.multiprocessing import Pool
+
+    with Pool(2) as pool:
+        r = tvsmc.study(study_config, RUNS, SEED, executor=pool)
+    check_equal(r, cli_files)
+
+
 def test_study_on_the_generated_path_equals_the_cli(cli, study_config, tmp_path):
     """The arm's generated code (always compiled in) in every run: equal to `tvsmc study` with
     `[scenario] path = "generated"`, on threads and through a process pool."""

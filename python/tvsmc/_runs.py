@@ -1,6 +1,6 @@
 """The Python side of `simulate` and `study` (docs/python.md): the CSV texts the native module
 returns as dicts, and the study's unit of work as a top-level function of plain data, so that
-any `concurrent.futures.Executor` (a process pool, a Dask or Ray cluster) can pickle it."""
+any `concurrent.futures.Executor` (a process pool, a Dask cluster) or Ray's pool can pickle it."""
 
 import csv
 import io
@@ -92,7 +92,9 @@ def study(
     computed by the top-level
     function ``tvsmc._runs._study_run``, so ``executor`` may be any
     ``concurrent.futures.Executor`` (``ProcessPoolExecutor``, Dask's
-    ``Client(...).get_executor()``, Ray's): the result is the same whatever computes the runs.
+    ``Client(...).get_executor()``; only its ``map`` is used, so Ray's
+    ``ray.util.multiprocessing.Pool`` serves too): the result is the same whatever computes the
+    runs.
     With ``executor=None`` the runs use this machine's cores (threads, the GIL released).
 
     Returns ``{"runs": …, "summary": …, "winners": …}`` (the tables of ``runs.csv``,
