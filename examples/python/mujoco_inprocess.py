@@ -68,7 +68,8 @@ class Pipe:
 
 def run(a, cfg, model, ref, effort, controller):
     """The loop of mujoco_cosim.py; returns the errors over t >= 2 s, the torque's variation,
-    the loop's wall time (s) and every tick's torque."""
+    the loop's wall time (s), every tick's torque and the time spent in the controller's calls
+    (s; the rest of the loop is MuJoCo's and the sensing's)."""
     data = mujoco.MjData(model)
     n = model.nv
     tip_id = model.body(cfg["robot.tip"]).id
@@ -80,12 +81,15 @@ def run(a, cfg, model, ref, effort, controller):
     kin = mujoco.MjData(model)
     q_prev = quantize(data.qpos.copy(), a.counts)
     tau_prev, held = None, np.zeros(n)
+    in_controller = 0.0
     start = time.perf_counter()
     for k, t in enumerate(ref["t"]):
         q = quantize(data.qpos.copy(), a.counts)
         qd = (q - q_prev) / 1e-3 if a.counts else data.qvel.copy()
         q_prev = q
+        called = time.perf_counter()
         tau = controller(float(t), q, None if a.rates == "none" else qd).copy()
+        in_controller += time.perf_counter() - called
         if t >= 2.0 and tau_prev is not None:
             tv += np.abs(tau - tau_prev).sum()
         tau_prev = tau
@@ -103,12 +107,13 @@ def run(a, cfg, model, ref, effort, controller):
             mujoco.mj_step(model, data)
     elapsed = time.perf_counter() - start
     controller.close()
-    return np.array(q_err), np.array(tip_err), tv, elapsed, np.array(taus)
+    return np.array(q_err), np.array(tip_err), tv, elapsed, np.array(taus), in_controller
 
 
-def report(label, a, q_err, tip_err, tv, elapsed, taus):
+def report(label, a, q_err, tip_err, tv, elapsed, taus, in_controller):
     ticks = len(taus)
-    print(f"[{label}] control loop {elapsed:.2f} s, {1e6 * elapsed / ticks:.1f} us per tick")
+    print(f"[{label}] control loop {elapsed:.2f} s, {1e6 * elapsed / ticks:.1f} us per tick, "
+          f"of which the controller's call {1e6 * in_controller / ticks:.1f} us")
     if len(q_err) == 0:
         print(f"[{label}] no errors measured: the run ends before t = 2 s")
         return
@@ -158,7 +163,8 @@ def main():
         report("serve pipe", a, *piped)
         diff = np.abs(inproc[4] - piped[4]).max()
         print(f"speed-up of the control loop: {piped[3] / inproc[3]:.2f}x "
-              f"(torques {'identical' if diff == 0 else f'differ by up to {diff:.1e} N m'})")
+              f"(torques {'identical' if diff == 0 else f'differ by up to {diff:.1e} N m'}); "
+              f"of the controller's calls: {piped[5] / inproc[5]:.1f}x")
 
 
 if __name__ == "__main__":
