@@ -7,6 +7,13 @@
  * same way around nothing, is printed and not subtracted. Prints key=value lines:
  * p50, p99, p99.9, max (ns), max/p50, and how many calls took over 3 p50. Build with
  * -DREAL=float for an f32 crate.
+ *
+ * Quiet blocks: the calls are also timed in blocks of QUIET_BLOCK; between blocks (untimed) the
+ * program reads the pinned CPU's interrupt count (/proc/interrupts, every line's column of that
+ * CPU: the timer, IPIs, devices) and the thread's context switches (getrusage RUSAGE_THREAD,
+ * voluntary and involuntary). A block during which neither moved ran without the guest kernel
+ * taking the CPU; `quiet_*` are the same quantiles over the calls of those blocks only. What
+ * the guest cannot see (the host descheduling the vCPU) stays in them.
  *     bench_step [calls] [cpu] [fifo]   (default 1000000, the last CPU; fifo: SCHED_FIFO 50,
  *                                        as a real-time loop runs, if allowed)
  */
@@ -17,6 +24,8 @@
 #include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -40,6 +49,42 @@ static int by_value(const void *a, const void *b) {
     return (x > y) - (x < y);
 }
 
+/* Calls per quiet block: ~0.3 ms, well under the guest's timer period. */
+#define QUIET_BLOCK 100
+
+/* The interrupts /proc/interrupts counts on `cpu` (the sum of its column), or -1. */
+static long long interrupts_on(int cpu) {
+    char line[4096];
+    long long total = 0;
+    FILE *f = fopen("/proc/interrupts", "r");
+    if (!f) return -1;
+    if (!fgets(line, sizeof line, f)) { /* the header: CPU0 CPU1 ... */
+        fclose(f);
+        return -1;
+    }
+    while (fgets(line, sizeof line, f)) {
+        char *p = strchr(line, ':'), *end;
+        int c;
+        if (!p) continue;
+        p++;
+        for (c = 0; c <= cpu; c++) {
+            long long v = strtoll(p, &end, 10);
+            if (end == p) break; /* a line with fewer columns (ERR, MIS) */
+            if (c == cpu) total += v;
+            p = end;
+        }
+    }
+    fclose(f);
+    return total;
+}
+
+/* The thread's context switches, voluntary and involuntary. */
+static long switches(void) {
+    struct rusage r;
+    if (getrusage(RUSAGE_THREAD, &r) != 0) return -1;
+    return r.ru_nvcsw + r.ru_nivcsw;
+}
+
 /* The q-quantile of the sorted v (nearest rank). */
 static long long quantile(const long long *v, long n, double q) {
     long k = (long)(q * (double)n);
@@ -50,7 +95,9 @@ int main(int argc, char **argv) {
     long calls = argc > 1 ? atol(argv[1]) : 1000000L;
     long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     int cpu = argc > 2 ? atoi(argv[2]) : (int)(cpus - 1);
-    long long *ns = malloc((size_t)calls * sizeof *ns), overhead[1000];
+    long long *ns = malloc((size_t)calls * sizeof *ns), overhead[1000], irq0 = 0;
+    long long *quiet = malloc((size_t)calls * sizeof *quiet);
+    long nquiet = 0, blocks = 0, quiet_blocks = 0, sw0 = 0;
     REAL tau[TVSMC_PANDA_N], sigma[TVSMC_PANDA_N];
     volatile REAL sink = 0;
     cpu_set_t set;
@@ -69,7 +116,11 @@ int main(int argc, char **argv) {
             return 1;
         }
     }
-    if (!ns || tvsmc_panda_init(mem, sizeof mem, NULL) != TVSMC_PANDA_OK) return 1;
+    if (!ns || !quiet || tvsmc_panda_init(mem, sizeof mem, NULL) != TVSMC_PANDA_OK) return 1;
+    if (interrupts_on(cpu) < 0 || switches() < 0) {
+        fprintf(stderr, "cannot read /proc/interrupts or getrusage\n");
+        return 1;
+    }
     for (k = 0; k < 1000; k++) {
         long long t0 = now_ns();
         overhead[k] = now_ns() - t0;
@@ -82,12 +133,24 @@ int main(int argc, char **argv) {
         long long t0, t1;
         int s;
         if (x == &TVSMC_PANDA_TICKS[0]) tvsmc_panda_reset(mem, NULL);
+        if (k >= 0 && k % QUIET_BLOCK == 0) {
+            irq0 = interrupts_on(cpu);
+            sw0 = switches();
+        }
         t0 = now_ns();
         s = tvsmc_panda_step(mem, x->t, x->q, qd, tau, sigma);
         t1 = now_ns();
         sink += tau[0];
         if (s != TVSMC_PANDA_OK) bad++;
         if (k >= 0) ns[k] = t1 - t0;
+        if (k >= 0 && (k % QUIET_BLOCK == QUIET_BLOCK - 1 || k == calls - 1)) {
+            blocks++;
+            if (interrupts_on(cpu) == irq0 && switches() == sw0) {
+                long j;
+                quiet_blocks++;
+                for (j = k - k % QUIET_BLOCK; j <= k; j++) quiet[nquiet++] = ns[j];
+            }
+        }
     }
     if (bad) {
         fprintf(stderr, "%ld ticks not ok\n", bad);
@@ -105,7 +168,24 @@ int main(int argc, char **argv) {
         printf("c_step_" LABEL "_over_3p50=%ld\n", over);
         printf("c_step_" LABEL "_sched=%s\n", argc > 3 ? "fifo" : "other");
         printf("c_step_" LABEL "_timer_p50_ns=%lld\n", quantile(overhead, 1000, 0.5));
+        printf("c_step_" LABEL "_quiet_blocks=%ld\nc_step_" LABEL "_blocks=%ld\n", quiet_blocks, blocks);
     }
+    if (nquiet > 0) {
+        long long p50, max;
+        qsort(quiet, (size_t)nquiet, sizeof *quiet, by_value);
+        p50 = quantile(quiet, nquiet, 0.5);
+        max = quiet[nquiet - 1];
+        printf("c_step_" LABEL "_quiet_p50_ns=%lld\nc_step_" LABEL "_quiet_p999_ns=%lld\n", p50,
+               quantile(quiet, nquiet, 0.999));
+        printf("c_step_" LABEL "_quiet_max_ns=%lld\nc_step_" LABEL "_quiet_max_over_p50=%.2f\n", max,
+               (double)max / (double)p50);
+        {
+            long over = 0, j;
+            for (j = 0; j < nquiet; j++) over += quiet[j] > 3 * p50;
+            printf("c_step_" LABEL "_quiet_over_3p50=%ld\n", over);
+        }
+    }
+    free(quiet);
     free(ns);
     return 0;
 }
