@@ -3,7 +3,8 @@
 # libraries into the programs below and runs them: exit 0 when every one agrees with the ticks
 # `tvsmc serve` recorded (the crate's tests/c/ticks.h). tests/examples_c.rs runs it.
 #   make                   panda (C), panda_cpp (C++ wrapper), firmware_loop (f32, no std), size
-#   make bench             bench_step (C, f64 and f32) and bench_step_rs (the Rust call)
+#   make bench             bench_step (C, f64 and f32), bench_canary (the control: fixed
+#                          arithmetic, timed the same way) and bench_step_rs (the Rust call)
 #   make TVSMC=… BUILD=…   another CLI (default: the repository's release build), build directory
 ROOT := $(abspath ../..)
 TVSMC ?= $(ROOT)/target/release/tvsmc
@@ -68,6 +69,10 @@ $(BUILD)/bench_step: bench_step.c $(LIB64)
 $(BUILD)/bench_step_f32: bench_step.c $(LIB32)
 	$(CC) -std=c11 -Wall -Wextra -Werror $(CFLAGS) $(INC32) -DREAL=float -DLABEL='"f32"' \
 	    -Wl,--gc-sections bench_step.c $(LIB32) -lm -o $@
+# The control: the same timing of a fixed chain of multiply-adds instead of the step.
+$(BUILD)/bench_canary: bench_step.c $(LIB64)
+	$(CC) -std=c11 -Wall -Wextra -Werror $(CFLAGS) $(INC64) -DCANARY -DLABEL='"canary"' \
+	    bench_step.c $(LIB64) $(HOST_LIBS) -o $@
 $(BUILD)/bench_step_rs: bench_step.rs $(LIB64)
 	$(RUSTC) -O --edition 2021 bench_step.rs -o $@ \
 	    --extern tvsmc_panda_controller=$(F64)/target/release/$(LIB).rlib -L $(F64)/target/release/deps
@@ -75,9 +80,10 @@ $(BUILD)/bench_step_rs: bench_step.rs $(LIB64)
 CPU ?= 1
 CALLS ?= 1000000
 FIFO ?=
-bench: $(BUILD)/bench_step $(BUILD)/bench_step_f32 $(BUILD)/bench_step_rs
+bench: $(BUILD)/bench_step $(BUILD)/bench_step_f32 $(BUILD)/bench_canary $(BUILD)/bench_step_rs
 	$(BUILD)/bench_step $(CALLS) $(CPU) $(FIFO)
 	$(BUILD)/bench_step_f32 $(CALLS) $(CPU) $(FIFO)
+	$(BUILD)/bench_canary $(CALLS) $(CPU) $(FIFO)
 	taskset -c $(CPU) $(BUILD)/bench_step_rs $(F64)/tests/c/ticks.h $(CALLS)
 
 clean:

@@ -11,9 +11,17 @@
  * Quiet blocks: the calls are also timed in blocks of QUIET_BLOCK; between blocks (untimed) the
  * program reads the pinned CPU's interrupt count (/proc/interrupts, every line's column of that
  * CPU: the timer, IPIs, devices) and the thread's context switches (getrusage RUSAGE_THREAD,
- * voluntary and involuntary). A block during which neither moved ran without the guest kernel
- * taking the CPU; `quiet_*` are the same quantiles over the calls of those blocks only. What
- * the guest cannot see (the host descheduling the vCPU) stays in them.
+ * voluntary and involuntary) and both the wall clock and the thread's CPU time
+ * (CLOCK_THREAD_CPUTIME_ID). With CONFIG_PARAVIRT_TIME_ACCOUNTING (KVM's steal time) a task's
+ * CPU time leaves out the time the host took the vCPU away, so wall minus CPU time over a block
+ * is that steal (and any preemption). A block with no interrupt, no context switch and less
+ * than QUIET_STEAL_NS of steal ran on a quiet CPU; `quiet_*` are the quantiles over the calls
+ * of those blocks only. `steal_ns` is the total over all blocks; `*_blocks` count the blocks
+ * each test excluded (a block can fail several).
+ *
+ * The control: built with -DCANARY (bench_canary), the timed call is a fixed chain of CANARY_OPS
+ * dependent multiply-adds on registers instead of the step (no memory, no branch but the
+ * loop's, the same work every call). Whatever spread it shows is the machine's.
  *     bench_step [calls] [cpu] [fifo]   (default 1000000, the last CPU; fifo: SCHED_FIFO 50,
  *                                        as a real-time loop runs, if allowed)
  */
@@ -51,6 +59,24 @@ static int by_value(const void *a, const void *b) {
 
 /* Calls per quiet block: ~0.3 ms, well under the guest's timer period. */
 #define QUIET_BLOCK 100
+/* Wall minus CPU time that still counts as quiet: the clocks' own reading error. */
+#define QUIET_STEAL_NS 2000
+
+#ifdef CANARY
+#define CANARY_OPS 2500
+/* The control's work: CANARY_OPS dependent multiply-adds. */
+static double canary(double x) {
+    int i;
+    for (i = 0; i < CANARY_OPS; i++) x = x * 0.9999999 + 1e-9;
+    return x;
+}
+#endif
+
+static long long clock_ns(clockid_t id) {
+    struct timespec ts;
+    clock_gettime(id, &ts);
+    return (long long)ts.tv_sec * 1000000000LL + ts.tv_nsec;
+}
 
 /* The interrupts /proc/interrupts counts on `cpu` (the sum of its column), or -1. */
 static long long interrupts_on(int cpu) {
@@ -98,6 +124,8 @@ int main(int argc, char **argv) {
     long long *ns = malloc((size_t)calls * sizeof *ns), overhead[1000], irq0 = 0;
     long long *quiet = malloc((size_t)calls * sizeof *quiet);
     long nquiet = 0, blocks = 0, quiet_blocks = 0, sw0 = 0;
+    long irq_blocks = 0, switch_blocks = 0, steal_blocks = 0;
+    long long wall0 = 0, cpu0 = 0, steal = 0;
     REAL tau[TVSMC_PANDA_N], sigma[TVSMC_PANDA_N];
     volatile REAL sink = 0;
     cpu_set_t set;
@@ -136,16 +164,32 @@ int main(int argc, char **argv) {
         if (k >= 0 && k % QUIET_BLOCK == 0) {
             irq0 = interrupts_on(cpu);
             sw0 = switches();
+            cpu0 = clock_ns(CLOCK_THREAD_CPUTIME_ID);
+            wall0 = now_ns();
         }
         t0 = now_ns();
+#ifdef CANARY
+        tau[0] = (REAL)canary((double)x->t);
+        s = TVSMC_PANDA_OK;
+        (void)qd;
+        (void)sigma;
+#else
         s = tvsmc_panda_step(mem, x->t, x->q, qd, tau, sigma);
+#endif
         t1 = now_ns();
         sink += tau[0];
         if (s != TVSMC_PANDA_OK) bad++;
         if (k >= 0) ns[k] = t1 - t0;
         if (k >= 0 && (k % QUIET_BLOCK == QUIET_BLOCK - 1 || k == calls - 1)) {
+            long long wall = now_ns() - wall0, used = clock_ns(CLOCK_THREAD_CPUTIME_ID) - cpu0;
+            int irq = interrupts_on(cpu) != irq0, sw = switches() != sw0;
+            int stolen = wall - used > QUIET_STEAL_NS;
             blocks++;
-            if (interrupts_on(cpu) == irq0 && switches() == sw0) {
+            steal += wall - used;
+            irq_blocks += irq;
+            switch_blocks += sw;
+            steal_blocks += stolen;
+            if (!irq && !sw && !stolen) {
                 long j;
                 quiet_blocks++;
                 for (j = k - k % QUIET_BLOCK; j <= k; j++) quiet[nquiet++] = ns[j];
@@ -169,6 +213,9 @@ int main(int argc, char **argv) {
         printf("c_step_" LABEL "_sched=%s\n", argc > 3 ? "fifo" : "other");
         printf("c_step_" LABEL "_timer_p50_ns=%lld\n", quantile(overhead, 1000, 0.5));
         printf("c_step_" LABEL "_quiet_blocks=%ld\nc_step_" LABEL "_blocks=%ld\n", quiet_blocks, blocks);
+        printf("c_step_" LABEL "_irq_blocks=%ld\nc_step_" LABEL "_switch_blocks=%ld\n", irq_blocks,
+               switch_blocks);
+        printf("c_step_" LABEL "_steal_blocks=%ld\nc_step_" LABEL "_steal_ns=%lld\n", steal_blocks, steal);
     }
     if (nquiet > 0) {
         long long p50, max;
