@@ -5,6 +5,8 @@
 #   make                   panda (C), panda_cpp (C++ wrapper), firmware_loop (f32, no std), size
 #   make bench             bench_step (C, f64 and f32) and bench_step_rs (the Rust call)
 #   make TVSMC=… BUILD=…   another CLI (default: the repository's release build), build directory
+#   make thumbv7em         firmware_loop on a Cortex-M4F under QEMU (docs/c.md, "Cortex-M4"; not
+#                          in CI): THUMB_OPT=2 (gcc -O2, rustc opt-level 3) or s (-Os, "s")
 ROOT := $(abspath ../..)
 TVSMC ?= $(ROOT)/target/release/tvsmc
 CONFIG ?= $(ROOT)/configs/panda-joint-sine.toml
@@ -27,7 +29,7 @@ LIB32 := $(F32)/target/release/$(LIB).a
 INC64 := -I$(F64)/include -I$(F64)/tests/c
 INC32 := -I$(F32)/include -I$(F32)/tests/c
 
-.PHONY: all check size bench clean FORCE
+.PHONY: all check size bench clean thumbv7em FORCE
 all: check size
 FORCE:
 
@@ -79,6 +81,43 @@ bench: $(BUILD)/bench_step $(BUILD)/bench_step_f32 $(BUILD)/bench_step_rs
 	$(BUILD)/bench_step $(CALLS) $(CPU) $(FIFO)
 	$(BUILD)/bench_step_f32 $(CALLS) $(CPU) $(FIFO)
 	taskset -c $(CPU) $(BUILD)/bench_step_rs $(F64)/tests/c/ticks.h $(CALLS)
+
+# --- Cortex-M4F (thumbv7em-none-eabihf) under QEMU's mps2-an386 ---------------------------------
+# Needs Debian's rustc-web, cargo-web, rust-web-src (rustc 1.85 and its library's sources, for
+# -Z build-std), gcc-arm-none-eabi, libnewlib-arm-none-eabi (libm) and qemu-system-arm. The same
+# f32 crate as above, built with core from source; the loop linked with newlib's libm and
+# libgcc only (-nostdlib: a libc symbol would fail the link), started by thumbv7em/startup.c.
+THUMB_OPT ?= 2
+THUMB_RUSTC ?= /usr/bin/rustc
+THUMB_CARGO ?= /usr/bin/cargo
+ARM_PREFIX ?= arm-none-eabi-
+QEMU_ARM ?= qemu-system-arm
+ARM_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+THUMB := $(BUILD)/thumbv7em-O$(THUMB_OPT)
+THUMB_RUST_OPT := $(if $(filter s,$(THUMB_OPT)),s,3)
+LIBT := $(THUMB)/target/thumbv7em-none-eabihf/release/$(LIB).a
+# rustc 1.85 has usize::is_multiple_of (the crate's capi.rs, stable from 1.87) behind a feature
+# gate only: enabled for the crate with -Z crate-attr (RUSTC_BOOTSTRAP=1, as for build-std).
+$(LIBT): $(F32)/Cargo.toml FORCE
+	cd $(F32) && RUSTC=$(THUMB_RUSTC) RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$(abspath $(THUMB))/target \
+	    CARGO_PROFILE_RELEASE_PANIC=abort CARGO_PROFILE_RELEASE_OPT_LEVEL=$(THUMB_RUST_OPT) \
+	    RUSTFLAGS=-Zemit-stack-sizes $(THUMB_CARGO) rustc --lib --crate-type staticlib --release \
+	    --target thumbv7em-none-eabihf -Zbuild-std=core $(CARGO_FLAGS) \
+	    --no-default-features --features panic-handler -- -Zcrate-attr='feature(unsigned_is_multiple_of)'
+ARM_CFLAGS := $(ARM_ARCH) -O$(THUMB_OPT) -ffunction-sections -fdata-sections -fstack-usage
+$(THUMB)/firmware_loop.o: firmware_loop.c thumbv7em/stack.h $(LIBT)
+	$(ARM_PREFIX)gcc -std=c11 $(WARN) $(ARM_CFLAGS) $(INC32) -Ithumbv7em \
+	    -DFIRMWARE_LOOP_HOOKS='"stack.h"' -c firmware_loop.c -o $@
+$(THUMB)/startup.o: thumbv7em/startup.c thumbv7em/stack.h
+	$(ARM_PREFIX)gcc -std=gnu11 -Wall -Wextra -Werror $(ARM_CFLAGS) -c $< -o $@
+$(THUMB)/firmware_loop.elf: $(THUMB)/firmware_loop.o $(THUMB)/startup.o $(LIBT) thumbv7em/mps2-an386.ld
+	$(ARM_PREFIX)gcc $(ARM_ARCH) -nostdlib -T thumbv7em/mps2-an386.ld -Wl,--gc-sections -Wl,--no-warn-execstack \
+	    -Wl,-Map=$(THUMB)/firmware_loop.map $(THUMB)/startup.o $(THUMB)/firmware_loop.o $(LIBT) \
+	    -lm -lgcc -o $@
+thumbv7em: $(THUMB)/firmware_loop.elf
+	$(QEMU_ARM) -M mps2-an386 -nographic -monitor none -serial none -semihosting \
+	    -kernel $< && echo "firmware_loop (thumbv7em, QEMU mps2-an386): 40 f32 ticks agree"
+	$(ARM_PREFIX)size $(THUMB)/firmware_loop.o $<
 
 clean:
 	rm -rf $(BUILD)

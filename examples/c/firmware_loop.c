@@ -16,6 +16,12 @@
 
 #include <math.h>
 
+#ifdef FIRMWARE_LOOP_HOOKS /* a target's test harness, e.g. thumbv7em/stack.h (docs/c.md) */
+#include FIRMWARE_LOOP_HOOKS
+#else
+#define after_init() ((void)0)
+#endif
+
 #define N TVSMC_PANDA_N
 
 /* The controller's memory: static, aligned, sized by the header's bound. */
@@ -60,6 +66,7 @@ int main(void) {
     if (tvsmc_panda_controller_size() > sizeof controller ||
         tvsmc_panda_init(controller, sizeof controller, 0) != TVSMC_PANDA_OK)
         return 2; /* a library of another crate than the header's */
+    after_init();
     /* On a board: for (;;). The host run stops after the recorded ticks. */
     while (tick_count < TVSMC_PANDA_TICK_COUNT) {
         double t = (double)tick_count * 1e-3; /* s since the start of the reference */
