@@ -7,7 +7,8 @@
 Reads what `make thumbv7em` left in that directory (docs/c.md, "Cortex-M4"):
 
 1. Size by origin: every input section the linker placed in `.text`, `.rodata` and
-   `.ARM.exidx` (the link map, `firmware_loop.map`), summed by the object it came from: the
+   `.ARM.exidx` (the link map, `firmware_loop.map`), summed by origin (a function by the first
+   crate of its mangled path, anything else by its object): the
    generated gains of Panda (the crate's `gains_from_jets*` functions), the rest of the crate
    (`Controller`, the C ABI, the panic handler, its constants), tvsmc-controller, core, the libm
    crate, compiler-builtins (soft-float f64, mem*, the math symbols the C side calls), newlib's
@@ -35,25 +36,33 @@ def run(cmd):
     return subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
 
 
+CRATES = {
+    "tvsmc_panda_controller": "the crate (Controller, capi, panic handler)",
+    "tvsmc_controller": "tvsmc-controller (laws, observer, tracker)",
+    "core": "core",
+    "rustc_std_workspace_core": "core",
+    "libm": "libm crate",
+    "compiler_builtins": "compiler-builtins (soft-float f64, mem*, fmax)",
+}
+GAINS = "generated gains (gains_from_jets*)"
+
+
 def origin(member, name):
-    """The origin of an input section: `member` is the map's file, `name` the section's."""
+    """The origin of an input section: `member` is the map's file, `name` the section's.
+
+    A function's section is named after its mangled path, and the first crate in that path is
+    its origin (generic code of tvsmc-controller or core is instantiated in the crate's
+    objects, so the object alone would count it as the crate's); other sections (constants,
+    C and libgcc code) go by the object they came from."""
+    if "gains_from_jets" in name:
+        return GAINS
+    m = re.search(r"(?:\d|\$LT\$|\.\.)(" + "|".join(CRATES) + r")(?:\d|\.\.|\$)", name)
+    if m:
+        return CRATES[m.group(1)]
     base = os.path.basename(member)
     m = re.search(r"\((\w+?)-[0-9a-f]{16}\.", base)
-    crate = m.group(1) if m else None
-    if crate == "tvsmc_panda_controller":
-        if "gains_from_jets" in name:
-            return "generated gains (gains_from_jets*)"
-        return "the crate (Controller, capi, panic handler)"
-    if crate == "tvsmc_controller":
-        return "tvsmc-controller (laws, observer, tracker)"
-    if crate == "core":
-        return "core"
-    if crate == "libm":
-        return "libm crate"
-    if crate == "compiler_builtins":
-        return "compiler-builtins (soft-float f64, mem*, fmax)"
-    if crate == "rustc_std_workspace_core":
-        return "core"
+    if m and m.group(1) in CRATES:
+        return CRATES[m.group(1)]
     if base.startswith("libm.a("):
         return "newlib libm"
     if base.startswith("libgcc.a("):

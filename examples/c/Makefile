@@ -85,8 +85,10 @@ bench: $(BUILD)/bench_step $(BUILD)/bench_step_f32 $(BUILD)/bench_step_rs
 # --- Cortex-M4F (thumbv7em-none-eabihf) under QEMU's mps2-an386 ---------------------------------
 # Needs Debian's rustc-web, cargo-web, rust-web-src (rustc 1.85 and its library's sources, for
 # -Z build-std), gcc-arm-none-eabi, libnewlib-arm-none-eabi (libm) and qemu-system-arm. The same
-# f32 crate as above, built with core from source; the loop linked with newlib's libm and
-# libgcc only (-nostdlib: a libc symbol would fail the link), started by thumbv7em/startup.c.
+# f32 crate as above, built with core from source; the loop linked -nostdlib with newlib's libm
+# and libgcc only (a libc symbol would fail the link; compiler-builtins' fmax and soft-float
+# come first, so no member of either is used), started by thumbv7em/startup.c. Then the sizes
+# and the static stack by tools/thumbv7em_report.py.
 THUMB_OPT ?= 2
 THUMB_RUSTC ?= /usr/bin/rustc
 THUMB_CARGO ?= /usr/bin/cargo
@@ -118,6 +120,9 @@ thumbv7em: $(THUMB)/firmware_loop.elf
 	$(QEMU_ARM) -M mps2-an386 -nographic -monitor none -serial none -semihosting \
 	    -kernel $< && echo "firmware_loop (thumbv7em, QEMU mps2-an386): 40 f32 ticks agree"
 	$(ARM_PREFIX)size $(THUMB)/firmware_loop.o $<
+	@m=$$(grep -oE '/lib(c|m|gcc)\.a\([^)]*\)' $(THUMB)/firmware_loop.map | sort -u | sed 's|.*/||'); \
+	    echo "newlib's libc and libm, libgcc: members linked: $${m:-none}"
+	python3 $(ROOT)/tools/thumbv7em_report.py $(THUMB)
 
 clean:
 	rm -rf $(BUILD)
