@@ -110,15 +110,24 @@ ARM_CFLAGS := $(ARM_ARCH) -O$(THUMB_OPT) -ffunction-sections -fdata-sections -fs
 $(THUMB)/firmware_loop.o: firmware_loop.c thumbv7em/stack.h $(LIBT)
 	$(ARM_PREFIX)gcc -std=c11 $(WARN) $(ARM_CFLAGS) $(INC32) -Ithumbv7em \
 	    -DFIRMWARE_LOOP_HOOKS='"stack.h"' -c firmware_loop.c -o $@
-$(THUMB)/startup.o: thumbv7em/startup.c thumbv7em/stack.h
+$(THUMB)/startup.o: thumbv7em/startup.c thumbv7em/stack.h $(LIBT)
 	$(ARM_PREFIX)gcc -std=gnu11 -Wall -Wextra -Werror $(ARM_CFLAGS) -c $< -o $@
-$(THUMB)/firmware_loop.elf: $(THUMB)/firmware_loop.o $(THUMB)/startup.o $(LIBT) thumbv7em/mps2-an386.ld
-	$(ARM_PREFIX)gcc $(ARM_ARCH) -nostdlib -T thumbv7em/mps2-an386.ld -Wl,--gc-sections -Wl,--no-warn-execstack \
-	    -Wl,-Map=$(THUMB)/firmware_loop.map $(THUMB)/startup.o $(THUMB)/firmware_loop.o $(LIBT) \
-	    -lm -lgcc -o $@
-thumbv7em: $(THUMB)/firmware_loop.elf
-	$(QEMU_ARM) -M mps2-an386 -nographic -monitor none -serial none -semihosting \
-	    -kernel $< && echo "firmware_loop (thumbv7em, QEMU mps2-an386): 40 f32 ticks agree"
+# The same with QEMU's instruction count of tvsmc_panda_step (run with -icount shift=0).
+$(THUMB)/startup_count.o: thumbv7em/startup.c thumbv7em/stack.h $(LIBT)
+	$(ARM_PREFIX)gcc -std=gnu11 -Wall -Wextra -Werror $(ARM_CFLAGS) $(INC32) -DCOUNT_STEP -c $< -o $@
+ARM_LINK = $(ARM_PREFIX)gcc $(ARM_ARCH) -nostdlib -T thumbv7em/mps2-an386.ld -Wl,--gc-sections \
+	-Wl,--no-warn-execstack -Wl,-Map=$(@:.elf=.map) $(filter %.o %.a,$^) -lm -lgcc -o $@
+$(THUMB)/firmware_loop.elf: $(THUMB)/startup.o $(THUMB)/firmware_loop.o $(LIBT) thumbv7em/mps2-an386.ld
+	$(ARM_LINK)
+$(THUMB)/firmware_loop_count.elf: $(THUMB)/startup_count.o $(THUMB)/firmware_loop.o $(LIBT) \
+	    thumbv7em/mps2-an386.ld
+	$(ARM_LINK)
+# Semihosting writes to QEMU's stderr; its SYS_EXIT_EXTENDED status is QEMU's.
+QEMU_RUN := $(QEMU_ARM) -M mps2-an386 -nographic -monitor none -serial none -semihosting
+thumbv7em: $(THUMB)/firmware_loop.elf $(THUMB)/firmware_loop_count.elf
+	$(QEMU_RUN) -kernel $< && echo "firmware_loop (thumbv7em, QEMU mps2-an386): 40 f32 ticks agree"
+	$(QEMU_RUN) -icount shift=0 -kernel $(THUMB)/firmware_loop_count.elf 2>$(THUMB)/count.txt; \
+	    s=$$?; grep QEMU $(THUMB)/count.txt; exit $$s
 	$(ARM_PREFIX)size $(THUMB)/firmware_loop.o $<
 	@m=$$(grep -oE '/lib(c|m|gcc)\.a\([^)]*\)' $(THUMB)/firmware_loop.map | sort -u | sed 's|.*/||'); \
 	    echo "newlib's libc and libm, libgcc: members linked: $${m:-none}"

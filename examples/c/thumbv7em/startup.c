@@ -9,10 +9,21 @@
  * the program wrote. firmware_loop.c calls stack_after_init() (through stack.h) once the
  * controller is built: it records init's high-water mark and paints again, so that the figure
  * at the end is the loop's alone (tvsmc_panda_step and the fakes around it).
+ *
+ * With -DCOUNT_STEP (firmware_loop_count.elf; the sizes are of the build without it), then,
+ * after main, QEMU's instruction count of each tvsmc_panda_step call on the 40 recorded ticks
+ * (a controller of its own here): run with -icount shift=0, QEMU's virtual clock advances
+ * 1 ns per instruction, and SysTick counts the board's 25 MHz clock of that virtual time, so one
+ * SysTick count is 40 instructions. Instructions as QEMU executes them, not cycles of a real
+ * Cortex-M4 (QEMU models no pipeline, wait states or FPU latency).
  */
 #include "stack.h"
 
 #include <stdint.h>
+#ifdef COUNT_STEP
+#include "tvsmc_panda_controller.h"
+#include "ticks.h"
+#endif
 
 int main(void);
 
@@ -82,6 +93,48 @@ void stack_after_init(uintptr_t sp) {
     paint();
 }
 
+/* --- QEMU's instruction count of tvsmc_panda_step ---------------------------------------------- */
+#ifdef COUNT_STEP
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define INSNS_PER_COUNT 40 /* 1 ns per instruction (-icount shift=0), a 25 MHz SysTick */
+
+static _Alignas(TVSMC_PANDA_CONTROLLER_ALIGN) unsigned char timed[TVSMC_PANDA_CONTROLLER_SIZE];
+
+static int count_step(void) {
+    uint32_t lo = 0xFFFFFFFFu, hi = 0, sum = 0, overhead;
+    float tau[TVSMC_PANDA_N];
+    int k, bad = 0;
+    if (tvsmc_panda_init(timed, sizeof timed, 0) != TVSMC_PANDA_OK) return 1;
+    SYST_RVR = 0xFFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 5; /* enabled, the processor clock, no interrupt */
+    {
+        uint32_t a = SYST_CVR, b = SYST_CVR;
+        overhead = (a - b) & 0xFFFFFFu;
+    }
+    for (k = 0; k < TVSMC_PANDA_TICK_COUNT; k++) {
+        const tvsmc_panda_tick *x = &TVSMC_PANDA_TICKS[k];
+        uint32_t a, b, n;
+        a = SYST_CVR;
+        bad |= tvsmc_panda_step(timed, x->t, x->q, x->qd, tau, 0) != TVSMC_PANDA_OK;
+        b = SYST_CVR;
+        n = ((a - b) & 0xFFFFFFu) - overhead;
+        sum += n;
+        if (n < lo) lo = n;
+        if (n > hi) hi = n;
+    }
+    SYST_CSR = 0;
+    put_u("QEMU instructions per tvsmc_panda_step (-icount, not cycles): min ",
+          (unsigned long)lo * INSNS_PER_COUNT, "");
+    put_u(", mean ", (unsigned long)(sum / TVSMC_PANDA_TICK_COUNT) * INSNS_PER_COUNT, "");
+    put_u(", max ", (unsigned long)hi * INSNS_PER_COUNT, " (40 ticks, +- 40)\n");
+    return bad;
+}
+#endif
+
 /* --- reset --------------------------------------------------------------------------------- */
 
 void reset_handler(void) {
@@ -106,6 +159,9 @@ void reset_handler(void) {
           " B below main's frame (tvsmc_panda_step, sensor_read, actuator_write)\n");
     put_u("stack: main's frame ", (unsigned long)(sp_main - sp_loop), " B\n");
     put_u("firmware_loop: main returned ", (unsigned long)status, "\n");
+#ifdef COUNT_STEP
+    if (count_step() != 0 && status == 0) status = 4;
+#endif
     semihost_exit(status);
 }
 
