@@ -100,10 +100,12 @@ THUMB_RUST_OPT := $(if $(filter s,$(THUMB_OPT)),s,3)
 LIBT := $(THUMB)/target/thumbv7em-none-eabihf/release/$(LIB).a
 # rustc 1.85 has usize::is_multiple_of (the crate's capi.rs, stable from 1.87) behind a feature
 # gate only: enabled for the crate with -Z crate-attr (RUSTC_BOOTSTRAP=1, as for build-std).
+# The panic messages' paths without BUILD's, so that the sizes do not depend on it.
 $(LIBT): $(F32)/Cargo.toml FORCE
 	cd $(F32) && RUSTC=$(THUMB_RUSTC) RUSTC_BOOTSTRAP=1 CARGO_TARGET_DIR=$(abspath $(THUMB))/target \
 	    CARGO_PROFILE_RELEASE_PANIC=abort CARGO_PROFILE_RELEASE_OPT_LEVEL=$(THUMB_RUST_OPT) \
-	    RUSTFLAGS=-Zemit-stack-sizes $(THUMB_CARGO) rustc --lib --crate-type staticlib --release \
+	    RUSTFLAGS="-Zemit-stack-sizes --remap-path-prefix=$(abspath $(F32))=panda-controller-f32" \
+	    $(THUMB_CARGO) rustc --lib --crate-type staticlib --release \
 	    --target thumbv7em-none-eabihf -Zbuild-std=core $(CARGO_FLAGS) \
 	    --no-default-features --features panic-handler -- -Zcrate-attr='feature(unsigned_is_multiple_of)'
 ARM_CFLAGS := $(ARM_ARCH) -O$(THUMB_OPT) -ffunction-sections -fdata-sections -fstack-usage

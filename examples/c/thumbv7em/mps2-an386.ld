@@ -37,6 +37,8 @@ SECTIONS
         . += STACK_SIZE;
         _stack_top = .;
     } > RAM
-    /* rustc -Z emit-stack-sizes: (address, ULEB128 frame size) per function, not loaded. */
+    /* rustc -Z emit-stack-sizes: (address, ULEB128 frame size) per function, not loaded, for
+     * tools/thumbv7em_report.py. No KEEP: it would make every function it names a root of
+     * --gc-sections (the whole of core, libm and compiler-builtins stayed: 556 kB of text). */
     .stack_sizes (INFO) : { *(.stack_sizes) }
 }
