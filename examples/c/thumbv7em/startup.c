@@ -1,8 +1,9 @@
 /* Start-up code and test harness for firmware_loop.c on QEMU's mps2-an386 (Cortex-M4F),
- * docs/c.md "Cortex-M4". Not part of the loop: it copies .data, zeroes .bss, enables the FPU,
- * paints the stack, calls main, reads the stack's high-water mark and reports it and main's
- * status through semihosting (QEMU's -semihosting: SYS_WRITE0 to print, SYS_EXIT_EXTENDED so
- * that main's return value is QEMU's exit status). Uses no libc.
+ * docs/c.md "Cortex-M4"; tools/embedded_qemu.py runs examples/embedded's controller on it too.
+ * Not part of the loop: it copies .data, zeroes .bss, enables the FPU, paints the stack, calls
+ * main, reads the stack's high-water mark and reports it and main's status through semihosting
+ * (QEMU's -semihosting: SYS_WRITE0 to print, SYS_EXIT_EXTENDED so that main's return value is
+ * QEMU's exit status). Uses no libc.
  *
  * The stack measurement: every word of the stack below the current stack pointer is set to
  * PAINT before main runs; afterwards the lowest word that no longer holds PAINT is the deepest
@@ -154,9 +155,10 @@ void reset_handler(void) {
 
     put_u("stack: main ", (unsigned long)(sp_main - (deep_init < deep ? deep_init : deep)),
           " B deepest (from the stack pointer before main)\n");
-    put_u("stack: init ", (unsigned long)(sp_main - deep_init), " B (main's frame + tvsmc_panda_init)\n");
+    put_u("stack: init ", (unsigned long)(sp_main - deep_init),
+          " B (main's frame and what it called before after_init)\n");
     put_u("stack: loop ", (unsigned long)(sp_loop - deep),
-          " B below main's frame (tvsmc_panda_step, sensor_read, actuator_write)\n");
+          " B below main's frame (what main called after after_init)\n");
     put_u("stack: main's frame ", (unsigned long)(sp_main - sp_loop), " B\n");
     put_u("firmware_loop: main returned ", (unsigned long)status, "\n");
 #ifdef COUNT_STEP
