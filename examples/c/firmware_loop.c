@@ -10,6 +10,9 @@
  * the program exits 0 when every tick is ok and agrees to the f32 self-check's tolerance. On a
  * board, read the encoders in sensor_read, write the drives in actuator_write, wait for the
  * timer's interrupt in wait_for_tick, and run forever. C11 (for _Alignas).
+ *
+ * `make thumbv7em` builds the same loop for a Cortex-M4F and runs it under QEMU (docs/c.md,
+ * "Cortex-M4"); after_init() is its harness's stack measurement there, a no-op otherwise.
  */
 #include "tvsmc_panda_controller.h"
 #include "ticks.h"
