@@ -10,11 +10,20 @@
  * the program exits 0 when every tick is ok and agrees to the f32 self-check's tolerance. On a
  * board, read the encoders in sensor_read, write the drives in actuator_write, wait for the
  * timer's interrupt in wait_for_tick, and run forever. C11 (for _Alignas).
+ *
+ * `make thumbv7em` builds the same loop for a Cortex-M4F and runs it under QEMU (docs/c.md,
+ * "Cortex-M4"); after_init() is its harness's stack measurement there, a no-op otherwise.
  */
 #include "tvsmc_panda_controller.h"
 #include "ticks.h"
 
 #include <math.h>
+
+#ifdef FIRMWARE_LOOP_HOOKS /* a target's test harness, e.g. thumbv7em/stack.h (docs/c.md) */
+#include FIRMWARE_LOOP_HOOKS
+#else
+#define after_init() ((void)0)
+#endif
 
 #define N TVSMC_PANDA_N
 
@@ -60,6 +69,7 @@ int main(void) {
     if (tvsmc_panda_controller_size() > sizeof controller ||
         tvsmc_panda_init(controller, sizeof controller, 0) != TVSMC_PANDA_OK)
         return 2; /* a library of another crate than the header's */
+    after_init();
     /* On a board: for (;;). The host run stops after the recorded ticks. */
     while (tick_count < TVSMC_PANDA_TICK_COUNT) {
         double t = (double)tick_count * 1e-3; /* s since the start of the reference */
