@@ -45,6 +45,14 @@
 //! [`Builder::emit`] does the same without writing anything (it only reads the URDF) and also
 //! returns a [`GenerationInfo`]: what was generated from what (the URDF's SHA-256 included),
 //! for reports; `tvsmc generate` is built on it.
+//!
+//! The module is the stateless maps. For a config's whole controller (`Controller` with the
+//! config's reference, law, estimator and limits) and its C ABI (`extern "C"` functions, a C
+//! header and a C++17 wrapper written into `OUT_DIR`, for a crate built as a `staticlib`), a
+//! build script uses `tvsmc_build::ControllerBuilder` (the workspace's `tvsmc-build` crate,
+//! docs/c.md "The build-script route"), which traces with this `Builder` and writes what `tvsmc
+//! generate` writes into its crate, from the same emitters. It lives apart because it reads the
+//! config with tvsmc-runtime, which a build script of the gains alone need not compile.
 
 use crate::chain::{robot_traced, RobotTarget};
 use crate::emit::{EmitOptions, Emitted, EmittedFn, Precision, TracedModule};

@@ -14,7 +14,10 @@
 //! - [`chain`]: the controller of any serial chain (a URDF robot), the closed form of a
 //!   mechanical plant traced with the kinematics folded in;
 //! - [`builder`]: [`Builder`], the build-script API: a URDF robot's controller written into
-//!   `OUT_DIR` by a user's `build.rs`.
+//!   `OUT_DIR` by a user's `build.rs`. The stateless gains only; the whole controller of a
+//!   config (`Controller`, its law, estimator and limits) and its C ABI (the `extern "C"`
+//!   functions, the C header, the C++ wrapper) are the workspace's `tvsmc-build` crate
+//!   (`tvsmc_build::ControllerBuilder`, on top of [`Builder`]), which `tvsmc generate` uses too.
 //!
 //! ```
 //! use num_dual::{Dual, DualNum};

@@ -16,6 +16,9 @@
 //! | [`summary`], [`plot`], [`output`], [`atomic`] | summaries, figures, the run's files, atomic writes |
 //! | [`scenarios`], [`claims`] | the paper's five experiments and its claims, checked |
 //! | [`study`], [`check`], [`serve`] | `tvsmc study`, `tvsmc check`, `tvsmc serve` |
+//!
+//! [`plot`], [`output`] and [`study`] (plotters, png, rayon) are the default feature `full`; a
+//! build script that only reads configs (tvsmc-build) goes without it.
 
 pub mod atomic;
 pub mod baseline;
@@ -29,12 +32,15 @@ pub mod law;
 pub mod measurement;
 pub mod metrics;
 pub mod numeric_source;
+#[cfg(feature = "full")]
 pub mod output;
 pub mod plant;
+#[cfg(feature = "full")]
 pub mod plot;
 pub mod recording;
 pub mod run;
 pub mod scenarios;
 pub mod serve;
+#[cfg(feature = "full")]
 pub mod study;
 pub mod summary;

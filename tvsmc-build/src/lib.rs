@@ -51,8 +51,9 @@
 //!
 //! `OUT_DIR/<module>.rs` holds what `tvsmc generate` puts in `src/lib.rs` (the gains), then
 //! `pub mod controller { … }` (its `src/controller.rs`) and `pub mod capi { … }` (its
-//! `src/capi.rs`), each the same text but for `super::` in the place of `crate::` (the file is
-//! included in a module of the user's choice) and the lines that say who wrote it;
+//! `src/capi.rs`), each that file as `tvsmc generate` formats it, indented one level ([`nested`]),
+//! but for `super::` in the place of `crate::` (the file is included in a module of the user's
+//! choice) and the lines that say who wrote it;
 //! `OUT_DIR/include/tvsmc_<robot>_controller.h` and `.hpp` are the header and the wrapper of the
 //! generated crate, C names and all (`tvsmc_<robot>_step`), but for their first comment. The
 //! self-check's recorded ticks are not written: `tvsmc generate` records them with `tvsmc
@@ -373,17 +374,18 @@ impl ControllerBuilder {
             precision: self.precision,
             route,
         };
-        let modules = tvsmc_codegen::emit::format_file(&format!(
-            "pub mod controller {{\n{controller}}}\npub mod capi {{\n{}}}\n",
-            capi::capi_rs(&surface)
-        ))
-        .map_err(|e| generate(format!("the controller and capi modules do not parse: {e}")))?;
         let mut rust = emitted.code.clone();
         if !rust.ends_with('\n') {
             rust.push('\n');
         }
-        rust.push('\n');
-        rust.push_str(&modules);
+        for (name, text) in [
+            ("controller", controller),
+            ("capi", capi::capi_rs(&surface)),
+        ] {
+            let text = nested(name, &text).map_err(|e| generate(format!("module {name}: {e}")))?;
+            rust.push('\n');
+            rust.push_str(&text);
+        }
         let krate = surface.krate();
         Ok(Generated {
             module,
@@ -456,6 +458,48 @@ impl ControllerBuilder {
     }
 }
 
+/// `pub mod {name} { … }` around `text` formatted as `tvsmc generate` formats its file
+/// ([`tvsmc_codegen::emit::format_file`]), each line indented one level: the same text as the
+/// generated crate's `src/{name}.rs` but for the indentation. Refused (a bug of the emitter) if
+/// it does not parse or holds a multi-line string literal whose value the indentation would
+/// change (only `\`-continued lines are allowed, whose leading blanks Rust skips).
+pub fn nested(name: &str, text: &str) -> Result<String, String> {
+    let formatted = tvsmc_codegen::emit::format_file(text)?;
+    fn check(tokens: proc_macro2::TokenStream) -> Result<(), String> {
+        for t in tokens {
+            match t {
+                proc_macro2::TokenTree::Group(g) => check(g.stream())?,
+                proc_macro2::TokenTree::Literal(l) => {
+                    let l = l.to_string();
+                    let lines: Vec<&str> = l.split('\n').collect();
+                    if lines.len() > 1
+                        && (l.starts_with('r')
+                            || l.starts_with("br")
+                            || l.starts_with("cr")
+                            || lines[..lines.len() - 1].iter().any(|p| !p.ends_with('\\')))
+                    {
+                        return Err(format!("a multi-line literal would change: {l}"));
+                    }
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+    let tokens: proc_macro2::TokenStream = formatted.parse().map_err(|e| format!("{e}"))?;
+    check(tokens)?;
+    let mut s = format!("pub mod {name} {{\n");
+    for line in formatted.lines() {
+        if !line.is_empty() {
+            s.push_str("    ");
+            s.push_str(line);
+        }
+        s.push('\n');
+    }
+    s.push_str("}\n");
+    Ok(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -469,6 +513,107 @@ mod tests {
             "tvsmc-my-robot-v2-controller"
         );
         assert_eq!(package_name(""), "tvsmc-controller");
+    }
+
+    fn repo(path: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
+    }
+
+    /// `configs/ur5-joint-sine.toml` with `edit` applied, in a fresh file (its URDF absolute).
+    fn ur5_config(tag: &str, edit: impl Fn(String) -> String) -> PathBuf {
+        let text = std::fs::read_to_string(repo("configs/ur5-joint-sine.toml"))
+            .unwrap()
+            .replace(
+                "\"../robots/ur5.urdf\"",
+                &format!("{:?}", repo("robots/ur5.urdf").display().to_string()),
+            );
+        let dir = std::env::temp_dir().join(format!("tvsmc-build-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("ur5.toml");
+        std::fs::write(&path, edit(text)).unwrap();
+        path
+    }
+
+    #[test]
+    fn emits_the_modules_and_the_headers_deterministically() {
+        let config = ur5_config("emit", |t| t);
+        let builder = ControllerBuilder::new(&config).library("my-firmware");
+        let g = builder.emit().unwrap();
+        assert_eq!(g.module, "ur5");
+        assert_eq!(g.prefix, "tvsmc_ur5");
+        assert_eq!(g.header_name, "tvsmc_ur5_controller.h");
+        assert!(g
+            .rust
+            .starts_with("// @generated by tvsmc-build — do not edit.\n"));
+        for needle in [
+            "pub fn gains_from_jets(q: &[f64; 18], inertia: &[f64; 66], design: &[f64; 18])",
+            "pub mod controller {",
+            "    use super::{gains_from_jets, Gains};",
+            "pub mod capi {",
+            "    use super::controller::{",
+            "extern \"C\" fn tvsmc_ur5_step(",
+        ] {
+            assert!(g.rust.contains(needle), "{needle:?} missing");
+        }
+        assert!(
+            !g.rust.contains("crate::"),
+            "paths are relative to the module"
+        );
+        assert!(g.header.contains("(libmy_firmware.a,"));
+        assert!(g.header.contains("#define TVSMC_UR5_N 6\n"));
+        assert!(g
+            .wrapper
+            .starts_with("/* @generated by tvsmc-build — do not edit."));
+        assert_eq!(g.inputs, vec![config.clone(), repo("robots/ur5.urdf")]);
+        // The same again, byte for byte; f32 and baked inertials are the CLI's options.
+        let again = builder.emit().unwrap();
+        assert_eq!((again.rust, again.header), (g.rust, g.header));
+        let single = builder
+            .clone()
+            .precision(Precision::F32)
+            .inertials(Inertials::Baked)
+            .emit()
+            .unwrap();
+        assert!(single
+            .rust
+            .contains("pub fn gains_from_jets(q: &[f32; 18], design: &[f32; 18])"));
+        assert!(!single.header.contains("INERTIA_LEN"));
+        assert!(single.header.contains("const float *q"));
+    }
+
+    #[test]
+    fn refusals_name_the_file_and_the_reason() {
+        let e = ControllerBuilder::new("/nonexistent/robot.toml")
+            .emit()
+            .unwrap_err();
+        assert!(matches!(e, Error::ReadConfig { .. }), "{e}");
+        assert!(e.to_string().contains("/nonexistent/robot.toml"), "{e}");
+        let bad = ur5_config("key", |t| t.replace("[sliding]\n", "[sliding]\nlaww = 1\n"));
+        let e = ControllerBuilder::new(&bad).emit().unwrap_err();
+        assert!(matches!(e, Error::Config { .. }), "{e}");
+        let text = e.to_string();
+        assert!(
+            text.starts_with(&format!("{}: ", bad.display())) && text.contains("`laww`"),
+            "{text}"
+        );
+        let pid = ur5_config("pid", |t| t.replace("law = \"discrete\"", "law = \"pid\""));
+        let e = ControllerBuilder::new(&pid).emit().unwrap_err();
+        assert!(e.to_string().contains("\"pid\" is a baseline"), "{e}");
+        let e = ControllerBuilder::new(repo("configs/s2-pp-dsmc.toml"))
+            .emit()
+            .unwrap_err();
+        assert!(e.to_string().contains("the paper's arm config"), "{e}");
+        let e = ControllerBuilder::new(ur5_config("module", |t| t))
+            .module("../x")
+            .emit()
+            .unwrap_err();
+        assert!(e.to_string().contains("module name \"../x\""), "{e}");
+        if std::env::var_os("OUT_DIR").is_none() {
+            let e = ControllerBuilder::new("x.toml")
+                .generate_into_out_dir()
+                .unwrap_err();
+            assert!(matches!(e, Error::NoOutDir));
+        }
     }
 
     #[test]
