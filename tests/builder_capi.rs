@@ -3,17 +3,21 @@
 //! the header the build wrote. The robot is the paper's arm as a URDF (`robots/paper-arm.urdf`,
 //! 2 joints), with `tvsmc config`'s defaults (super-twisting on the extended-state observer).
 //!
+//! - The crate (edition 2024) builds without a warning; `OUT_DIR/arm.rs`'s `controller` and
+//!   `capi` modules are `tvsmc generate`'s `src/controller.rs` and `src/capi.rs` line for line
+//!   (but for their docs, `super::` and the attributes edition 2024 asks for);
 //! - The header and the C++ wrapper the build wrote are `tvsmc generate`'s for the same config
 //!   but for their first comment (the same C names, sizes and params struct);
 //! - `tvsmc generate`'s C and C++ self-checks (`tests/c/selfcheck.c`, `.cpp`, with its
 //!   `tests/c/ticks.h`, the ticks `tvsmc serve` recorded), compiled with `cc -std=c99 -Wall
 //!   -Wextra -Werror -pedantic` (and `c++ -std=c++17 …`) against the build's header and linked
 //!   with the build's static library, exit 0: every τ and σ agrees;
-//! - a config with a bad key fails the build, the message naming the file and the key.
+//! - a config with a bad key fails the build (of an edition-2021 crate), with `tvsmc generate`'s
+//!   message for the same file: its line, the key, the nearest and the known keys.
 //!
 //! The two crates share a target directory under target/tmp, kept between runs: cold (the build
-//! script's dependencies, tvsmc-codegen and tvsmc-runtime without plots, compile once) 36 s wall
-//! and 59 s of CPU on this 2-core VM, 0.4 GB; warm 1.1 s.
+//! script's dependencies, tvsmc-codegen and tvsmc-runtime without plots, compile once) 36-44 s
+//! wall and 59-71 s of CPU on this 2-core VM, 0.4 GB; warm 1.1-1.3 s.
 
 mod common;
 
@@ -38,14 +42,14 @@ fn tvsmc(args: &[&str]) -> String {
     text
 }
 
-/// The crate `name` at `dir`, whose build.rs generates the controller of `robot.toml` (written
+/// The crate `name` (of `edition`) at `dir`, whose build.rs generates the controller of `robot.toml` (written
 /// there) into OUT_DIR, the headers also into `include/`. (Two crates in one target directory
 /// need two names: cargo hashes a root package by its name and its path within its workspace.)
-fn user_crate(dir: &Path, name: &str, config: &str) {
+fn user_crate(dir: &Path, name: &str, edition: &str, config: &str) {
     std::fs::create_dir_all(dir.join("src")).unwrap();
     let path = |p: &str| repo(p).display().to_string();
     let manifest = format!(
-        "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\
+        "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"{edition}\"\n\
          publish = false\n\n\
          [lib]\ncrate-type = [\"staticlib\", \"rlib\"]\n\n\
          [dependencies]\nlibm = \"0.2\"\ntvsmc-controller = {{ path = {:?} }}\n\n\
@@ -113,7 +117,7 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
         "end",
     ]);
     let good = root.join("good");
-    user_crate(&good, "arm-firmware", &config);
+    user_crate(&good, "arm-firmware", "2024", &config);
 
     // tvsmc generate's crate of the same config: its headers, ticks and C self-checks.
     let generated = root.join("generated");
@@ -126,6 +130,8 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
     ]);
     let (ok, text) = cargo_build(&good, &target);
     assert!(ok, "cargo build of the build-script crate:\n{text}");
+    // Edition 2024 takes the generated code without a warning (cargo replays a fresh unit's).
+    assert!(!text.contains("warning"), "{text}");
     let built = start.elapsed();
 
     let krate = "tvsmc_paper_arm_controller";
@@ -153,7 +159,7 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
     }
 
     // OUT_DIR/arm.rs: the gains, then the modules, each tvsmc generate's file indented, but for
-    // its doc and `super::` for `crate::`.
+    // its doc, `super::` for `crate::` and the attributes edition 2024 asks for.
     // (The newest: a build script rebuilt with another tvsmc-build runs in a new OUT_DIR.)
     let arm_rs = std::fs::read_dir(target.join("debug/build"))
         .unwrap()
@@ -166,7 +172,14 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
     let code = |text: &str| -> Vec<String> {
         text.lines()
             .filter(|l| !l.trim_start().starts_with("//!"))
-            .map(|l| l.replace("use crate::", "use super::"))
+            .map(|l| {
+                l.replace("use crate::", "use super::")
+                    .replace("#[no_mangle]", "#[unsafe(no_mangle)]")
+                    .replace(
+                        "#![allow(unsafe_code)]",
+                        "#![allow(unsafe_code, unsafe_op_in_unsafe_fn)]",
+                    )
+            })
             .collect()
     };
     for module in ["controller", "capi"] {
@@ -180,7 +193,14 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
             .map(|l| format!("{}\n", l.strip_prefix("    ").unwrap_or(l)))
             .collect();
         let theirs = std::fs::read_to_string(generated.join(format!("src/{module}.rs"))).unwrap();
-        assert_eq!(code(&dedented), code(&theirs), "module {module}");
+        let (ours, theirs) = (code(&dedented), code(&theirs));
+        let differ = ours.iter().zip(&theirs).position(|(a, b)| a != b);
+        assert!(
+            differ.is_none() && ours.len() == theirs.len(),
+            "module {module}: line {differ:?} of the non-doc lines differs ({} and {} lines)",
+            ours.len(),
+            theirs.len()
+        );
     }
 
     let lib = target.join("debug/libarm_firmware.a");
@@ -217,6 +237,7 @@ fn a_build_script_crate_is_a_static_library_that_c_calls_as_tvsmc_generate_recor
     user_crate(
         &bad,
         "bad-config",
+        "2021",
         &config.replacen("\n[sliding]", "\n[sliding]\nlaww = \"discrete\"\n#", 1),
     );
     let (ok, text) = cargo_build(&bad, &target);

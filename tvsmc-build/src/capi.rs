@@ -314,7 +314,7 @@ pub fn capi_rs(s: &Surface) -> String {
         ),
         false => ("", ""),
     };
-    TEMPLATE_RS
+    let text = TEMPLATE_RS
         .replace("@ROOT@", s.route.root())
         .replace("@HEADER@", &header)
         .replace("@FIELDS@", &fields_rs)
@@ -334,7 +334,20 @@ pub fn capi_rs(s: &Surface) -> String {
                 Precision::F64 => "",
                 Precision::F32 => " as f32",
             },
-        )
+        );
+    match s.route {
+        Route::Generate => text,
+        // A build script's crate may be of edition 2024, where `no_mangle` must be marked
+        // unsafe (accepted by every edition since Rust 1.82) and an unsafe fn's body is not an
+        // unsafe block (`unsafe_op_in_unsafe_fn` warns; this module's contracts are its docs).
+        Route::BuildScript { .. } => text
+            .replace("#[no_mangle]", "#[unsafe(no_mangle)]")
+            .replacen(
+                "#![allow(unsafe_code)]",
+                "#![allow(unsafe_code, unsafe_op_in_unsafe_fn)]",
+                1,
+            ),
+    }
 }
 
 fn capitalized(s: &str) -> String {

@@ -53,7 +53,8 @@
 //! `pub mod controller { … }` (its `src/controller.rs`) and `pub mod capi { … }` (its
 //! `src/capi.rs`), each that file as `tvsmc generate` formats it, indented one level ([`nested`]),
 //! but for `super::` in the place of `crate::` (the file is included in a module of the user's
-//! choice) and the lines that say who wrote it;
+//! choice), the lines that say who wrote it and `#[unsafe(no_mangle)]` (the crate may be of
+//! edition 2021 or 2024);
 //! `OUT_DIR/include/tvsmc_<robot>_controller.h` and `.hpp` are the header and the wrapper of the
 //! generated crate, C names and all (`tvsmc_<robot>_step`), but for their first comment. The
 //! self-check's recorded ticks are not written: `tvsmc generate` records them with `tvsmc
@@ -559,6 +560,7 @@ mod tests {
             !g.rust.contains("crate::"),
             "paths are relative to the module"
         );
+        assert!(g.rust.contains("#[unsafe(no_mangle)]") && !g.rust.contains("#[no_mangle]"));
         assert!(g.header.contains("(libmy_firmware.a,"));
         assert!(g.header.contains("#define TVSMC_UR5_N 6\n"));
         assert!(g
