@@ -21,20 +21,10 @@
 
 mod common;
 
-use common::{repo, s};
+use common::{repo, run, s};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
-
-fn run(cmd: &mut Command) -> (bool, String) {
-    let o = cmd.output().expect("the command runs");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    (o.status.success(), text)
-}
 
 fn tvsmc(args: &[&str]) -> String {
     let (ok, text) = run(Command::new(env!("CARGO_BIN_EXE_tvsmc")).args(args));

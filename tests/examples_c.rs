@@ -6,21 +6,14 @@
 //! CPU on a cold build directory (two release builds of Panda's crate, ~10 s each), kept under
 //! target/tmp.
 
+mod common;
+
+use common::run;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn examples_c() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/c")
-}
-
-fn run(cmd: &mut Command) -> (bool, String) {
-    let o = cmd.output().expect("the command runs");
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    (o.status.success(), text)
 }
 
 #[test]

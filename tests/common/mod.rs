@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// A file of the repository.
 pub fn repo(path: &str) -> PathBuf {
@@ -38,4 +39,15 @@ pub fn temp(name: &str) -> Temp {
 /// A path as the `&str` of a command line.
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
+}
+
+/// Runs `cmd`: whether it succeeded, and its stdout then stderr.
+pub fn run(cmd: &mut Command) -> (bool, String) {
+    let o = cmd.output().expect("the command runs");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    (o.status.success(), text)
 }
