@@ -214,6 +214,9 @@ def run(a, config):
     print(f"robot {urdf.name} (n = {n}), {a.duration} s, payload {a.payload} kg, "
           f"Coulomb friction {friction} N m, armature {armature}, disturbance ×{a.disturbance}, "
           f"encoder {a.counts or 'exact'}, rates {a.rates}, delay {a.delay}, law {a.law or 'config'}")
+    if len(q_err) == 0:
+        print("no errors measured: the run ends before t = 2 s")
+        return
     print(f"joint error RMS {np.sqrt((q_err ** 2).mean()):.3e} rad, max {np.abs(q_err).max():.3e} rad")
     print(f"tip error RMS {np.sqrt((tip_err ** 2).mean()):.4f} mm, max {tip_err.max():.4f} mm")
     print(f"torque total variation {tv / (a.duration - 2.0):.1f} N m/s (summed over joints)")

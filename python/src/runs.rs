@@ -272,9 +272,9 @@ pub fn _study_report(
     results: Vec<Vec<Metrics>>,
 ) -> PyResult<(String, String, String)> {
     let seed = seed_of(seed)?;
-    // The tables need the config's laws and ranges only: any path's preparation has them.
-    let p = prepare(&text, &base_dir, Some("numeric"))?;
-    let b = base(&p.0);
+    // The tables need the config's laws and ranges only, not its gains.
+    let state = ConfigState::parse(text, base_dir).map_err(value_error)?;
+    let b = base(&state.run);
     let laws = law_names(b);
     let runs = results
         .iter()

@@ -52,6 +52,10 @@ def test_a_robot_follows_its_scenario_path(cli):
             tvsmc.Controller(cfg)
         return
     assert tvsmc.Controller(cfg).path == "generated"
+    p = cli("gains", "--path", "generated", "--config", "configs/panda-joint-sine.toml", "--to", "0", ok=False)
+    if p.returncode != 0:
+        assert "no generated controller for this robot is compiled in" in p.stderr, p.stderr
+        pytest.skip("the CLI was built without `--features shipped-robots`: no `tvsmc gains --path generated` for Panda")
     _, rows = cli_table(cli, "configs/panda-joint-sine.toml", *TIMES, path="generated")
     g = tvsmc.gains(cfg, rows[:, 0])
     np.testing.assert_array_equal(flat(g, 14, 7), rows)
