@@ -157,13 +157,19 @@ impl<R: Float> DiscreteChannel<R> {
         -(self.drift(w) + self.eta * sigma) / self.sg
     }
 
+    /// Φ_i ω_i: the channel one sample period on with v_i = 0 (the nominal pole-placed loop).
+    pub(crate) fn free(&self, w: [R; 2]) -> [R; 2] {
+        let f = self.phi;
+        [
+            f[0][0] * w[0] + f[0][1] * w[1],
+            f[1][0] * w[0] + f[1][1] * w[1],
+        ]
+    }
+
     /// S_iᵀ(Φ_i − I)ω_i: how much σ_i moves in one sample period with v_i = 0.
     fn drift(&self, w: [R; 2]) -> R {
-        let (s, f) = (self.s, self.phi);
-        let fw = [
-            f[0][0] * w[0] + f[0][1] * w[1] - w[0],
-            f[1][0] * w[0] + f[1][1] * w[1] - w[1],
-        ];
+        let (s, f) = (self.s, self.free(w));
+        let fw = [f[0] - w[0], f[1] - w[1]];
         s[0] * fw[0] + s[1] * fw[1]
     }
 

@@ -356,12 +356,8 @@ impl<C, W> SuperTwisting<C, W> {
                         if !c.primed {
                             c.nominal = w;
                         }
-                        let (phi, _) = c.base.discretization();
                         let n = c.nominal;
-                        c.nominal = [
-                            phi[0][0] * n[0] + phi[0][1] * n[1],
-                            phi[1][0] * n[0] + phi[1][1] * n[1],
-                        ];
+                        c.nominal = c.base.free(n);
                         (c.sigma(n), c.sigma(c.nominal))
                     }
                 };

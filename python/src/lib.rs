@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use tvsmc::generated::{GeneratedRobotSource, GeneratedSource, GenerationError, COMPILED_ROBOTS};
 use tvsmc_runtime::config::robot::{repair_line, robot_config_for};
-use tvsmc_runtime::config::{default_config_text, RunConfig};
+use tvsmc_runtime::config::{default_config_text, GainPath, RunConfig};
 use tvsmc_runtime::gains::{GainSource, Gains};
 use tvsmc_runtime::numeric_source::NumericSource;
 use tvsmc_runtime::serve::{arm_controller, robot_controller, Faulted, Session};
@@ -550,19 +550,25 @@ impl PyConfig {
 // ---------------------------------------------------------------------------------------------
 // Arrays
 
+/// `a` checked: dtype float64 and `shape`, else `ValueError` naming `name` and both shapes.
+fn check_array(a: &Bound<'_, PyUntypedArray>, name: &str, shape: &[usize]) -> PyResult<()> {
+    if !a.dtype().is_equiv_to(&dtype::<f64>(a.py())) || a.shape() != shape {
+        return Err(value_error(format!(
+            "{name}: expected a float64 array of shape {}, got a {} array of shape {}",
+            shape_text(shape),
+            a.dtype(),
+            shape_text(a.shape())
+        )));
+    }
+    Ok(())
+}
+
 /// Copies the 1-D float64 input `obj` of `out.len()` values into `out`: a numpy array of that
 /// shape and dtype float64 (any strides, no allocation), or a list or tuple of numbers.
 fn read_vector(obj: &Bound<'_, PyAny>, name: &str, out: &mut [f64]) -> PyResult<()> {
     let n = out.len();
     if let Ok(a) = obj.cast::<PyUntypedArray>() {
-        let f64_type = dtype::<f64>(obj.py());
-        if !a.dtype().is_equiv_to(&f64_type) || a.shape() != [n] {
-            return Err(value_error(format!(
-                "{name}: expected a float64 array of shape ({n},), got a {} array of shape {}",
-                a.dtype(),
-                shape_text(a.shape())
-            )));
-        }
+        check_array(a, name, &[n])?;
         let a = a.cast::<PyArray1<f64>>()?;
         // Safety: the GIL is held and nothing calls into Python while the values are copied; a
         // view of any strides is read element by element.
@@ -601,14 +607,7 @@ fn read_matrix(obj: &Bound<'_, PyAny>, name: &str, k: usize, n: usize) -> PyResu
             type_name(obj)
         ))
     })?;
-    let f64_type = dtype::<f64>(obj.py());
-    if !a.dtype().is_equiv_to(&f64_type) || a.shape() != [k, n] {
-        return Err(value_error(format!(
-            "{name}: expected a float64 array of shape ({k}, {n}), got a {} array of shape {}",
-            a.dtype(),
-            shape_text(a.shape())
-        )));
-    }
+    check_array(a, name, &[k, n])?;
     let a = a.cast::<numpy::PyArray2<f64>>()?;
     // Safety: the GIL is held and nothing calls into Python while the values are copied.
     Ok(unsafe { a.as_array() }.iter().copied().collect())
@@ -635,14 +634,7 @@ fn output_array<'py>(out: &Bound<'py, PyAny>, n: usize) -> PyResult<Bound<'py, P
             type_name(out)
         ))
     })?;
-    let f64_type = dtype::<f64>(out.py());
-    if !a.dtype().is_equiv_to(&f64_type) || a.shape() != [n] {
-        return Err(value_error(format!(
-            "out: expected a float64 array of shape ({n},), got a {} array of shape {}",
-            a.dtype(),
-            shape_text(a.shape())
-        )));
-    }
+    check_array(a, "out", &[n])?;
     // Safety: a valid array object; only its flags are read.
     let flags = unsafe { (*a.as_array_ptr()).fields.flags };
     if flags & NPY_ARRAY_WRITEABLE == 0 {
@@ -654,43 +646,26 @@ fn output_array<'py>(out: &Bound<'py, PyAny>, n: usize) -> PyResult<Bound<'py, P
 // ---------------------------------------------------------------------------------------------
 // Controller
 
-/// Which gain path (`path=`): the numeric one (tvsmc-core on dual numbers at run time), or the
-/// generated code the root crate's build.rs emitted and this package compiled in
-/// ([`tvsmc::generated`]), as `--path numeric` and `--path generated` choose them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum GainPath {
-    Numeric,
-    Generated,
+/// The `path` argument: `"numeric"` (tvsmc-core on dual numbers at run time) or
+/// `"generated"` (the code the root crate's build.rs emitted and this package compiled in,
+/// [`tvsmc::generated`]), as `--path` chooses them; `None`: the config's `[scenario] path`, as
+/// the CLI's `--path` defaults to it.
+pub(crate) fn gain_path(path: Option<&str>, run: &RunConfig) -> PyResult<GainPath> {
+    match path {
+        None => Ok(run.path()),
+        Some("numeric") => Ok(GainPath::Numeric),
+        Some("generated") => Ok(GainPath::Generated),
+        Some(other) => Err(value_error(format!(
+            "path: `{other}` is not \"numeric\" or \"generated\""
+        ))),
+    }
 }
 
-impl GainPath {
-    /// The `path` argument's value: `"numeric"` or `"generated"`, or, for `None`, the config's
-    /// `[scenario] path`, as the CLI's `--path` defaults to it (the arm's default is
-    /// `"generated"`, a robot's `"numeric"`).
-    pub(crate) fn resolve(path: Option<&str>, run: &RunConfig) -> PyResult<Self> {
-        use tvsmc_runtime::config::GainPath as Scenario;
-        let scenario = match run {
-            RunConfig::Arm(c) => c.scenario.path,
-            RunConfig::Robot(c) => c.path,
-        };
-        match path {
-            None => Ok(match scenario {
-                Scenario::Numeric => GainPath::Numeric,
-                Scenario::Generated => GainPath::Generated,
-            }),
-            Some("numeric") => Ok(GainPath::Numeric),
-            Some("generated") => Ok(GainPath::Generated),
-            Some(other) => Err(value_error(format!(
-                "path: `{other}` is not \"numeric\" or \"generated\""
-            ))),
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            GainPath::Numeric => "numeric",
-            GainPath::Generated => "generated",
-        }
+/// `path`'s value as the argument names it.
+fn path_name(path: GainPath) -> &'static str {
+    match path {
+        GainPath::Numeric => "numeric",
+        GainPath::Generated => "generated",
     }
 }
 
@@ -787,7 +762,7 @@ impl PyController {
     fn new(config: &Bound<'_, PyAny>, path: Option<&str>) -> PyResult<Self> {
         let config = config_arg(config)?;
         let run = config.get().run()?;
-        let path = GainPath::resolve(path, &run)?;
+        let path = gain_path(path, &run)?;
         lap_checked(&run)?;
         let source = gain_source(&run, path)?;
         let (controller, names) = match &run {
@@ -844,7 +819,7 @@ impl PyController {
     /// The gain path: `"numeric"` or `"generated"`.
     #[getter]
     fn path(&self) -> &'static str {
-        self.path.name()
+        path_name(self.path)
     }
 
     /// The benchmark's native loop (python/bench/overhead.py), not an API: from a `reset()`,
@@ -1063,7 +1038,7 @@ impl PyController {
         format!(
             "<tvsmc.Controller {} joints, {} path>",
             self.n,
-            self.path.name()
+            path_name(self.path)
         )
     }
 }
@@ -1120,7 +1095,7 @@ fn gains<'py>(
     let config = config_arg(config)?;
     let times = read_times(times)?;
     let run = config.get().run()?;
-    let path = GainPath::resolve(path, &run)?;
+    let path = gain_path(path, &run)?;
     lap_checked(&run)?;
     // Built with the GIL held (its errors are Python's); the times without it.
     let source = gain_source(&run, path)?;

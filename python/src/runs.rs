@@ -4,7 +4,7 @@
 //! the report of all runs). Each calls the runtime function the CLI calls; the GIL is released
 //! while they compute.
 
-use crate::{config_arg, gain_source, shape_text, value_error, ConfigState, GainPath};
+use crate::{config_arg, gain_path, gain_source, shape_text, value_error, ConfigState};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -69,7 +69,7 @@ pub fn _simulate<'py>(
 ) -> PyResult<(Bound<'py, PyDict>, String)> {
     let config = config_arg(config)?;
     let run = config.get().run()?;
-    let path = GainPath::resolve(path, &run)?;
+    let path = gain_path(path, &run)?;
     // As `tvsmc simulate --path …` builds it: no lap check (a run evaluates the reference over
     // its duration only).
     let source = gain_source(&run, path)?;
@@ -168,7 +168,7 @@ fn prepare(text: &str, dir: &PathBuf, path: Option<&str>) -> PyResult<Prepared> 
         return Ok(p);
     }
     let state = ConfigState::parse(text.to_string(), dir.clone()).map_err(value_error)?;
-    let source = gain_source(&state.run, GainPath::resolve(path, &state.run)?)?;
+    let source = gain_source(&state.run, gain_path(path, &state.run)?)?;
     let p: Prepared = Arc::new((state.run, source));
     let key = (text.to_string(), dir.clone(), path.map(str::to_string));
     PREPARED.with_borrow_mut(|c| *c = Some((key, Arc::clone(&p))));

@@ -346,15 +346,7 @@ fn robot_crate(
             .map_err(|e| CliError::Check(format!("{CONTROLLER_FILE} does not parse: {e}")))?;
         files.push((CONTROLLER_FILE.into(), text));
         files.extend(controller::vendored());
-        let joints: Vec<String> = config.joints.iter().map(|j| j.name.clone()).collect();
-        let surface = capi::Surface {
-            package: &package,
-            n: info.n,
-            joints: &joints,
-            inertia: info.inertials == Inertials::Input,
-            precision: prec,
-            route: Route::Generate,
-        };
+        let surface = capi::Surface::new(config, &info, prec, Route::Generate);
         let text = tvsmc_codegen::emit::format_file(&capi::capi_rs(&surface))
             .map_err(|e| CliError::Check(format!("{} does not parse: {e}", capi::CAPI_FILE)))?;
         files.push((capi::CAPI_FILE.into(), text));

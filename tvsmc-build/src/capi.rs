@@ -15,7 +15,10 @@
 
 use crate::{Route, BUILD_SCRIPT};
 use std::fmt::Write as _;
+use tvsmc_codegen::builder::GenerationInfo;
+use tvsmc_codegen::chain::Inertials;
 use tvsmc_codegen::Precision;
+use tvsmc_runtime::config::RobotConfig;
 
 /// Where the header goes, relative to the crate (`<crate>` is the package in snake case).
 pub fn header_path(krate: &str) -> String {
@@ -106,9 +109,9 @@ const STATUS: [(&str, i32, &str); 14] = [
 /// What the generated files need to know of the crate.
 pub struct Surface<'a> {
     /// `tvsmc-<robot>-controller`: the C names' prefix ([`prefix`]) and the headers' file names.
-    pub package: &'a str,
+    pub package: String,
     pub n: usize,
-    pub joints: &'a [String],
+    pub joints: Vec<String>,
     /// Whether `Params` has the `inertia` input (inertials `input`).
     pub inertia: bool,
     pub precision: Precision,
@@ -116,7 +119,26 @@ pub struct Surface<'a> {
     pub route: Route<'a>,
 }
 
-impl Surface<'_> {
+impl<'a> Surface<'a> {
+    /// The surface of `config`'s controller as `info` traced it: the package
+    /// [`package_name`](crate::package_name) of the robot, the config's joints, an `inertia`
+    /// input with inertials `input`.
+    pub fn new(
+        config: &RobotConfig,
+        info: &GenerationInfo,
+        precision: Precision,
+        route: Route<'a>,
+    ) -> Self {
+        Surface {
+            package: crate::package_name(&info.robot_name),
+            n: info.n,
+            joints: config.joints.iter().map(|j| j.name.clone()).collect(),
+            inertia: info.inertials == Inertials::Input,
+            precision,
+            route,
+        }
+    }
+
     /// The package in snake case: the headers' file names (`include/<krate>.h`).
     pub fn krate(&self) -> String {
         self.package.replace('-', "_")
@@ -277,7 +299,7 @@ fn fields(s: &Surface) -> Vec<(&'static str, &'static str, usize, &'static str)>
 
 /// `src/capi.rs`.
 pub fn capi_rs(s: &Surface) -> String {
-    let p = prefix(s.package);
+    let p = prefix(&s.package);
     let ty = s.precision.type_name();
     let header = header_path(&s.krate());
     let mut fields_rs = String::new();
@@ -820,7 +842,7 @@ pub extern "C" fn @P@_strerror(status: c_int) -> *const c_char {
 
 /// `include/<crate>.h`.
 pub fn header(s: &Surface) -> String {
-    let p = prefix(s.package);
+    let p = prefix(&s.package);
     let up = p.to_uppercase();
     let n = s.n;
     let real = s.c_real();
@@ -938,7 +960,7 @@ pub fn header(s: &Surface) -> String {
 
 /// `include/<crate>.hpp`: the header-only C++17 wrapper over the C ABI.
 pub fn wrapper(s: &Surface) -> String {
-    let p = prefix(s.package);
+    let p = prefix(&s.package);
     let up = p.to_uppercase();
     let mut statuses = String::new();
     for (name, _, message) in STATUS {
@@ -955,7 +977,7 @@ pub fn wrapper(s: &Surface) -> String {
     TEMPLATE_HPP
         .replacen("tvsmc generate", by, 1)
         .replace("@STATUSES@", &statuses)
-        .replace("@PACKAGE@", s.package)
+        .replace("@PACKAGE@", &s.package)
         .replace("@KRATE@", &s.krate())
         .replace("@GUARD@", &format!("{}_HPP", s.krate().to_uppercase()))
         .replace("@REAL@", s.c_real())

@@ -365,16 +365,7 @@ impl ControllerBuilder {
                     config.sliding.law.name()
                 ),
             })?;
-        let package = package_name(&info.robot_name);
-        let joints: Vec<String> = config.joints.iter().map(|j| j.name.clone()).collect();
-        let surface = capi::Surface {
-            package: &package,
-            n: info.n,
-            joints: &joints,
-            inertia: info.inertials == Inertials::Input,
-            precision: self.precision,
-            route,
-        };
+        let surface = capi::Surface::new(&config, &info, self.precision, route);
         let mut rust = emitted.code.clone();
         if !rust.ends_with('\n') {
             rust.push('\n');
@@ -395,7 +386,7 @@ impl ControllerBuilder {
             header: capi::header(&surface),
             wrapper_name: format!("{krate}.hpp"),
             wrapper: capi::wrapper(&surface),
-            prefix: capi::prefix(&package),
+            prefix: capi::prefix(&surface.package),
             inputs: vec![path.clone(), config.urdf.clone()],
             info,
             warnings,

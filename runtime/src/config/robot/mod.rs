@@ -126,6 +126,15 @@ impl RunConfig {
         let dir = path.parent().unwrap_or(Path::new(""));
         Ok(Self::parse(&text, dir)?)
     }
+
+    /// `[scenario] path`: the gain path the commands use without `--path` (the arm's default
+    /// is generated, a robot's numeric).
+    pub fn path(&self) -> GainPath {
+        match self {
+            RunConfig::Arm(c) => c.scenario.path,
+            RunConfig::Robot(c) => c.path,
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
